@@ -1,0 +1,88 @@
+//! The `swish` command line: `simulate` and `stability` run headless; with no subcommand the
+//! game will start (until it exists, the help is printed).
+//!
+//! Exit codes: 0 success; 1 a run-time failure (a file that cannot be written); 2 bad input
+//! (an invalid scene file, an unknown scene, a bad flag or value).
+
+pub mod simulate;
+pub mod stability;
+
+use std::process::ExitCode;
+
+use clap::{CommandFactory, Parser, Subcommand};
+
+use crate::physics::Integrator;
+use crate::scene::{self, SceneDescription};
+
+#[derive(Debug, Parser)]
+#[command(name = "swish", version, about = "A basketball net as a real mass-spring simulation, and a small physics lab around it")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scene headless and print its state as JSON.
+    Simulate(simulate::SimulateArgs),
+    /// Predict (and optionally measure) the largest stable dt of each explicit integrator.
+    Stability(stability::StabilityArgs),
+}
+
+/// A failure, with the exit code it maps to.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad input: exit code 2.
+    Input(String),
+    /// A run-time failure: exit code 1.
+    Runtime(String),
+}
+
+impl CliError {
+    fn exit_code(&self) -> ExitCode {
+        match self {
+            CliError::Input(_) => ExitCode::from(2),
+            CliError::Runtime(_) => ExitCode::from(1),
+        }
+    }
+}
+
+/// Parses the arguments, runs the command, and reports any error on stderr.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Simulate(args)) => simulate::run(&args),
+        Some(Command::Stability(args)) => stability::run(&args),
+        None => {
+            // The game is not built yet: say what there is.
+            let _ = Cli::command().print_help();
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            let (CliError::Input(message) | CliError::Runtime(message)) = &error;
+            eprintln!("swish: {message}");
+            error.exit_code()
+        }
+    }
+}
+
+/// Loads `--scene` and applies `--set` assignments and an optional integrator and dt.
+pub fn prepare_scene(name: &str, settings: &[String], integrator: Option<&str>, dt: Option<f64>) -> Result<SceneDescription, CliError> {
+    let mut scene = scene::load(name).map_err(|e| CliError::Input(e.to_string()))?;
+    for assignment in settings {
+        scene::apply_setting(&mut scene, assignment).map_err(|e| CliError::Input(format!("--set {assignment}: {e}")))?;
+    }
+    if let Some(name) = integrator {
+        scene.integrator = name.parse::<Integrator>().map_err(|e| CliError::Input(format!("--integrator: {e}")))?;
+    }
+    if let Some(dt) = dt {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(CliError::Input(format!("--dt must be a positive number of seconds, got {dt}")));
+        }
+        scene.dt = dt;
+    }
+    Ok(scene)
+}

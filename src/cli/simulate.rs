@@ -1,0 +1,86 @@
+//! `swish simulate`: runs a scene headless for a number of steps (or seconds) and writes the
+//! state as JSON, or as JSON Lines every K steps.
+
+use std::io::Write;
+
+use clap::Args;
+
+use super::{prepare_scene, CliError};
+use crate::headless::HeadlessSim;
+
+#[derive(Debug, Args)]
+#[command(group = clap::ArgGroup::new("length").required(true).args(["steps", "time"]))]
+pub struct SimulateArgs {
+    /// A built-in scene (goal-net), a file name in assets/scenes, or a path to a RON file.
+    #[arg(long)]
+    pub scene: String,
+    /// explicit-euler, symplectic-euler, verlet, rk4 or implicit-euler (default: the scene's).
+    #[arg(long)]
+    pub integrator: Option<String>,
+    /// The physics step in seconds (default: the scene's).
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// How many physics steps to run.
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// How many simulated seconds to run (rounded to whole steps).
+    #[arg(long)]
+    pub time: Option<f64>,
+    /// KEY=VALUE: ks=, kd= (every spring), mass= (every particle), gravity=X,Y,Z. Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub settings: Vec<String>,
+    /// Write to this file instead of standard output.
+    #[arg(long)]
+    pub out: Option<std::path::PathBuf>,
+    /// Write JSON Lines: the state at step 0, every K steps, and at the end.
+    #[arg(long, value_name = "K")]
+    pub every: Option<u64>,
+}
+
+pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
+    let scene = prepare_scene(&args.scene, &args.settings, args.integrator.as_deref(), args.dt)?;
+    let steps = match (args.steps, args.time) {
+        (Some(steps), _) => steps,
+        (None, Some(time)) if time.is_finite() && time >= 0.0 => (time / scene.dt).round() as u64,
+        (None, Some(time)) => return Err(CliError::Input(format!("--time must be a non-negative number of seconds, got {time}"))),
+        (None, None) => unreachable!("clap requires --steps or --time"),
+    };
+    if args.every == Some(0) {
+        return Err(CliError::Input("--every must be at least 1".into()));
+    }
+
+    let mut out: Box<dyn Write> = match &args.out {
+        Some(path) => Box::new(std::io::BufWriter::new(
+            std::fs::File::create(path).map_err(|e| CliError::Runtime(format!("cannot write {}: {e}", path.display())))?,
+        )),
+        None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
+    };
+    let mut write = |sim: &HeadlessSim, pretty: bool| -> Result<(), CliError> {
+        let snapshot = sim.snapshot();
+        let text = if pretty { serde_json::to_string_pretty(&snapshot) } else { serde_json::to_string(&snapshot) };
+        let text = text.map_err(|e| CliError::Runtime(e.to_string()))?;
+        writeln!(out, "{text}").map_err(|e| CliError::Runtime(format!("cannot write the output: {e}")))
+    };
+
+    let mut sim = HeadlessSim::new(&scene);
+    match args.every {
+        None => {
+            sim.run_steps(steps);
+            write(&sim, true)?;
+        }
+        Some(every) => {
+            write(&sim, false)?;
+            let mut done = 0;
+            while done < steps && sim.is_stable() {
+                let chunk = every.min(steps - done);
+                let ran = sim.run_steps(chunk);
+                done += chunk;
+                write(&sim, false)?;
+                if ran < chunk {
+                    break; // blown up: the last line says so
+                }
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,53 @@
+//! The physics lab: measurements made by running scenes, for the CLI, the charts and the tests.
+
+use crate::headless::HeadlessSim;
+use crate::physics::stability::{self, StabilityPrediction};
+use crate::physics::Integrator;
+use crate::scene::SceneDescription;
+
+/// Predicts each method's dt_max for `scene` at its initial state.
+pub fn predict(scene: &SceneDescription) -> StabilityPrediction {
+    let sim = HeadlessSim::new(scene);
+    let solver = sim.solver();
+    stability::predict(&solver.model, &solver.position)
+}
+
+/// Runs `scene` with `integrator` at `dt` for `horizon` simulated seconds; true if it never blew up.
+pub fn stays_bounded(scene: &SceneDescription, integrator: Integrator, dt: f64, horizon: f64) -> bool {
+    let mut run = scene.clone();
+    run.integrator = integrator;
+    run.dt = dt;
+    let mut sim = HeadlessSim::new(&run);
+    sim.run_steps((horizon / dt).ceil() as u64);
+    sim.is_stable()
+}
+
+/// The measured critical dt of `integrator` on `scene`: the largest dt (to `precision`, relative)
+/// at which a run of `horizon` seconds stays bounded, found by bracketing from `guess` and then
+/// bisecting. `None` if no dt between guess/1e3 and guess*1e3 blows up (or none stays bounded).
+pub fn measure_critical_dt(scene: &SceneDescription, integrator: Integrator, guess: f64, horizon: f64, precision: f64) -> Option<f64> {
+    let bounded = |dt: f64| stays_bounded(scene, integrator, dt, horizon);
+    let (mut low, mut high) = (guess, guess);
+    if bounded(guess) {
+        while bounded(high) {
+            low = high;
+            high *= 2.0;
+            if high > guess * 1e3 {
+                return None;
+            }
+        }
+    } else {
+        while !bounded(low) {
+            high = low;
+            low /= 2.0;
+            if low < guess * 1e-3 {
+                return None;
+            }
+        }
+    }
+    while high / low > 1.0 + precision {
+        let mid = (low * high).sqrt();
+        if bounded(mid) { low = mid } else { high = mid }
+    }
+    Some(low)
+}

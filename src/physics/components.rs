@@ -1,0 +1,102 @@
+//! The ECS side of the simulation: particles, balls and springs as small reflectable components.
+//!
+//! The components are the source of truth. The solver (`solver.rs`) mirrors them into compact
+//! arrays once per fixed tick, runs its steps there, and writes the state back.
+
+use bevy::math::DVec3;
+use bevy::prelude::*;
+
+/// Position of a simulated body in metres (f64, as in the seed; rendering converts to f32).
+#[derive(Component, Reflect, Debug, Default, Clone, Copy, PartialEq, Deref, DerefMut)]
+#[reflect(Component)]
+pub struct Position(pub DVec3);
+
+/// Velocity of a simulated body in metres per second.
+#[derive(Component, Reflect, Debug, Default, Clone, Copy, PartialEq, Deref, DerefMut)]
+#[reflect(Component)]
+pub struct Velocity(pub DVec3);
+
+/// Mass in kilograms. Must be finite and positive.
+#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq, Deref, DerefMut)]
+#[reflect(Component)]
+pub struct Mass(pub f64);
+
+impl Default for Mass {
+    fn default() -> Self {
+        Self(1.0)
+    }
+}
+
+/// The total force (gravity + springs + dampers) acting on the body at the start of the last
+/// physics step, in newtons. Written by the solver; shown by the overlay.
+#[derive(Component, Reflect, Debug, Default, Clone, Copy, PartialEq, Deref, DerefMut)]
+#[reflect(Component)]
+pub struct AccumulatedForce(pub DVec3);
+
+/// Spawn order of a body, assigned when its `Particle` or `Ball` is added. The solver lays its
+/// arrays out in this order, so "scene order" survives despawns and entity reuse.
+#[derive(Component, Reflect, Debug, Default, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[reflect(Component)]
+pub struct BodyOrder(pub u64);
+
+/// A mass point of a net (a knot). Pinned particles never move.
+#[derive(Component, Reflect, Debug, Default, Clone, Copy, PartialEq)]
+#[reflect(Component)]
+#[require(Position, Velocity, Mass, AccumulatedForce, BodyOrder, Transform)]
+pub struct Particle {
+    pub pinned: bool,
+}
+
+/// A rigid ball (a sphere without rotation). It moves under gravity with the same integrator as
+/// the net; the contacts between balls and everything else are resolved after each step.
+#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
+#[reflect(Component)]
+#[require(Position, Velocity, Mass, AccumulatedForce, BodyOrder, Transform)]
+pub struct Ball {
+    /// Radius in metres.
+    pub radius: f64,
+}
+
+impl Default for Ball {
+    fn default() -> Self {
+        Self { radius: 0.12 }
+    }
+}
+
+/// What a spring stands for in a net, as in the seed: structural springs join grid neighbours,
+/// shear springs the diagonals of a cell, bending springs every other particle along a line.
+#[derive(Reflect, Debug, Default, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(serde::Serialize, serde::Deserialize)]
+pub enum SpringKind {
+    #[default]
+    Structural,
+    Shear,
+    Bending,
+}
+
+impl SpringKind {
+    pub const ALL: [SpringKind; 3] = [SpringKind::Structural, SpringKind::Shear, SpringKind::Bending];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            SpringKind::Structural => "structural",
+            SpringKind::Shear => "shear",
+            SpringKind::Bending => "bending",
+        }
+    }
+}
+
+/// A Hooke spring with a damper along it, between two particle (or ball) entities.
+#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
+#[reflect(Component)]
+pub struct Spring {
+    pub a: Entity,
+    pub b: Entity,
+    /// Rest length in metres (> 0).
+    pub rest_length: f64,
+    /// Hooke stiffness ks in N/m.
+    pub stiffness: f64,
+    /// Damping kd in N s/m, acting on the relative velocity along the spring.
+    pub damping: f64,
+    pub kind: SpringKind,
+}

@@ -1,0 +1,190 @@
+//! The force formulas, as pure functions: gravity, Hooke springs, dampers along a spring, and the
+//! spring Jacobians the implicit integrator needs. Every force here is the one on end `a`; end `b`
+//! gets the opposite.
+
+use bevy::math::{DMat3, DVec3};
+
+/// Gravity on a body of mass `mass`.
+#[inline]
+pub fn gravity_force(mass: f64, gravity: DVec3) -> DVec3 {
+    gravity * mass
+}
+
+/// Hooke's law as in the seed: `f_a = -ks (|xa - xb| - r) (xa - xb) / |xa - xb|`.
+/// Coincident ends have no direction, so they feel no force.
+#[inline]
+pub fn spring_force(xa: DVec3, xb: DVec3, rest_length: f64, stiffness: f64) -> DVec3 {
+    let d = xa - xb;
+    let length = d.length();
+    if length <= f64::MIN_POSITIVE {
+        return DVec3::ZERO;
+    }
+    -stiffness * (length - rest_length) * (d / length)
+}
+
+/// The damper along the spring as in the seed: `f_a = -kd ((va - vb) . u) u`, u = unit(xa - xb).
+#[inline]
+pub fn damper_force(xa: DVec3, xb: DVec3, va: DVec3, vb: DVec3, damping: f64) -> DVec3 {
+    let d = xa - xb;
+    let length = d.length();
+    if length <= f64::MIN_POSITIVE {
+        return DVec3::ZERO;
+    }
+    let u = d / length;
+    -damping * (va - vb).dot(u) * u
+}
+
+/// Spring plus damper on end `a`, from the separation `d = xa - xb` and the relative velocity
+/// `w = va - vb`, with one square root: the form the solver's hot loop calls.
+#[inline(always)]
+pub fn spring_damper_force(d: DVec3, w: DVec3, rest_length: f64, stiffness: f64, damping: f64) -> DVec3 {
+    let length_sq = d.length_squared();
+    if length_sq <= f64::MIN_POSITIVE {
+        return DVec3::ZERO;
+    }
+    let inv_length = length_sq.sqrt().recip();
+    let length = length_sq * inv_length;
+    let u = d * inv_length;
+    let magnitude = stiffness * (length - rest_length) + damping * w.dot(u);
+    u * -magnitude
+}
+
+/// Potential energy stored in a Hooke spring: `ks (l - r)^2 / 2`.
+#[inline]
+pub fn spring_potential_energy(xa: DVec3, xb: DVec3, rest_length: f64, stiffness: f64) -> f64 {
+    let stretch = (xa - xb).length() - rest_length;
+    0.5 * stiffness * stretch * stretch
+}
+
+/// The Hooke Jacobian of one spring, in the form `d f_a / d x_a = -(axial u u^T + transverse (I - u u^T))`.
+///
+/// `axial` is ks; `transverse` is the geometric term `ks (1 - r/l)`, which is negative for a
+/// compressed spring. Baraff & Witkin (1998) clamp it at zero so that the implicit system stays
+/// symmetric positive definite and conjugate gradient applies; `clamp_compression` does that.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HookeJacobian {
+    pub direction: DVec3,
+    pub axial: f64,
+    pub transverse: f64,
+}
+
+#[inline]
+pub fn hooke_jacobian(d: DVec3, rest_length: f64, stiffness: f64, clamp_compression: bool) -> HookeJacobian {
+    let length = d.length();
+    if length <= f64::MIN_POSITIVE {
+        return HookeJacobian { direction: DVec3::ZERO, axial: 0.0, transverse: 0.0 };
+    }
+    let mut geometric = 1.0 - rest_length / length;
+    if clamp_compression {
+        geometric = geometric.max(0.0);
+    }
+    HookeJacobian { direction: d / length, axial: stiffness, transverse: stiffness * geometric }
+}
+
+impl HookeJacobian {
+    /// `-(d f_a / d x_a)` applied to `p`: `axial u (u.p) + transverse (p - u (u.p))`.
+    #[inline(always)]
+    pub fn stiffness_times(&self, p: DVec3) -> DVec3 {
+        let along = self.direction * self.direction.dot(p);
+        along * self.axial + (p - along) * self.transverse
+    }
+
+    /// The full 3x3 matrix `d f_a / d x_a`.
+    pub fn matrix(&self) -> DMat3 {
+        let uu = outer(self.direction, self.direction);
+        -(uu * self.axial + (DMat3::IDENTITY - uu) * self.transverse)
+    }
+}
+
+/// `d f_a / d v_a` of the damper: `-kd u u^T`.
+pub fn damper_jacobian(d: DVec3, damping: f64) -> DMat3 {
+    let length = d.length();
+    if length <= f64::MIN_POSITIVE {
+        return DMat3::ZERO;
+    }
+    let u = d / length;
+    -(outer(u, u) * damping)
+}
+
+fn outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const XA: DVec3 = DVec3::new(0.3, 1.2, -0.4);
+    const XB: DVec3 = DVec3::new(-0.5, 0.9, 0.6);
+
+    #[test]
+    fn stretched_spring_pulls_the_ends_together() {
+        let f = spring_force(DVec3::new(2.0, 0.0, 0.0), DVec3::ZERO, 1.0, 100.0);
+        assert_eq!(f, DVec3::new(-100.0, 0.0, 0.0), "a spring stretched by 1 m with ks 100 pulls a by 100 N towards b");
+        let f = spring_force(DVec3::new(0.5, 0.0, 0.0), DVec3::ZERO, 1.0, 100.0);
+        assert_eq!(f, DVec3::new(50.0, 0.0, 0.0), "a compressed spring pushes a away from b");
+    }
+
+    #[test]
+    fn damper_acts_only_along_the_spring() {
+        let f = damper_force(DVec3::X, DVec3::ZERO, DVec3::new(2.0, 5.0, -3.0), DVec3::ZERO, 10.0);
+        assert_eq!(f, DVec3::new(-20.0, 0.0, 0.0), "only the separating speed (2 m/s along x) is damped");
+    }
+
+    #[test]
+    fn combined_form_matches_the_two_seed_formulas() {
+        let (va, vb) = (DVec3::new(1.0, -2.0, 0.5), DVec3::new(0.2, 0.1, -0.7));
+        let expected = spring_force(XA, XB, 0.8, 2500.0) + damper_force(XA, XB, va, vb, 50.0);
+        let got = spring_damper_force(XA - XB, va - vb, 0.8, 2500.0, 50.0);
+        assert!((got - expected).length() < 1e-11 * expected.length(), "{got} != {expected}");
+    }
+
+    #[test]
+    fn coincident_ends_give_no_force_and_no_nan() {
+        assert_eq!(spring_force(XA, XA, 1.0, 10.0), DVec3::ZERO);
+        assert_eq!(damper_force(XA, XA, DVec3::X, DVec3::Y, 10.0), DVec3::ZERO);
+        assert_eq!(spring_damper_force(DVec3::ZERO, DVec3::X, 1.0, 10.0, 1.0), DVec3::ZERO);
+    }
+
+    #[test]
+    fn hooke_jacobian_matches_finite_differences() {
+        let (rest, ks) = (0.8, 2500.0);
+        let jac = hooke_jacobian(XA - XB, rest, ks, false).matrix();
+        let h = 1e-6;
+        for axis in 0..3 {
+            let mut e = DVec3::ZERO;
+            e[axis] = h;
+            let numeric = (spring_force(XA + e, XB, rest, ks) - spring_force(XA - e, XB, rest, ks)) / (2.0 * h);
+            let analytic = jac.col(axis);
+            assert!((numeric - analytic).length() < 1e-5 * ks, "column {axis}: {numeric} vs {analytic}");
+        }
+    }
+
+    #[test]
+    fn damper_jacobian_matches_finite_differences() {
+        let jac = damper_jacobian(XA - XB, 50.0);
+        for axis in 0..3 {
+            let mut e = DVec3::ZERO;
+            e[axis] = 1.0;
+            // The damper is linear in the velocity, so one difference is exact.
+            let numeric = damper_force(XA, XB, e, DVec3::ZERO, 50.0);
+            assert!((numeric - jac.col(axis)).length() < 1e-12, "column {axis}");
+        }
+    }
+
+    #[test]
+    fn clamped_jacobian_drops_only_the_compressed_geometric_term() {
+        let compressed = hooke_jacobian(DVec3::new(0.5, 0.0, 0.0), 1.0, 100.0, true);
+        assert_eq!(compressed.transverse, 0.0);
+        let stretched = hooke_jacobian(DVec3::new(2.0, 0.0, 0.0), 1.0, 100.0, true);
+        assert_eq!(stretched.transverse, 50.0);
+        let p = DVec3::new(1.0, 2.0, 3.0);
+        assert_eq!(stretched.stiffness_times(p), -(stretched.matrix() * p));
+    }
+
+    #[test]
+    fn potential_energy_is_half_ks_stretch_squared() {
+        let e = spring_potential_energy(DVec3::new(1.5, 0.0, 0.0), DVec3::ZERO, 1.0, 100.0);
+        assert!((e - 12.5).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,169 @@
+//! Implicit (backward) Euler, linearized once per step and solved with preconditioned conjugate
+//! gradient on the spring Jacobians (Baraff & Witkin, "Large steps in cloth simulation", 1998).
+//!
+//! Backward Euler asks for `v1 = v0 + dt M^-1 f(x0 + dt v1, v1)`. One Newton step from `(x0, v0)`
+//! gives the linear system for the velocity change `dv`:
+//!
+//! ```text
+//! (M - dt df/dv - dt^2 df/dx) dv = dt (f0 + dt df/dx v0),   then v1 = v0 + dv, x1 = x0 + dt v1.
+//! ```
+//!
+//! Per spring, `-df/dx` is `ks u u^T + ks max(0, 1 - r/l) (I - u u^T)` (the compressed geometric
+//! term clamped, as Baraff & Witkin do, so the matrix stays symmetric positive definite) and
+//! `-df/dv` is `kd u u^T`. The damper's dependence on position through `u` is left out, as is
+//! usual: any bounded Jacobian keeps the method first order and it stays stable at any dt. The
+//! matrix is never assembled: CG applies it spring by spring. Pinned bodies are filtered out of
+//! the solve (their rows are held at zero), and a Jacobi preconditioner takes the diagonal.
+
+use bevy::math::DVec3;
+
+use super::fit;
+use crate::physics::forces::hooke_jacobian;
+use crate::physics::solver::Solver;
+
+/// CG stops when the residual is this small relative to the right-hand side.
+pub const CG_RELATIVE_TOLERANCE: f64 = 1e-12;
+/// CG gives up after this many iterations (the result is still the best iterate so far).
+pub const CG_MAX_ITERATIONS: usize = 1000;
+
+/// The linearized spring: `S d = transverse d + (axial - transverse) u (u . d)`, where `S` is this
+/// spring's block of `-dt df/dv - dt^2 df/dx`.
+#[derive(Debug, Clone, Copy, Default)]
+struct LinearizedSpring {
+    direction: DVec3,
+    axial: f64,
+    transverse: f64,
+}
+
+impl LinearizedSpring {
+    #[inline(always)]
+    fn apply(&self, d: DVec3) -> DVec3 {
+        d * self.transverse + self.direction * ((self.axial - self.transverse) * self.direction.dot(d))
+    }
+}
+
+/// Buffers for the linear solve, kept between steps so that a step allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct ImplicitScratch {
+    springs: Vec<LinearizedSpring>,
+    rhs: Vec<DVec3>,
+    delta_velocity: Vec<DVec3>,
+    residual: Vec<DVec3>,
+    preconditioned: Vec<DVec3>,
+    direction: Vec<DVec3>,
+    product: Vec<DVec3>,
+    inverse_diagonal: Vec<DVec3>,
+    /// CG iterations the last step took.
+    pub last_iterations: usize,
+}
+
+pub fn step(solver: &mut Solver, dt: f64) {
+    let Solver { model, position, velocity, force, scratch, .. } = solver;
+    let s = &mut scratch.implicit;
+    let n = position.len();
+    fit(&mut s.springs, model.springs.len());
+    for buffer in [
+        &mut s.rhs,
+        &mut s.delta_velocity,
+        &mut s.residual,
+        &mut s.preconditioned,
+        &mut s.direction,
+        &mut s.product,
+        &mut s.inverse_diagonal,
+    ] {
+        fit(buffer, n);
+    }
+
+    // Linearize every spring; build the right-hand side dt (f0 + dt df/dx v0) and the diagonal.
+    for i in 0..n {
+        s.rhs[i] = force[i] * dt;
+        s.inverse_diagonal[i] = DVec3::splat(model.mass[i]);
+    }
+    for (row, linear) in model.springs.iter().zip(s.springs.iter_mut()) {
+        let (a, b) = (row.a as usize, row.b as usize);
+        let jacobian = hooke_jacobian(position[a] - position[b], row.rest_length, row.stiffness, true);
+        let stiffness_times_v = jacobian.stiffness_times(velocity[a] - velocity[b]);
+        s.rhs[a] -= stiffness_times_v * (dt * dt);
+        s.rhs[b] += stiffness_times_v * (dt * dt);
+        *linear = LinearizedSpring {
+            direction: jacobian.direction,
+            axial: dt * row.damping + dt * dt * jacobian.axial,
+            transverse: dt * dt * jacobian.transverse,
+        };
+        let u_sq = jacobian.direction * jacobian.direction;
+        let diagonal = DVec3::splat(linear.transverse) + u_sq * (linear.axial - linear.transverse);
+        s.inverse_diagonal[a] += diagonal;
+        s.inverse_diagonal[b] += diagonal;
+    }
+    for i in 0..n {
+        if model.is_pinned(i) {
+            s.rhs[i] = DVec3::ZERO;
+        }
+        s.inverse_diagonal[i] = s.inverse_diagonal[i].recip();
+    }
+
+    s.last_iterations = conjugate_gradient(model, s);
+
+    for i in 0..n {
+        velocity[i] += s.delta_velocity[i];
+        position[i] += velocity[i] * dt;
+    }
+}
+
+/// `product = A p` with `A = M + sum of spring blocks`, pinned rows held at zero.
+fn apply_system(model: &crate::physics::solver::MassSpringModel, springs: &[LinearizedSpring], p: &[DVec3], product: &mut [DVec3]) {
+    for i in 0..p.len() {
+        product[i] = p[i] * model.mass[i];
+    }
+    for (row, linear) in model.springs.iter().zip(springs) {
+        let (a, b) = (row.a as usize, row.b as usize);
+        let coupling = linear.apply(p[a] - p[b]);
+        product[a] += coupling;
+        product[b] -= coupling;
+    }
+    for i in 0..p.len() {
+        if model.is_pinned(i) {
+            product[i] = DVec3::ZERO;
+        }
+    }
+}
+
+fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x.dot(*y)).sum()
+}
+
+/// Jacobi-preconditioned CG from a zero start; returns the iterations taken.
+fn conjugate_gradient(model: &crate::physics::solver::MassSpringModel, s: &mut ImplicitScratch) -> usize {
+    let n = s.rhs.len();
+    for i in 0..n {
+        s.delta_velocity[i] = DVec3::ZERO;
+        s.residual[i] = s.rhs[i];
+        s.preconditioned[i] = s.residual[i] * s.inverse_diagonal[i];
+        s.direction[i] = s.preconditioned[i];
+    }
+    let target = CG_RELATIVE_TOLERANCE * CG_RELATIVE_TOLERANCE * dot(&s.rhs, &s.rhs);
+    let mut rz = dot(&s.residual, &s.preconditioned);
+    for iteration in 0..CG_MAX_ITERATIONS {
+        if dot(&s.residual, &s.residual) <= target {
+            return iteration;
+        }
+        apply_system(model, &s.springs, &s.direction, &mut s.product);
+        let curvature = dot(&s.direction, &s.product);
+        if !(curvature > 0.0) {
+            return iteration; // converged to round-off, or a non-finite state
+        }
+        let alpha = rz / curvature;
+        for i in 0..n {
+            s.delta_velocity[i] += s.direction[i] * alpha;
+            s.residual[i] -= s.product[i] * alpha;
+            s.preconditioned[i] = s.residual[i] * s.inverse_diagonal[i];
+        }
+        let rz_next = dot(&s.residual, &s.preconditioned);
+        let beta = rz_next / rz;
+        rz = rz_next;
+        for i in 0..n {
+            s.direction[i] = s.preconditioned[i] + s.direction[i] * beta;
+        }
+    }
+    CG_MAX_ITERATIONS
+}

@@ -1,0 +1,50 @@
+//! The classic 4-stage Runge-Kutta over the whole coupled state (every position and velocity at
+//! once), each stage re-evaluating every spring and damper, as in the seed.
+
+use super::fit;
+use crate::physics::solver::Solver;
+
+pub fn step(solver: &mut Solver, dt: f64) {
+    let Solver { model, position, velocity, force, scratch, force_evaluations } = solver;
+    let n = position.len();
+    for buffer in [
+        &mut scratch.stage_position,
+        &mut scratch.stage_velocity,
+        &mut scratch.stage_force,
+        &mut scratch.sum_position,
+        &mut scratch.sum_velocity,
+    ] {
+        fit(buffer, n);
+    }
+    let im = &model.inverse_mass;
+
+    // k1 from the start state; the stage-2 state is start + dt/2 k1.
+    for i in 0..n {
+        let (kx, kv) = (velocity[i], force[i] * im[i]);
+        scratch.sum_position[i] = kx;
+        scratch.sum_velocity[i] = kv;
+        scratch.stage_position[i] = position[i] + kx * (0.5 * dt);
+        scratch.stage_velocity[i] = velocity[i] + kv * (0.5 * dt);
+    }
+    // k2 and k3, each weighted 2 in the sum; the next stage is start + c dt k.
+    for next_stage_fraction in [0.5, 1.0] {
+        model.accumulate_forces(&scratch.stage_position, &scratch.stage_velocity, &mut scratch.stage_force);
+        *force_evaluations += 1;
+        for i in 0..n {
+            let (kx, kv) = (scratch.stage_velocity[i], scratch.stage_force[i] * im[i]);
+            scratch.sum_position[i] += kx * 2.0;
+            scratch.sum_velocity[i] += kv * 2.0;
+            scratch.stage_position[i] = position[i] + kx * (next_stage_fraction * dt);
+            scratch.stage_velocity[i] = velocity[i] + kv * (next_stage_fraction * dt);
+        }
+    }
+    // k4, then the weighted average (k1 + 2 k2 + 2 k3 + k4) / 6.
+    model.accumulate_forces(&scratch.stage_position, &scratch.stage_velocity, &mut scratch.stage_force);
+    *force_evaluations += 1;
+    let sixth = dt / 6.0;
+    for i in 0..n {
+        let (kx, kv) = (scratch.stage_velocity[i], scratch.stage_force[i] * im[i]);
+        position[i] += (scratch.sum_position[i] + kx) * sixth;
+        velocity[i] += (scratch.sum_velocity[i] + kv) * sixth;
+    }
+}

@@ -1,0 +1,12 @@
+//! Semi-implicit (symplectic) Euler: the velocity is updated first and the position moves with the
+//! new velocity. Same cost as explicit Euler, but energy stays bounded instead of growing.
+
+use crate::physics::solver::Solver;
+
+pub fn step(solver: &mut Solver, dt: f64) {
+    let Solver { model, position, velocity, force, .. } = solver;
+    for i in 0..position.len() {
+        velocity[i] += force[i] * model.inverse_mass[i] * dt;
+        position[i] += velocity[i] * dt;
+    }
+}

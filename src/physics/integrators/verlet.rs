@@ -1,0 +1,29 @@
+//! Velocity Verlet: half kick, drift, force at the new position, half kick.
+//!
+//! The dampers make the force depend on velocity, and plain velocity Verlet would evaluate the
+//! end force with the half-step velocity, an O(dt) error in the damping that drops the method to
+//! first order. Here the end force is evaluated with the predicted end velocity `v + dt a0`
+//! instead, which keeps second order with damping. With no damping the force ignores velocity and
+//! this is exactly the classic, symplectic velocity Verlet.
+
+use super::fit;
+use crate::physics::solver::Solver;
+
+pub fn step(solver: &mut Solver, dt: f64) {
+    let half = 0.5 * dt;
+    let Solver { model, position, velocity, force, scratch, force_evaluations } = solver;
+    let n = position.len();
+    fit(&mut scratch.stage_velocity, n);
+    fit(&mut scratch.stage_force, n);
+    for i in 0..n {
+        let kick = force[i] * model.inverse_mass[i] * half;
+        velocity[i] += kick; // half-step velocity
+        position[i] += velocity[i] * dt;
+        scratch.stage_velocity[i] = velocity[i] + kick; // predicted end velocity
+    }
+    model.accumulate_forces(position, &scratch.stage_velocity, &mut scratch.stage_force);
+    *force_evaluations += 1;
+    for i in 0..n {
+        velocity[i] += scratch.stage_force[i] * model.inverse_mass[i] * half;
+    }
+}

@@ -1,0 +1,231 @@
+//! The physics plugin: a mass-spring net and balls, stepped at their own dt inside Bevy's fixed
+//! timestep. It imports no window, renderer or UI, so the game, the headless CLI and the tests all
+//! run this same plugin.
+//!
+//! | module | what lives there |
+//! | --- | --- |
+//! | `components` | `Particle`, `Ball`, `Spring` and the small state components |
+//! | `forces` | the force formulas and Jacobians, as pure functions |
+//! | `solver` | the compact arrays the hot loop runs on |
+//! | `sync` | ECS to solver and back, once per fixed tick |
+//! | `integrators/` | explicit and symplectic Euler, Verlet, RK4, implicit Euler |
+//! | `stability` | the predicted largest stable dt of each explicit method |
+
+pub mod components;
+pub mod forces;
+pub mod integrators;
+pub mod solver;
+pub mod stability;
+pub mod sync;
+
+use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
+use bevy::math::DVec3;
+use bevy::prelude::*;
+
+pub use components::{AccumulatedForce, Ball, BodyOrder, Mass, Particle, Position, Spring, SpringKind, Velocity};
+pub use integrators::Integrator;
+pub use solver::{Energy, Solver};
+
+/// Standard gravity as the seed used it, m/s^2.
+pub const SEED_GRAVITY: DVec3 = DVec3::new(0.0, -9.8, 0.0);
+/// The seed's physics step, s.
+pub const SEED_DT: f64 = 0.001;
+
+/// How the simulation is integrated. Changes take effect on the next step.
+#[derive(Resource, Reflect, Debug, Clone, PartialEq)]
+#[reflect(Resource)]
+pub struct PhysicsSettings {
+    /// The physics step in seconds, independent of the frame rate and of Bevy's fixed rate.
+    pub dt: f64,
+    pub integrator: Integrator,
+    /// Acceleration of gravity, m/s^2.
+    pub gravity: DVec3,
+    /// At most this many steps per fixed tick when following the clock, so that a slow frame
+    /// slows the simulation down instead of piling up ever more work.
+    pub max_steps_per_tick: u32,
+}
+
+impl Default for PhysicsSettings {
+    fn default() -> Self {
+        Self { dt: SEED_DT, integrator: Integrator::default(), gravity: SEED_GRAVITY, max_steps_per_tick: 200 }
+    }
+}
+
+/// What decides how many physics steps a fixed tick runs.
+#[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PhysicsPace {
+    /// Cover each fixed tick's duration with steps of `dt` (the game).
+    #[default]
+    FollowClock,
+    /// Run exactly these steps at the next fixed tick, whatever its duration (headless runs and
+    /// tests: see `headless::HeadlessSim::run_steps`).
+    Manual { pending_steps: u64 },
+    /// Run none.
+    Paused,
+}
+
+/// Where the simulation stands: simulated time, steps taken, and whether it blew up.
+#[derive(Resource, Reflect, Debug, Clone, Default, PartialEq)]
+#[reflect(Resource)]
+pub struct PhysicsClock {
+    pub pace: PhysicsPace,
+    /// Time owed to the simulation that does not yet fill a whole step (`FollowClock`).
+    pub unstepped_time: f64,
+    /// Physics steps taken since the start.
+    pub steps: u64,
+    /// Simulated seconds since the start.
+    pub time: f64,
+    /// Fixed ticks the physics has seen.
+    pub ticks: u64,
+    /// The step at which the state went non-finite or too fast. Stepping stops there.
+    pub blown_up_at_step: Option<u64>,
+}
+
+impl PhysicsClock {
+    /// How many steps of `dt` this tick of length `tick_seconds` runs.
+    fn steps_for_tick(&mut self, tick_seconds: f64, dt: f64, max_steps: u32) -> u64 {
+        if self.blown_up_at_step.is_some() {
+            return 0;
+        }
+        match &mut self.pace {
+            PhysicsPace::Paused => 0,
+            PhysicsPace::Manual { pending_steps } => std::mem::take(pending_steps),
+            PhysicsPace::FollowClock => {
+                self.unstepped_time += tick_seconds;
+                // The small allowance stops round-off from skipping a step when the tick is an
+                // exact multiple of dt.
+                let mut steps = ((self.unstepped_time / dt) * (1.0 + 1e-9)).floor() as u64;
+                if steps > max_steps as u64 {
+                    steps = max_steps as u64;
+                    self.unstepped_time = 0.0;
+                } else {
+                    self.unstepped_time = (self.unstepped_time - steps as f64 * dt).max(0.0);
+                }
+                steps
+            }
+        }
+    }
+}
+
+/// The fixed-tick pipeline, chained in this order in `FixedUpdate` (which runs before
+/// `PostUpdate`'s transform propagation):
+/// 1. `SyncIn`: rebuild the solver arrays when bodies or springs changed; copy positions and
+///    velocities in every tick (so an edit in the inspector takes effect on the next step).
+/// 2. `Step`: run this tick's physics steps; each is one run of [`PhysicsStep`].
+/// 3. `SyncOut`: write positions, velocities and forces back to the components.
+/// 4. `WriteTransforms`: copy finite positions into `Transform` for rendering.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PhysicsSystems {
+    SyncIn,
+    Step,
+    SyncOut,
+    WriteTransforms,
+}
+
+/// One physics step of `dt`, run as many times per fixed tick as `PhysicsClock` says. It works
+/// on the solver arrays only (no queries), in the chained sets of [`StepSystems`].
+#[derive(ScheduleLabel, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PhysicsStep;
+
+/// The stages of one physics step, chained in this order:
+/// 1. `Forces`: gravity, springs and dampers at the start state, into `Solver::force`.
+/// 2. `Integrate`: the chosen integrator advances positions and velocities by `dt`, evaluating
+///    the forces again as often as its method needs.
+/// 3. `Collide`: contacts are resolved on the integrated state (after integration, whichever
+///    integrator ran).
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum StepSystems {
+    Forces,
+    Integrate,
+    Collide,
+}
+
+/// Everything the simulation needs, for the game, the CLI and the tests alike.
+pub struct PhysicsPlugin;
+
+impl Plugin for PhysicsPlugin {
+    fn build(&self, app: &mut App) {
+        app.register_type::<Position>()
+            .register_type::<Velocity>()
+            .register_type::<Mass>()
+            .register_type::<AccumulatedForce>()
+            .register_type::<BodyOrder>()
+            .register_type::<Particle>()
+            .register_type::<Ball>()
+            .register_type::<Spring>()
+            .register_type::<PhysicsSettings>()
+            .register_type::<PhysicsClock>()
+            .init_resource::<PhysicsSettings>()
+            .init_resource::<PhysicsClock>()
+            .init_resource::<Solver>()
+            .init_resource::<sync::SolverLayout>()
+            .init_resource::<sync::NextBodyOrder>()
+            .add_observer(sync::order_new_particle)
+            .add_observer(sync::order_new_ball);
+
+        app.configure_sets(
+            FixedUpdate,
+            (PhysicsSystems::SyncIn, PhysicsSystems::Step, PhysicsSystems::SyncOut, PhysicsSystems::WriteTransforms)
+                .chain(),
+        );
+        app.add_systems(
+            FixedUpdate,
+            (
+                // Rebuilding is rare (a spawn, a despawn, an edited mass or spring) and returns at
+                // once when nothing changed; the state copy runs every tick.
+                (sync::rebuild_solver, sync::copy_state_in)
+                    .chain()
+                    .in_set(PhysicsSystems::SyncIn),
+                run_physics_steps.in_set(PhysicsSystems::Step),
+                sync::copy_state_out.in_set(PhysicsSystems::SyncOut),
+                sync::write_transforms.in_set(PhysicsSystems::WriteTransforms),
+            ),
+        );
+
+        let mut step = Schedule::new(PhysicsStep);
+        // A handful of systems on one resource, a thousand times a simulated second: threads
+        // would only add overhead.
+        step.set_executor(SingleThreadedExecutor::default());
+        step.configure_sets((StepSystems::Forces, StepSystems::Integrate, StepSystems::Collide).chain());
+        step.add_systems((compute_forces.in_set(StepSystems::Forces), integrate.in_set(StepSystems::Integrate)));
+        app.add_schedule(step);
+    }
+}
+
+fn compute_forces(mut solver: ResMut<Solver>) {
+    solver.compute_forces();
+}
+
+fn integrate(mut solver: ResMut<Solver>, settings: Res<PhysicsSettings>) {
+    integrators::integrate(settings.integrator, &mut solver, settings.dt);
+}
+
+/// Runs this tick's physics steps, stopping at the first blown-up state.
+fn run_physics_steps(world: &mut World) {
+    let tick_seconds = world.resource::<Time<Fixed>>().delta_secs_f64();
+    let settings = world.resource::<PhysicsSettings>().clone();
+    let gravity = settings.gravity;
+    world.resource_mut::<Solver>().model.gravity = gravity;
+    let steps = {
+        let mut clock = world.resource_mut::<PhysicsClock>();
+        clock.ticks += 1;
+        clock.steps_for_tick(tick_seconds, settings.dt, settings.max_steps_per_tick)
+    };
+    if steps == 0 {
+        return;
+    }
+    world.schedule_scope(PhysicsStep, |world, schedule| {
+        for _ in 0..steps {
+            schedule.run(world);
+            let blown_up = world.resource::<Solver>().is_blown_up();
+            let mut clock = world.resource_mut::<PhysicsClock>();
+            clock.steps += 1;
+            clock.time += settings.dt;
+            if blown_up {
+                clock.blown_up_at_step = Some(clock.steps);
+                warn!("the simulation blew up at step {} (t = {:.4} s)", clock.steps, clock.time);
+                break;
+            }
+        }
+    });
+}

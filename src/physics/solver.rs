@@ -1,0 +1,188 @@
+//! The compact arrays the hot loop runs on: body state, masses and springs by index.
+//!
+//! This is the "solver body" layout Avian moved to for speed: the ECS stays the source of truth,
+//! `sync.rs` copies it in once per fixed tick and back out after the tick's steps, and every
+//! integrator stage in between touches only these arrays, never an ECS lookup per spring.
+//! It is also usable on its own, without an `App`: the benchmark's plain-array reference kernel
+//! and the integrator unit tests build one directly.
+
+use bevy::math::DVec3;
+use bevy::prelude::Resource;
+
+use super::forces::{gravity_force, spring_damper_force, spring_potential_energy};
+
+/// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
+/// (The seed checked 1e6; a ball or a knot has no business near 1000 m/s.)
+pub const BLOW_UP_SPEED: f64 = 1000.0;
+
+/// One spring between bodies `a` and `b` (indices into the body arrays).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringRow {
+    pub a: u32,
+    pub b: u32,
+    pub rest_length: f64,
+    pub stiffness: f64,
+    pub damping: f64,
+}
+
+/// Everything about the system that a step does not change: masses, springs, gravity.
+#[derive(Debug, Clone, Default)]
+pub struct MassSpringModel {
+    pub mass: Vec<f64>,
+    /// 1 / mass for free bodies, 0 for pinned ones: a pinned body never accelerates.
+    pub inverse_mass: Vec<f64>,
+    pub springs: Vec<SpringRow>,
+    pub gravity: DVec3,
+    /// Bodies `[0, particle_count)` are net particles, the rest are balls.
+    pub particle_count: usize,
+    /// Radius of each ball, indexed from `particle_count`.
+    pub ball_radius: Vec<f64>,
+}
+
+impl MassSpringModel {
+    pub fn body_count(&self) -> usize {
+        self.mass.len()
+    }
+
+    pub fn is_pinned(&self, body: usize) -> bool {
+        self.inverse_mass[body] == 0.0
+    }
+
+    /// Total force on every body at state `(x, v)`: gravity, then every spring and its damper,
+    /// equal and opposite on the two ends. Pinned bodies get their force too (it is shown), but
+    /// their zero inverse mass keeps them still.
+    #[inline]
+    pub fn accumulate_forces(&self, x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
+        for ((force, &mass), _) in f.iter_mut().zip(&self.mass).zip(x) {
+            *force = gravity_force(mass, self.gravity);
+        }
+        for spring in &self.springs {
+            let (a, b) = (spring.a as usize, spring.b as usize);
+            let fa = spring_damper_force(x[a] - x[b], v[a] - v[b], spring.rest_length, spring.stiffness, spring.damping);
+            f[a] += fa;
+            f[b] -= fa;
+        }
+    }
+
+    /// Energy of state `(x, v)`. Gravity's potential is `-m g . x` (zero at the origin).
+    pub fn energy(&self, x: &[DVec3], v: &[DVec3]) -> Energy {
+        let mut energy = Energy::default();
+        for i in 0..self.body_count() {
+            if !self.is_pinned(i) {
+                energy.kinetic += 0.5 * self.mass[i] * v[i].length_squared();
+            }
+            energy.gravity -= self.mass[i] * self.gravity.dot(x[i]);
+        }
+        for spring in &self.springs {
+            let (a, b) = (spring.a as usize, spring.b as usize);
+            energy.spring += spring_potential_energy(x[a], x[b], spring.rest_length, spring.stiffness);
+        }
+        energy.total = energy.kinetic + energy.gravity + energy.spring;
+        energy
+    }
+}
+
+/// Kinetic, gravitational and spring energy in joules, and their sum.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct Energy {
+    pub kinetic: f64,
+    pub gravity: f64,
+    pub spring: f64,
+    pub total: f64,
+}
+
+/// Reusable buffers for the integrators' intermediate stages, so that a step allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    pub stage_position: Vec<DVec3>,
+    pub stage_velocity: Vec<DVec3>,
+    pub stage_force: Vec<DVec3>,
+    pub sum_position: Vec<DVec3>,
+    pub sum_velocity: Vec<DVec3>,
+    pub implicit: super::integrators::implicit_euler::ImplicitScratch,
+}
+
+/// The whole simulated system as plain arrays: the model, the state, and the force at the start
+/// of the current step.
+#[derive(Resource, Debug, Clone, Default)]
+pub struct Solver {
+    pub model: MassSpringModel,
+    pub position: Vec<DVec3>,
+    pub velocity: Vec<DVec3>,
+    /// Force at the start of the current step (computed in `StepSystems::Forces`).
+    pub force: Vec<DVec3>,
+    /// How many times the whole system's forces were evaluated, for the cost charts.
+    pub force_evaluations: u64,
+    pub scratch: Scratch,
+}
+
+impl Solver {
+    /// An empty system with the given gravity.
+    pub fn new(gravity: DVec3) -> Self {
+        Self { model: MassSpringModel { gravity, ..Default::default() }, ..Default::default() }
+    }
+
+    /// Adds a particle and returns its index. Particles must all be added before any ball.
+    pub fn add_particle(&mut self, position: DVec3, velocity: DVec3, mass: f64, pinned: bool) -> usize {
+        assert_eq!(self.model.ball_radius.len(), 0, "particles come before balls in the solver arrays");
+        self.model.particle_count += 1;
+        self.push_body(position, if pinned { DVec3::ZERO } else { velocity }, mass, pinned)
+    }
+
+    /// Adds a ball and returns its index.
+    pub fn add_ball(&mut self, position: DVec3, velocity: DVec3, mass: f64, radius: f64) -> usize {
+        self.model.ball_radius.push(radius);
+        self.push_body(position, velocity, mass, false)
+    }
+
+    fn push_body(&mut self, position: DVec3, velocity: DVec3, mass: f64, pinned: bool) -> usize {
+        self.position.push(position);
+        self.velocity.push(velocity);
+        self.force.push(DVec3::ZERO);
+        self.model.mass.push(mass);
+        self.model.inverse_mass.push(if pinned { 0.0 } else { 1.0 / mass });
+        self.position.len() - 1
+    }
+
+    pub fn add_spring(&mut self, a: usize, b: usize, rest_length: f64, stiffness: f64, damping: f64) {
+        assert!(a < self.body_count() && b < self.body_count() && a != b, "spring {a}-{b} needs two distinct bodies");
+        self.model.springs.push(SpringRow { a: a as u32, b: b as u32, rest_length, stiffness, damping });
+    }
+
+    pub fn body_count(&self) -> usize {
+        self.position.len()
+    }
+
+    /// Evaluates the forces at the current state into `force` (the first stage of every method).
+    pub fn compute_forces(&mut self) {
+        self.model.accumulate_forces(&self.position, &self.velocity, &mut self.force);
+        self.force_evaluations += 1;
+    }
+
+    /// One whole physics step on the arrays alone: forces, then the integrator. This is exactly
+    /// what one run of the ECS step schedule does, minus the scheduling.
+    pub fn step(&mut self, integrator: super::Integrator, dt: f64) {
+        self.compute_forces();
+        super::integrators::integrate(integrator, self, dt);
+    }
+
+    pub fn energy(&self) -> Energy {
+        self.model.energy(&self.position, &self.velocity)
+    }
+
+    /// Total linear momentum of the free bodies.
+    pub fn momentum(&self) -> DVec3 {
+        (0..self.body_count())
+            .filter(|&i| !self.model.is_pinned(i))
+            .map(|i| self.velocity[i] * self.model.mass[i])
+            .sum()
+    }
+
+    /// True when any position or velocity is non-finite, or any body moves faster than
+    /// [`BLOW_UP_SPEED`].
+    pub fn is_blown_up(&self) -> bool {
+        let limit_sq = BLOW_UP_SPEED * BLOW_UP_SPEED;
+        // `!(s <= limit)` is also true for NaN.
+        self.velocity.iter().any(|v| !(v.length_squared() <= limit_sq)) || self.position.iter().any(|x| !x.is_finite())
+    }
+}

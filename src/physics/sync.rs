@@ -1,0 +1,161 @@
+//! Copies between the ECS (the source of truth) and the solver arrays, once per fixed tick.
+
+use bevy::ecs::system::SystemParam;
+use bevy::platform::collections::HashMap;
+use bevy::prelude::*;
+
+use super::components::{AccumulatedForce, Ball, BodyOrder, Mass, Particle, Position, Spring, Velocity};
+use super::solver::Solver;
+use super::PhysicsSettings;
+
+/// Which entity each solver index stands for.
+#[derive(Resource, Debug, Default, Clone)]
+pub struct SolverLayout {
+    /// Particles in spawn order, then balls in spawn order.
+    pub bodies: Vec<Entity>,
+    /// Springs in solver order.
+    pub springs: Vec<Entity>,
+}
+
+/// The next spawn-order number to hand out.
+#[derive(Resource, Debug, Default)]
+pub struct NextBodyOrder(pub u64);
+
+pub(super) fn order_new_particle(add: On<Add, Particle>, next: ResMut<NextBodyOrder>, orders: Query<&mut BodyOrder>) {
+    assign_order(add.entity, next, orders);
+}
+
+pub(super) fn order_new_ball(add: On<Add, Ball>, next: ResMut<NextBodyOrder>, orders: Query<&mut BodyOrder>) {
+    assign_order(add.entity, next, orders);
+}
+
+fn assign_order(entity: Entity, mut next: ResMut<NextBodyOrder>, mut orders: Query<&mut BodyOrder>) {
+    if let Ok(mut order) = orders.get_mut(entity) {
+        order.0 = next.0;
+        next.0 += 1;
+    }
+}
+
+type BodyRow<'a> = (Entity, &'a BodyOrder, &'a Position, &'a Velocity, &'a Mass);
+
+/// What tells the solver its layout is stale: a body or spring added, removed or edited.
+#[derive(SystemParam)]
+pub(super) struct LayoutChanges<'w, 's> {
+    changed_bodies: Query<'w, 's, (), Or<(Changed<Particle>, Changed<Ball>, Changed<Mass>)>>,
+    changed_springs: Query<'w, 's, (), Changed<Spring>>,
+    removed_particles: RemovedComponents<'w, 's, Particle>,
+    removed_balls: RemovedComponents<'w, 's, Ball>,
+    removed_springs: RemovedComponents<'w, 's, Spring>,
+}
+
+impl LayoutChanges<'_, '_> {
+    fn any(&mut self) -> bool {
+        // Drain every reader, so that a removal is not seen again next tick.
+        let removed =
+            self.removed_particles.read().count() + self.removed_balls.read().count() + self.removed_springs.read().count();
+        removed > 0 || !self.changed_bodies.is_empty() || !self.changed_springs.is_empty()
+    }
+}
+
+/// Lays the solver arrays out anew from the components, when anything in the layout changed.
+pub(super) fn rebuild_solver(
+    mut changes: LayoutChanges,
+    mut solver: ResMut<Solver>,
+    mut layout: ResMut<SolverLayout>,
+    settings: Res<PhysicsSettings>,
+    particles: Query<(BodyRow, &Particle)>,
+    balls: Query<(BodyRow, &Ball), Without<Particle>>,
+    springs: Query<(Entity, &Spring, Option<&Name>)>,
+) {
+    if !changes.any() {
+        return;
+    }
+    let mut rebuilt = Solver::new(settings.gravity);
+    rebuilt.force_evaluations = solver.force_evaluations;
+    let mut bodies = Vec::new();
+
+    let mut sorted_particles: Vec<_> = particles.iter().collect();
+    sorted_particles.sort_by_key(|((_, order, ..), _)| **order);
+    for ((entity, _, position, velocity, mass), particle) in sorted_particles {
+        let (mass, pinned) = usable_mass(entity, mass.0, particle.pinned);
+        rebuilt.add_particle(position.0, velocity.0, mass, pinned);
+        bodies.push(entity);
+    }
+    let mut sorted_balls: Vec<_> = balls.iter().collect();
+    sorted_balls.sort_by_key(|((_, order, ..), _)| **order);
+    for ((entity, _, position, velocity, mass), ball) in sorted_balls {
+        let (mass, pinned) = usable_mass(entity, mass.0, false);
+        rebuilt.add_ball(position.0, velocity.0, mass, ball.radius);
+        if pinned {
+            rebuilt.model.inverse_mass[bodies.len()] = 0.0;
+        }
+        bodies.push(entity);
+    }
+
+    let index: HashMap<Entity, usize> = bodies.iter().enumerate().map(|(i, e)| (*e, i)).collect();
+    let mut rows = Vec::new();
+    for (entity, spring, name) in &springs {
+        let ends = (index.get(&spring.a), index.get(&spring.b));
+        let parameters_ok = [spring.rest_length, spring.stiffness, spring.damping].iter().all(|p| p.is_finite() && *p >= 0.0);
+        match ends {
+            (Some(&a), Some(&b)) if a != b && parameters_ok => rows.push((a, b, entity, *spring)),
+            _ => warn!("spring {} ({entity}) is left out: it needs two distinct bodies and finite, non-negative parameters", name.map_or("", |n| n.as_str())),
+        }
+    }
+    // Sorted by end index: the same order whatever the query's, and kinder to the cache.
+    rows.sort_by_key(|(a, b, entity, _)| (*a, *b, *entity));
+    let mut spring_entities = Vec::with_capacity(rows.len());
+    for (a, b, entity, spring) in rows {
+        rebuilt.add_spring(a, b, spring.rest_length, spring.stiffness, spring.damping);
+        spring_entities.push(entity);
+    }
+
+    rebuilt.scratch = std::mem::take(&mut solver.scratch);
+    *solver = rebuilt;
+    *layout = SolverLayout { bodies, springs: spring_entities };
+}
+
+/// A body with a non-finite or non-positive mass is held still rather than divided by.
+fn usable_mass(entity: Entity, mass: f64, pinned: bool) -> (f64, bool) {
+    if mass.is_finite() && mass > 0.0 {
+        (mass, pinned)
+    } else {
+        warn!("body {entity} has mass {mass}: it is held still until its mass is positive");
+        (1.0, true)
+    }
+}
+
+/// Copies positions and velocities into the solver (pinned bodies keep zero velocity).
+pub(super) fn copy_state_in(mut solver: ResMut<Solver>, layout: Res<SolverLayout>, bodies: Query<(&Position, &Velocity)>) {
+    let solver = &mut *solver;
+    for (i, entity) in layout.bodies.iter().enumerate() {
+        if let Ok((position, velocity)) = bodies.get(*entity) {
+            solver.position[i] = position.0;
+            solver.velocity[i] = if solver.model.is_pinned(i) { Default::default() } else { velocity.0 };
+        }
+    }
+}
+
+/// Writes the state and the last start-of-step force back to the components.
+pub(super) fn copy_state_out(
+    solver: Res<Solver>,
+    layout: Res<SolverLayout>,
+    mut bodies: Query<(&mut Position, &mut Velocity, &mut AccumulatedForce)>,
+) {
+    for (i, entity) in layout.bodies.iter().enumerate() {
+        if let Ok((mut position, mut velocity, mut force)) = bodies.get_mut(*entity) {
+            position.0 = solver.position[i];
+            velocity.0 = solver.velocity[i];
+            force.0 = solver.force[i];
+        }
+    }
+}
+
+/// Copies each body's position into its `Transform`; a non-finite position is never written.
+pub(super) fn write_transforms(mut bodies: Query<(&Position, &mut Transform), Or<(With<Particle>, With<Ball>)>>) {
+    for (position, mut transform) in &mut bodies {
+        if position.is_finite() {
+            transform.translation = position.as_vec3();
+        }
+    }
+}

@@ -1,0 +1,231 @@
+//! Scenes: what a simulation starts from. A scene is built in (`goal-net`) or read from a RON
+//! file (by name from `assets/scenes/`, or by path), validated, and spawned as ECS entities.
+//!
+//! - `file`: the RON format and its validation, with located errors.
+//! - `locate`: finds a field's line and column in a RON source.
+//! - `nets`: generated nets (the seed's goal net, a sheet).
+
+pub mod file;
+pub mod locate;
+pub mod nets;
+
+use std::path::{Path, PathBuf};
+
+use bevy::math::DVec3;
+use bevy::prelude::*;
+
+pub use file::{SceneError, SceneProblem};
+
+use crate::physics::{Ball, Integrator, Mass, Particle, PhysicsSettings, Position, Spring, SpringKind, Velocity, SEED_DT, SEED_GRAVITY};
+
+/// A validated scene, ready to spawn: every number finite, every mass and length positive, every
+/// spring between two distinct particles of the scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneDescription {
+    pub name: String,
+    pub gravity: DVec3,
+    pub dt: f64,
+    pub integrator: Integrator,
+    pub particles: Vec<ParticleDescription>,
+    pub springs: Vec<SpringDescription>,
+    pub balls: Vec<BallDescription>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParticleDescription {
+    pub name: String,
+    pub position: DVec3,
+    pub velocity: DVec3,
+    pub mass: f64,
+    pub pinned: bool,
+}
+
+/// A spring between particles `a` and `b` (indices into the scene's particles).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpringDescription {
+    pub a: usize,
+    pub b: usize,
+    pub rest_length: f64,
+    pub stiffness: f64,
+    pub damping: f64,
+    pub kind: SpringKind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct BallDescription {
+    pub name: String,
+    pub position: DVec3,
+    pub velocity: DVec3,
+    pub radius: f64,
+    pub mass: f64,
+}
+
+impl SceneDescription {
+    /// An empty scene with the seed's gravity, dt and RK4.
+    pub fn empty(name: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            gravity: SEED_GRAVITY,
+            dt: SEED_DT,
+            integrator: Integrator::Rk4,
+            particles: Vec::new(),
+            springs: Vec::new(),
+            balls: Vec::new(),
+        }
+    }
+}
+
+/// The scenes built into the binary, by name.
+pub const BUILT_IN: [&str; 1] = ["goal-net"];
+
+/// The built-in scene `name`, if there is one.
+pub fn built_in(name: &str) -> Option<SceneDescription> {
+    match name {
+        "goal-net" => {
+            let mut scene = SceneDescription::empty("goal-net");
+            nets::GoalNet::default().build(&mut scene);
+            Some(scene)
+        }
+        _ => None,
+    }
+}
+
+/// Where named scene files live: `assets/scenes/` under the working directory, else under the
+/// crate's own folder (so `cargo run` and `cargo test` find them from anywhere).
+pub fn scene_folders() -> Vec<PathBuf> {
+    vec![PathBuf::from("assets/scenes"), Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes")]
+}
+
+/// Loads a scene by built-in name, by file name in `assets/scenes/` (with or without `.ron`),
+/// or by path.
+pub fn load(name_or_path: &str) -> Result<SceneDescription, SceneError> {
+    if let Some(scene) = built_in(name_or_path) {
+        return Ok(scene);
+    }
+    let as_path = Path::new(name_or_path);
+    if as_path.is_file() {
+        return file::load_file(as_path);
+    }
+    for folder in scene_folders() {
+        for candidate in [folder.join(name_or_path), folder.join(format!("{name_or_path}.ron"))] {
+            if candidate.is_file() {
+                return file::load_file(&candidate);
+            }
+        }
+    }
+    Err(SceneError::not_found(name_or_path))
+}
+
+/// Names of the scene files in the first scene folder that exists, for error messages and help.
+pub fn scene_file_names() -> Vec<String> {
+    for folder in scene_folders() {
+        if let Ok(entries) = std::fs::read_dir(&folder) {
+            let mut names: Vec<String> = entries
+                .filter_map(|e| e.ok())
+                .filter_map(|e| e.path().file_stem().map(|s| s.to_string_lossy().into_owned()))
+                .collect();
+            names.sort();
+            return names;
+        }
+    }
+    Vec::new()
+}
+
+/// Marks the entity that holds a spawned scene's bodies and springs as children.
+#[derive(Component, Reflect, Debug, Default)]
+#[reflect(Component)]
+pub struct SceneRoot;
+
+/// Spawns `scene` into `world`: a root entity named after it, with every particle, spring and
+/// ball as a named child; and sets `PhysicsSettings` to the scene's dt, integrator and gravity.
+pub fn spawn(world: &mut World, scene: &SceneDescription) -> Entity {
+    {
+        let mut settings = world.get_resource_or_insert_with(PhysicsSettings::default);
+        settings.dt = scene.dt;
+        settings.integrator = scene.integrator;
+        settings.gravity = scene.gravity;
+    }
+    let root = world.spawn((Name::new(format!("scene {}", scene.name)), SceneRoot, Transform::IDENTITY)).id();
+    let particles: Vec<Entity> = scene
+        .particles
+        .iter()
+        .map(|p| {
+            world
+                .spawn((
+                    Name::new(p.name.clone()),
+                    Particle { pinned: p.pinned },
+                    Position(p.position),
+                    Velocity(if p.pinned { DVec3::ZERO } else { p.velocity }),
+                    Mass(p.mass),
+                    Transform::from_translation(p.position.as_vec3()),
+                    ChildOf(root),
+                ))
+                .id()
+        })
+        .collect();
+    for s in &scene.springs {
+        let name = format!("{} spring {} - {}", s.kind.label(), scene.particles[s.a].name, scene.particles[s.b].name);
+        world.spawn((
+            Name::new(name),
+            Spring { a: particles[s.a], b: particles[s.b], rest_length: s.rest_length, stiffness: s.stiffness, damping: s.damping, kind: s.kind },
+            ChildOf(root),
+        ));
+    }
+    for b in &scene.balls {
+        world.spawn((
+            Name::new(b.name.clone()),
+            Ball { radius: b.radius },
+            Position(b.position),
+            Velocity(b.velocity),
+            Mass(b.mass),
+            Transform::from_translation(b.position.as_vec3()),
+            ChildOf(root),
+        ));
+    }
+    root
+}
+
+/// Applies one `--set KEY=VALUE` to every matching element of the scene:
+/// `ks=` and `kd=` (every spring), `mass=` (every particle), `gravity=X,Y,Z`.
+pub fn apply_setting(scene: &mut SceneDescription, assignment: &str) -> Result<(), String> {
+    let (key, value) = assignment
+        .split_once('=')
+        .ok_or_else(|| format!("`{assignment}` is not KEY=VALUE (keys: ks, kd, mass, gravity)"))?;
+    let number = |what: &str| -> Result<f64, String> {
+        value.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("{what}: `{value}` is not a finite number"))
+    };
+    match key.trim() {
+        "ks" => {
+            let ks = number("ks")?;
+            if ks < 0.0 {
+                return Err(format!("ks must be >= 0, got {ks}"));
+            }
+            scene.springs.iter_mut().for_each(|s| s.stiffness = ks);
+        }
+        "kd" => {
+            let kd = number("kd")?;
+            if kd < 0.0 {
+                return Err(format!("kd must be >= 0, got {kd}"));
+            }
+            scene.springs.iter_mut().for_each(|s| s.damping = kd);
+        }
+        "mass" => {
+            let mass = number("mass")?;
+            if mass <= 0.0 {
+                return Err(format!("mass must be > 0, got {mass}"));
+            }
+            scene.particles.iter_mut().for_each(|p| p.mass = mass);
+        }
+        "gravity" => {
+            let parts: Vec<f64> = value.split(',').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| {
+                format!("gravity: `{value}` is not X,Y,Z")
+            })?;
+            match parts[..] {
+                [x, y, z] if [x, y, z].iter().all(|v| v.is_finite()) => scene.gravity = DVec3::new(x, y, z),
+                _ => return Err(format!("gravity: `{value}` is not three finite numbers X,Y,Z")),
+            }
+        }
+        other => return Err(format!("unknown setting `{other}` (keys: ks, kd, mass, gravity)")),
+    }
+    Ok(())
+}

@@ -1,0 +1,188 @@
+//! Generated nets: the seed's goal net (a box of four faces) and a flat sheet, each a grid of
+//! particles joined by structural, shear and bending springs.
+
+use bevy::math::DVec3;
+use bevy::platform::collections::{HashMap, HashSet};
+use serde::Deserialize;
+
+use super::{ParticleDescription, SceneDescription, SpringDescription};
+use crate::physics::SpringKind;
+
+/// The seed's goal net: a grid of `counts` particles over a box of `size` metres, keeping only
+/// the four faces x = 0 (the back), y = top (the roof), z = 0 and z = last (the sides); the front
+/// (x = last) is the open mouth, y = 0 the floor. Pinned: the edges of the roof, the bottom edges
+/// of the back and the sides, and the four vertical corner edges (the posts).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GoalNet {
+    /// Where the grid's (0, 0, 0) corner stands, m.
+    pub origin: (f64, f64, f64),
+    /// Depth, height and width of the box, m.
+    pub size: (f64, f64, f64),
+    /// Particles along x, y and z (each at least 3, so that bending springs fit).
+    pub counts: (u32, u32, u32),
+    pub mass: f64,
+    pub stiffness: f64,
+    pub damping: f64,
+}
+
+impl Default for GoalNet {
+    /// The seed's net: 10 x 20 x 35 particles over 2 x 3 x 8 m, 0.2 kg, ks 2500, kd 50.
+    fn default() -> Self {
+        Self { origin: (0.0, 0.0, 0.0), size: (2.0, 3.0, 8.0), counts: (10, 20, 35), mass: 0.2, stiffness: 2500.0, damping: 50.0 }
+    }
+}
+
+/// A flat rectangular sheet in the y = origin plane, `counts` particles along x and z.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sheet {
+    pub origin: (f64, f64, f64),
+    /// Extent along x and z, m.
+    pub size: (f64, f64),
+    pub counts: (u32, u32),
+    pub mass: f64,
+    pub stiffness: f64,
+    pub damping: f64,
+    pub pinned: SheetPins,
+}
+
+/// Which particles of a sheet are held.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+pub enum SheetPins {
+    /// None: the sheet falls freely.
+    None,
+    /// The two corners of the z = 0 edge, like a cloth hung from two pegs.
+    #[default]
+    TwoCorners,
+    /// The whole z = 0 edge, like a curtain.
+    Edge,
+}
+
+impl Default for Sheet {
+    fn default() -> Self {
+        Self {
+            origin: (0.0, 2.0, 0.0),
+            size: (2.0, 2.0),
+            counts: (20, 20),
+            mass: 0.05,
+            stiffness: 2500.0,
+            damping: 50.0,
+            pinned: SheetPins::TwoCorners,
+        }
+    }
+}
+
+fn vec3((x, y, z): (f64, f64, f64)) -> DVec3 {
+    DVec3::new(x, y, z)
+}
+
+/// Adds the springs of one rectangular face, given the particle at face coordinates (u, v).
+/// Shared edges between faces are added once: `seen` holds every pair already joined.
+fn add_face_springs(
+    scene: &mut SceneDescription,
+    seen: &mut HashSet<(usize, usize)>,
+    (nu, nv): (u32, u32),
+    stiffness: f64,
+    damping: f64,
+    at: impl Fn(u32, u32) -> usize,
+) {
+    // (du, dv) offsets of each kind, from every particle of the face.
+    const PATTERN: [(i32, i32, SpringKind); 6] = [
+        (1, 0, SpringKind::Structural),
+        (0, 1, SpringKind::Structural),
+        (1, 1, SpringKind::Shear),
+        (1, -1, SpringKind::Shear),
+        (2, 0, SpringKind::Bending),
+        (0, 2, SpringKind::Bending),
+    ];
+    for u in 0..nu {
+        for v in 0..nv {
+            for (du, dv, kind) in PATTERN {
+                let (u2, v2) = (u as i32 + du, v as i32 + dv);
+                if u2 < 0 || v2 < 0 || u2 >= nu as i32 || v2 >= nv as i32 {
+                    continue;
+                }
+                let (a, b) = (at(u, v), at(u2 as u32, v2 as u32));
+                if seen.insert((a.min(b), a.max(b))) {
+                    let rest_length = scene.particles[a].position.distance(scene.particles[b].position);
+                    scene.springs.push(SpringDescription { a, b, rest_length, stiffness, damping, kind });
+                }
+            }
+        }
+    }
+}
+
+impl GoalNet {
+    /// Appends the net's particles and springs to `scene`.
+    pub fn build(&self, scene: &mut SceneDescription) {
+        let (nx, ny, nz) = self.counts;
+        let spacing = DVec3::new(
+            self.size.0 / (nx - 1) as f64,
+            self.size.1 / (ny - 1) as f64,
+            self.size.2 / (nz - 1) as f64,
+        );
+        let origin = vec3(self.origin);
+        let (last_x, top, last_z) = (nx - 1, ny - 1, nz - 1);
+        let mut index = HashMap::new();
+        for i in 0..nx {
+            for j in 0..ny {
+                for k in 0..nz {
+                    let on_face = i == 0 || j == top || k == 0 || k == last_z;
+                    if !on_face {
+                        continue;
+                    }
+                    let roof_edge = j == top && (i == 0 || i == last_x || k == 0 || k == last_z);
+                    let post = (i == 0 || i == last_x) && (k == 0 || k == last_z);
+                    index.insert((i, j, k), scene.particles.len());
+                    scene.particles.push(ParticleDescription {
+                        name: format!("knot x{i} y{j} z{k}"),
+                        position: origin + spacing * DVec3::new(i as f64, j as f64, k as f64),
+                        velocity: DVec3::ZERO,
+                        mass: self.mass,
+                        pinned: j == 0 || roof_edge || post,
+                    });
+                }
+            }
+        }
+        let at = |i, j, k| index[&(i, j, k)];
+        let mut seen = HashSet::new();
+        let (ks, kd) = (self.stiffness, self.damping);
+        add_face_springs(scene, &mut seen, (ny, nz), ks, kd, |j, k| at(0, j, k)); // back
+        add_face_springs(scene, &mut seen, (nx, nz), ks, kd, |i, k| at(i, top, k)); // roof
+        add_face_springs(scene, &mut seen, (nx, ny), ks, kd, |i, j| at(i, j, 0)); // side z = 0
+        add_face_springs(scene, &mut seen, (nx, ny), ks, kd, |i, j| at(i, j, last_z)); // side z = last
+    }
+}
+
+impl Sheet {
+    /// Appends the sheet's particles and springs to `scene`.
+    pub fn build(&self, scene: &mut SceneDescription) {
+        let (nx, nz) = self.counts;
+        let first = scene.particles.len();
+        let origin = vec3(self.origin);
+        for i in 0..nx {
+            for k in 0..nz {
+                let pinned = match self.pinned {
+                    SheetPins::None => false,
+                    SheetPins::TwoCorners => k == 0 && (i == 0 || i == nx - 1),
+                    SheetPins::Edge => k == 0,
+                };
+                let offset = DVec3::new(
+                    self.size.0 * i as f64 / (nx - 1) as f64,
+                    0.0,
+                    self.size.1 * k as f64 / (nz - 1) as f64,
+                );
+                scene.particles.push(ParticleDescription {
+                    name: format!("knot x{i} z{k}"),
+                    position: origin + offset,
+                    velocity: DVec3::ZERO,
+                    mass: self.mass,
+                    pinned,
+                });
+            }
+        }
+        let mut seen = HashSet::new();
+        add_face_springs(scene, &mut seen, (nx, nz), self.stiffness, self.damping, |i, k| first + (i * nz + k) as usize);
+    }
+}
