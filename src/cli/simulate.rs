@@ -18,13 +18,13 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub integrator: Option<String>,
     /// The physics step in seconds (default: the scene's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// How many physics steps to run.
     #[arg(long)]
     pub steps: Option<u64>,
     /// How many simulated seconds to run (rounded to whole steps).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub time: Option<f64>,
     /// KEY=VALUE: ks=, kd= (every spring), mass= (every particle), gravity=X,Y,Z. Repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]

@@ -21,7 +21,7 @@ pub struct StabilityArgs {
     #[arg(long)]
     pub measure: bool,
     /// Simulated seconds each measuring run lasts.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
     pub horizon: f64,
     /// Print JSON instead of a table.
     #[arg(long)]

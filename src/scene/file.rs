@@ -6,7 +6,7 @@
 //!     dt: 0.001,                      // s; default 1 ms
 //!     integrator: "rk4",              // explicit-euler | symplectic-euler | verlet | rk4 | implicit-euler
 //!     nets: [GoalNet(counts: (10, 20, 35)), Sheet(origin: (0.0, 3.0, 0.0))],
-//!     particles: [(position: (0.0, 2.0, 0.0), mass: 0.2, pinned: true), (position: (0.0, 1.0, 0.0), mass: 0.2)],
+//!     particles: [(position: (0.0, 2.0, 0.0), mass: 0.2, pinned: true, name: "top"), (position: (0.0, 1.0, 0.0), mass: 0.2)],
 //!     springs: [(a: 0, b: 1, stiffness: 2500.0, damping: 50.0)],   // a, b index `particles`
 //!     balls: [(position: (1.0, 3.0, 0.0), velocity: (0.0, 0.0, 0.0), radius: 0.12, mass: 0.6)],
 //! )
@@ -26,10 +26,10 @@ use crate::physics::{Integrator, SpringKind, SEED_DT};
 type Vector = (f64, f64, f64);
 
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Scene")]
 struct SceneFile {
     #[serde(default)]
-    name: Option<String>,
+    name: String,
     #[serde(default = "seed_gravity")]
     gravity: Vector,
     #[serde(default = "seed_dt")]
@@ -70,7 +70,7 @@ struct ParticleFile {
     #[serde(default)]
     pinned: bool,
     #[serde(default)]
-    name: Option<String>,
+    name: String,
 }
 
 #[derive(Debug, Deserialize)]
@@ -81,7 +81,7 @@ struct SpringFile {
     stiffness: f64,
     #[serde(default)]
     damping: f64,
-    /// Default: the distance between the ends as placed.
+    /// Default: the distance between the ends as placed. `rest_length: 0.5` or `Some(0.5)`.
     #[serde(default)]
     rest_length: Option<f64>,
     #[serde(default)]
@@ -97,7 +97,7 @@ struct BallFile {
     radius: f64,
     mass: f64,
     #[serde(default)]
-    name: Option<String>,
+    name: String,
 }
 
 /// One thing wrong in a scene, where it is and what it is.
@@ -176,7 +176,9 @@ fn deserialize(source: &str) -> Result<SceneFile, SceneProblem> {
         field,
         message: e.code.to_string(),
     };
-    let mut deserializer = ron::Deserializer::from_str(source).map_err(|e| spanned(e, String::new()))?;
+    // `rest_length: 0.5` as well as `rest_length: Some(0.5)`.
+    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+    let mut deserializer = ron::Deserializer::from_str_with_options(source, &options).map_err(|e| spanned(e, String::new()))?;
     match serde_path_to_error::deserialize::<_, SceneFile>(&mut deserializer) {
         Ok(scene) => match deserializer.end() {
             Ok(()) => Ok(scene),
@@ -232,7 +234,7 @@ impl Checker<'_> {
 
     fn build(&mut self, file: SceneFile, default_name: &str) -> SceneDescription {
         let root = FieldPath::default();
-        let mut scene = SceneDescription::empty(file.name.clone().unwrap_or_else(|| default_name.to_owned()));
+        let mut scene = SceneDescription::empty(if file.name.is_empty() { default_name.to_owned() } else { file.name.clone() });
         scene.gravity = self.vector(&root.field("gravity"), file.gravity);
         scene.dt = file.dt;
         self.positive(&root.field("dt"), file.dt);
@@ -272,7 +274,7 @@ impl Checker<'_> {
             let velocity = self.vector(&path.field("velocity"), p.velocity);
             self.positive(&path.field("mass"), p.mass);
             scene.particles.push(ParticleDescription {
-                name: p.name.clone().unwrap_or_else(|| format!("particle {i}")),
+                name: if p.name.is_empty() { format!("particle {i}") } else { p.name.clone() },
                 position,
                 velocity,
                 mass: p.mass,
@@ -323,7 +325,7 @@ impl Checker<'_> {
             self.positive(&path.field("radius"), ball.radius);
             self.positive(&path.field("mass"), ball.mass);
             scene.balls.push(BallDescription {
-                name: ball.name.clone().unwrap_or_else(|| format!("ball {i}")),
+                name: if ball.name.is_empty() { format!("ball {i}") } else { ball.name.clone() },
                 position,
                 velocity,
                 radius: ball.radius,

@@ -1,0 +1,115 @@
+//! The headless command line: the JSON contract of `swish simulate`, JSON Lines with `--every`,
+//! `--set`, `swish stability`, and clear errors with exit code 2 for bad flags.
+
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn swish(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_swish")).args(args).output().expect("the binary runs")
+}
+
+fn json(output: &Output) -> Value {
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    serde_json::from_slice(&output.stdout).expect("stdout is one JSON object")
+}
+
+#[test]
+fn simulate_prints_the_documented_json() {
+    let state = json(&swish(&["simulate", "--scene", "goal-net", "--integrator", "symplectic-euler", "--dt", "0.0005", "--steps", "20"]));
+    for key in ["scene", "integrator", "dt", "steps", "time", "stable", "particles", "balls", "energy"] {
+        assert!(state.get(key).is_some(), "missing `{key}`");
+    }
+    assert_eq!(state["scene"], "goal-net");
+    assert_eq!(state["integrator"], "symplectic-euler");
+    assert_eq!(state["dt"], 0.0005);
+    assert_eq!(state["steps"], 20);
+    assert!((state["time"].as_f64().unwrap() - 0.01).abs() < 1e-12);
+    assert_eq!(state["stable"], true);
+    let particles = state["particles"].as_array().unwrap();
+    assert_eq!(particles.len(), 1357);
+    assert!(particles.iter().any(|p| p["pinned"] == true) && particles.iter().any(|p| p["pinned"] == false));
+    assert_eq!(particles[0]["pos"].as_array().unwrap().len(), 3);
+    assert_eq!(particles[0]["vel"].as_array().unwrap().len(), 3);
+    for key in ["kinetic", "gravity", "spring", "total"] {
+        assert!(state["energy"][key].is_f64(), "energy.{key}");
+    }
+}
+
+#[test]
+fn time_is_rounded_to_whole_steps_and_settings_apply() {
+    let state = json(&swish(&["simulate", "--scene", "pendulum", "--time", "0.5", "--set", "gravity=0,0,0"]));
+    assert_eq!(state["steps"], 500);
+    // The chain lies in the plane y = 2 and only its last bead moves (along z): without gravity
+    // nothing leaves that plane, balls included.
+    for body in state["particles"].as_array().unwrap().iter().chain(state["balls"].as_array().unwrap()) {
+        assert_eq!(body["pos"][1], 2.0, "{body}");
+    }
+
+    // mass= sets every particle (not the balls): the moving 2 kg bead at 1 m/s has 1 J, the
+    // 0.62 kg ball at (1, 0, 2) m/s 1.55 J.
+    let state = json(&swish(&["simulate", "--scene", "pendulum", "--steps", "0", "--set", "mass=2"]));
+    let kinetic = state["energy"]["kinetic"].as_f64().unwrap();
+    assert!((kinetic - 2.55).abs() < 1e-12, "kinetic energy {kinetic}");
+}
+
+#[test]
+fn every_k_steps_gives_json_lines_and_a_final_line() {
+    let output = swish(&["simulate", "--scene", "pendulum", "--steps", "25", "--every", "10"]);
+    assert!(output.status.success());
+    let steps: Vec<u64> = String::from_utf8_lossy(&output.stdout)
+        .lines()
+        .map(|line| serde_json::from_str::<Value>(line).expect("each line is JSON")["steps"].as_u64().unwrap())
+        .collect();
+    assert_eq!(steps, vec![0, 10, 20, 25]);
+}
+
+#[test]
+fn out_writes_a_file() {
+    let path = std::env::temp_dir().join(format!("swish-out-{}.json", std::process::id()));
+    let output = swish(&["simulate", "--scene", "pendulum", "--steps", "3", "--out", path.to_str().unwrap()]);
+    assert!(output.status.success() && output.stdout.is_empty());
+    let state: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(state["steps"], 3);
+}
+
+#[test]
+fn a_blown_up_run_says_so() {
+    let state = json(&swish(&["simulate", "--scene", "goal-net", "--integrator", "explicit-euler", "--dt", "0.004", "--steps", "400"]));
+    assert_eq!(state["stable"], false);
+    assert!(state["steps"].as_u64().unwrap() < 400, "stepping stops where it blew up");
+}
+
+#[test]
+fn stability_reports_every_method_in_json() {
+    let report = json(&swish(&["stability", "--scene", "goal-net", "--json"]));
+    let methods = report["methods"].as_array().unwrap();
+    assert_eq!(methods.len(), 5);
+    for m in methods {
+        let dt = &m["predicted_dt_max"];
+        if m["integrator"] == "implicit-euler" {
+            assert!(dt.is_null(), "implicit Euler is unbounded");
+        } else {
+            assert!(dt.as_f64().unwrap() > 1e-4, "{m}");
+        }
+    }
+}
+
+#[test]
+fn bad_flags_get_exit_code_2_and_a_message_that_names_them() {
+    let cases: [(&[&str], &str); 7] = [
+        (&["simulate", "--scene", "goal-net", "--steps", "1", "--integrator", "euler"], "--integrator"),
+        (&["simulate", "--scene", "goal-net", "--steps", "1", "--dt", "-1"], "--dt"),
+        (&["simulate", "--scene", "goal-net", "--steps", "1", "--set", "ks=-5"], "ks"),
+        (&["simulate", "--scene", "goal-net", "--steps", "1", "--set", "colour=red"], "colour"),
+        (&["simulate", "--scene", "goal-net", "--steps", "1", "--every", "0"], "--every"),
+        (&["simulate", "--scene", "nowhere", "--steps", "1"], "nowhere"),
+        (&["simulate", "--scene", "goal-net"], "--steps"),
+    ];
+    for (args, named) in cases {
+        let output = swish(args);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(named) && !stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}

@@ -1,0 +1,46 @@
+//! Helpers shared by the system tests: small scenes and error measures.
+#![allow(dead_code)] // each test binary uses a different subset
+
+use bevy::math::DVec3;
+use swish::headless::HeadlessSim;
+use swish::physics::{Integrator, SpringKind};
+use swish::scene::{self, ParticleDescription, SceneDescription, SpringDescription};
+
+/// The seed's goal net, with `integrator` and `dt`.
+pub fn goal_net(integrator: Integrator, dt: f64) -> SceneDescription {
+    let mut scene = scene::built_in("goal-net").expect("goal-net is built in");
+    scene.integrator = integrator;
+    scene.dt = dt;
+    scene
+}
+
+/// One particle of `mass` hung on a spring from a pinned particle at the origin, along x,
+/// displaced `displacement` from rest, gravity off.
+pub fn spring_mass_damper(mass: f64, stiffness: f64, damping: f64, rest_length: f64, displacement: f64) -> SceneDescription {
+    let mut scene = SceneDescription::empty("spring-mass-damper");
+    scene.gravity = DVec3::ZERO;
+    let particle = |name: &str, x: f64, pinned: bool| ParticleDescription {
+        name: name.into(),
+        position: DVec3::new(x, 0.0, 0.0),
+        velocity: DVec3::ZERO,
+        mass,
+        pinned,
+    };
+    scene.particles = vec![particle("anchor", 0.0, true), particle("bob", rest_length + displacement, false)];
+    scene.springs = vec![SpringDescription { a: 1, b: 0, rest_length, stiffness, damping, kind: SpringKind::Structural }];
+    scene
+}
+
+/// Runs `scene` for `steps` steps in a minimal app and returns the simulation.
+pub fn run(scene: &SceneDescription, steps: u64) -> HeadlessSim {
+    let mut sim = HeadlessSim::new(scene);
+    let ran = sim.run_steps(steps);
+    assert_eq!(ran, steps, "{} with {} at dt {} blew up at step {ran}", scene.name, scene.integrator, scene.dt);
+    sim
+}
+
+/// Root-mean-square distance between two sets of positions.
+pub fn rms_difference(a: &[DVec3], b: &[DVec3]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    (a.iter().zip(b).map(|(x, y)| x.distance_squared(*y)).sum::<f64>() / a.len() as f64).sqrt()
+}
