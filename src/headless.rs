@@ -11,7 +11,8 @@ use crate::scene::{self, SceneDescription};
 /// `MinimalPlugins` plus the physics plugin; each `update` runs exactly one fixed tick.
 pub fn minimal_app() -> App {
     let mut app = App::new();
-    app.add_plugins((MinimalPlugins, PhysicsPlugin)).insert_resource(TimeUpdateStrategy::FixedTimesteps(1));
+    app.add_plugins((MinimalPlugins, PhysicsPlugin))
+        .insert_resource(TimeUpdateStrategy::FixedTimesteps(1));
     app
 }
 
@@ -26,7 +27,10 @@ impl HeadlessSim {
     pub fn new(scene: &SceneDescription) -> Self {
         let mut app = minimal_app();
         scene::spawn(app.world_mut(), scene);
-        let mut sim = Self { app, scene_name: scene.name.clone() };
+        let mut sim = Self {
+            app,
+            scene_name: scene.name.clone(),
+        };
         sim.run_steps(0);
         sim
     }
@@ -66,7 +70,8 @@ impl HeadlessSim {
         for _ in 0..3 {
             self.app.update();
             let clock = self.clock();
-            let done = matches!(clock.pace, PhysicsPace::Manual { pending_steps: 0 }) || clock.blown_up_at_step.is_some();
+            let done =
+                matches!(clock.pace, PhysicsPace::Manual { pending_steps: 0 }) || clock.blown_up_at_step.is_some();
             if done && clock.ticks > ticks_before {
                 break;
             }

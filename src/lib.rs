@@ -6,6 +6,10 @@
 //! - [`headless`]: a minimal app around the physics plugin, stepped deterministically.
 //! - [`cli`]: the `swish` command line.
 
+// The solver's loops index several parallel arrays at once; an index reads clearer there than a
+// zip of five iterators.
+#![allow(clippy::needless_range_loop)]
+
 pub mod cli;
 pub mod headless;
 pub mod lab;

@@ -6,7 +6,10 @@ use std::process::{Command, Output};
 use serde_json::Value;
 
 fn swish(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swish")).args(args).output().expect("the binary runs")
+    Command::new(env!("CARGO_BIN_EXE_swish"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
 }
 
 fn json(output: &Output) -> Value {
@@ -16,8 +19,28 @@ fn json(output: &Output) -> Value {
 
 #[test]
 fn simulate_prints_the_documented_json() {
-    let state = json(&swish(&["simulate", "--scene", "goal-net", "--integrator", "symplectic-euler", "--dt", "0.0005", "--steps", "20"]));
-    for key in ["scene", "integrator", "dt", "steps", "time", "stable", "particles", "balls", "energy"] {
+    let state = json(&swish(&[
+        "simulate",
+        "--scene",
+        "goal-net",
+        "--integrator",
+        "symplectic-euler",
+        "--dt",
+        "0.0005",
+        "--steps",
+        "20",
+    ]));
+    for key in [
+        "scene",
+        "integrator",
+        "dt",
+        "steps",
+        "time",
+        "stable",
+        "particles",
+        "balls",
+        "energy",
+    ] {
         assert!(state.get(key).is_some(), "missing `{key}`");
     }
     assert_eq!(state["scene"], "goal-net");
@@ -38,17 +61,32 @@ fn simulate_prints_the_documented_json() {
 
 #[test]
 fn time_is_rounded_to_whole_steps_and_settings_apply() {
-    let state = json(&swish(&["simulate", "--scene", "pendulum", "--time", "0.5", "--set", "gravity=0,0,0"]));
+    let state = json(&swish(&[
+        "simulate",
+        "--scene",
+        "pendulum",
+        "--time",
+        "0.5",
+        "--set",
+        "gravity=0,0,0",
+    ]));
     assert_eq!(state["steps"], 500);
     // The chain lies in the plane y = 2 and only its last bead moves (along z): without gravity
     // nothing leaves that plane, balls included.
-    for body in state["particles"].as_array().unwrap().iter().chain(state["balls"].as_array().unwrap()) {
+    for body in state["particles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .chain(state["balls"].as_array().unwrap())
+    {
         assert_eq!(body["pos"][1], 2.0, "{body}");
     }
 
     // mass= sets every particle (not the balls): the moving 2 kg bead at 1 m/s has 1 J, the
     // 0.62 kg ball at (1, 0, 2) m/s 1.55 J.
-    let state = json(&swish(&["simulate", "--scene", "pendulum", "--steps", "0", "--set", "mass=2"]));
+    let state = json(&swish(&[
+        "simulate", "--scene", "pendulum", "--steps", "0", "--set", "mass=2",
+    ]));
     let kinetic = state["energy"]["kinetic"].as_f64().unwrap();
     assert!((kinetic - 2.55).abs() < 1e-12, "kinetic energy {kinetic}");
 }
@@ -59,7 +97,11 @@ fn every_k_steps_gives_json_lines_and_a_final_line() {
     assert!(output.status.success());
     let steps: Vec<u64> = String::from_utf8_lossy(&output.stdout)
         .lines()
-        .map(|line| serde_json::from_str::<Value>(line).expect("each line is JSON")["steps"].as_u64().unwrap())
+        .map(|line| {
+            serde_json::from_str::<Value>(line).expect("each line is JSON")["steps"]
+                .as_u64()
+                .unwrap()
+        })
         .collect();
     assert_eq!(steps, vec![0, 10, 20, 25]);
 }
@@ -67,7 +109,15 @@ fn every_k_steps_gives_json_lines_and_a_final_line() {
 #[test]
 fn out_writes_a_file() {
     let path = std::env::temp_dir().join(format!("swish-out-{}.json", std::process::id()));
-    let output = swish(&["simulate", "--scene", "pendulum", "--steps", "3", "--out", path.to_str().unwrap()]);
+    let output = swish(&[
+        "simulate",
+        "--scene",
+        "pendulum",
+        "--steps",
+        "3",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
     assert!(output.status.success() && output.stdout.is_empty());
     let state: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(state["steps"], 3);
@@ -75,9 +125,22 @@ fn out_writes_a_file() {
 
 #[test]
 fn a_blown_up_run_says_so() {
-    let state = json(&swish(&["simulate", "--scene", "goal-net", "--integrator", "explicit-euler", "--dt", "0.004", "--steps", "400"]));
+    let state = json(&swish(&[
+        "simulate",
+        "--scene",
+        "goal-net",
+        "--integrator",
+        "explicit-euler",
+        "--dt",
+        "0.004",
+        "--steps",
+        "400",
+    ]));
     assert_eq!(state["stable"], false);
-    assert!(state["steps"].as_u64().unwrap() < 400, "stepping stops where it blew up");
+    assert!(
+        state["steps"].as_u64().unwrap() < 400,
+        "stepping stops where it blew up"
+    );
 }
 
 #[test]
@@ -98,11 +161,34 @@ fn stability_reports_every_method_in_json() {
 #[test]
 fn bad_flags_get_exit_code_2_and_a_message_that_names_them() {
     let cases: [(&[&str], &str); 7] = [
-        (&["simulate", "--scene", "goal-net", "--steps", "1", "--integrator", "euler"], "--integrator"),
-        (&["simulate", "--scene", "goal-net", "--steps", "1", "--dt", "-1"], "--dt"),
-        (&["simulate", "--scene", "goal-net", "--steps", "1", "--set", "ks=-5"], "ks"),
-        (&["simulate", "--scene", "goal-net", "--steps", "1", "--set", "colour=red"], "colour"),
-        (&["simulate", "--scene", "goal-net", "--steps", "1", "--every", "0"], "--every"),
+        (
+            &[
+                "simulate",
+                "--scene",
+                "goal-net",
+                "--steps",
+                "1",
+                "--integrator",
+                "euler",
+            ],
+            "--integrator",
+        ),
+        (
+            &["simulate", "--scene", "goal-net", "--steps", "1", "--dt", "-1"],
+            "--dt",
+        ),
+        (
+            &["simulate", "--scene", "goal-net", "--steps", "1", "--set", "ks=-5"],
+            "ks",
+        ),
+        (
+            &["simulate", "--scene", "goal-net", "--steps", "1", "--set", "colour=red"],
+            "colour",
+        ),
+        (
+            &["simulate", "--scene", "goal-net", "--steps", "1", "--every", "0"],
+            "--every",
+        ),
         (&["simulate", "--scene", "nowhere", "--steps", "1"], "nowhere"),
         (&["simulate", "--scene", "goal-net"], "--steps"),
     ];
@@ -110,6 +196,9 @@ fn bad_flags_get_exit_code_2_and_a_message_that_names_them() {
         let output = swish(args);
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(stderr.contains(named) && !stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(named) && !stderr.contains("panicked"),
+            "{args:?}: {stderr}"
+        );
     }
 }

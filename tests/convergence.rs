@@ -31,7 +31,7 @@ fn each_method_converges_at_its_theoretical_order() {
         (Integrator::ExplicitEuler, 0.25e-3),
         (Integrator::SymplecticEuler, 0.25e-3),
         (Integrator::Verlet, 0.25e-3),
-        (Integrator::Rk4, 0.5e-3),
+        (Integrator::Rk4, 0.25e-3),
         (Integrator::ImplicitEuler, 0.25e-3),
     ];
     let mut report = String::new();
@@ -39,8 +39,12 @@ fn each_method_converges_at_its_theoretical_order() {
     for (integrator, dt) in cases {
         let (order, coarse, fine) = measured_order(integrator, dt, &reference);
         let expected = integrator.order() as f64;
-        report += &format!("{integrator}: order {order:.3} (expected {expected}), errors {coarse:.3e} at {dt} s, {fine:.3e} at {} s\n", dt / 2.0);
+        report += &format!(
+            "{integrator}: order {order:.3} (expected {expected}), errors {coarse:.3e} at {dt} s, {fine:.3e} at {} s\n",
+            dt / 2.0
+        );
         failed |= (order - expected).abs() > 0.15;
     }
+    println!("{report}");
     assert!(!failed, "measured orders off by more than 0.15:\n{report}");
 }

@@ -20,14 +20,20 @@ fn the_goal_net_is_the_seeds() {
     // 7908 springs on the four faces, less the 175 on the shared edges counted twice.
     assert_eq!(scene.springs.len(), 7733);
     assert_eq!((scene.gravity.y, scene.dt), (-9.8, 0.001));
-    assert!(scene.particles.iter().all(|p| p.mass == 0.2) && scene.springs.iter().all(|s| s.stiffness == 2500.0 && s.damping == 50.0));
+    assert!(
+        scene.particles.iter().all(|p| p.mass == 0.2)
+            && scene.springs.iter().all(|s| s.stiffness == 2500.0 && s.damping == 50.0)
+    );
 }
 
 #[test]
 fn every_entity_is_named_and_its_components_are_registered() {
     let mut sim = HeadlessSim::new(&goal_net(Integrator::Rk4, 0.001));
     let world = sim.world_mut();
-    let unnamed = world.query_filtered::<Entity, (Without<Name>, Or<(With<Particle>, With<Spring>)>)>().iter(world).count();
+    let unnamed = world
+        .query_filtered::<Entity, (Without<Name>, Or<(With<Particle>, With<Spring>)>)>()
+        .iter(world)
+        .count();
     assert_eq!(unnamed, 0);
     let registry = world.resource::<AppTypeRegistry>().read();
     for type_path in [
@@ -39,7 +45,10 @@ fn every_entity_is_named_and_its_components_are_registered() {
         "swish::physics::components::Mass",
         "swish::physics::components::AccumulatedForce",
     ] {
-        assert!(registry.get_with_type_path(type_path).is_some(), "{type_path} is not registered for reflection");
+        assert!(
+            registry.get_with_type_path(type_path).is_some(),
+            "{type_path} is not registered for reflection"
+        );
     }
 }
 
@@ -77,18 +86,32 @@ fn an_edit_to_a_component_takes_effect_on_the_next_step() {
     let evaluations = sim.solver().force_evaluations;
     sim.run_steps(1);
     let solver = sim.solver();
-    assert!(solver.model.springs.iter().any(|s| s.stiffness == 25_000.0), "the stiffer spring reached the solver");
+    assert!(
+        solver.model.springs.iter().any(|s| s.stiffness == 25_000.0),
+        "the stiffer spring reached the solver"
+    );
     assert!(solver.model.mass.contains(&3.0), "the heavier knot reached the solver");
-    assert_eq!(solver.force_evaluations - evaluations, 2, "Verlet ran: two force evaluations per step");
+    assert_eq!(
+        solver.force_evaluations - evaluations,
+        2,
+        "Verlet ran: two force evaluations per step"
+    );
 
     // Moving a knot by hand is picked up too.
     let world = sim.world_mut();
-    let knot = world.query_filtered::<Entity, With<Particle>>().iter(world).find(|e| !world.get::<Particle>(*e).unwrap().pinned).unwrap();
+    let knot = world
+        .query_filtered::<Entity, With<Particle>>()
+        .iter(world)
+        .find(|e| !world.get::<Particle>(*e).unwrap().pinned)
+        .unwrap();
     world.get_mut::<Position>(knot).unwrap().0.x += 0.05;
     let x_before = world.get::<Position>(knot).unwrap().x;
     sim.run_steps(1);
     let x_after = sim.world().get::<Position>(knot).unwrap().x;
-    assert!((x_after - x_before).abs() < 0.01, "a knot moved 5 cm by hand continues from there ({x_before} -> {x_after})");
+    assert!(
+        (x_after - x_before).abs() < 0.01,
+        "a knot moved 5 cm by hand continues from there ({x_before} -> {x_after})"
+    );
 }
 
 #[test]
@@ -96,7 +119,11 @@ fn despawning_a_spring_removes_it_from_the_solver() {
     let mut sim = HeadlessSim::new(&goal_net(Integrator::Rk4, 0.001));
     let before = sim.solver().model.springs.len();
     let world = sim.world_mut();
-    let spring = world.query_filtered::<Entity, With<Spring>>().iter(world).next().unwrap();
+    let spring = world
+        .query_filtered::<Entity, With<Spring>>()
+        .iter(world)
+        .next()
+        .unwrap();
     world.despawn(spring);
     sim.run_steps(1);
     assert_eq!(sim.solver().model.springs.len(), before - 1);
@@ -112,6 +139,9 @@ fn the_physics_dt_is_independent_of_the_fixed_rate() {
         sim.app.update();
     }
     let steps = sim.clock().steps - start;
-    assert!((1999..=2001).contains(&steps), "one simulated second took {steps} steps of 0.5 ms");
+    assert!(
+        (1999..=2001).contains(&steps),
+        "one simulated second took {steps} steps of 0.5 ms"
+    );
     assert_eq!(sim.world().resource::<PhysicsSettings>().dt, 0.0005);
 }

@@ -39,13 +39,22 @@ fn without_damping_symplectic_methods_keep_energy_and_explicit_euler_gains_it() 
         let start = totals[0];
         let drift = totals.iter().map(|e| (e - start).abs()).fold(0.0, f64::max);
         // Relative to the energy in motion, not to the large constant gravity offset.
-        assert!(max_kinetic > 1.0, "the net must really move (max kinetic energy {max_kinetic} J)");
-        assert!(drift < 0.01 * max_kinetic, "{integrator}: energy drifted by {drift:.4} J, over 1% of the {max_kinetic:.3} J kinetic scale");
+        assert!(
+            max_kinetic > 1.0,
+            "the net must really move (max kinetic energy {max_kinetic} J)"
+        );
+        assert!(
+            drift < 0.01 * max_kinetic,
+            "{integrator}: energy drifted by {drift:.4} J, over 1% of the {max_kinetic:.3} J kinetic scale"
+        );
     }
 
     let (totals, max_kinetic) = energy_history(Integrator::ExplicitEuler, SEED_DT, 0.0, 10);
     let gained = totals.last().unwrap() - totals[0];
-    assert!(gained > 0.01 * max_kinetic, "explicit Euler must gain energy without damping: gained {gained} J");
+    assert!(
+        gained > 0.01 * max_kinetic,
+        "explicit Euler must gain energy without damping: gained {gained} J"
+    );
 }
 
 #[test]
@@ -54,11 +63,22 @@ fn with_damping_every_method_ends_with_less_energy_than_it_started() {
     // times the explicit bounds (about 0.8 ms on the goal net).
     let prediction = swish::lab::predict(&goal_net(Integrator::Rk4, SEED_DT));
     for integrator in Integrator::ALL {
-        let dt = if integrator.is_explicit() { 0.5 * prediction.dt_max(integrator) } else { 5e-3 };
+        let dt = if integrator.is_explicit() {
+            0.5 * prediction.dt_max(integrator)
+        } else {
+            5e-3
+        };
         let (totals, _) = energy_history(integrator, dt, 50.0, 1000);
         let steps = (DURATION / dt).round() as u64;
-        assert_eq!(totals.len() as u64, 1 + steps.div_ceil(1000), "{integrator} must stay bounded at dt {dt}");
+        assert_eq!(
+            totals.len() as u64,
+            1 + steps.div_ceil(1000),
+            "{integrator} must stay bounded at dt {dt}"
+        );
         let (start, end) = (totals[0], *totals.last().unwrap());
-        assert!(end < start, "{integrator}: energy rose from {start} J to {end} J over 10 s with damping");
+        assert!(
+            end < start,
+            "{integrator}: energy rose from {start} J to {end} J over 10 s with damping"
+        );
     }
 }

@@ -23,7 +23,10 @@ fn momentum_is_conserved_with_gravity_off_and_nothing_pinned() {
         let scale: f64 = scene.particles.iter().map(|p| p.mass * p.velocity.length()).sum();
         let sim = run(&scene, 400);
         let change = (sim.solver().momentum() - momentum_before).length();
-        assert!(change <= 1e-9 * scale, "{integrator}: momentum changed by {change:e} (scale {scale})");
+        assert!(
+            change <= 1e-9 * scale,
+            "{integrator}: momentum changed by {change:e} (scale {scale})"
+        );
     }
 }
 
@@ -35,7 +38,12 @@ fn identical_runs_are_bit_identical() {
         let b = run(&scene, 300);
         let bits = |sim: &HeadlessSim| -> Vec<u64> {
             let s = sim.solver();
-            s.position.iter().chain(&s.velocity).flat_map(|v| v.to_array()).map(f64::to_bits).collect()
+            s.position
+                .iter()
+                .chain(&s.velocity)
+                .flat_map(|v| v.to_array())
+                .map(f64::to_bits)
+                .collect()
         };
         assert!(bits(&a) == bits(&b), "{integrator}: two identical runs differ");
     }
@@ -50,7 +58,10 @@ fn the_ecs_step_is_bit_identical_to_the_plain_array_kernel() {
             plain.step(integrator, 0.0005);
         }
         let ecs = run(&scene, 200);
-        assert!(ecs.solver().position == plain.position && ecs.solver().velocity == plain.velocity, "{integrator}: the ECS path and the plain arrays differ");
+        assert!(
+            ecs.solver().position == plain.position && ecs.solver().velocity == plain.velocity,
+            "{integrator}: the ECS path and the plain arrays differ"
+        );
     }
 }
 
@@ -62,5 +73,8 @@ fn a_run_split_into_many_ticks_matches_one_long_tick() {
     for _ in 0..12 {
         split.run_steps(10);
     }
-    assert!(whole.solver().position == split.solver().position, "stepping 12 x 10 differs from 1 x 120");
+    assert!(
+        whole.solver().position == split.solver().position,
+        "stepping 12 x 10 differs from 1 x 120"
+    );
 }

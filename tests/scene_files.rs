@@ -35,7 +35,10 @@ fn edited(from: &str, to: &str) -> String {
 fn the_valid_scene_loads() {
     let scene = file::parse(VALID, "test").expect("valid");
     assert_eq!(scene.particles.len(), 2);
-    assert_eq!(scene.springs[0].rest_length, 1.0, "rest length defaults to the distance as placed");
+    assert_eq!(
+        scene.springs[0].rest_length, 1.0,
+        "rest length defaults to the distance as placed"
+    );
 }
 
 #[test]
@@ -55,7 +58,10 @@ fn every_shipped_scene_file_loads() {
 #[test]
 fn zero_and_negative_masses_are_rejected_at_the_mass() {
     for mass in ["0.0", "-0.2"] {
-        let (line, column, field, message) = first_problem(&edited("(position: (0.0, 1.0, 0.0), mass: 0.2)", &format!("(position: (0.0, 1.0, 0.0), mass: {mass})")));
+        let (line, column, field, message) = first_problem(&edited(
+            "(position: (0.0, 1.0, 0.0), mass: 0.2)",
+            &format!("(position: (0.0, 1.0, 0.0), mass: {mass})"),
+        ));
         assert_eq!((line, field.as_str()), (6, "particles[1].mass"), "{message}");
         assert_eq!(column, 43);
         assert!(message.contains("greater than zero"), "{message}");
@@ -65,7 +71,10 @@ fn zero_and_negative_masses_are_rejected_at_the_mass() {
 #[test]
 fn bad_rest_lengths_and_coincident_ends_are_rejected() {
     for rest in ["0.0", "-1.0"] {
-        let (line, _, field, message) = first_problem(&edited("damping: 50.0)", &format!("damping: 50.0, rest_length: Some({rest}))")));
+        let (line, _, field, message) = first_problem(&edited(
+            "damping: 50.0)",
+            &format!("damping: 50.0, rest_length: Some({rest}))"),
+        ));
         assert_eq!((line, field.as_str()), (9, "springs[0].rest_length"), "{message}");
     }
     let (line, _, field, message) = first_problem(&edited("(0.0, 1.0, 0.0), mass", "(0.0, 2.0, 0.0), mass"));
@@ -103,11 +112,17 @@ fn a_step_that_is_not_positive_is_rejected() {
 fn unknown_integrators_and_fields_are_rejected() {
     let (line, _, field, message) = first_problem(&edited("\"rk4\"", "\"rk5\""));
     assert_eq!((line, field.as_str()), (3, "integrator"), "{message}");
-    assert!(message.contains("rk5") && message.contains("implicit-euler"), "{message}");
+    assert!(
+        message.contains("rk5") && message.contains("implicit-euler"),
+        "{message}"
+    );
 
     let (line, _, field, message) = first_problem(&edited("mass: 0.2, pinned", "mass: 0.2, colour: 3, pinned"));
     assert_eq!(line, 5, "{message}");
-    assert!(field.starts_with("particles[0]") && message.contains("colour"), "{field}: {message}");
+    assert!(
+        field.starts_with("particles[0]") && message.contains("colour"),
+        "{field}: {message}"
+    );
 
     let (line, _, _, message) = first_problem(&edited("dt: 0.001", "dt: 0.001,\n    wind: 3.0"));
     assert_eq!(line, 3, "{message}");
@@ -133,10 +148,18 @@ fn the_cli_reports_a_bad_scene_with_exit_code_2_and_no_panic() {
     let path = dir.join("bad.ron");
     std::fs::write(&path, edited("mass: 0.2)", "mass: -1.0)")).unwrap();
     for args in [vec!["simulate", "--steps", "10"], vec!["stability"]] {
-        let output = Command::new(env!("CARGO_BIN_EXE_swish")).args(&args).arg("--scene").arg(&path).output().unwrap();
+        let output = Command::new(env!("CARGO_BIN_EXE_swish"))
+            .args(&args)
+            .arg("--scene")
+            .arg(&path)
+            .output()
+            .unwrap();
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(stderr.contains(&format!("{}:6:", path.display())) && stderr.contains("particles[1].mass"), "{stderr}");
+        assert!(
+            stderr.contains(&format!("{}:6:", path.display())) && stderr.contains("particles[1].mass"),
+            "{stderr}"
+        );
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }

@@ -28,7 +28,10 @@ fn relative_error_after_one_second(integrator: Integrator, dt: f64) -> f64 {
     let steps = (1.0 / dt).round() as u64;
     let sim = run(&scene, steps);
     let bob = sim.solver().position[1];
-    assert!(bob.y == 0.0 && bob.z == 0.0, "the motion stays on the spring's axis, got {bob}");
+    assert!(
+        bob.y == 0.0 && bob.z == 0.0,
+        "the motion stays on the spring's axis, got {bob}"
+    );
     let numeric = bob.x - REST;
     (numeric - exact_displacement(1.0)).abs() / DISPLACEMENT
 }
@@ -36,19 +39,31 @@ fn relative_error_after_one_second(integrator: Integrator, dt: f64) -> f64 {
 #[test]
 fn rk4_matches_the_closed_form_to_1e_8_after_one_second() {
     let error = relative_error_after_one_second(Integrator::Rk4, 0.001);
-    assert!(error < 1e-8, "RK4 at dt = 1 ms is off by {error:e} (relative) after 1 s");
+    assert!(
+        error < 1e-8,
+        "RK4 at dt = 1 ms is off by {error:e} (relative) after 1 s"
+    );
 }
 
 #[test]
 fn every_method_gets_closer_as_dt_halves() {
     for integrator in Integrator::ALL {
-        let errors: Vec<f64> = [0.002, 0.001, 0.0005].iter().map(|&dt| relative_error_after_one_second(integrator, dt)).collect();
+        let errors: Vec<f64> = [0.002, 0.001, 0.0005]
+            .iter()
+            .map(|&dt| relative_error_after_one_second(integrator, dt))
+            .collect();
         for pair in errors.windows(2) {
-            assert!(pair[1] < pair[0], "{integrator}: error did not fall as dt halved: {errors:?}");
+            assert!(
+                pair[1] < pair[0],
+                "{integrator}: error did not fall as dt halved: {errors:?}"
+            );
         }
         // And by about the method's order: the ratio is 2^order, within a generous factor.
         let ratio = errors[1] / errors[2];
         let expected = 2f64.powi(integrator.order() as i32);
-        assert!(ratio > expected * 0.7 && ratio < expected * 1.4, "{integrator}: error ratio {ratio} for halving dt, expected about {expected}");
+        assert!(
+            ratio > expected * 0.7 && ratio < expected * 1.4,
+            "{integrator}: error ratio {ratio} for halving dt, expected about {expected}"
+        );
     }
 }

@@ -15,7 +15,11 @@ use crate::physics::Integrator;
 use crate::scene::{self, SceneDescription};
 
 #[derive(Debug, Parser)]
-#[command(name = "swish", version, about = "A basketball net as a real mass-spring simulation, and a small physics lab around it")]
+#[command(
+    name = "swish",
+    version,
+    about = "A basketball net as a real mass-spring simulation, and a small physics lab around it"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -70,17 +74,27 @@ pub fn main() -> ExitCode {
 }
 
 /// Loads `--scene` and applies `--set` assignments and an optional integrator and dt.
-pub fn prepare_scene(name: &str, settings: &[String], integrator: Option<&str>, dt: Option<f64>) -> Result<SceneDescription, CliError> {
+pub fn prepare_scene(
+    name: &str,
+    settings: &[String],
+    integrator: Option<&str>,
+    dt: Option<f64>,
+) -> Result<SceneDescription, CliError> {
     let mut scene = scene::load(name).map_err(|e| CliError::Input(e.to_string()))?;
     for assignment in settings {
-        scene::apply_setting(&mut scene, assignment).map_err(|e| CliError::Input(format!("--set {assignment}: {e}")))?;
+        scene::apply_setting(&mut scene, assignment)
+            .map_err(|e| CliError::Input(format!("--set {assignment}: {e}")))?;
     }
     if let Some(name) = integrator {
-        scene.integrator = name.parse::<Integrator>().map_err(|e| CliError::Input(format!("--integrator: {e}")))?;
+        scene.integrator = name
+            .parse::<Integrator>()
+            .map_err(|e| CliError::Input(format!("--integrator: {e}")))?;
     }
     if let Some(dt) = dt {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(CliError::Input(format!("--dt must be a positive number of seconds, got {dt}")));
+            return Err(CliError::Input(format!(
+                "--dt must be a positive number of seconds, got {dt}"
+            )));
         }
         scene.dt = dt;
     }

@@ -5,7 +5,7 @@ use std::io::Write;
 
 use clap::Args;
 
-use super::{prepare_scene, CliError};
+use super::{CliError, prepare_scene};
 use crate::headless::HeadlessSim;
 
 #[derive(Debug, Args)]
@@ -42,7 +42,11 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let steps = match (args.steps, args.time) {
         (Some(steps), _) => steps,
         (None, Some(time)) if time.is_finite() && time >= 0.0 => (time / scene.dt).round() as u64,
-        (None, Some(time)) => return Err(CliError::Input(format!("--time must be a non-negative number of seconds, got {time}"))),
+        (None, Some(time)) => {
+            return Err(CliError::Input(format!(
+                "--time must be a non-negative number of seconds, got {time}"
+            )));
+        }
         (None, None) => unreachable!("clap requires --steps or --time"),
     };
     if args.every == Some(0) {
@@ -50,14 +54,20 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     }
 
     let mut out: Box<dyn Write> = match &args.out {
-        Some(path) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(path).map_err(|e| CliError::Runtime(format!("cannot write {}: {e}", path.display())))?,
-        )),
+        Some(path) => {
+            Box::new(std::io::BufWriter::new(std::fs::File::create(path).map_err(|e| {
+                CliError::Runtime(format!("cannot write {}: {e}", path.display()))
+            })?))
+        }
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
     let mut write = |sim: &HeadlessSim, pretty: bool| -> Result<(), CliError> {
         let snapshot = sim.snapshot();
-        let text = if pretty { serde_json::to_string_pretty(&snapshot) } else { serde_json::to_string(&snapshot) };
+        let text = if pretty {
+            serde_json::to_string_pretty(&snapshot)
+        } else {
+            serde_json::to_string(&snapshot)
+        };
         let text = text.map_err(|e| CliError::Runtime(e.to_string()))?;
         writeln!(out, "{text}").map_err(|e| CliError::Runtime(format!("cannot write the output: {e}")))
     };

@@ -4,10 +4,10 @@
 use clap::Args;
 use serde::Serialize;
 
-use super::{prepare_scene, CliError};
+use super::{CliError, prepare_scene};
 use crate::lab;
-use crate::physics::stability::Mode;
 use crate::physics::Integrator;
+use crate::physics::stability::Mode;
 
 #[derive(Debug, Args)]
 pub struct StabilityArgs {
@@ -47,13 +47,20 @@ struct MethodReport {
 
 pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
     if !(args.horizon.is_finite() && args.horizon > 0.0) {
-        return Err(CliError::Input(format!("--horizon must be a positive number of seconds, got {}", args.horizon)));
+        return Err(CliError::Input(format!(
+            "--horizon must be a positive number of seconds, got {}",
+            args.horizon
+        )));
     }
     let scene = prepare_scene(&args.scene, &args.settings, None, None)?;
     let prediction = lab::predict(&scene);
     // Where a method has no stable dt at all (explicit Euler without damping), start the
     // measurement from the smallest bound of the others.
-    let fallback = Integrator::EXPLICIT.iter().map(|&m| prediction.dt_max(m)).filter(|dt| *dt > 0.0).fold(f64::INFINITY, f64::min);
+    let fallback = Integrator::EXPLICIT
+        .iter()
+        .map(|&m| prediction.dt_max(m))
+        .filter(|dt| *dt > 0.0)
+        .fold(f64::INFINITY, f64::min);
     let methods = Integrator::ALL
         .into_iter()
         .map(|method| {
@@ -62,7 +69,11 @@ pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
                 let guess = if predicted > 0.0 { predicted } else { fallback };
                 lab::measure_critical_dt(&scene, method, guess, args.horizon, 0.01)
             });
-            MethodReport { integrator: method.name(), predicted_dt_max: predicted.is_finite().then_some(predicted), measured_dt_max: measured.flatten() }
+            MethodReport {
+                integrator: method.name(),
+                predicted_dt_max: predicted.is_finite().then_some(predicted),
+                measured_dt_max: measured.flatten(),
+            }
         })
         .collect();
     let report = Report {
@@ -73,7 +84,10 @@ pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
         methods,
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).map_err(|e| CliError::Runtime(e.to_string()))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report).map_err(|e| CliError::Runtime(e.to_string()))?
+        );
     } else {
         print_table(&report, &scene);
     }
@@ -82,19 +96,41 @@ pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
 
 fn print_table(report: &Report, scene: &crate::scene::SceneDescription) {
     let ms = |dt: Option<f64>| dt.map_or_else(|| "-".to_owned(), |dt| format!("{:.4} ms", dt * 1e3));
-    println!("scene {}: {} particles, {} springs, {} balls", report.scene, scene.particles.len(), scene.springs.len(), scene.balls.len());
-    for (label, mode) in [("stiffest mode", report.stiffest_mode), ("most damped mode", report.most_damped_mode)] {
-        println!("{label}: omega = {:.2} rad/s, damping c = {:.2} 1/s", mode.omega_sq.max(0.0).sqrt(), mode.damping);
+    println!(
+        "scene {}: {} particles, {} springs, {} balls",
+        report.scene,
+        scene.particles.len(),
+        scene.springs.len(),
+        scene.balls.len()
+    );
+    for (label, mode) in [
+        ("stiffest mode", report.stiffest_mode),
+        ("most damped mode", report.most_damped_mode),
+    ] {
+        println!(
+            "{label}: omega = {:.2} rad/s, damping c = {:.2} 1/s",
+            mode.omega_sq.max(0.0).sqrt(),
+            mode.damping
+        );
     }
     println!();
-    println!("{:<18} {:>16} {:>16}", "integrator", "predicted dt_max", if report.horizon.is_some() { "measured" } else { "" });
+    println!(
+        "{:<18} {:>16} {:>16}",
+        "integrator",
+        "predicted dt_max",
+        if report.horizon.is_some() { "measured" } else { "" }
+    );
     for m in &report.methods {
         let predicted = match (m.integrator, m.predicted_dt_max) {
             (_, None) => "unbounded".to_owned(),
             (_, Some(0.0)) => "none stable".to_owned(),
             (_, dt) => ms(dt),
         };
-        let measured = if report.horizon.is_some() && m.integrator != Integrator::ImplicitEuler.name() { ms(m.measured_dt_max) } else { String::new() };
+        let measured = if report.horizon.is_some() && m.integrator != Integrator::ImplicitEuler.name() {
+            ms(m.measured_dt_max)
+        } else {
+            String::new()
+        };
         println!("{:<18} {:>16} {:>16}", m.integrator, predicted, measured);
     }
     if let Some(horizon) = report.horizon {

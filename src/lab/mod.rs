@@ -1,8 +1,8 @@
 //! The physics lab: measurements made by running scenes, for the CLI, the charts and the tests.
 
 use crate::headless::HeadlessSim;
-use crate::physics::stability::{self, StabilityPrediction};
 use crate::physics::Integrator;
+use crate::physics::stability::{self, StabilityPrediction};
 use crate::scene::SceneDescription;
 
 /// Predicts each method's dt_max for `scene` at its initial state.
@@ -25,7 +25,13 @@ pub fn stays_bounded(scene: &SceneDescription, integrator: Integrator, dt: f64, 
 /// The measured critical dt of `integrator` on `scene`: the largest dt (to `precision`, relative)
 /// at which a run of `horizon` seconds stays bounded, found by bracketing from `guess` and then
 /// bisecting. `None` if no dt between guess/1e3 and guess*1e3 blows up (or none stays bounded).
-pub fn measure_critical_dt(scene: &SceneDescription, integrator: Integrator, guess: f64, horizon: f64, precision: f64) -> Option<f64> {
+pub fn measure_critical_dt(
+    scene: &SceneDescription,
+    integrator: Integrator,
+    guess: f64,
+    horizon: f64,
+    precision: f64,
+) -> Option<f64> {
     let bounded = |dt: f64| stays_bounded(scene, integrator, dt, horizon);
     let (mut low, mut high) = (guess, guess);
     if bounded(guess) {

@@ -65,8 +65,9 @@ impl Default for Ball {
 
 /// What a spring stands for in a net, as in the seed: structural springs join grid neighbours,
 /// shear springs the diagonals of a cell, bending springs every other particle along a line.
-#[derive(Reflect, Debug, Default, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(
+    Reflect, Debug, Default, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum SpringKind {
     #[default]
     Structural,

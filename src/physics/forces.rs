@@ -72,13 +72,21 @@ pub struct HookeJacobian {
 pub fn hooke_jacobian(d: DVec3, rest_length: f64, stiffness: f64, clamp_compression: bool) -> HookeJacobian {
     let length = d.length();
     if length <= f64::MIN_POSITIVE {
-        return HookeJacobian { direction: DVec3::ZERO, axial: 0.0, transverse: 0.0 };
+        return HookeJacobian {
+            direction: DVec3::ZERO,
+            axial: 0.0,
+            transverse: 0.0,
+        };
     }
     let mut geometric = 1.0 - rest_length / length;
     if clamp_compression {
         geometric = geometric.max(0.0);
     }
-    HookeJacobian { direction: d / length, axial: stiffness, transverse: stiffness * geometric }
+    HookeJacobian {
+        direction: d / length,
+        axial: stiffness,
+        transverse: stiffness * geometric,
+    }
 }
 
 impl HookeJacobian {
@@ -120,15 +128,27 @@ mod tests {
     #[test]
     fn stretched_spring_pulls_the_ends_together() {
         let f = spring_force(DVec3::new(2.0, 0.0, 0.0), DVec3::ZERO, 1.0, 100.0);
-        assert_eq!(f, DVec3::new(-100.0, 0.0, 0.0), "a spring stretched by 1 m with ks 100 pulls a by 100 N towards b");
+        assert_eq!(
+            f,
+            DVec3::new(-100.0, 0.0, 0.0),
+            "a spring stretched by 1 m with ks 100 pulls a by 100 N towards b"
+        );
         let f = spring_force(DVec3::new(0.5, 0.0, 0.0), DVec3::ZERO, 1.0, 100.0);
-        assert_eq!(f, DVec3::new(50.0, 0.0, 0.0), "a compressed spring pushes a away from b");
+        assert_eq!(
+            f,
+            DVec3::new(50.0, 0.0, 0.0),
+            "a compressed spring pushes a away from b"
+        );
     }
 
     #[test]
     fn damper_acts_only_along_the_spring() {
         let f = damper_force(DVec3::X, DVec3::ZERO, DVec3::new(2.0, 5.0, -3.0), DVec3::ZERO, 10.0);
-        assert_eq!(f, DVec3::new(-20.0, 0.0, 0.0), "only the separating speed (2 m/s along x) is damped");
+        assert_eq!(
+            f,
+            DVec3::new(-20.0, 0.0, 0.0),
+            "only the separating speed (2 m/s along x) is damped"
+        );
     }
 
     #[test]
@@ -136,7 +156,10 @@ mod tests {
         let (va, vb) = (DVec3::new(1.0, -2.0, 0.5), DVec3::new(0.2, 0.1, -0.7));
         let expected = spring_force(XA, XB, 0.8, 2500.0) + damper_force(XA, XB, va, vb, 50.0);
         let got = spring_damper_force(XA - XB, va - vb, 0.8, 2500.0, 50.0);
-        assert!((got - expected).length() < 1e-11 * expected.length(), "{got} != {expected}");
+        assert!(
+            (got - expected).length() < 1e-11 * expected.length(),
+            "{got} != {expected}"
+        );
     }
 
     #[test]
@@ -156,7 +179,10 @@ mod tests {
             e[axis] = h;
             let numeric = (spring_force(XA + e, XB, rest, ks) - spring_force(XA - e, XB, rest, ks)) / (2.0 * h);
             let analytic = jac.col(axis);
-            assert!((numeric - analytic).length() < 1e-5 * ks, "column {axis}: {numeric} vs {analytic}");
+            assert!(
+                (numeric - analytic).length() < 1e-5 * ks,
+                "column {axis}: {numeric} vs {analytic}"
+            );
         }
     }
 

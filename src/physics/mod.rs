@@ -47,7 +47,12 @@ pub struct PhysicsSettings {
 
 impl Default for PhysicsSettings {
     fn default() -> Self {
-        Self { dt: SEED_DT, integrator: Integrator::default(), gravity: SEED_GRAVITY, max_steps_per_tick: 200 }
+        Self {
+            dt: SEED_DT,
+            integrator: Integrator::default(),
+            gravity: SEED_GRAVITY,
+            max_steps_per_tick: 200,
+        }
     }
 }
 
@@ -165,7 +170,12 @@ impl Plugin for PhysicsPlugin {
 
         app.configure_sets(
             FixedUpdate,
-            (PhysicsSystems::SyncIn, PhysicsSystems::Step, PhysicsSystems::SyncOut, PhysicsSystems::WriteTransforms)
+            (
+                PhysicsSystems::SyncIn,
+                PhysicsSystems::Step,
+                PhysicsSystems::SyncOut,
+                PhysicsSystems::WriteTransforms,
+            )
                 .chain(),
         );
         app.add_systems(
@@ -187,7 +197,10 @@ impl Plugin for PhysicsPlugin {
         // would only add overhead.
         step.set_executor(SingleThreadedExecutor::default());
         step.configure_sets((StepSystems::Forces, StepSystems::Integrate, StepSystems::Collide).chain());
-        step.add_systems((compute_forces.in_set(StepSystems::Forces), integrate.in_set(StepSystems::Integrate)));
+        step.add_systems((
+            compute_forces.in_set(StepSystems::Forces),
+            integrate.in_set(StepSystems::Integrate),
+        ));
         app.add_schedule(step);
     }
 }
@@ -223,7 +236,10 @@ fn run_physics_steps(world: &mut World) {
             clock.time += settings.dt;
             if blown_up {
                 clock.blown_up_at_step = Some(clock.steps);
-                warn!("the simulation blew up at step {} (t = {:.4} s)", clock.steps, clock.time);
+                warn!(
+                    "the simulation blew up at step {} (t = {:.4} s)",
+                    clock.steps, clock.time
+                );
                 break;
             }
         }

@@ -58,7 +58,13 @@ impl MassSpringModel {
         }
         for spring in &self.springs {
             let (a, b) = (spring.a as usize, spring.b as usize);
-            let fa = spring_damper_force(x[a] - x[b], v[a] - v[b], spring.rest_length, spring.stiffness, spring.damping);
+            let fa = spring_damper_force(
+                x[a] - x[b],
+                v[a] - v[b],
+                spring.rest_length,
+                spring.stiffness,
+                spring.damping,
+            );
             f[a] += fa;
             f[b] -= fa;
         }
@@ -119,12 +125,22 @@ pub struct Solver {
 impl Solver {
     /// An empty system with the given gravity.
     pub fn new(gravity: DVec3) -> Self {
-        Self { model: MassSpringModel { gravity, ..Default::default() }, ..Default::default() }
+        Self {
+            model: MassSpringModel {
+                gravity,
+                ..Default::default()
+            },
+            ..Default::default()
+        }
     }
 
     /// Adds a particle and returns its index. Particles must all be added before any ball.
     pub fn add_particle(&mut self, position: DVec3, velocity: DVec3, mass: f64, pinned: bool) -> usize {
-        assert_eq!(self.model.ball_radius.len(), 0, "particles come before balls in the solver arrays");
+        assert_eq!(
+            self.model.ball_radius.len(),
+            0,
+            "particles come before balls in the solver arrays"
+        );
         self.model.particle_count += 1;
         self.push_body(position, if pinned { DVec3::ZERO } else { velocity }, mass, pinned)
     }
@@ -145,8 +161,17 @@ impl Solver {
     }
 
     pub fn add_spring(&mut self, a: usize, b: usize, rest_length: f64, stiffness: f64, damping: f64) {
-        assert!(a < self.body_count() && b < self.body_count() && a != b, "spring {a}-{b} needs two distinct bodies");
-        self.model.springs.push(SpringRow { a: a as u32, b: b as u32, rest_length, stiffness, damping });
+        assert!(
+            a < self.body_count() && b < self.body_count() && a != b,
+            "spring {a}-{b} needs two distinct bodies"
+        );
+        self.model.springs.push(SpringRow {
+            a: a as u32,
+            b: b as u32,
+            rest_length,
+            stiffness,
+            damping,
+        });
     }
 
     pub fn body_count(&self) -> usize {
@@ -155,7 +180,8 @@ impl Solver {
 
     /// Evaluates the forces at the current state into `force` (the first stage of every method).
     pub fn compute_forces(&mut self) {
-        self.model.accumulate_forces(&self.position, &self.velocity, &mut self.force);
+        self.model
+            .accumulate_forces(&self.position, &self.velocity, &mut self.force);
         self.force_evaluations += 1;
     }
 
@@ -182,7 +208,9 @@ impl Solver {
     /// [`BLOW_UP_SPEED`].
     pub fn is_blown_up(&self) -> bool {
         let limit_sq = BLOW_UP_SPEED * BLOW_UP_SPEED;
-        // `!(s <= limit)` is also true for NaN.
-        self.velocity.iter().any(|v| !(v.length_squared() <= limit_sq)) || self.position.iter().any(|x| !x.is_finite())
+        self.velocity
+            .iter()
+            .any(|v| !v.is_finite() || v.length_squared() > limit_sq)
+            || self.position.iter().any(|x| !x.is_finite())
     }
 }

@@ -42,7 +42,10 @@ pub struct StabilityPrediction {
 
 impl StabilityPrediction {
     pub fn dt_max(&self, integrator: Integrator) -> f64 {
-        self.dt_max.iter().find(|(i, _)| *i == integrator).map_or(f64::INFINITY, |(_, dt)| *dt)
+        self.dt_max
+            .iter()
+            .find(|(i, _)| *i == integrator)
+            .map_or(f64::INFINITY, |(_, dt)| *dt)
     }
 }
 
@@ -59,9 +62,18 @@ pub fn predict(model: &MassSpringModel, x: &[DVec3]) -> StabilityPrediction {
     let most_damped = mode_of(&damped_vector);
     let dt_max = Integrator::ALL
         .into_iter()
-        .map(|method| (method, largest_stable_dt(method, stiffest).min(largest_stable_dt(method, most_damped))))
+        .map(|method| {
+            (
+                method,
+                largest_stable_dt(method, stiffest).min(largest_stable_dt(method, most_damped)),
+            )
+        })
         .collect();
-    StabilityPrediction { stiffest, most_damped, dt_max }
+    StabilityPrediction {
+        stiffest,
+        most_damped,
+        dt_max,
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -89,9 +101,19 @@ impl<'a> ModalOperator<'a> {
             })
             .collect();
         let inverse_sqrt_mass = (0..model.body_count())
-            .map(|i| if model.is_pinned(i) { 0.0 } else { model.mass[i].sqrt().recip() })
+            .map(|i| {
+                if model.is_pinned(i) {
+                    0.0
+                } else {
+                    model.mass[i].sqrt().recip()
+                }
+            })
             .collect();
-        Self { model, springs, inverse_sqrt_mass }
+        Self {
+            model,
+            springs,
+            inverse_sqrt_mass,
+        }
     }
 
     fn apply(&self, matrix: Matrix, y: &[DVec3], out: &mut [DVec3]) {
@@ -136,14 +158,18 @@ impl<'a> ModalOperator<'a> {
         let mut y: Vec<DVec3> = (0..n)
             .map(|i| {
                 let v = DVec3::new(next(), next(), next());
-                if self.inverse_sqrt_mass[i] == 0.0 { DVec3::ZERO } else { v }
+                if self.inverse_sqrt_mass[i] == 0.0 {
+                    DVec3::ZERO
+                } else {
+                    v
+                }
             })
             .collect();
         let mut out = vec![DVec3::ZERO; n];
         for _ in 0..POWER_ITERATIONS {
             self.apply(matrix, &y, &mut out);
             let norm = out.iter().map(|v| v.length_squared()).sum::<f64>().sqrt();
-            if !(norm > 0.0) || !norm.is_finite() {
+            if !norm.is_finite() || norm <= 0.0 {
                 break; // no springs on free bodies, or a non-finite state
             }
             for (a, b) in y.iter_mut().zip(&out) {
@@ -179,7 +205,10 @@ pub fn scalar_step(method: Integrator, h: f64, mode: Mode, x: f64, v: f64) -> (f
             let (k3x, k3v) = (v3, a(x3, v3));
             let (x4, v4) = (x + h * k3x, v + h * k3v);
             let (k4x, k4v) = (v4, a(x4, v4));
-            (x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x), v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v))
+            (
+                x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x),
+                v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v),
+            )
         }
         Integrator::ImplicitEuler => {
             // (1 + h c + h^2 w^2) v1 = v - h w^2 x ; x1 = x + h v1
@@ -232,7 +261,10 @@ pub fn largest_stable_dt(method: Integrator, mode: Mode) -> f64 {
 mod tests {
     use super::*;
 
-    const UNDAMPED: Mode = Mode { omega_sq: 100.0, damping: 0.0 };
+    const UNDAMPED: Mode = Mode {
+        omega_sq: 100.0,
+        damping: 0.0,
+    };
 
     #[test]
     fn undamped_bounds_match_the_textbook() {
@@ -240,7 +272,10 @@ mod tests {
         let close = |a: f64, b: f64| (a - b).abs() < 1e-9 * b;
         assert!(close(largest_stable_dt(Integrator::SymplecticEuler, UNDAMPED), 0.2));
         assert!(close(largest_stable_dt(Integrator::Verlet, UNDAMPED), 0.2));
-        assert!(close(largest_stable_dt(Integrator::Rk4, UNDAMPED), 2.0 * 2f64.sqrt() / 10.0));
+        assert!(close(
+            largest_stable_dt(Integrator::Rk4, UNDAMPED),
+            2.0 * 2f64.sqrt() / 10.0
+        ));
         assert_eq!(largest_stable_dt(Integrator::ExplicitEuler, UNDAMPED), 0.0);
         assert_eq!(largest_stable_dt(Integrator::ImplicitEuler, UNDAMPED), f64::INFINITY);
     }
@@ -248,7 +283,10 @@ mod tests {
     #[test]
     fn overdamped_euler_bound_is_two_over_the_fast_rate() {
         // c = 2000, omega^2 = 1e5: real roots; the fast one sets h <= 2/|lambda|.
-        let mode = Mode { omega_sq: 1e5, damping: 2000.0 };
+        let mode = Mode {
+            omega_sq: 1e5,
+            damping: 2000.0,
+        };
         let fast = (2000.0 + (2000f64.powi(2) - 4e5).sqrt()) / 2.0;
         let h = largest_stable_dt(Integrator::ExplicitEuler, mode);
         assert!((h - 2.0 / fast).abs() < 1e-9 * h, "{h} vs {}", 2.0 / fast);
@@ -256,7 +294,10 @@ mod tests {
 
     #[test]
     fn underdamped_euler_bound_is_c_over_omega_squared() {
-        let mode = Mode { omega_sq: 100.0, damping: 1.0 };
+        let mode = Mode {
+            omega_sq: 100.0,
+            damping: 1.0,
+        };
         let h = largest_stable_dt(Integrator::ExplicitEuler, mode);
         assert!((h - 0.01).abs() < 1e-9, "{h}");
     }

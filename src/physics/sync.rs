@@ -4,9 +4,9 @@ use bevy::ecs::system::SystemParam;
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 
+use super::PhysicsSettings;
 use super::components::{AccumulatedForce, Ball, BodyOrder, Mass, Particle, Position, Spring, Velocity};
 use super::solver::Solver;
-use super::PhysicsSettings;
 
 /// Which entity each solver index stands for.
 #[derive(Resource, Debug, Default, Clone)]
@@ -38,10 +38,13 @@ fn assign_order(entity: Entity, mut next: ResMut<NextBodyOrder>, mut orders: Que
 
 type BodyRow<'a> = (Entity, &'a BodyOrder, &'a Position, &'a Velocity, &'a Mass);
 
+type ChangedBodyFilter = Or<(Changed<Particle>, Changed<Ball>, Changed<Mass>)>;
+type SimulatedBodyFilter = Or<(With<Particle>, With<Ball>)>;
+
 /// What tells the solver its layout is stale: a body or spring added, removed or edited.
 #[derive(SystemParam)]
 pub(super) struct LayoutChanges<'w, 's> {
-    changed_bodies: Query<'w, 's, (), Or<(Changed<Particle>, Changed<Ball>, Changed<Mass>)>>,
+    changed_bodies: Query<'w, 's, (), ChangedBodyFilter>,
     changed_springs: Query<'w, 's, (), Changed<Spring>>,
     removed_particles: RemovedComponents<'w, 's, Particle>,
     removed_balls: RemovedComponents<'w, 's, Ball>,
@@ -51,8 +54,9 @@ pub(super) struct LayoutChanges<'w, 's> {
 impl LayoutChanges<'_, '_> {
     fn any(&mut self) -> bool {
         // Drain every reader, so that a removal is not seen again next tick.
-        let removed =
-            self.removed_particles.read().count() + self.removed_balls.read().count() + self.removed_springs.read().count();
+        let removed = self.removed_particles.read().count()
+            + self.removed_balls.read().count()
+            + self.removed_springs.read().count();
         removed > 0 || !self.changed_bodies.is_empty() || !self.changed_springs.is_empty()
     }
 }
@@ -96,10 +100,15 @@ pub(super) fn rebuild_solver(
     let mut rows = Vec::new();
     for (entity, spring, name) in &springs {
         let ends = (index.get(&spring.a), index.get(&spring.b));
-        let parameters_ok = [spring.rest_length, spring.stiffness, spring.damping].iter().all(|p| p.is_finite() && *p >= 0.0);
+        let parameters_ok = [spring.rest_length, spring.stiffness, spring.damping]
+            .iter()
+            .all(|p| p.is_finite() && *p >= 0.0);
         match ends {
             (Some(&a), Some(&b)) if a != b && parameters_ok => rows.push((a, b, entity, *spring)),
-            _ => warn!("spring {} ({entity}) is left out: it needs two distinct bodies and finite, non-negative parameters", name.map_or("", |n| n.as_str())),
+            _ => warn!(
+                "spring {} ({entity}) is left out: it needs two distinct bodies and finite, non-negative parameters",
+                name.map_or("", |n| n.as_str())
+            ),
         }
     }
     // Sorted by end index: the same order whatever the query's, and kinder to the cache.
@@ -112,7 +121,10 @@ pub(super) fn rebuild_solver(
 
     rebuilt.scratch = std::mem::take(&mut solver.scratch);
     *solver = rebuilt;
-    *layout = SolverLayout { bodies, springs: spring_entities };
+    *layout = SolverLayout {
+        bodies,
+        springs: spring_entities,
+    };
 }
 
 /// A body with a non-finite or non-positive mass is held still rather than divided by.
@@ -126,12 +138,20 @@ fn usable_mass(entity: Entity, mass: f64, pinned: bool) -> (f64, bool) {
 }
 
 /// Copies positions and velocities into the solver (pinned bodies keep zero velocity).
-pub(super) fn copy_state_in(mut solver: ResMut<Solver>, layout: Res<SolverLayout>, bodies: Query<(&Position, &Velocity)>) {
+pub(super) fn copy_state_in(
+    mut solver: ResMut<Solver>,
+    layout: Res<SolverLayout>,
+    bodies: Query<(&Position, &Velocity)>,
+) {
     let solver = &mut *solver;
     for (i, entity) in layout.bodies.iter().enumerate() {
         if let Ok((position, velocity)) = bodies.get(*entity) {
             solver.position[i] = position.0;
-            solver.velocity[i] = if solver.model.is_pinned(i) { Default::default() } else { velocity.0 };
+            solver.velocity[i] = if solver.model.is_pinned(i) {
+                Default::default()
+            } else {
+                velocity.0
+            };
         }
     }
 }
@@ -152,7 +172,7 @@ pub(super) fn copy_state_out(
 }
 
 /// Copies each body's position into its `Transform`; a non-finite position is never written.
-pub(super) fn write_transforms(mut bodies: Query<(&Position, &mut Transform), Or<(With<Particle>, With<Ball>)>>) {
+pub(super) fn write_transforms(mut bodies: Query<(&Position, &mut Transform), SimulatedBodyFilter>) {
     for (position, mut transform) in &mut bodies {
         if position.is_finite() {
             transform.translation = position.as_vec3();

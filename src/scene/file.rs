@@ -18,10 +18,10 @@ use std::path::Path;
 use bevy::math::DVec3;
 use serde::Deserialize;
 
-use super::locate::{locate, FieldPath};
+use super::locate::{FieldPath, locate};
 use super::nets::{GoalNet, Sheet};
 use super::{BallDescription, ParticleDescription, SceneDescription, SpringDescription};
-use crate::physics::{Integrator, SpringKind, SEED_DT};
+use crate::physics::{Integrator, SEED_DT, SpringKind};
 
 type Vector = (f64, f64, f64);
 
@@ -125,9 +125,17 @@ impl SceneError {
         let message = format!(
             "no built-in scene and no file named `{name}` (built in: {}; in assets/scenes: {})",
             super::BUILT_IN.join(", "),
-            if files.is_empty() { "none".to_owned() } else { files.join(", ") }
+            if files.is_empty() {
+                "none".to_owned()
+            } else {
+                files.join(", ")
+            }
         );
-        Self { file: name.to_owned(), problems: Vec::new(), not_found: Some(message) }
+        Self {
+            file: name.to_owned(),
+            problems: Vec::new(),
+            not_found: Some(message),
+        }
     }
 }
 
@@ -140,7 +148,11 @@ impl fmt::Display for SceneError {
             if i > 0 {
                 writeln!(f)?;
             }
-            let field = if p.field.is_empty() { String::new() } else { format!(" {}:", p.field) };
+            let field = if p.field.is_empty() {
+                String::new()
+            } else {
+                format!(" {}:", p.field)
+            };
             write!(f, "{}:{}:{}:{} {}", self.file, p.line, p.column, field, p.message)?;
         }
         Ok(())
@@ -154,19 +166,37 @@ pub fn load_file(path: &Path) -> Result<SceneDescription, SceneError> {
     let file = path.display().to_string();
     let source = std::fs::read_to_string(path).map_err(|e| SceneError {
         file: file.clone(),
-        problems: vec![SceneProblem { line: 1, column: 1, field: String::new(), message: format!("cannot read the file: {e}") }],
+        problems: vec![SceneProblem {
+            line: 1,
+            column: 1,
+            field: String::new(),
+            message: format!("cannot read the file: {e}"),
+        }],
         not_found: None,
     })?;
-    let default_name = path.file_stem().map_or_else(|| file.clone(), |s| s.to_string_lossy().into_owned());
-    parse(&source, &default_name).map_err(|problems| SceneError { file, problems, not_found: None })
+    let default_name = path
+        .file_stem()
+        .map_or_else(|| file.clone(), |s| s.to_string_lossy().into_owned());
+    parse(&source, &default_name).map_err(|problems| SceneError {
+        file,
+        problems,
+        not_found: None,
+    })
 }
 
 /// Parses and validates a RON scene; `default_name` names it when the file does not.
 pub fn parse(source: &str, default_name: &str) -> Result<SceneDescription, Vec<SceneProblem>> {
     let scene_file = deserialize(source).map_err(|p| vec![p])?;
-    let mut checker = Checker { source, problems: Vec::new() };
+    let mut checker = Checker {
+        source,
+        problems: Vec::new(),
+    };
     let scene = checker.build(scene_file, default_name);
-    if checker.problems.is_empty() { Ok(scene) } else { Err(checker.problems) }
+    if checker.problems.is_empty() {
+        Ok(scene)
+    } else {
+        Err(checker.problems)
+    }
 }
 
 fn deserialize(source: &str) -> Result<SceneFile, SceneProblem> {
@@ -178,7 +208,8 @@ fn deserialize(source: &str) -> Result<SceneFile, SceneProblem> {
     };
     // `rest_length: 0.5` as well as `rest_length: Some(0.5)`.
     let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-    let mut deserializer = ron::Deserializer::from_str_with_options(source, &options).map_err(|e| spanned(e, String::new()))?;
+    let mut deserializer =
+        ron::Deserializer::from_str_with_options(source, &options).map_err(|e| spanned(e, String::new()))?;
     match serde_path_to_error::deserialize::<_, SceneFile>(&mut deserializer) {
         Ok(scene) => match deserializer.end() {
             Ok(()) => Ok(scene),
@@ -201,7 +232,12 @@ struct Checker<'a> {
 impl Checker<'_> {
     fn problem(&mut self, path: &FieldPath, message: impl Into<String>) {
         let (line, column) = locate(self.source, path);
-        self.problems.push(SceneProblem { line, column, field: path.to_string(), message: message.into() });
+        self.problems.push(SceneProblem {
+            line,
+            column,
+            field: path.to_string(),
+            message: message.into(),
+        });
     }
 
     fn finite(&mut self, path: &FieldPath, value: f64) -> bool {
@@ -234,7 +270,11 @@ impl Checker<'_> {
 
     fn build(&mut self, file: SceneFile, default_name: &str) -> SceneDescription {
         let root = FieldPath::default();
-        let mut scene = SceneDescription::empty(if file.name.is_empty() { default_name.to_owned() } else { file.name.clone() });
+        let mut scene = SceneDescription::empty(if file.name.is_empty() {
+            default_name.to_owned()
+        } else {
+            file.name.clone()
+        });
         scene.gravity = self.vector(&root.field("gravity"), file.gravity);
         scene.dt = file.dt;
         self.positive(&root.field("dt"), file.dt);
@@ -252,14 +292,28 @@ impl Checker<'_> {
                 NetFile::GoalNet(net) => {
                     self.vector(&path.field("origin"), net.origin);
                     self.vector(&path.field("size"), net.size);
-                    self.net_common(&path, [net.size.0, net.size.1, net.size.2], &[net.counts.0, net.counts.1, net.counts.2], net.mass, net.stiffness, net.damping);
+                    self.net_common(
+                        &path,
+                        [net.size.0, net.size.1, net.size.2],
+                        &[net.counts.0, net.counts.1, net.counts.2],
+                        net.mass,
+                        net.stiffness,
+                        net.damping,
+                    );
                     if self.problems.len() == before {
                         net.build(&mut scene);
                     }
                 }
                 NetFile::Sheet(net) => {
                     self.vector(&path.field("origin"), net.origin);
-                    self.net_common(&path, [net.size.0, net.size.1], &[net.counts.0, net.counts.1], net.mass, net.stiffness, net.damping);
+                    self.net_common(
+                        &path,
+                        [net.size.0, net.size.1],
+                        &[net.counts.0, net.counts.1],
+                        net.mass,
+                        net.stiffness,
+                        net.damping,
+                    );
                     if self.problems.len() == before {
                         net.build(&mut scene);
                     }
@@ -274,7 +328,11 @@ impl Checker<'_> {
             let velocity = self.vector(&path.field("velocity"), p.velocity);
             self.positive(&path.field("mass"), p.mass);
             scene.particles.push(ParticleDescription {
-                name: if p.name.is_empty() { format!("particle {i}") } else { p.name.clone() },
+                name: if p.name.is_empty() {
+                    format!("particle {i}")
+                } else {
+                    p.name.clone()
+                },
                 position,
                 velocity,
                 mass: p.mass,
@@ -289,12 +347,21 @@ impl Checker<'_> {
             for (end, index) in [("a", s.a), ("b", s.b)] {
                 if index >= count {
                     ends_ok = false;
-                    self.problem(&path.field(end), format!("particle index {index} is out of range: the scene has {count} particles (0 to {})", count.saturating_sub(1) as i64 - i64::from(count == 0)));
+                    self.problem(
+                        &path.field(end),
+                        format!(
+                            "particle index {index} is out of range: the scene has {count} particles (0 to {})",
+                            count.saturating_sub(1) as i64 - i64::from(count == 0)
+                        ),
+                    );
                 }
             }
             if ends_ok && s.a == s.b {
                 ends_ok = false;
-                self.problem(&path.field("b"), format!("a spring needs two different particles, both ends are {}", s.a));
+                self.problem(
+                    &path.field("b"),
+                    format!("a spring needs two different particles, both ends are {}", s.a),
+                );
             }
             self.non_negative(&path.field("stiffness"), s.stiffness);
             self.non_negative(&path.field("damping"), s.damping);
@@ -306,7 +373,7 @@ impl Checker<'_> {
                 }
                 None if ends_ok => {
                     let rest = scene.particles[a].position.distance(scene.particles[b].position);
-                    if !(rest > 0.0) {
+                    if rest.is_nan() || rest <= 0.0 {
                         self.problem(&path, format!("particles {} and {} are at the same place, so the rest length would be zero (give rest_length)", s.a, s.b));
                     }
                     rest
@@ -314,7 +381,14 @@ impl Checker<'_> {
                 None => 0.0,
             };
             if ends_ok {
-                scene.springs.push(SpringDescription { a, b, rest_length, stiffness: s.stiffness, damping: s.damping, kind: s.kind });
+                scene.springs.push(SpringDescription {
+                    a,
+                    b,
+                    rest_length,
+                    stiffness: s.stiffness,
+                    damping: s.damping,
+                    kind: s.kind,
+                });
             }
         }
 
@@ -325,7 +399,11 @@ impl Checker<'_> {
             self.positive(&path.field("radius"), ball.radius);
             self.positive(&path.field("mass"), ball.mass);
             scene.balls.push(BallDescription {
-                name: if ball.name.is_empty() { format!("ball {i}") } else { ball.name.clone() },
+                name: if ball.name.is_empty() {
+                    format!("ball {i}")
+                } else {
+                    ball.name.clone()
+                },
                 position,
                 velocity,
                 radius: ball.radius,
@@ -335,14 +413,28 @@ impl Checker<'_> {
         scene
     }
 
-    fn net_common(&mut self, path: &FieldPath, size: impl IntoIterator<Item = f64>, counts: &[u32], mass: f64, stiffness: f64, damping: f64) {
+    fn net_common(
+        &mut self,
+        path: &FieldPath,
+        size: impl IntoIterator<Item = f64>,
+        counts: &[u32],
+        mass: f64,
+        stiffness: f64,
+        damping: f64,
+    ) {
         for extent in size {
             if self.finite(&path.field("size"), extent) && extent <= 0.0 {
-                self.problem(&path.field("size"), format!("every extent must be greater than zero, got {extent}"));
+                self.problem(
+                    &path.field("size"),
+                    format!("every extent must be greater than zero, got {extent}"),
+                );
             }
         }
         if let Some(&count) = counts.iter().find(|&&c| !(3..=1000).contains(&c)) {
-            self.problem(&path.field("counts"), format!("every count must be between 3 and 1000, got {count}"));
+            self.problem(
+                &path.field("counts"),
+                format!("every count must be between 3 and 1000, got {count}"),
+            );
         }
         self.positive(&path.field("mass"), mass);
         self.non_negative(&path.field("stiffness"), stiffness);

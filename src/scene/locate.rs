@@ -49,7 +49,11 @@ impl fmt::Display for FieldPath {
 /// 1-based line and column of the value at `path` in `source`; where the path is not written
 /// out (a field left to its default), the position of its innermost written parent.
 pub fn locate(source: &str, path: &FieldPath) -> (usize, usize) {
-    let mut scanner = Scanner { chars: source.char_indices().peekable(), line: 1, column: 1 };
+    let mut scanner = Scanner {
+        chars: source.char_indices().peekable(),
+        line: 1,
+        column: 1,
+    };
     scanner.skip_trivia();
     let mut best = (scanner.line, scanner.column);
     scanner.find(&path.0, &mut best);
@@ -191,7 +195,11 @@ impl Scanner<'_> {
             // `name: value` inside parentheses is a struct field; anything else is an element.
             let mut field_name = None;
             if open == '(' {
-                let mut ahead = Scanner { chars: self.chars.clone(), line: self.line, column: self.column };
+                let mut ahead = Scanner {
+                    chars: self.chars.clone(),
+                    line: self.line,
+                    column: self.column,
+                };
                 let name = ahead.identifier();
                 ahead.skip_trivia();
                 if !name.is_empty() && ahead.peek() == Some(':') {
@@ -237,20 +245,32 @@ mod tests {
     fn finds_fields_and_elements() {
         use Segment::*;
         assert_eq!(locate(SOURCE, &path(vec![Field("dt")])), (3, 9));
-        assert_eq!(locate(SOURCE, &path(vec![Field("particles"), Index(1), Field("mass")])), (6, 47));
+        assert_eq!(
+            locate(SOURCE, &path(vec![Field("particles"), Index(1), Field("mass")])),
+            (6, 47)
+        );
         assert_eq!(locate(SOURCE, &path(vec![Field("particles"), Index(1)])), (6, 19));
-        assert_eq!(locate(SOURCE, &path(vec![Field("springs"), Index(0), Field("c")])), (8, 35));
+        assert_eq!(
+            locate(SOURCE, &path(vec![Field("springs"), Index(0), Field("c")])),
+            (8, 35)
+        );
     }
 
     #[test]
     fn a_missing_field_points_at_its_parent() {
         use Segment::*;
-        assert_eq!(locate(SOURCE, &path(vec![Field("particles"), Index(0), Field("velocity")])), (5, 9));
+        assert_eq!(
+            locate(SOURCE, &path(vec![Field("particles"), Index(0), Field("velocity")])),
+            (5, 9)
+        );
     }
 
     #[test]
     fn displays_like_a_rust_path() {
         use Segment::*;
-        assert_eq!(path(vec![Field("springs"), Index(2), Field("b")]).to_string(), "springs[2].b");
+        assert_eq!(
+            path(vec![Field("springs"), Index(2), Field("b")]).to_string(),
+            "springs[2].b"
+        );
     }
 }

@@ -16,7 +16,9 @@ use bevy::prelude::*;
 
 pub use file::{SceneError, SceneProblem};
 
-use crate::physics::{Ball, Integrator, Mass, Particle, PhysicsSettings, Position, Spring, SpringKind, Velocity, SEED_DT, SEED_GRAVITY};
+use crate::physics::{
+    Ball, Integrator, Mass, Particle, PhysicsSettings, Position, SEED_DT, SEED_GRAVITY, Spring, SpringKind, Velocity,
+};
 
 /// A validated scene, ready to spawn: every number finite, every mass and length positive, every
 /// spring between two distinct particles of the scene.
@@ -93,7 +95,10 @@ pub fn built_in(name: &str) -> Option<SceneDescription> {
 /// Where named scene files live: `assets/scenes/` under the working directory, else under the
 /// crate's own folder (so `cargo run` and `cargo test` find them from anywhere).
 pub fn scene_folders() -> Vec<PathBuf> {
-    vec![PathBuf::from("assets/scenes"), Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes")]
+    vec![
+        PathBuf::from("assets/scenes"),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes"),
+    ]
 }
 
 /// Loads a scene by built-in name, by file name in `assets/scenes/` (with or without `.ron`),
@@ -145,7 +150,13 @@ pub fn spawn(world: &mut World, scene: &SceneDescription) -> Entity {
         settings.integrator = scene.integrator;
         settings.gravity = scene.gravity;
     }
-    let root = world.spawn((Name::new(format!("scene {}", scene.name)), SceneRoot, Transform::IDENTITY)).id();
+    let root = world
+        .spawn((
+            Name::new(format!("scene {}", scene.name)),
+            SceneRoot,
+            Transform::IDENTITY,
+        ))
+        .id();
     let particles: Vec<Entity> = scene
         .particles
         .iter()
@@ -164,10 +175,22 @@ pub fn spawn(world: &mut World, scene: &SceneDescription) -> Entity {
         })
         .collect();
     for s in &scene.springs {
-        let name = format!("{} spring {} - {}", s.kind.label(), scene.particles[s.a].name, scene.particles[s.b].name);
+        let name = format!(
+            "{} spring {} - {}",
+            s.kind.label(),
+            scene.particles[s.a].name,
+            scene.particles[s.b].name
+        );
         world.spawn((
             Name::new(name),
-            Spring { a: particles[s.a], b: particles[s.b], rest_length: s.rest_length, stiffness: s.stiffness, damping: s.damping, kind: s.kind },
+            Spring {
+                a: particles[s.a],
+                b: particles[s.b],
+                rest_length: s.rest_length,
+                stiffness: s.stiffness,
+                damping: s.damping,
+                kind: s.kind,
+            },
             ChildOf(root),
         ));
     }
@@ -192,7 +215,12 @@ pub fn apply_setting(scene: &mut SceneDescription, assignment: &str) -> Result<(
         .split_once('=')
         .ok_or_else(|| format!("`{assignment}` is not KEY=VALUE (keys: ks, kd, mass, gravity)"))?;
     let number = |what: &str| -> Result<f64, String> {
-        value.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("{what}: `{value}` is not a finite number"))
+        value
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("{what}: `{value}` is not a finite number"))
     };
     match key.trim() {
         "ks" => {
@@ -217,15 +245,21 @@ pub fn apply_setting(scene: &mut SceneDescription, assignment: &str) -> Result<(
             scene.particles.iter_mut().for_each(|p| p.mass = mass);
         }
         "gravity" => {
-            let parts: Vec<f64> = value.split(',').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| {
-                format!("gravity: `{value}` is not X,Y,Z")
-            })?;
+            let parts: Vec<f64> = value
+                .split(',')
+                .map(|p| p.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| format!("gravity: `{value}` is not X,Y,Z"))?;
             match parts[..] {
                 [x, y, z] if [x, y, z].iter().all(|v| v.is_finite()) => scene.gravity = DVec3::new(x, y, z),
-                _ => return Err(format!("gravity: `{value}` is not three finite numbers X,Y,Z")),
+                _ => {
+                    return Err(format!("gravity: `{value}` is not three finite numbers X,Y,Z"));
+                }
             }
         }
-        other => return Err(format!("unknown setting `{other}` (keys: ks, kd, mass, gravity)")),
+        other => {
+            return Err(format!("unknown setting `{other}` (keys: ks, kd, mass, gravity)"));
+        }
     }
     Ok(())
 }

@@ -29,7 +29,14 @@ pub struct GoalNet {
 impl Default for GoalNet {
     /// The seed's net: 10 x 20 x 35 particles over 2 x 3 x 8 m, 0.2 kg, ks 2500, kd 50.
     fn default() -> Self {
-        Self { origin: (0.0, 0.0, 0.0), size: (2.0, 3.0, 8.0), counts: (10, 20, 35), mass: 0.2, stiffness: 2500.0, damping: 50.0 }
+        Self {
+            origin: (0.0, 0.0, 0.0),
+            size: (2.0, 3.0, 8.0),
+            counts: (10, 20, 35),
+            mass: 0.2,
+            stiffness: 2500.0,
+            damping: 50.0,
+        }
     }
 }
 
@@ -106,7 +113,14 @@ fn add_face_springs(
                 let (a, b) = (at(u, v), at(u2 as u32, v2 as u32));
                 if seen.insert((a.min(b), a.max(b))) {
                     let rest_length = scene.particles[a].position.distance(scene.particles[b].position);
-                    scene.springs.push(SpringDescription { a, b, rest_length, stiffness, damping, kind });
+                    scene.springs.push(SpringDescription {
+                        a,
+                        b,
+                        rest_length,
+                        stiffness,
+                        damping,
+                        kind,
+                    });
                 }
             }
         }
@@ -183,6 +197,8 @@ impl Sheet {
             }
         }
         let mut seen = HashSet::new();
-        add_face_springs(scene, &mut seen, (nx, nz), self.stiffness, self.damping, |i, k| first + (i * nz + k) as usize);
+        add_face_springs(scene, &mut seen, (nx, nz), self.stiffness, self.damping, |i, k| {
+            first + (i * nz + k) as usize
+        });
     }
 }

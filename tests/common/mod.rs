@@ -16,7 +16,13 @@ pub fn goal_net(integrator: Integrator, dt: f64) -> SceneDescription {
 
 /// One particle of `mass` hung on a spring from a pinned particle at the origin, along x,
 /// displaced `displacement` from rest, gravity off.
-pub fn spring_mass_damper(mass: f64, stiffness: f64, damping: f64, rest_length: f64, displacement: f64) -> SceneDescription {
+pub fn spring_mass_damper(
+    mass: f64,
+    stiffness: f64,
+    damping: f64,
+    rest_length: f64,
+    displacement: f64,
+) -> SceneDescription {
     let mut scene = SceneDescription::empty("spring-mass-damper");
     scene.gravity = DVec3::ZERO;
     let particle = |name: &str, x: f64, pinned: bool| ParticleDescription {
@@ -26,8 +32,18 @@ pub fn spring_mass_damper(mass: f64, stiffness: f64, damping: f64, rest_length: 
         mass,
         pinned,
     };
-    scene.particles = vec![particle("anchor", 0.0, true), particle("bob", rest_length + displacement, false)];
-    scene.springs = vec![SpringDescription { a: 1, b: 0, rest_length, stiffness, damping, kind: SpringKind::Structural }];
+    scene.particles = vec![
+        particle("anchor", 0.0, true),
+        particle("bob", rest_length + displacement, false),
+    ];
+    scene.springs = vec![SpringDescription {
+        a: 1,
+        b: 0,
+        rest_length,
+        stiffness,
+        damping,
+        kind: SpringKind::Structural,
+    }];
     scene
 }
 
@@ -35,7 +51,11 @@ pub fn spring_mass_damper(mass: f64, stiffness: f64, damping: f64, rest_length: 
 pub fn run(scene: &SceneDescription, steps: u64) -> HeadlessSim {
     let mut sim = HeadlessSim::new(scene);
     let ran = sim.run_steps(steps);
-    assert_eq!(ran, steps, "{} with {} at dt {} blew up at step {ran}", scene.name, scene.integrator, scene.dt);
+    assert_eq!(
+        ran, steps,
+        "{} with {} at dt {} blew up at step {ran}",
+        scene.name, scene.integrator, scene.dt
+    );
     sim
 }
 

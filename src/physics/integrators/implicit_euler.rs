@@ -58,7 +58,14 @@ pub struct ImplicitScratch {
 }
 
 pub fn step(solver: &mut Solver, dt: f64) {
-    let Solver { model, position, velocity, force, scratch, .. } = solver;
+    let Solver {
+        model,
+        position,
+        velocity,
+        force,
+        scratch,
+        ..
+    } = solver;
     let s = &mut scratch.implicit;
     let n = position.len();
     fit(&mut s.springs, model.springs.len());
@@ -111,7 +118,12 @@ pub fn step(solver: &mut Solver, dt: f64) {
 }
 
 /// `product = A p` with `A = M + sum of spring blocks`, pinned rows held at zero.
-fn apply_system(model: &crate::physics::solver::MassSpringModel, springs: &[LinearizedSpring], p: &[DVec3], product: &mut [DVec3]) {
+fn apply_system(
+    model: &crate::physics::solver::MassSpringModel,
+    springs: &[LinearizedSpring],
+    p: &[DVec3],
+    product: &mut [DVec3],
+) {
     for i in 0..p.len() {
         product[i] = p[i] * model.mass[i];
     }
@@ -149,7 +161,7 @@ fn conjugate_gradient(model: &crate::physics::solver::MassSpringModel, s: &mut I
         }
         apply_system(model, &s.springs, &s.direction, &mut s.product);
         let curvature = dot(&s.direction, &s.product);
-        if !(curvature > 0.0) {
+        if curvature.is_nan() || curvature <= 0.0 {
             return iteration; // converged to round-off, or a non-finite state
         }
         let alpha = rz / curvature;

@@ -51,8 +51,12 @@ impl Integrator {
     ];
 
     /// The methods whose largest stable dt is bounded (all but implicit Euler).
-    pub const EXPLICIT: [Integrator; 4] =
-        [Integrator::ExplicitEuler, Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Rk4];
+    pub const EXPLICIT: [Integrator; 4] = [
+        Integrator::ExplicitEuler,
+        Integrator::SymplecticEuler,
+        Integrator::Verlet,
+        Integrator::Rk4,
+    ];
 
     /// The name used on the command line and in scene files.
     pub fn name(self) -> &'static str {
@@ -99,7 +103,12 @@ pub struct UnknownIntegrator(pub String);
 impl fmt::Display for UnknownIntegrator {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let names: Vec<_> = Integrator::ALL.iter().map(|i| i.name()).collect();
-        write!(f, "unknown integrator `{}` (expected one of: {})", self.0, names.join(", "))
+        write!(
+            f,
+            "unknown integrator `{}` (expected one of: {})",
+            self.0,
+            names.join(", ")
+        )
     }
 }
 

@@ -5,7 +5,14 @@ use super::fit;
 use crate::physics::solver::Solver;
 
 pub fn step(solver: &mut Solver, dt: f64) {
-    let Solver { model, position, velocity, force, scratch, force_evaluations } = solver;
+    let Solver {
+        model,
+        position,
+        velocity,
+        force,
+        scratch,
+        force_evaluations,
+    } = solver;
     let n = position.len();
     for buffer in [
         &mut scratch.stage_position,
@@ -28,7 +35,11 @@ pub fn step(solver: &mut Solver, dt: f64) {
     }
     // k2 and k3, each weighted 2 in the sum; the next stage is start + c dt k.
     for next_stage_fraction in [0.5, 1.0] {
-        model.accumulate_forces(&scratch.stage_position, &scratch.stage_velocity, &mut scratch.stage_force);
+        model.accumulate_forces(
+            &scratch.stage_position,
+            &scratch.stage_velocity,
+            &mut scratch.stage_force,
+        );
         *force_evaluations += 1;
         for i in 0..n {
             let (kx, kv) = (scratch.stage_velocity[i], scratch.stage_force[i] * im[i]);
@@ -39,7 +50,11 @@ pub fn step(solver: &mut Solver, dt: f64) {
         }
     }
     // k4, then the weighted average (k1 + 2 k2 + 2 k3 + k4) / 6.
-    model.accumulate_forces(&scratch.stage_position, &scratch.stage_velocity, &mut scratch.stage_force);
+    model.accumulate_forces(
+        &scratch.stage_position,
+        &scratch.stage_velocity,
+        &mut scratch.stage_force,
+    );
     *force_evaluations += 1;
     let sixth = dt / 6.0;
     for i in 0..n {

@@ -4,7 +4,13 @@
 use crate::physics::solver::Solver;
 
 pub fn step(solver: &mut Solver, dt: f64) {
-    let Solver { model, position, velocity, force, .. } = solver;
+    let Solver {
+        model,
+        position,
+        velocity,
+        force,
+        ..
+    } = solver;
     for i in 0..position.len() {
         velocity[i] += force[i] * model.inverse_mass[i] * dt;
         position[i] += velocity[i] * dt;

@@ -11,7 +11,14 @@ use crate::physics::solver::Solver;
 
 pub fn step(solver: &mut Solver, dt: f64) {
     let half = 0.5 * dt;
-    let Solver { model, position, velocity, force, scratch, force_evaluations } = solver;
+    let Solver {
+        model,
+        position,
+        velocity,
+        force,
+        scratch,
+        force_evaluations,
+    } = solver;
     let n = position.len();
     fit(&mut scratch.stage_velocity, n);
     fit(&mut scratch.stage_force, n);
