@@ -163,3 +163,41 @@ fn the_cli_reports_a_bad_scene_with_exit_code_2_and_no_panic() {
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }
+
+#[test]
+fn bad_obstacles_and_materials_are_rejected_at_their_field() {
+    let with = |extra: &str| edited("dt: 0.001,", &format!("dt: 0.001,\n    {extra},"));
+    let cases = [
+        (
+            "planes: [(point: (0.0, 0.0, 0.0), normal: (0.0, 0.0, 0.0))]",
+            "planes[0].normal",
+            "zero vector",
+        ),
+        (
+            "planes: [(point: (0.0, 0.0, 0.0), normal: (0.0, 1.0, 0.0), ball: (restitution: 1.5, friction: 0.3))]",
+            "planes[0].ball.restitution",
+            "between 0 and 1",
+        ),
+        (
+            "boxes: [(center: (0.0, 0.0, 0.0), half_extents: (1.0, -0.5, 1.0))]",
+            "boxes[0].half_extents",
+            "greater than zero",
+        ),
+        (
+            "tori: [(center: (0.0, 3.0, 0.0), axis: (0.0, 1.0, 0.0), major_radius: 0.23, minor_radius: 0.0)]",
+            "tori[0].minor_radius",
+            "greater than zero",
+        ),
+        (
+            "contacts: (ball_net: (restitution: 0.2, friction: -1.0))",
+            "contacts.ball_net.friction",
+            "negative",
+        ),
+        ("nets: [HoopNet(rows: 0)]", "nets[0].rows", "between 1 and 200"),
+    ];
+    for (extra, field, words) in cases {
+        let (line, _, found, message) = first_problem(&with(extra));
+        assert_eq!((line, found.as_str()), (3, field), "{extra}: {message}");
+        assert!(message.contains(words), "{extra}: {message}");
+    }
+}

@@ -39,6 +39,12 @@ pub struct AccumulatedForce(pub DVec3);
 #[reflect(Component)]
 pub struct BodyOrder(pub u64);
 
+/// Linear drag on a body, N s/m: a force `-drag v`. A net's cords are light and wide, so the air
+/// (and the friction in the knots) is what brings a swinging net to rest.
+#[derive(Component, Reflect, Debug, Default, Clone, Copy, PartialEq, Deref, DerefMut)]
+#[reflect(Component)]
+pub struct LinearDrag(pub f64);
+
 /// A mass point of a net (a knot). Pinned particles never move.
 #[derive(Component, Reflect, Debug, Default, Clone, Copy, PartialEq)]
 #[reflect(Component)]
@@ -51,7 +57,15 @@ pub struct Particle {
 /// the net; the contacts between balls and everything else are resolved after each step.
 #[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
 #[reflect(Component)]
-#[require(Position, Velocity, Mass, AccumulatedForce, BodyOrder, Transform)]
+#[require(
+    Position,
+    Velocity,
+    Mass,
+    AccumulatedForce,
+    BodyOrder,
+    Transform,
+    crate::physics::contacts::Touches
+)]
 pub struct Ball {
     /// Radius in metres.
     pub radius: f64,
@@ -87,7 +101,8 @@ impl SpringKind {
     }
 }
 
-/// A Hooke spring with a damper along it, between two particle (or ball) entities.
+/// A Hooke spring with a damper along it, between two particle (or ball) entities. Structural
+/// springs are the net's real cords: balls collide with them.
 #[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
 #[reflect(Component)]
 pub struct Spring {
@@ -100,4 +115,6 @@ pub struct Spring {
     /// Damping kd in N s/m, acting on the relative velocity along the spring.
     pub damping: f64,
     pub kind: SpringKind,
+    /// A cord: pulls when stretched, goes slack (no force) when shorter than its rest length.
+    pub tension_only: bool,
 }

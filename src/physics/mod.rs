@@ -10,8 +10,10 @@
 //! | `sync` | ECS to solver and back, once per fixed tick |
 //! | `integrators/` | explicit and symplectic Euler, Verlet, RK4, implicit Euler |
 //! | `stability` | the predicted largest stable dt of each explicit method |
+//! | `contacts/` | floor, rim, backboard, ball-ball and ball-net contacts |
 
 pub mod components;
+pub mod contacts;
 pub mod forces;
 pub mod integrators;
 pub mod solver;
@@ -22,7 +24,9 @@ use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
-pub use components::{AccumulatedForce, Ball, BodyOrder, Mass, Particle, Position, Spring, SpringKind, Velocity};
+pub use components::{
+    AccumulatedForce, Ball, BodyOrder, LinearDrag, Mass, Particle, Position, Spring, SpringKind, Velocity,
+};
 pub use integrators::Integrator;
 pub use solver::{Energy, Solver};
 
@@ -156,10 +160,15 @@ impl Plugin for PhysicsPlugin {
             .register_type::<AccumulatedForce>()
             .register_type::<BodyOrder>()
             .register_type::<Particle>()
+            .register_type::<LinearDrag>()
             .register_type::<Ball>()
             .register_type::<Spring>()
             .register_type::<PhysicsSettings>()
             .register_type::<PhysicsClock>()
+            .register_type::<contacts::StaticObstacle>()
+            .register_type::<contacts::Touches>()
+            .register_type::<contacts::ContactSettings>()
+            .init_resource::<contacts::ContactSettings>()
             .init_resource::<PhysicsSettings>()
             .init_resource::<PhysicsClock>()
             .init_resource::<Solver>()
@@ -200,6 +209,7 @@ impl Plugin for PhysicsPlugin {
         step.add_systems((
             compute_forces.in_set(StepSystems::Forces),
             integrate.in_set(StepSystems::Integrate),
+            resolve_contacts.in_set(StepSystems::Collide),
         ));
         app.add_schedule(step);
     }
@@ -213,12 +223,20 @@ fn integrate(mut solver: ResMut<Solver>, settings: Res<PhysicsSettings>) {
     integrators::integrate(settings.integrator, &mut solver, settings.dt);
 }
 
+fn resolve_contacts(mut solver: ResMut<Solver>, settings: Res<PhysicsSettings>) {
+    solver.resolve_contacts(settings.dt);
+}
+
 /// Runs this tick's physics steps, stopping at the first blown-up state.
 fn run_physics_steps(world: &mut World) {
     let tick_seconds = world.resource::<Time<Fixed>>().delta_secs_f64();
     let settings = world.resource::<PhysicsSettings>().clone();
-    let gravity = settings.gravity;
-    world.resource_mut::<Solver>().model.gravity = gravity;
+    let contacts = *world.resource::<contacts::ContactSettings>();
+    {
+        let mut solver = world.resource_mut::<Solver>();
+        solver.model.gravity = settings.gravity;
+        solver.model.contacts = contacts;
+    }
     let steps = {
         let mut clock = world.resource_mut::<PhysicsClock>();
         clock.ticks += 1;

@@ -23,6 +23,40 @@ pub struct SpringRow {
     pub rest_length: f64,
     pub stiffness: f64,
     pub damping: f64,
+    /// A cord: it pulls when stretched and goes slack (no force at all) when shorter than its rest length.
+    pub tension_only: bool,
+}
+
+impl SpringRow {
+    /// A tension-only cord shorter than its rest length pushes nothing: it is slack.
+    #[inline(always)]
+    pub fn is_slack(&self, d: DVec3) -> bool {
+        self.tension_only && d.length_squared() < self.rest_length * self.rest_length
+    }
+}
+
+/// The parameters of a spring being added to a solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringParameters {
+    pub rest_length: f64,
+    pub stiffness: f64,
+    pub damping: f64,
+    pub tension_only: bool,
+    /// Balls collide with it.
+    pub cord: bool,
+}
+
+impl SpringParameters {
+    /// A plain two-way spring that balls do not collide with.
+    pub fn new(rest_length: f64, stiffness: f64, damping: f64) -> Self {
+        Self {
+            rest_length,
+            stiffness,
+            damping,
+            tension_only: false,
+            cord: false,
+        }
+    }
 }
 
 /// Everything about the system that a step does not change: masses, springs, gravity.
@@ -31,12 +65,22 @@ pub struct MassSpringModel {
     pub mass: Vec<f64>,
     /// 1 / mass for free bodies, 0 for pinned ones: a pinned body never accelerates.
     pub inverse_mass: Vec<f64>,
+    /// Linear drag of each body, N s/m: a force `-drag v` (air on a net's cords, and the
+    /// friction in its knots). Zero for most bodies.
+    pub drag: Vec<f64>,
     pub springs: Vec<SpringRow>,
     pub gravity: DVec3,
     /// Bodies `[0, particle_count)` are net particles, the rest are balls.
     pub particle_count: usize,
     /// Radius of each ball, indexed from `particle_count`.
     pub ball_radius: Vec<f64>,
+    /// The springs balls collide with (indices into `springs`): the structural ones, the net's
+    /// real cords. Shear and bending springs are modelling devices, not string.
+    pub cords: Vec<u32>,
+    /// The static shapes (floor, rim, backboard, pole).
+    pub obstacles: Vec<crate::physics::contacts::StaticObstacle>,
+    /// Copied from the `ContactSettings` resource every tick.
+    pub contacts: crate::physics::contacts::ContactSettings,
 }
 
 impl MassSpringModel {
@@ -48,23 +92,21 @@ impl MassSpringModel {
         self.inverse_mass[body] == 0.0
     }
 
-    /// Total force on every body at state `(x, v)`: gravity, then every spring and its damper,
+    /// Total force on every body at state `(x, v)`: gravity and drag, then every spring and its damper,
     /// equal and opposite on the two ends. Pinned bodies get their force too (it is shown), but
     /// their zero inverse mass keeps them still.
     #[inline]
     pub fn accumulate_forces(&self, x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
-        for ((force, &mass), _) in f.iter_mut().zip(&self.mass).zip(x) {
-            *force = gravity_force(mass, self.gravity);
+        for i in 0..f.len() {
+            f[i] = gravity_force(self.mass[i], self.gravity) - v[i] * self.drag[i];
         }
         for spring in &self.springs {
             let (a, b) = (spring.a as usize, spring.b as usize);
-            let fa = spring_damper_force(
-                x[a] - x[b],
-                v[a] - v[b],
-                spring.rest_length,
-                spring.stiffness,
-                spring.damping,
-            );
+            let d = x[a] - x[b];
+            if spring.is_slack(d) {
+                continue;
+            }
+            let fa = spring_damper_force(d, v[a] - v[b], spring.rest_length, spring.stiffness, spring.damping);
             f[a] += fa;
             f[b] -= fa;
         }
@@ -81,7 +123,9 @@ impl MassSpringModel {
         }
         for spring in &self.springs {
             let (a, b) = (spring.a as usize, spring.b as usize);
-            energy.spring += spring_potential_energy(x[a], x[b], spring.rest_length, spring.stiffness);
+            if !spring.is_slack(x[a] - x[b]) {
+                energy.spring += spring_potential_energy(x[a], x[b], spring.rest_length, spring.stiffness);
+            }
         }
         energy.total = energy.kinetic + energy.gravity + energy.spring;
         energy
@@ -106,6 +150,8 @@ pub struct Scratch {
     pub sum_position: Vec<DVec3>,
     pub sum_velocity: Vec<DVec3>,
     pub implicit: super::integrators::implicit_euler::ImplicitScratch,
+    pub ball_grid: super::contacts::broadphase::BallGrid,
+    pub ball_pairs: Vec<(u32, u32)>,
 }
 
 /// The whole simulated system as plain arrays: the model, the state, and the force at the start
@@ -119,6 +165,8 @@ pub struct Solver {
     pub force: Vec<DVec3>,
     /// How many times the whole system's forces were evaluated, for the cost charts.
     pub force_evaluations: u64,
+    /// What each ball touched since the ECS last collected it (bits of `contacts::Touches`).
+    pub ball_touches: Vec<u8>,
     pub scratch: Scratch,
 }
 
@@ -157,20 +205,26 @@ impl Solver {
         self.force.push(DVec3::ZERO);
         self.model.mass.push(mass);
         self.model.inverse_mass.push(if pinned { 0.0 } else { 1.0 / mass });
+        self.model.drag.push(0.0);
         self.position.len() - 1
     }
 
-    pub fn add_spring(&mut self, a: usize, b: usize, rest_length: f64, stiffness: f64, damping: f64) {
+    /// Adds a spring between bodies `a` and `b`.
+    pub fn add_spring(&mut self, a: usize, b: usize, spring: SpringParameters) {
         assert!(
             a < self.body_count() && b < self.body_count() && a != b,
             "spring {a}-{b} needs two distinct bodies"
         );
+        if spring.cord {
+            self.model.cords.push(self.model.springs.len() as u32);
+        }
         self.model.springs.push(SpringRow {
             a: a as u32,
             b: b as u32,
-            rest_length,
-            stiffness,
-            damping,
+            rest_length: spring.rest_length,
+            stiffness: spring.stiffness,
+            damping: spring.damping,
+            tension_only: spring.tension_only,
         });
     }
 
@@ -185,11 +239,17 @@ impl Solver {
         self.force_evaluations += 1;
     }
 
-    /// One whole physics step on the arrays alone: forces, then the integrator. This is exactly
-    /// what one run of the ECS step schedule does, minus the scheduling.
+    /// One whole physics step on the arrays alone: forces, the integrator, then the contacts.
+    /// This is exactly what one run of the ECS step schedule does, minus the scheduling.
     pub fn step(&mut self, integrator: super::Integrator, dt: f64) {
         self.compute_forces();
         super::integrators::integrate(integrator, self, dt);
+        self.resolve_contacts(dt);
+    }
+
+    /// Resolves the contacts of the current state (`StepSystems::Collide`).
+    pub fn resolve_contacts(&mut self, dt: f64) {
+        super::contacts::resolve_all(self, dt);
     }
 
     pub fn energy(&self) -> Energy {

@@ -96,7 +96,11 @@ impl<'a> ModalOperator<'a> {
             .springs
             .iter()
             .map(|s| {
-                let j = hooke_jacobian(x[s.a as usize] - x[s.b as usize], s.rest_length, s.stiffness, false);
+                let d = x[s.a as usize] - x[s.b as usize];
+                if s.is_slack(d) {
+                    return (DVec3::ZERO, 0.0, 0.0, 0.0); // a slack cord adds no stiffness
+                }
+                let j = hooke_jacobian(d, s.rest_length, s.stiffness, false);
                 (j.direction, j.axial, j.transverse, s.damping)
             })
             .collect();
@@ -129,6 +133,12 @@ impl<'a> ModalOperator<'a> {
             };
             out[a] += w;
             out[b] -= w;
+        }
+        if let Matrix::Damping = matrix {
+            // Each body's own drag is on the diagonal of D.
+            for ((v, zi), drag) in out.iter_mut().zip(&z).zip(&self.model.drag) {
+                *v += *zi * *drag;
+            }
         }
         for (v, s) in out.iter_mut().zip(&self.inverse_sqrt_mass) {
             *v *= *s;

@@ -5,8 +5,10 @@ use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 
 use super::PhysicsSettings;
-use super::components::{AccumulatedForce, Ball, BodyOrder, Mass, Particle, Position, Spring, Velocity};
-use super::solver::Solver;
+use super::components::SpringKind;
+use super::components::{AccumulatedForce, Ball, BodyOrder, LinearDrag, Mass, Particle, Position, Spring, Velocity};
+use super::contacts::{StaticObstacle, Touches};
+use super::solver::{Solver, SpringParameters};
 
 /// Which entity each solver index stands for.
 #[derive(Resource, Debug, Default, Clone)]
@@ -38,7 +40,7 @@ fn assign_order(entity: Entity, mut next: ResMut<NextBodyOrder>, mut orders: Que
 
 type BodyRow<'a> = (Entity, &'a BodyOrder, &'a Position, &'a Velocity, &'a Mass);
 
-type ChangedBodyFilter = Or<(Changed<Particle>, Changed<Ball>, Changed<Mass>)>;
+type ChangedBodyFilter = Or<(Changed<Particle>, Changed<Ball>, Changed<Mass>, Changed<LinearDrag>)>;
 type SimulatedBodyFilter = Or<(With<Particle>, With<Ball>)>;
 
 /// What tells the solver its layout is stale: a body or spring added, removed or edited.
@@ -49,6 +51,8 @@ pub(super) struct LayoutChanges<'w, 's> {
     removed_particles: RemovedComponents<'w, 's, Particle>,
     removed_balls: RemovedComponents<'w, 's, Ball>,
     removed_springs: RemovedComponents<'w, 's, Spring>,
+    changed_obstacles: Query<'w, 's, (), Changed<StaticObstacle>>,
+    removed_obstacles: RemovedComponents<'w, 's, StaticObstacle>,
 }
 
 impl LayoutChanges<'_, '_> {
@@ -56,20 +60,26 @@ impl LayoutChanges<'_, '_> {
         // Drain every reader, so that a removal is not seen again next tick.
         let removed = self.removed_particles.read().count()
             + self.removed_balls.read().count()
-            + self.removed_springs.read().count();
-        removed > 0 || !self.changed_bodies.is_empty() || !self.changed_springs.is_empty()
+            + self.removed_springs.read().count()
+            + self.removed_obstacles.read().count();
+        removed > 0
+            || !self.changed_bodies.is_empty()
+            || !self.changed_springs.is_empty()
+            || !self.changed_obstacles.is_empty()
     }
 }
 
 /// Lays the solver arrays out anew from the components, when anything in the layout changed.
+#[allow(clippy::too_many_arguments)] // a Bevy system: each parameter is one query or resource
 pub(super) fn rebuild_solver(
     mut changes: LayoutChanges,
     mut solver: ResMut<Solver>,
     mut layout: ResMut<SolverLayout>,
     settings: Res<PhysicsSettings>,
-    particles: Query<(BodyRow, &Particle)>,
+    particles: Query<(BodyRow, &Particle, Option<&LinearDrag>)>,
     balls: Query<(BodyRow, &Ball), Without<Particle>>,
     springs: Query<(Entity, &Spring, Option<&Name>)>,
+    obstacles: Query<(Entity, &StaticObstacle)>,
 ) {
     if !changes.any() {
         return;
@@ -79,10 +89,15 @@ pub(super) fn rebuild_solver(
     let mut bodies = Vec::new();
 
     let mut sorted_particles: Vec<_> = particles.iter().collect();
-    sorted_particles.sort_by_key(|((_, order, ..), _)| **order);
-    for ((entity, _, position, velocity, mass), particle) in sorted_particles {
+    sorted_particles.sort_by_key(|((_, order, ..), _, _)| **order);
+    for ((entity, _, position, velocity, mass), particle, drag) in sorted_particles {
         let (mass, pinned) = usable_mass(entity, mass.0, particle.pinned);
-        rebuilt.add_particle(position.0, velocity.0, mass, pinned);
+        let index = rebuilt.add_particle(position.0, velocity.0, mass, pinned);
+        // A negative or non-finite drag would pump energy in: it is ignored.
+        rebuilt.model.drag[index] = drag.map_or(0.0, |d| d.0).max(0.0);
+        if !rebuilt.model.drag[index].is_finite() {
+            rebuilt.model.drag[index] = 0.0;
+        }
         bodies.push(entity);
     }
     let mut sorted_balls: Vec<_> = balls.iter().collect();
@@ -115,9 +130,24 @@ pub(super) fn rebuild_solver(
     rows.sort_by_key(|(a, b, entity, _)| (*a, *b, *entity));
     let mut spring_entities = Vec::with_capacity(rows.len());
     for (a, b, entity, spring) in rows {
-        rebuilt.add_spring(a, b, spring.rest_length, spring.stiffness, spring.damping);
+        rebuilt.add_spring(
+            a,
+            b,
+            SpringParameters {
+                rest_length: spring.rest_length,
+                stiffness: spring.stiffness,
+                damping: spring.damping,
+                tension_only: spring.tension_only,
+                cord: spring.kind == SpringKind::Structural,
+            },
+        );
         spring_entities.push(entity);
     }
+
+    let mut sorted_obstacles: Vec<_> = obstacles.iter().collect();
+    sorted_obstacles.sort_by_key(|(entity, _)| *entity);
+    rebuilt.model.obstacles = sorted_obstacles.into_iter().map(|(_, obstacle)| *obstacle).collect();
+    rebuilt.model.contacts = solver.model.contacts;
 
     rebuilt.scratch = std::mem::take(&mut solver.scratch);
     *solver = rebuilt;
@@ -158,17 +188,32 @@ pub(super) fn copy_state_in(
 
 /// Writes the state and the last start-of-step force back to the components.
 pub(super) fn copy_state_out(
-    solver: Res<Solver>,
+    mut solver: ResMut<Solver>,
     layout: Res<SolverLayout>,
-    mut bodies: Query<(&mut Position, &mut Velocity, &mut AccumulatedForce)>,
+    mut bodies: Query<(
+        &mut Position,
+        &mut Velocity,
+        &mut AccumulatedForce,
+        Option<&mut Touches>,
+    )>,
 ) {
+    let solver = &mut *solver;
+    let particle_count = solver.model.particle_count;
     for (i, entity) in layout.bodies.iter().enumerate() {
-        if let Ok((mut position, mut velocity, mut force)) = bodies.get_mut(*entity) {
+        if let Ok((mut position, mut velocity, mut force, touches)) = bodies.get_mut(*entity) {
             position.0 = solver.position[i];
             velocity.0 = solver.velocity[i];
             force.0 = solver.force[i];
+            // What a ball touched is kept until the game clears it.
+            if let (Some(mut touches), Some(new)) = (
+                touches,
+                i.checked_sub(particle_count).and_then(|b| solver.ball_touches.get(b)),
+            ) {
+                touches.0 |= *new;
+            }
         }
     }
+    solver.ball_touches.iter_mut().for_each(|t| *t = 0);
 }
 
 /// Copies each body's position into its `Transform`; a non-finite position is never written.

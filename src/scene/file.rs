@@ -18,9 +18,11 @@ use std::path::Path;
 use bevy::math::DVec3;
 use serde::Deserialize;
 
+use super::ObstacleDescription;
 use super::locate::{FieldPath, locate};
-use super::nets::{GoalNet, Sheet};
+use super::nets::{GoalNet, HoopNet, Sheet};
 use super::{BallDescription, ParticleDescription, SceneDescription, SpringDescription};
+use crate::physics::contacts::{Material, Shape, StaticObstacle, SurfacePart, materials};
 use crate::physics::{Integrator, SEED_DT, SpringKind};
 
 type Vector = (f64, f64, f64);
@@ -44,6 +46,80 @@ struct SceneFile {
     springs: Vec<SpringFile>,
     #[serde(default)]
     balls: Vec<BallFile>,
+    #[serde(default)]
+    planes: Vec<PlaneFile>,
+    #[serde(default)]
+    boxes: Vec<BoxFile>,
+    #[serde(default)]
+    tori: Vec<TorusFile>,
+    #[serde(default)]
+    contacts: Option<ContactsFile>,
+}
+
+/// A half-space: solid below the plane through `point` with outward `normal` (need not be unit).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlaneFile {
+    #[serde(default)]
+    name: String,
+    point: Vector,
+    normal: Vector,
+    #[serde(default)]
+    part: SurfacePart,
+    /// Default by part: the real-data ball material of a floor, rim or backboard.
+    #[serde(default)]
+    ball: Option<Material>,
+    /// Default: the seed's 0.5 and 0.3.
+    #[serde(default)]
+    net: Option<Material>,
+}
+
+/// An axis-aligned solid box.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BoxFile {
+    #[serde(default)]
+    name: String,
+    center: Vector,
+    half_extents: Vector,
+    #[serde(default)]
+    part: SurfacePart,
+    #[serde(default)]
+    ball: Option<Material>,
+    #[serde(default)]
+    net: Option<Material>,
+}
+
+/// A solid torus: the circle of `major_radius` about `axis` through `center`, swept by `minor_radius`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TorusFile {
+    #[serde(default)]
+    name: String,
+    center: Vector,
+    axis: Vector,
+    major_radius: f64,
+    minor_radius: f64,
+    #[serde(default)]
+    part: SurfacePart,
+    #[serde(default)]
+    ball: Option<Material>,
+    #[serde(default)]
+    net: Option<Material>,
+}
+
+/// The contact parameters not tied to a shape; each defaults as in `ContactSettings::default`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ContactsFile {
+    #[serde(default)]
+    ball_ball: Option<Material>,
+    #[serde(default)]
+    ball_net: Option<Material>,
+    #[serde(default)]
+    cord_radius: Option<f64>,
+    #[serde(default)]
+    resting_speed: Option<f64>,
 }
 
 fn seed_gravity() -> Vector {
@@ -58,6 +134,7 @@ fn seed_dt() -> f64 {
 enum NetFile {
     GoalNet(GoalNet),
     Sheet(Sheet),
+    HoopNet(HoopNet),
 }
 
 #[derive(Debug, Deserialize)]
@@ -69,6 +146,9 @@ struct ParticleFile {
     mass: f64,
     #[serde(default)]
     pinned: bool,
+    /// Linear drag, N s/m.
+    #[serde(default)]
+    drag: f64,
     #[serde(default)]
     name: String,
 }
@@ -86,6 +166,9 @@ struct SpringFile {
     rest_length: Option<f64>,
     #[serde(default)]
     kind: SpringKind,
+    /// A cord that only pulls.
+    #[serde(default)]
+    tension_only: bool,
 }
 
 #[derive(Debug, Deserialize)]
@@ -206,8 +289,10 @@ fn deserialize(source: &str) -> Result<SceneFile, SceneProblem> {
         field,
         message: e.code.to_string(),
     };
-    // `rest_length: 0.5` as well as `rest_length: Some(0.5)`.
-    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+    // `rest_length: 0.5` as well as `Some(0.5)`, and `GoalNet(counts: ...)` for `GoalNet((counts: ...))`.
+    let options = ron::Options::default().with_default_extension(
+        ron::extensions::Extensions::IMPLICIT_SOME | ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES,
+    );
     let mut deserializer =
         ron::Deserializer::from_str_with_options(source, &options).map_err(|e| spanned(e, String::new()))?;
     match serde_path_to_error::deserialize::<_, SceneFile>(&mut deserializer) {
@@ -304,6 +389,35 @@ impl Checker<'_> {
                         net.build(&mut scene);
                     }
                 }
+                NetFile::HoopNet(net) => {
+                    self.vector(&path.field("rim_center"), net.rim_center);
+                    for (field, value) in [
+                        ("rim_radius", net.rim_radius),
+                        ("length", net.length),
+                        ("bottom_radius", net.bottom_radius),
+                        ("mass", net.mass),
+                    ] {
+                        self.positive(&path.field(field), value);
+                    }
+                    self.non_negative(&path.field("axial_stiffness"), net.axial_stiffness);
+                    self.non_negative(&path.field("axial_damping"), net.axial_damping);
+                    self.non_negative(&path.field("drag"), net.drag);
+                    if !(3..=200).contains(&net.loops) {
+                        self.problem(
+                            &path.field("loops"),
+                            format!("must be between 3 and 200, got {}", net.loops),
+                        );
+                    }
+                    if !(1..=200).contains(&net.rows) {
+                        self.problem(
+                            &path.field("rows"),
+                            format!("must be between 1 and 200, got {}", net.rows),
+                        );
+                    }
+                    if self.problems.len() == before {
+                        net.build(&mut scene);
+                    }
+                }
                 NetFile::Sheet(net) => {
                     self.vector(&path.field("origin"), net.origin);
                     self.net_common(
@@ -327,6 +441,7 @@ impl Checker<'_> {
             let position = self.vector(&path.field("position"), p.position);
             let velocity = self.vector(&path.field("velocity"), p.velocity);
             self.positive(&path.field("mass"), p.mass);
+            self.non_negative(&path.field("drag"), p.drag);
             scene.particles.push(ParticleDescription {
                 name: if p.name.is_empty() {
                     format!("particle {i}")
@@ -337,6 +452,7 @@ impl Checker<'_> {
                 velocity,
                 mass: p.mass,
                 pinned: p.pinned,
+                drag: p.drag,
             });
         }
 
@@ -388,6 +504,7 @@ impl Checker<'_> {
                     stiffness: s.stiffness,
                     damping: s.damping,
                     kind: s.kind,
+                    tension_only: s.tension_only,
                 });
             }
         }
@@ -410,7 +527,120 @@ impl Checker<'_> {
                 mass: ball.mass,
             });
         }
+        for (i, plane) in file.planes.iter().enumerate() {
+            let path = root.field("planes").index(i);
+            let point = self.vector(&path.field("point"), plane.point);
+            let normal = self.direction(&path.field("normal"), plane.normal);
+            let shape = Shape::Plane { point, normal };
+            let name = if plane.name.is_empty() {
+                format!("plane {i}")
+            } else {
+                plane.name.clone()
+            };
+            self.obstacle(&mut scene, &path, name, shape, plane.part, plane.ball, plane.net);
+        }
+        for (i, solid) in file.boxes.iter().enumerate() {
+            let path = root.field("boxes").index(i);
+            let center = self.vector(&path.field("center"), solid.center);
+            let half_extents = self.vector(&path.field("half_extents"), solid.half_extents);
+            if half_extents.min_element() <= 0.0 {
+                self.problem(
+                    &path.field("half_extents"),
+                    format!("every half extent must be greater than zero, got {half_extents}"),
+                );
+            }
+            let shape = Shape::Box { center, half_extents };
+            let name = if solid.name.is_empty() {
+                format!("box {i}")
+            } else {
+                solid.name.clone()
+            };
+            self.obstacle(&mut scene, &path, name, shape, solid.part, solid.ball, solid.net);
+        }
+        for (i, torus) in file.tori.iter().enumerate() {
+            let path = root.field("tori").index(i);
+            let center = self.vector(&path.field("center"), torus.center);
+            let axis = self.direction(&path.field("axis"), torus.axis);
+            self.positive(&path.field("major_radius"), torus.major_radius);
+            self.positive(&path.field("minor_radius"), torus.minor_radius);
+            let shape = Shape::Torus {
+                center,
+                axis,
+                major_radius: torus.major_radius,
+                minor_radius: torus.minor_radius,
+            };
+            let name = if torus.name.is_empty() {
+                format!("torus {i}")
+            } else {
+                torus.name.clone()
+            };
+            self.obstacle(&mut scene, &path, name, shape, torus.part, torus.ball, torus.net);
+        }
+        if let Some(contacts) = &file.contacts {
+            let path = root.field("contacts");
+            if let Some(m) = contacts.ball_ball {
+                scene.contacts.ball_ball = self.material(&path.field("ball_ball"), m);
+            }
+            if let Some(m) = contacts.ball_net {
+                scene.contacts.ball_net = self.material(&path.field("ball_net"), m);
+            }
+            if let Some(radius) = contacts.cord_radius {
+                self.non_negative(&path.field("cord_radius"), radius);
+                scene.contacts.cord_radius = radius;
+            }
+            if let Some(speed) = contacts.resting_speed {
+                self.non_negative(&path.field("resting_speed"), speed);
+                scene.contacts.resting_speed = speed;
+            }
+        }
         scene
+    }
+
+    /// A direction: finite and not zero; returned as a unit vector.
+    fn direction(&mut self, path: &FieldPath, value: Vector) -> DVec3 {
+        let v = self.vector(path, value);
+        if v.is_finite() && v.length() <= 1e-12 {
+            self.problem(path, "must not be the zero vector");
+            return DVec3::Y;
+        }
+        v.normalize_or(DVec3::Y)
+    }
+
+    /// A material: restitution in [0, 1], friction at least 0.
+    fn material(&mut self, path: &FieldPath, material: Material) -> Material {
+        let restitution = path.field("restitution");
+        if self.finite(&restitution, material.restitution) && !(0.0..=1.0).contains(&material.restitution) {
+            self.problem(
+                &restitution,
+                format!("must be between 0 and 1, got {}", material.restitution),
+            );
+        }
+        self.non_negative(&path.field("friction"), material.friction);
+        material
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn obstacle(
+        &mut self,
+        scene: &mut SceneDescription,
+        path: &FieldPath,
+        name: String,
+        shape: Shape,
+        part: SurfacePart,
+        ball: Option<Material>,
+        net: Option<Material>,
+    ) {
+        let default_ball = match part {
+            SurfacePart::Floor | SurfacePart::Other => materials::BALL_FLOOR,
+            SurfacePart::Rim => materials::BALL_RIM,
+            SurfacePart::Backboard | SurfacePart::Pole => materials::BALL_BACKBOARD,
+        };
+        let ball = self.material(&path.field("ball"), ball.unwrap_or(default_ball));
+        let net = self.material(&path.field("net"), net.unwrap_or(materials::SEED));
+        scene.obstacles.push(ObstacleDescription {
+            name,
+            obstacle: StaticObstacle { shape, part, ball, net },
+        });
     }
 
     fn net_common(

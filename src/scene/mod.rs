@@ -3,8 +3,10 @@
 //!
 //! - `file`: the RON format and its validation, with located errors.
 //! - `locate`: finds a field's line and column in a RON source.
-//! - `nets`: generated nets (the seed's goal net, a sheet).
+//! - `nets`: generated nets (the seed's goal net, a sheet, a basketball net).
+//! - `builtin`: the built-in scenes with contacts: the regulation hoop, the goal net with balls.
 
+pub mod builtin;
 pub mod file;
 pub mod locate;
 pub mod nets;
@@ -16,8 +18,10 @@ use bevy::prelude::*;
 
 pub use file::{SceneError, SceneProblem};
 
+use crate::physics::contacts::{ContactSettings, StaticObstacle};
 use crate::physics::{
-    Ball, Integrator, Mass, Particle, PhysicsSettings, Position, SEED_DT, SEED_GRAVITY, Spring, SpringKind, Velocity,
+    Ball, Integrator, LinearDrag, Mass, Particle, PhysicsSettings, Position, SEED_DT, SEED_GRAVITY, Spring, SpringKind,
+    Velocity,
 };
 
 /// A validated scene, ready to spawn: every number finite, every mass and length positive, every
@@ -31,6 +35,16 @@ pub struct SceneDescription {
     pub particles: Vec<ParticleDescription>,
     pub springs: Vec<SpringDescription>,
     pub balls: Vec<BallDescription>,
+    /// Floor, rim, backboard, pole: static shapes with their materials.
+    pub obstacles: Vec<ObstacleDescription>,
+    /// Ball-ball and ball-net materials, the cord radius, the resting speed.
+    pub contacts: ContactSettings,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleDescription {
+    pub name: String,
+    pub obstacle: StaticObstacle,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -40,6 +54,8 @@ pub struct ParticleDescription {
     pub velocity: DVec3,
     pub mass: f64,
     pub pinned: bool,
+    /// Linear drag, N s/m (see `LinearDrag`); 0 for none.
+    pub drag: f64,
 }
 
 /// A spring between particles `a` and `b` (indices into the scene's particles).
@@ -51,6 +67,8 @@ pub struct SpringDescription {
     pub stiffness: f64,
     pub damping: f64,
     pub kind: SpringKind,
+    /// A cord that only pulls (see `Spring::tension_only`).
+    pub tension_only: bool,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -73,12 +91,14 @@ impl SceneDescription {
             particles: Vec::new(),
             springs: Vec::new(),
             balls: Vec::new(),
+            obstacles: Vec::new(),
+            contacts: ContactSettings::default(),
         }
     }
 }
 
 /// The scenes built into the binary, by name.
-pub const BUILT_IN: [&str; 1] = ["goal-net"];
+pub const BUILT_IN: [&str; 3] = ["goal-net", "goal-net-balls", "hoop"];
 
 /// The built-in scene `name`, if there is one.
 pub fn built_in(name: &str) -> Option<SceneDescription> {
@@ -88,6 +108,8 @@ pub fn built_in(name: &str) -> Option<SceneDescription> {
             nets::GoalNet::default().build(&mut scene);
             Some(scene)
         }
+        "goal-net-balls" => Some(builtin::goal_net_balls()),
+        "hoop" => Some(builtin::hoop()),
         _ => None,
     }
 }
@@ -150,6 +172,7 @@ pub fn spawn(world: &mut World, scene: &SceneDescription) -> Entity {
         settings.integrator = scene.integrator;
         settings.gravity = scene.gravity;
     }
+    world.insert_resource(scene.contacts);
     let root = world
         .spawn((
             Name::new(format!("scene {}", scene.name)),
@@ -168,6 +191,7 @@ pub fn spawn(world: &mut World, scene: &SceneDescription) -> Entity {
                     Position(p.position),
                     Velocity(if p.pinned { DVec3::ZERO } else { p.velocity }),
                     Mass(p.mass),
+                    LinearDrag(p.drag),
                     Transform::from_translation(p.position.as_vec3()),
                     ChildOf(root),
                 ))
@@ -175,12 +199,12 @@ pub fn spawn(world: &mut World, scene: &SceneDescription) -> Entity {
         })
         .collect();
     for s in &scene.springs {
-        let name = format!(
-            "{} spring {} - {}",
-            s.kind.label(),
-            scene.particles[s.a].name,
-            scene.particles[s.b].name
-        );
+        let end = |i: usize| scene.particles[i].name.trim_start_matches("knot ");
+        let name = if s.tension_only {
+            format!("cord {} - {}", end(s.a), end(s.b))
+        } else {
+            format!("{} spring {} - {}", s.kind.label(), end(s.a), end(s.b))
+        };
         world.spawn((
             Name::new(name),
             Spring {
@@ -190,9 +214,13 @@ pub fn spawn(world: &mut World, scene: &SceneDescription) -> Entity {
                 stiffness: s.stiffness,
                 damping: s.damping,
                 kind: s.kind,
+                tension_only: s.tension_only,
             },
             ChildOf(root),
         ));
+    }
+    for o in &scene.obstacles {
+        world.spawn((Name::new(o.name.clone()), o.obstacle, ChildOf(root)));
     }
     for b in &scene.balls {
         world.spawn((

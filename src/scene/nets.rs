@@ -120,6 +120,7 @@ fn add_face_springs(
                         stiffness,
                         damping,
                         kind,
+                        tension_only: false,
                     });
                 }
             }
@@ -155,6 +156,7 @@ impl GoalNet {
                         velocity: DVec3::ZERO,
                         mass: self.mass,
                         pinned: j == 0 || roof_edge || post,
+                        drag: 0.0,
                     });
                 }
             }
@@ -193,6 +195,7 @@ impl Sheet {
                     velocity: DVec3::ZERO,
                     mass: self.mass,
                     pinned,
+                    drag: 0.0,
                 });
             }
         }
@@ -200,5 +203,107 @@ impl Sheet {
         add_face_springs(scene, &mut seen, (nx, nz), self.stiffness, self.damping, |i, k| {
             first + (i * nz + k) as usize
         });
+    }
+}
+
+/// A basketball net knotted the way a real one is: a diamond mesh of cords hanging from the rim's
+/// loops, tapering towards the bottom.
+///
+/// Row 0 is the `loops` knots tied to the rim (pinned, on the rod's centre line); each further
+/// row has as many knots, turned by half a mesh, and every knot is tied by two cords to the two
+/// nearest knots of the row below: the diamonds. Only cords (structural springs) are modelled:
+/// a knotted nylon net has no shear or bending stiffness worth a spring, and gravity and the ball
+/// keep it taut. The cords are tension-only: a real cord goes slack instead of pushing, which
+/// lets the net bunch up and swing the way string does. Stiffness and damping are given per
+/// unit length (EA and its damping, N and N s) and divided by each cord's length, so a finer
+/// mesh of the same net behaves the same.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HoopNet {
+    /// Centre of the rim's rod circle, m.
+    pub rim_center: (f64, f64, f64),
+    /// Radius of the rod's centre line, m (regulation: 0.4572/2 + 0.008).
+    pub rim_radius: f64,
+    /// Knots tied to the rim, and so knots in every row (regulation: 12 loops).
+    pub loops: u32,
+    /// Rows of knots below the loops.
+    pub rows: u32,
+    /// How far the net hangs below the rim, m.
+    pub length: f64,
+    /// Radius of the bottom row, m (about half the rim's).
+    pub bottom_radius: f64,
+    /// Mass of the whole net, kg.
+    pub mass: f64,
+    /// Axial stiffness EA of a cord, N: a cord of length L gets ks = EA / L.
+    pub axial_stiffness: f64,
+    /// Axial damping of a cord, N s: a cord of length L gets kd = this / L.
+    pub axial_damping: f64,
+    pub tension_only: bool,
+    /// Linear drag of the whole net, N s/m, shared by its knots like its mass: the air on the
+    /// cords and the friction in the knots, which bring a swinging net to rest in a second or two.
+    /// (Without it only the cords' axial dampers act, and a swinging net never settles.)
+    pub drag: f64,
+}
+
+impl Default for HoopNet {
+    fn default() -> Self {
+        Self {
+            rim_center: (0.0, 3.04, 0.3806),
+            rim_radius: 0.2366,
+            loops: 12,
+            rows: 8,
+            length: 0.40,
+            bottom_radius: 0.115,
+            mass: 0.15,
+            axial_stiffness: 50.0,
+            axial_damping: 0.025,
+            tension_only: true,
+            drag: 0.3,
+        }
+    }
+}
+
+impl HoopNet {
+    /// Appends the net's knots and cords to `scene`.
+    pub fn build(&self, scene: &mut SceneDescription) {
+        let (loops, rows) = (self.loops as usize, self.rows as usize);
+        let center = vec3(self.rim_center);
+        let first = scene.particles.len();
+        let knot_mass = self.mass / ((rows + 1) * loops) as f64;
+        let knot_drag = self.drag / ((rows + 1) * loops) as f64;
+        for row in 0..=rows {
+            let along = row as f64 / rows as f64;
+            let radius = self.rim_radius + (self.bottom_radius - self.rim_radius) * along;
+            for column in 0..loops {
+                let angle = std::f64::consts::TAU * (column as f64 + 0.5 * row as f64) / loops as f64;
+                scene.particles.push(ParticleDescription {
+                    name: format!("knot r{row} c{column}"),
+                    position: center + DVec3::new(radius * angle.cos(), -self.length * along, radius * angle.sin()),
+                    velocity: DVec3::ZERO,
+                    mass: knot_mass,
+                    pinned: row == 0,
+                    drag: knot_drag,
+                });
+            }
+        }
+        let at = |row: usize, column: usize| first + row * loops + column % loops;
+        for row in 0..rows {
+            for column in 0..loops {
+                // Knot (row, c) sits half a mesh before (row + 1, c) and half after (row + 1, c - 1).
+                for below in [at(row + 1, column), at(row + 1, column + loops - 1)] {
+                    let a = at(row, column);
+                    let rest_length = scene.particles[a].position.distance(scene.particles[below].position);
+                    scene.springs.push(SpringDescription {
+                        a,
+                        b: below,
+                        rest_length,
+                        stiffness: self.axial_stiffness / rest_length,
+                        damping: self.axial_damping / rest_length,
+                        kind: SpringKind::Structural,
+                        tension_only: self.tension_only,
+                    });
+                }
+            }
+        }
     }
 }

@@ -31,6 +31,7 @@ pub fn spring_mass_damper(
         velocity: DVec3::ZERO,
         mass,
         pinned,
+        drag: 0.0,
     };
     scene.particles = vec![
         particle("anchor", 0.0, true),
@@ -43,6 +44,7 @@ pub fn spring_mass_damper(
         stiffness,
         damping,
         kind: SpringKind::Structural,
+        tension_only: false,
     }];
     scene
 }

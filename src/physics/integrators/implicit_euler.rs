@@ -10,7 +10,7 @@
 //!
 //! Per spring, `-df/dx` is `ks u u^T + ks max(0, 1 - r/l) (I - u u^T)` (the compressed geometric
 //! term clamped, as Baraff & Witkin do, so the matrix stays symmetric positive definite) and
-//! `-df/dv` is `kd u u^T`. The damper's dependence on position through `u` is left out, as is
+//! `-df/dv` is `kd u u^T`, plus each body's linear drag on the diagonal. The damper's dependence on position through `u` is left out, as is
 //! usual: any bounded Jacobian keeps the method first order and it stays stable at any dt. The
 //! matrix is never assembled: CG applies it spring by spring. Pinned bodies are filtered out of
 //! the solve (their rows are held at zero), and a Jacobi preconditioner takes the diagonal.
@@ -84,11 +84,16 @@ pub fn step(solver: &mut Solver, dt: f64) {
     // Linearize every spring; build the right-hand side dt (f0 + dt df/dx v0) and the diagonal.
     for i in 0..n {
         s.rhs[i] = force[i] * dt;
-        s.inverse_diagonal[i] = DVec3::splat(model.mass[i]);
+        s.inverse_diagonal[i] = DVec3::splat(model.mass[i] + dt * model.drag[i]);
     }
     for (row, linear) in model.springs.iter().zip(s.springs.iter_mut()) {
         let (a, b) = (row.a as usize, row.b as usize);
-        let jacobian = hooke_jacobian(position[a] - position[b], row.rest_length, row.stiffness, true);
+        let d = position[a] - position[b];
+        if row.is_slack(d) {
+            *linear = LinearizedSpring::default(); // a slack cord couples nothing
+            continue;
+        }
+        let jacobian = hooke_jacobian(d, row.rest_length, row.stiffness, true);
         let stiffness_times_v = jacobian.stiffness_times(velocity[a] - velocity[b]);
         s.rhs[a] -= stiffness_times_v * (dt * dt);
         s.rhs[b] += stiffness_times_v * (dt * dt);
@@ -109,7 +114,7 @@ pub fn step(solver: &mut Solver, dt: f64) {
         s.inverse_diagonal[i] = s.inverse_diagonal[i].recip();
     }
 
-    s.last_iterations = conjugate_gradient(model, s);
+    s.last_iterations = conjugate_gradient(dt, model, s);
 
     for i in 0..n {
         velocity[i] += s.delta_velocity[i];
@@ -119,13 +124,14 @@ pub fn step(solver: &mut Solver, dt: f64) {
 
 /// `product = A p` with `A = M + sum of spring blocks`, pinned rows held at zero.
 fn apply_system(
+    dt: f64,
     model: &crate::physics::solver::MassSpringModel,
     springs: &[LinearizedSpring],
     p: &[DVec3],
     product: &mut [DVec3],
 ) {
     for i in 0..p.len() {
-        product[i] = p[i] * model.mass[i];
+        product[i] = p[i] * (model.mass[i] + dt * model.drag[i]);
     }
     for (row, linear) in model.springs.iter().zip(springs) {
         let (a, b) = (row.a as usize, row.b as usize);
@@ -145,7 +151,7 @@ fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
 }
 
 /// Jacobi-preconditioned CG from a zero start; returns the iterations taken.
-fn conjugate_gradient(model: &crate::physics::solver::MassSpringModel, s: &mut ImplicitScratch) -> usize {
+fn conjugate_gradient(dt: f64, model: &crate::physics::solver::MassSpringModel, s: &mut ImplicitScratch) -> usize {
     let n = s.rhs.len();
     for i in 0..n {
         s.delta_velocity[i] = DVec3::ZERO;
@@ -159,7 +165,7 @@ fn conjugate_gradient(model: &crate::physics::solver::MassSpringModel, s: &mut I
         if dot(&s.residual, &s.residual) <= target {
             return iteration;
         }
-        apply_system(model, &s.springs, &s.direction, &mut s.product);
+        apply_system(dt, model, &s.springs, &s.direction, &mut s.product);
         let curvature = dot(&s.direction, &s.product);
         if curvature.is_nan() || curvature <= 0.0 {
             return iteration; // converged to round-off, or a non-finite state

@@ -12,6 +12,7 @@ pub fn step(solver: &mut Solver, dt: f64) {
         force,
         scratch,
         force_evaluations,
+        ..
     } = solver;
     let n = position.len();
     for buffer in [

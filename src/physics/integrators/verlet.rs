@@ -18,6 +18,7 @@ pub fn step(solver: &mut Solver, dt: f64) {
         force,
         scratch,
         force_evaluations,
+        ..
     } = solver;
     let n = position.len();
     fit(&mut scratch.stage_velocity, n);

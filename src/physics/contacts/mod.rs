@@ -1,0 +1,278 @@
+//! Contacts with restitution and friction, resolved after each integration step whichever
+//! integrator ran: knots against the static shapes (the net on the floor), balls against the
+//! static shapes (floor, rim, backboard, pole), balls against each other, and balls against the
+//! net's cords, two-way.
+//!
+//! - `shapes`: sphere against plane, box, torus and cord segment (pure functions).
+//! - `response`: the impulse and push-apart of one contact (a pure function).
+//! - `broadphase`: a uniform grid so that ball-ball pairs do not grow quadratically.
+//!
+//! A contact only acts on bodies that touch, so between contacts every integrator keeps its
+//! accuracy (RK4 stays fourth order through the smooth phases).
+
+pub mod broadphase;
+pub mod response;
+pub mod shapes;
+
+use bevy::math::DVec3;
+use bevy::prelude::*;
+
+pub use response::Material;
+pub use shapes::{Penetration, Shape};
+
+use super::solver::Solver;
+
+/// Real-data defaults for the contact pairs.
+pub mod materials {
+    use super::Material;
+    /// A basketball on hardwood: dropped from 1.8 m it comes back to about 1.24 m (e^2 = 0.69).
+    pub const BALL_FLOOR: Material = Material::new(0.83, 0.5);
+    /// A basketball on a steel rim.
+    pub const BALL_RIM: Material = Material::new(0.6, 0.3);
+    /// A basketball on a glass backboard.
+    pub const BALL_BACKBOARD: Material = Material::new(0.7, 0.3);
+    /// Two basketballs.
+    pub const BALL_BALL: Material = Material::new(0.8, 0.2);
+    /// A basketball on nylon cords: the cords' own springs give the give; the contact is soft.
+    pub const BALL_NET: Material = Material::new(0.2, 0.4);
+    /// The seed's coefficients for its goal net (net-floor, ball-net, ball-floor, ball-ball).
+    pub const SEED: Material = Material::new(0.5, 0.3);
+}
+
+/// Which part of the court a static shape is, so that the game can tell a swish from a rim hit.
+#[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+pub enum SurfacePart {
+    #[default]
+    Other,
+    Floor,
+    Rim,
+    Backboard,
+    Pole,
+}
+
+impl SurfacePart {
+    pub fn touch_flag(self) -> u8 {
+        match self {
+            SurfacePart::Other => Touches::OTHER,
+            SurfacePart::Floor => Touches::FLOOR,
+            SurfacePart::Rim => Touches::RIM,
+            SurfacePart::Backboard => Touches::BACKBOARD,
+            SurfacePart::Pole => Touches::POLE,
+        }
+    }
+}
+
+/// A static shape with the materials it presents to balls and to net knots.
+#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
+#[reflect(Component)]
+pub struct StaticObstacle {
+    pub shape: Shape,
+    pub part: SurfacePart,
+    pub ball: Material,
+    pub net: Material,
+}
+
+/// What a ball has touched since its flags were last cleared (bits of the `Touches` consts).
+/// The solver ORs new contacts in after every tick; the game reads and clears them.
+#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq, Eq, Default, Deref, DerefMut)]
+#[reflect(Component)]
+pub struct Touches(pub u8);
+
+impl Touches {
+    pub const FLOOR: u8 = 1;
+    pub const RIM: u8 = 2;
+    pub const BACKBOARD: u8 = 4;
+    pub const NET: u8 = 8;
+    pub const BALL: u8 = 16;
+    pub const POLE: u8 = 32;
+    pub const OTHER: u8 = 64;
+
+    pub fn has(self, flag: u8) -> bool {
+        self.0 & flag != 0
+    }
+}
+
+/// Contact parameters that are not tied to one static shape.
+#[derive(Resource, Reflect, Debug, Clone, Copy, PartialEq)]
+#[reflect(Resource)]
+pub struct ContactSettings {
+    pub ball_ball: Material,
+    /// A ball against the net's cords.
+    pub ball_net: Material,
+    /// Radius of a cord, m: a ball touches a cord when its centre is within `radius + cord_radius`.
+    pub cord_radius: f64,
+    /// Contacts approaching slower than this (m/s), plus what the body's forces could add in two
+    /// steps, stop instead of bouncing: a bounce of 5 cm/s would rise 0.13 mm, and resting
+    /// contacts must not jitter.
+    pub resting_speed: f64,
+}
+
+impl Default for ContactSettings {
+    fn default() -> Self {
+        Self {
+            ball_ball: materials::BALL_BALL,
+            ball_net: materials::BALL_NET,
+            cord_radius: 0.003,
+            resting_speed: 0.05,
+        }
+    }
+}
+
+/// Resolves every contact of the current state in place: knots and balls against the static
+/// shapes, ball against ball, ball against cord. Records what each ball touched.
+pub fn resolve_all(solver: &mut Solver, dt: f64) {
+    if solver.model.obstacles.is_empty() && solver.model.ball_radius.is_empty() {
+        return;
+    }
+    let Solver {
+        model,
+        position,
+        velocity,
+        force,
+        ball_touches,
+        scratch,
+        ..
+    } = solver;
+    let settings = model.contacts;
+    // A contact approaching no faster than its forces alone could have pushed it during this
+    // step (from rest on the surface) is resting, not an impact: it must not bounce, or a knot
+    // pressed to the floor by its springs would chatter there for ever.
+    let gravity_rest = settings.resting_speed + 2.0 * model.gravity.length() * dt;
+    let particle_count = model.particle_count;
+    ball_touches.resize(model.ball_radius.len(), 0);
+
+    // Knots (as points of the cord's thickness) and balls against the static shapes.
+    for i in 0..position.len() {
+        let w = model.inverse_mass[i];
+        if w == 0.0 {
+            continue;
+        }
+        let is_ball = i >= particle_count;
+        let radius = if is_ball {
+            model.ball_radius[i - particle_count]
+        } else {
+            settings.cord_radius
+        };
+        for obstacle in &model.obstacles {
+            if let Some(p) = obstacle.shape.penetration(position[i], radius) {
+                let material = if is_ball { obstacle.ball } else { obstacle.net };
+                // A ball moves under gravity alone between contacts, so its bounce can be put at
+                // the moment of impact inside the step: undo the gravity of the time spent inside
+                // the surface, bounce, and redo it. A knot's springs forbid that: it is projected.
+                let normal_speed = velocity[i].dot(p.normal);
+                let resting_speed = settings.resting_speed + 2.0 * (force[i] * w).dot(p.normal).abs() * dt;
+                let impact = is_ball && -normal_speed > resting_speed;
+                let inside = if impact { (p.depth / -normal_speed).min(dt) } else { 0.0 };
+                let at_impact = velocity[i] - model.gravity * inside;
+                let r = response::resolve(at_impact, p.normal, p.depth, w, 0.0, material, resting_speed);
+                let change = r.impulse * w;
+                velocity[i] += change;
+                // After the bounce the ball has moved on for `inside` seconds: the change times
+                // that time (which mirrors the penetration), and never less than out of the surface.
+                let push = if impact {
+                    (change * inside).dot(p.normal).max(p.depth)
+                } else {
+                    r.separation
+                };
+                position[i] += p.normal * push + (change - p.normal * change.dot(p.normal)) * inside;
+                if is_ball {
+                    ball_touches[i - particle_count] |= obstacle.part.touch_flag();
+                }
+            }
+        }
+    }
+
+    // Ball against ball, over the pairs the grid finds.
+    let balls = particle_count..position.len();
+    scratch.ball_pairs.clear();
+    broadphase::ball_pairs(
+        &position[balls.clone()],
+        &model.ball_radius,
+        &mut scratch.ball_grid,
+        &mut scratch.ball_pairs,
+    );
+    for &(a, b) in &scratch.ball_pairs {
+        let (ia, ib) = (particle_count + a as usize, particle_count + b as usize);
+        let reach = model.ball_radius[a as usize] + model.ball_radius[b as usize];
+        let offset = position[ia] - position[ib];
+        let distance = offset.length();
+        if distance >= reach || distance <= 1e-12 {
+            continue;
+        }
+        let normal = offset / distance;
+        let (wa, wb) = (model.inverse_mass[ia], model.inverse_mass[ib]);
+        let r = response::resolve(
+            velocity[ia] - velocity[ib],
+            normal,
+            reach - distance,
+            wa,
+            wb,
+            settings.ball_ball,
+            gravity_rest,
+        );
+        if wa + wb > 0.0 {
+            velocity[ia] += r.impulse * wa;
+            velocity[ib] -= r.impulse * wb;
+            position[ia] += normal * (r.separation * wa / (wa + wb));
+            position[ib] -= normal * (r.separation * wb / (wa + wb));
+        }
+        ball_touches[a as usize] |= Touches::BALL;
+        ball_touches[b as usize] |= Touches::BALL;
+    }
+
+    // Ball against the net's cords: sphere against segment, so that a ball cannot slip between
+    // knots where the mesh is open. The impulse at the contact point is shared by the cord's two
+    // ends by where along the cord it lands, so momentum is conserved.
+    if model.cords.is_empty() {
+        return;
+    }
+    let (mut low, mut high) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for x in &position[..particle_count] {
+        low = low.min(*x);
+        high = high.max(*x);
+    }
+    for ball in 0..model.ball_radius.len() {
+        let i = particle_count + ball;
+        let radius = model.ball_radius[ball];
+        let reach = radius + settings.cord_radius;
+        if (position[i] - position[i].clamp(low, high)).length_squared() > reach * reach {
+            continue; // nowhere near the net
+        }
+        for &cord in &model.cords {
+            let spring = model.springs[cord as usize];
+            let (a, b) = (spring.a as usize, spring.b as usize);
+            let Some((p, t)) =
+                shapes::sphere_segment(position[i], radius, position[a], position[b], settings.cord_radius)
+            else {
+                continue;
+            };
+            let (wa, wb) = (model.inverse_mass[a], model.inverse_mass[b]);
+            let w_cord = (1.0 - t) * (1.0 - t) * wa + t * t * wb;
+            let w_ball = model.inverse_mass[i];
+            let cord_velocity = velocity[a].lerp(velocity[b], t);
+            let r = response::resolve(
+                velocity[i] - cord_velocity,
+                p.normal,
+                p.depth,
+                w_ball,
+                w_cord,
+                settings.ball_net,
+                gravity_rest,
+            );
+            let total = w_ball + w_cord;
+            if total <= 0.0 {
+                continue;
+            }
+            velocity[i] += r.impulse * w_ball;
+            position[i] += p.normal * (r.separation * w_ball / total);
+            if w_cord > 0.0 {
+                let cord_push = r.separation * w_cord / total / w_cord;
+                velocity[a] -= r.impulse * ((1.0 - t) * wa);
+                velocity[b] -= r.impulse * (t * wb);
+                position[a] -= p.normal * (cord_push * (1.0 - t) * wa);
+                position[b] -= p.normal * (cord_push * t * wb);
+            }
+            ball_touches[ball] |= Touches::NET;
+        }
+    }
+}

@@ -1,0 +1,144 @@
+//! The built-in scenes with contacts: the regulation hoop, and the seed's goal net with balls.
+
+use bevy::math::DVec3;
+
+use super::nets::{GoalNet, HoopNet};
+use super::{BallDescription, ObstacleDescription, SceneDescription};
+use crate::physics::contacts::{ContactSettings, Material, Shape, StaticObstacle, SurfacePart, materials};
+
+/// Regulation sizes (FIBA/NBA), m.
+pub mod court {
+    /// Height of the top of the rim above the floor.
+    pub const RIM_HEIGHT: f64 = 3.048;
+    pub const RIM_INNER_RADIUS: f64 = 0.4572 / 2.0;
+    /// Radius of the rim's rod (16 mm diameter).
+    pub const ROD_RADIUS: f64 = 0.008;
+    /// Gap between the backboard's face and the rim's inner edge.
+    pub const RIM_TO_BOARD: f64 = 0.152;
+    pub const BOARD_WIDTH: f64 = 1.83;
+    pub const BOARD_HEIGHT: f64 = 1.07;
+    pub const BOARD_THICKNESS: f64 = 0.05;
+    pub const BOARD_BOTTOM: f64 = 2.90;
+    /// A size 7 ball.
+    pub const BALL_RADIUS: f64 = 0.1213;
+    pub const BALL_MASS: f64 = 0.62;
+
+    /// Centre of the rim's rod circle: the backboard's face is the plane z = 0, the court is +z.
+    pub fn rim_center() -> bevy::math::DVec3 {
+        bevy::math::DVec3::new(0.0, RIM_HEIGHT - ROD_RADIUS, RIM_TO_BOARD + RIM_INNER_RADIUS)
+    }
+}
+
+fn obstacle(name: &str, shape: Shape, part: SurfacePart, ball: Material, net: Material) -> ObstacleDescription {
+    ObstacleDescription {
+        name: name.to_owned(),
+        obstacle: StaticObstacle { shape, part, ball, net },
+    }
+}
+
+/// The floor: the plane y = 0.
+pub fn floor(ball: Material, net: Material) -> ObstacleDescription {
+    obstacle(
+        "floor",
+        Shape::Plane {
+            point: DVec3::ZERO,
+            normal: DVec3::Y,
+        },
+        SurfacePart::Floor,
+        ball,
+        net,
+    )
+}
+
+/// A regulation hoop: floor, backboard on a pole, the rim, and a knotted net hanging from it.
+/// One ball waits above the rim's centre, so that `swish simulate --scene hoop` shows a swish.
+pub fn hoop() -> SceneDescription {
+    use court::*;
+    let mut scene = SceneDescription::empty("hoop");
+    let rim = rim_center();
+    HoopNet {
+        rim_center: (rim.x, rim.y, rim.z),
+        rim_radius: RIM_INNER_RADIUS + ROD_RADIUS,
+        ..Default::default()
+    }
+    .build(&mut scene);
+    let board = materials::BALL_BACKBOARD;
+    scene.obstacles = vec![
+        floor(materials::BALL_FLOOR, materials::SEED),
+        obstacle(
+            "rim",
+            Shape::Torus {
+                center: rim,
+                axis: DVec3::Y,
+                major_radius: RIM_INNER_RADIUS + ROD_RADIUS,
+                minor_radius: ROD_RADIUS,
+            },
+            SurfacePart::Rim,
+            materials::BALL_RIM,
+            materials::BALL_RIM,
+        ),
+        obstacle(
+            "backboard",
+            Shape::Box {
+                center: DVec3::new(0.0, BOARD_BOTTOM + BOARD_HEIGHT / 2.0, -BOARD_THICKNESS / 2.0),
+                half_extents: DVec3::new(BOARD_WIDTH / 2.0, BOARD_HEIGHT / 2.0, BOARD_THICKNESS / 2.0),
+            },
+            SurfacePart::Backboard,
+            board,
+            board,
+        ),
+        obstacle(
+            "pole",
+            Shape::Box {
+                center: DVec3::new(0.0, 1.7, -1.05),
+                half_extents: DVec3::new(0.1, 1.7, 0.1),
+            },
+            SurfacePart::Pole,
+            board,
+            board,
+        ),
+        obstacle(
+            "pole arm",
+            Shape::Box {
+                center: DVec3::new(0.0, 3.2, -0.5),
+                half_extents: DVec3::new(0.06, 0.06, 0.45),
+            },
+            SurfacePart::Pole,
+            board,
+            board,
+        ),
+    ];
+    scene.balls = vec![BallDescription {
+        name: "ball 0".into(),
+        position: rim + DVec3::new(0.0, 1.0, 0.0),
+        velocity: DVec3::ZERO,
+        radius: BALL_RADIUS,
+        mass: BALL_MASS,
+    }];
+    scene
+}
+
+/// The seed's goal net on a floor, with three balls thrown into its open front; every contact
+/// uses the seed's restitution 0.5 and friction 0.3.
+pub fn goal_net_balls() -> SceneDescription {
+    let mut scene = SceneDescription::empty("goal-net-balls");
+    GoalNet::default().build(&mut scene);
+    scene.obstacles = vec![floor(materials::SEED, materials::SEED)];
+    scene.contacts = ContactSettings {
+        ball_ball: materials::SEED,
+        ball_net: materials::SEED,
+        ..Default::default()
+    };
+    scene.balls = [(1.2, 2.0), (1.6, 4.0), (1.0, 6.0)]
+        .iter()
+        .enumerate()
+        .map(|(i, &(height, z))| BallDescription {
+            name: format!("ball {i}"),
+            position: DVec3::new(6.0, height, z),
+            velocity: DVec3::new(-12.0, 2.5, 0.0),
+            radius: 0.11,
+            mass: 0.43,
+        })
+        .collect();
+    scene
+}

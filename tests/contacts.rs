@@ -1,0 +1,366 @@
+//! Contacts in a minimal app: a ball bouncing and coming to rest on the floor, sliding with
+//! friction, balls colliding, and the regulation hoop's rim and net.
+
+mod common;
+
+use bevy::math::DVec3;
+use swish::headless::HeadlessSim;
+use swish::physics::Integrator;
+use swish::physics::contacts::{Material, Touches, materials};
+use swish::scene::builtin::{self, court};
+use swish::scene::{self, BallDescription, SceneDescription};
+
+fn ball(position: DVec3, velocity: DVec3) -> BallDescription {
+    BallDescription {
+        name: "ball".into(),
+        position,
+        velocity,
+        radius: court::BALL_RADIUS,
+        mass: court::BALL_MASS,
+    }
+}
+
+/// One regulation ball over a hardwood floor.
+fn floor_scene(position: DVec3, velocity: DVec3) -> SceneDescription {
+    let mut scene = SceneDescription::empty("floor");
+    scene.obstacles = vec![builtin::floor(materials::BALL_FLOOR, materials::SEED)];
+    scene.balls = vec![ball(position, velocity)];
+    scene
+}
+
+fn ball_state(sim: &HeadlessSim, ball: usize) -> (DVec3, DVec3) {
+    let solver = sim.solver();
+    let i = solver.model.particle_count + ball;
+    (solver.position[i], solver.velocity[i])
+}
+
+#[test]
+fn a_dropped_ball_rebounds_to_e_squared_of_each_drop_and_comes_to_rest() {
+    let r = court::BALL_RADIUS;
+    let e = materials::BALL_FLOOR.restitution;
+    let mut sim = HeadlessSim::new(&floor_scene(DVec3::new(0.0, 1.8 + r, 0.0), DVec3::ZERO));
+    // Record each apex: where the upward velocity turns downward.
+    let mut apexes = vec![1.8];
+    let mut previous = ball_state(&sim, 0);
+    for _ in 0..20_000 {
+        sim.run_steps(1);
+        let now = ball_state(&sim, 0);
+        if previous.1.y > 0.0 && now.1.y <= 0.0 {
+            apexes.push(previous.0.y.max(now.0.y) - r);
+        }
+        previous = now;
+    }
+    assert!(apexes.len() > 6, "the ball bounced {} times", apexes.len() - 1);
+    assert!(
+        (1.2..=1.4).contains(&apexes[1]),
+        "a regulation ball dropped from 1.8 m comes back to {} m",
+        apexes[1]
+    );
+    for pair in apexes.windows(2).filter(|p| p[1] > 0.01) {
+        let ratio = pair[1] / pair[0];
+        assert!(
+            (ratio / (e * e) - 1.0).abs() < 0.01,
+            "apex {} after a drop of {}: ratio {ratio}, e^2 = {}",
+            pair[1],
+            pair[0],
+            e * e
+        );
+    }
+    let (position, velocity) = ball_state(&sim, 0);
+    assert!(
+        (position.y - r).abs() < 1e-3,
+        "at rest the ball's centre is at its radius, got {}",
+        position.y
+    );
+    assert!(
+        velocity.length() < 1e-3,
+        "at rest the ball does not jitter, speed {}",
+        velocity.length()
+    );
+}
+
+#[test]
+fn a_ball_sliding_on_the_floor_decelerates_at_mu_g() {
+    let mu = materials::BALL_FLOOR.friction;
+    let r = court::BALL_RADIUS;
+    let mut sim = HeadlessSim::new(&floor_scene(DVec3::new(0.0, r, 0.0), DVec3::new(5.0, 0.0, 0.0)));
+    sim.run_steps(500);
+    let (_, velocity) = ball_state(&sim, 0);
+    let deceleration = (5.0 - velocity.x) / 0.5;
+    let expected = mu * 9.8;
+    assert!(
+        (deceleration / expected - 1.0).abs() < 0.02,
+        "decelerated at {deceleration} m/s^2, mu g = {expected}"
+    );
+    sim.run_steps(1500);
+    let (position, velocity) = ball_state(&sim, 0);
+    assert!(
+        velocity.length() < 1e-3 && (position.y - r).abs() < 1e-3,
+        "the ball comes to rest on the floor: {position}, {velocity}"
+    );
+}
+
+/// Two balls in empty space, gravity off: returns their masses and the app.
+fn two_balls(restitution: f64, a: (DVec3, DVec3), b: (DVec3, DVec3)) -> (HeadlessSim, [f64; 2]) {
+    let mut scene = SceneDescription::empty("two balls");
+    scene.gravity = DVec3::ZERO;
+    scene.contacts.ball_ball = Material::new(restitution, 0.0);
+    scene.balls = vec![
+        ball(a.0, a.1),
+        BallDescription {
+            mass: 1.0,
+            ..ball(b.0, b.1)
+        },
+    ];
+    (HeadlessSim::new(&scene), [court::BALL_MASS, 1.0])
+}
+
+#[test]
+fn ball_ball_collisions_match_the_closed_form() {
+    for (restitution, offset) in [(1.0, 0.0), (0.6, 0.0), (1.0, 0.13), (0.6, 0.13)] {
+        let (mut sim, [m1, m2]) = two_balls(
+            restitution,
+            (DVec3::new(-0.5, offset, 0.0), DVec3::new(3.0, 0.0, 0.0)),
+            (DVec3::new(0.5, 0.0, 0.0), DVec3::new(-1.0, 0.0, 0.0)),
+        );
+        let dt = sim.world().resource::<swish::physics::PhysicsSettings>().dt;
+        // Step until the velocities change; the closed form is applied at the state the contact
+        // saw: the drift of that step, along the normal between the centres there.
+        let (mut x1, mut v1) = ball_state(&sim, 0);
+        let (mut x2, mut v2) = ball_state(&sim, 1);
+        loop {
+            sim.run_steps(1);
+            if ball_state(&sim, 0).1 != v1 {
+                break;
+            }
+            ((x1, v1), (x2, v2)) = (ball_state(&sim, 0), ball_state(&sim, 1));
+            assert!(sim.clock().steps < 2000, "the balls never met");
+        }
+        let normal = ((x1 + v1 * dt) - (x2 + v2 * dt)).normalize();
+        let approach = (v1 - v2).dot(normal);
+        let expected1 = v1 - normal * ((1.0 + restitution) * m2 / (m1 + m2) * approach);
+        let expected2 = v2 + normal * ((1.0 + restitution) * m1 / (m1 + m2) * approach);
+        let (after1, after2) = (ball_state(&sim, 0).1, ball_state(&sim, 1).1);
+        assert!(
+            (after1 - expected1).length() < 1e-9 && (after2 - expected2).length() < 1e-9,
+            "e {restitution}, offset {offset}: {after1} {after2} vs {expected1} {expected2}"
+        );
+        let momentum = |a: DVec3, b: DVec3| a * m1 + b * m2;
+        assert!(
+            (momentum(after1, after2) - momentum(v1, v2)).length() < 1e-12,
+            "momentum is conserved"
+        );
+        let kinetic = |a: DVec3, b: DVec3| 0.5 * m1 * a.length_squared() + 0.5 * m2 * b.length_squared();
+        let reduced_mass = m1 * m2 / (m1 + m2);
+        let expected_loss = 0.5 * reduced_mass * (1.0 - restitution * restitution) * approach * approach;
+        let loss = kinetic(v1, v2) - kinetic(after1, after2);
+        assert!(
+            (loss - expected_loss).abs() < 1e-9,
+            "e {restitution}: lost {loss} J, closed form {expected_loss} J"
+        );
+        let touches = sim
+            .world_mut()
+            .query::<&Touches>()
+            .iter(sim.world())
+            .all(|t| t.has(Touches::BALL));
+        assert!(touches, "both balls record the hit");
+    }
+}
+
+/// The hoop scene with its ball placed and thrown as given.
+fn hoop_with_ball(position: DVec3, velocity: DVec3) -> SceneDescription {
+    let mut scene = builtin::hoop();
+    scene.balls = vec![ball(position, velocity)];
+    scene
+}
+
+fn knot_speeds(sim: &HeadlessSim) -> f64 {
+    let s = sim.solver();
+    s.velocity[..s.model.particle_count]
+        .iter()
+        .map(|v| v.length())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_ball_dropped_through_the_rim_passes_the_net_slowed_and_the_net_settles() {
+    let rim = court::rim_center();
+    let start = rim + DVec3::new(0.0, 1.0, 0.0);
+    let mut sim = HeadlessSim::new(&hoop_with_ball(start, DVec3::ZERO));
+    let net_bottom = rim.y - 0.40;
+    let rest: Vec<DVec3> = sim.solver().position[..sim.solver().model.particle_count].to_vec();
+    let mut max_swing: f64 = 0.0;
+    let mut exit_speed = None;
+    for _ in 0..1500 {
+        sim.run_steps(1);
+        let (position, velocity) = ball_state(&sim, 0);
+        let s = sim.solver();
+        max_swing = s.position[..s.model.particle_count]
+            .iter()
+            .zip(&rest)
+            .map(|(a, b)| a.distance(*b))
+            .fold(max_swing, f64::max);
+        if exit_speed.is_none() && position.y + court::BALL_RADIUS < net_bottom - 0.05 {
+            exit_speed = Some(-velocity.y);
+        }
+    }
+    let exit_speed = exit_speed.expect("the ball came out of the bottom of the net");
+    let free_fall = (2.0 * 9.8 * (start.y - (net_bottom - 0.05 - court::BALL_RADIUS))).sqrt();
+    assert!(
+        exit_speed > 0.3 * free_fall,
+        "not stopped by the net: {exit_speed} m/s out, free fall {free_fall}"
+    );
+    assert!(
+        exit_speed < 0.99 * free_fall,
+        "slowed by the net: {exit_speed} m/s out, free fall {free_fall}"
+    );
+    assert!(
+        max_swing > 0.02,
+        "the net swings as the ball goes through ({max_swing} m)"
+    );
+    let touches = sim
+        .world_mut()
+        .query::<&Touches>()
+        .single(sim.world())
+        .copied()
+        .unwrap();
+    assert!(
+        touches.has(Touches::NET) && !touches.has(Touches::RIM) && !touches.has(Touches::BACKBOARD),
+        "a swish: {touches:?}"
+    );
+    // Take the ball away (it would bounce back up off the floor into the net) and let the net settle.
+    let ball = sim
+        .world_mut()
+        .query_filtered::<bevy::prelude::Entity, bevy::prelude::With<swish::physics::Ball>>()
+        .single(sim.world())
+        .unwrap();
+    sim.world_mut().despawn(ball);
+    sim.run_steps(8000);
+    assert_eq!(
+        sim.solver().model.ball_radius.len(),
+        0,
+        "the despawned ball left the solver"
+    );
+    assert!(
+        knot_speeds(&sim) < 0.01,
+        "the net comes back to rest (fastest knot {} m/s)",
+        knot_speeds(&sim)
+    );
+}
+
+#[test]
+fn a_fast_ball_at_the_side_of_the_net_does_not_pass_through_it() {
+    let rim = court::rim_center();
+    for (height, speed) in [(0.12, 15.0), (0.25, 15.0), (0.35, 10.0)] {
+        let target = rim - DVec3::new(0.0, height, 0.0);
+        let start = target + DVec3::new(0.8, 0.0, 0.0);
+        let mut scene = hoop_with_ball(start, DVec3::new(-speed, 0.0, 0.0));
+        scene.gravity = DVec3::ZERO;
+        let mut sim = HeadlessSim::new(&scene);
+        let reach = court::BALL_RADIUS + scene.contacts.cord_radius;
+        let mut deepest: f64 = 0.0;
+        for _ in 0..300 {
+            sim.run_steps(1);
+            let s = sim.solver();
+            let centre = s.position[s.model.particle_count];
+            for &cord in &s.model.cords {
+                let row = s.model.springs[cord as usize];
+                let (a, b) = (s.position[row.a as usize], s.position[row.b as usize]);
+                let t = swish::physics::contacts::shapes::segment_closest_fraction(a, b, centre);
+                deepest = deepest.max(reach - centre.distance(a.lerp(b, t)));
+            }
+        }
+        assert!(
+            deepest < 0.5 * court::BALL_RADIUS,
+            "at {speed} m/s, {height} m below the rim, a cord got {deepest} m into the ball"
+        );
+    }
+}
+
+#[test]
+fn a_ball_thrown_at_the_rim_rod_bounces_off() {
+    let rim = court::rim_center();
+    let front = rim + DVec3::new(0.0, 0.0, court::RIM_INNER_RADIUS + court::ROD_RADIUS);
+    let mut scene = hoop_with_ball(front + DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, 0.0, -6.0));
+    scene.gravity = DVec3::ZERO;
+    let mut sim = HeadlessSim::new(&scene);
+    sim.run_steps(400);
+    let (_, velocity) = ball_state(&sim, 0);
+    assert!(velocity.z > 1.0, "the ball comes back off the rim: {velocity}");
+    let touches = sim
+        .world_mut()
+        .query::<&Touches>()
+        .single(sim.world())
+        .copied()
+        .unwrap();
+    assert!(touches.has(Touches::RIM), "{touches:?}");
+}
+
+#[test]
+fn ball_and_net_share_momentum() {
+    let rim = court::rim_center();
+    let mut scene = hoop_with_ball(rim + DVec3::new(0.6, -0.2, 0.0), DVec3::new(-8.0, 0.0, 0.0));
+    scene.gravity = DVec3::ZERO;
+    scene.obstacles.clear();
+    // Nothing outside the two: no pins, no rim, no air drag on the knots.
+    scene.particles.iter_mut().for_each(|p| {
+        p.pinned = false;
+        p.drag = 0.0;
+    });
+    let mut sim = HeadlessSim::new(&scene);
+    let before = sim.solver().momentum();
+    sim.run_steps(300);
+    let after = sim.solver().momentum();
+    let knots_moving = knot_speeds(&sim);
+    assert!(
+        knots_moving > 0.1,
+        "the ball hit the net (fastest knot {knots_moving} m/s)"
+    );
+    assert!(
+        (after - before).length() < 1e-9 * before.length(),
+        "momentum {before} became {after}"
+    );
+}
+
+#[test]
+fn the_goal_net_dropped_on_the_floor_rests_on_it() {
+    let mut scene = scene::built_in("goal-net-balls").unwrap();
+    scene.balls.clear();
+    scene.particles.iter_mut().for_each(|p| p.pinned = false);
+    scene.integrator = Integrator::SymplecticEuler;
+    scene.dt = 0.0005;
+    let mut sim = HeadlessSim::new(&scene);
+    // It falls 3 m, heaps up, and the heap settles; no knot is ever below the floor.
+    for _ in 0..16 {
+        sim.run_steps(1000);
+        let lowest = sim.solver().position.iter().map(|x| x.y).fold(f64::INFINITY, f64::min);
+        assert!(
+            lowest >= 0.0,
+            "a knot went below the floor to y = {lowest} at t = {} s",
+            sim.clock().time
+        );
+    }
+    let lowest = sim.solver().position.iter().map(|x| x.y).fold(f64::INFINITY, f64::min);
+    assert!(lowest < 0.01, "the net lies on the floor (lowest knot at {lowest} m)");
+    let kinetic = sim.solver().energy().kinetic;
+    assert!(
+        kinetic < 0.01 && knot_speeds(&sim) < 0.05,
+        "and rests there after 8 s ({kinetic} J, fastest knot {} m/s)",
+        knot_speeds(&sim)
+    );
+}
+
+#[test]
+fn a_floor_that_is_never_touched_changes_nothing() {
+    let plain = common::goal_net(Integrator::Rk4, 0.001);
+    let mut floored = plain.clone();
+    floored.obstacles = vec![builtin::floor(materials::BALL_FLOOR, materials::SEED)];
+    if let swish::physics::contacts::Shape::Plane { point, .. } = &mut floored.obstacles[0].obstacle.shape {
+        point.y = -10.0;
+    }
+    let (a, b) = (common::run(&plain, 200), common::run(&floored, 200));
+    assert!(
+        a.solver().position == b.solver().position,
+        "the smooth phase is bit-identical with the contact code in the loop"
+    );
+}
