@@ -25,7 +25,14 @@ pub struct HeadlessSim {
 impl HeadlessSim {
     /// Spawns `scene` and runs one tick with no physics steps, so the solver is laid out.
     pub fn new(scene: &SceneDescription) -> Self {
+        Self::new_with(scene, |_| {})
+    }
+
+    /// As [`HeadlessSim::new`], with more plugins or resources added by `extend` before the
+    /// scene is spawned (the game's rules, for headless shots).
+    pub fn new_with(scene: &SceneDescription, extend: impl FnOnce(&mut App)) -> Self {
         let mut app = minimal_app();
+        extend(&mut app);
         scene::spawn(app.world_mut(), scene);
         let mut sim = Self {
             app,

@@ -4,6 +4,7 @@
 //! - [`physics`]: the `PhysicsPlugin` (forces, integrators, stability prediction), no rendering.
 //! - [`scene`]: scene files, their validation, and the built-in nets.
 //! - [`headless`]: a minimal app around the physics plugin, stepped deterministically.
+//! - [`game`]: the game's rules (spots, throws, scoring), without rendering.
 //! - [`cli`]: the `swish` command line.
 
 // The solver's loops index several parallel arrays at once; an index reads clearer there than a
@@ -11,6 +12,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod cli;
+pub mod game;
 pub mod headless;
 pub mod lab;
 pub mod physics;

@@ -202,3 +202,32 @@ fn bad_flags_get_exit_code_2_and_a_message_that_names_them() {
         );
     }
 }
+
+#[test]
+fn simulate_shots_reports_the_tally_and_rejects_bad_spots_and_noise() {
+    let report = json(&swish(&[
+        "simulate",
+        "--scene",
+        "hoop",
+        "--shots",
+        "4",
+        "--noise",
+        "0,0",
+        "--from",
+        "corner-three",
+    ]));
+    for key in ["made", "swishes", "rim_hits", "backboard_hits", "misses", "points"] {
+        assert!(report[key].is_u64(), "missing `{key}`: {report}");
+    }
+    assert_eq!(
+        (report["made"].as_u64(), report["points"].as_u64()),
+        (Some(4), Some(12)),
+        "{report}"
+    );
+    for (args, named) in [(["--from", "halfway"], "--from"), (["--noise", "1"], "--noise")] {
+        let output = swish(&[&["simulate", "--scene", "hoop", "--shots", "1"][..], &args[..]].concat());
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(named), "{stderr}");
+    }
+}

@@ -375,9 +375,20 @@ fn a_ball_thrown_at_the_backboard_bounces_off_with_its_restitution() {
     sim.run_steps(400);
     let (position, velocity) = ball_state(&sim, 0);
     let e = materials::BALL_BACKBOARD.restitution;
-    assert!((velocity.z - 7.0 * e).abs() < 1e-9, "the board returns e times the normal speed: {velocity}");
-    assert!(position.z > court::BALL_RADIUS, "the ball is back in front of the board: {position}");
-    let touches = sim.world_mut().query::<&Touches>().single(sim.world()).copied().unwrap();
+    assert!(
+        (velocity.z - 7.0 * e).abs() < 1e-9,
+        "the board returns e times the normal speed: {velocity}"
+    );
+    assert!(
+        position.z > court::BALL_RADIUS,
+        "the ball is back in front of the board: {position}"
+    );
+    let touches = sim
+        .world_mut()
+        .query::<&Touches>()
+        .single(sim.world())
+        .copied()
+        .unwrap();
     assert_eq!(touches.0, Touches::BACKBOARD, "only the board was touched: {touches:?}");
 }
 
@@ -394,12 +405,18 @@ fn the_goal_net_catches_the_balls_thrown_into_it() {
     }
     assert!(sim.is_stable());
     // The back of the net is the plane x = 0: a ball centre behind it would have gone through.
-    assert!(deepest_x > -0.11, "a ball went through the back of the net (x = {deepest_x})");
+    assert!(
+        deepest_x > -0.11,
+        "a ball went through the back of the net (x = {deepest_x})"
+    );
     let world = sim.world_mut();
     let all_hit_the_net = world.query::<&Touches>().iter(world).all(|t| t.has(Touches::NET));
     assert!(all_hit_the_net, "every ball reached the net");
     for ball in 0..3 {
         let (position, _) = ball_state(&sim, ball);
-        assert!(position.x < 2.5 && position.y >= 0.11 - 1e-6, "ball {ball} ends in the goal, on or above the floor: {position}");
+        assert!(
+            position.x < 2.5 && position.y >= 0.11 - 1e-6,
+            "ball {ball} ends in the goal, on or above the floor: {position}"
+        );
     }
 }

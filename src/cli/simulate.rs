@@ -6,10 +6,12 @@ use std::io::Write;
 use clap::Args;
 
 use super::{CliError, prepare_scene};
+use crate::game::shooting::ShotNoise;
+use crate::game::spots::{SPOTS, Spot};
 use crate::headless::HeadlessSim;
 
 #[derive(Debug, Args)]
-#[command(group = clap::ArgGroup::new("length").required(true).args(["steps", "time"]))]
+#[command(group = clap::ArgGroup::new("length").required(true).args(["steps", "time", "shots"]))]
 pub struct SimulateArgs {
     /// A built-in scene (goal-net), a file name in assets/scenes, or a path to a RON file.
     #[arg(long)]
@@ -35,10 +37,25 @@ pub struct SimulateArgs {
     /// Write JSON Lines: the state at step 0, every K steps, and at the end.
     #[arg(long, value_name = "K")]
     pub every: Option<u64>,
+    /// Throw this many shots (one after another) and print what happened, instead of a state.
+    #[arg(long)]
+    pub shots: Option<u32>,
+    /// Seed of the shooter's scatter: the same seed gives the same shots.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Where the shots come from: free-throw, left-wing, right-wing, top-of-the-key, corner-three.
+    #[arg(long = "from", value_name = "SPOT", default_value = "free-throw")]
+    pub from: String,
+    /// The shooter's scatter: DEGREES,PERCENT (aim and speed, one standard deviation).
+    #[arg(long, value_name = "DEG,PCT", default_value = "0.5,1")]
+    pub noise: String,
 }
 
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let scene = prepare_scene(&args.scene, &args.settings, args.integrator.as_deref(), args.dt)?;
+    if let Some(shots) = args.shots {
+        return run_shots(args, &scene, shots);
+    }
     let steps = match (args.steps, args.time) {
         (Some(steps), _) => steps,
         (None, Some(time)) if time.is_finite() && time >= 0.0 => (time / scene.dt).round() as u64,
@@ -47,7 +64,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
                 "--time must be a non-negative number of seconds, got {time}"
             )));
         }
-        (None, None) => unreachable!("clap requires --steps or --time"),
+        (None, None) => unreachable!("clap requires --steps, --time or --shots"),
     };
     if args.every == Some(0) {
         return Err(CliError::Input("--every must be at least 1".into()));
@@ -93,4 +110,43 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// `--shots N`: throws N shots through the same physics and scoring code and prints the tally.
+fn run_shots(args: &SimulateArgs, scene: &crate::scene::SceneDescription, shots: u32) -> Result<(), CliError> {
+    let spot = Spot::named(&args.from).ok_or_else(|| {
+        let names: Vec<_> = SPOTS.iter().map(|s| s.name).collect();
+        CliError::Input(format!(
+            "--from: unknown spot `{}` (spots: {})",
+            args.from,
+            names.join(", ")
+        ))
+    })?;
+    let noise = parse_noise(&args.noise).map_err(CliError::Input)?;
+    let report = crate::game::shots::run_shots(scene, spot, shots, args.seed, noise);
+    let text = serde_json::to_string_pretty(&report).map_err(|e| CliError::Runtime(e.to_string()))?;
+    match &args.out {
+        Some(path) => std::fs::write(path, text + "\n")
+            .map_err(|e| CliError::Runtime(format!("cannot write {}: {e}", path.display()))),
+        None => {
+            println!("{text}");
+            Ok(())
+        }
+    }
+}
+
+/// `DEGREES,PERCENT`, both finite and not negative.
+pub fn parse_noise(text: &str) -> Result<ShotNoise, String> {
+    let parts: Vec<Option<f64>> = text.split(',').map(|p| p.trim().parse::<f64>().ok()).collect();
+    match parts[..] {
+        [Some(angle), Some(speed)] if angle.is_finite() && speed.is_finite() && angle >= 0.0 && speed >= 0.0 => {
+            Ok(ShotNoise {
+                angle_degrees: angle,
+                speed_percent: speed,
+            })
+        }
+        _ => Err(format!(
+            "--noise: `{text}` is not DEGREES,PERCENT (two numbers, not negative)"
+        )),
+    }
 }

@@ -1,0 +1,143 @@
+//! Throwing: the velocity from the player's aim and power, and the shot a good shooter solves for.
+
+use bevy::math::DVec3;
+
+/// The slowest and fastest throws the power meter spans, m/s.
+pub const MIN_THROW_SPEED: f64 = 3.0;
+pub const MAX_THROW_SPEED: f64 = 14.0;
+
+/// The launch velocity for a throw aimed at `yaw` (radians about +y, 0 = towards -z, the basket
+/// from the free-throw line) and `pitch` (radians above the horizon), with `power` in [0, 1] of
+/// the meter. Power outside [0, 1] is clamped.
+pub fn throw_velocity(yaw: f64, pitch: f64, power: f64) -> DVec3 {
+    let speed = MIN_THROW_SPEED + (MAX_THROW_SPEED - MIN_THROW_SPEED) * power.clamp(0.0, 1.0);
+    aim_direction(yaw, pitch) * speed
+}
+
+/// The unit direction of `yaw` and `pitch` (see [`throw_velocity`]).
+pub fn aim_direction(yaw: f64, pitch: f64) -> DVec3 {
+    DVec3::new(-yaw.sin() * pitch.cos(), pitch.sin(), -yaw.cos() * pitch.cos())
+}
+
+/// The launch velocity that carries a ball from `release` through `target` arriving at
+/// `entry_angle` (radians below the horizontal) under `gravity` (a positive number, m/s^2).
+/// `None` when no such arc exists (the target is too high for that entry angle).
+pub fn solve_shot(release: DVec3, target: DVec3, entry_angle: f64, gravity: f64) -> Option<DVec3> {
+    let offset = target - release;
+    let horizontal = DVec3::new(offset.x, 0.0, offset.z);
+    let distance = horizontal.length();
+    let rise = offset.y;
+    // At the target: horizontal speed u, vertical -u tan(entry). Over time T = d/u the rise is
+    // -d tan(entry) + g d^2 / (2 u^2), so u^2 = g d^2 / (2 (rise + d tan(entry))).
+    let denominator = 2.0 * (rise + distance * entry_angle.tan());
+    if distance <= 1e-9 || denominator <= 0.0 {
+        return None;
+    }
+    let u = distance * (gravity / denominator).sqrt();
+    let time = distance / u;
+    let vertical = -u * entry_angle.tan() + gravity * time;
+    Some(horizontal / distance * u + DVec3::new(0.0, vertical, 0.0))
+}
+
+/// A small deterministic random source (SplitMix64), so that the same seed gives the same shots.
+#[derive(Debug, Clone)]
+pub struct ShotRng(u64);
+
+impl ShotRng {
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in (0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+
+    /// A standard normal deviate (Box-Muller).
+    pub fn normal(&mut self) -> f64 {
+        let (a, b) = (self.uniform(), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+    }
+}
+
+/// How much a shooter's throw scatters: the direction by `angle_degrees` (standard deviation, in
+/// each of yaw and pitch) and the speed by `speed_percent`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShotNoise {
+    pub angle_degrees: f64,
+    pub speed_percent: f64,
+}
+
+impl ShotNoise {
+    /// A good shooter: about half a degree and one percent.
+    pub const DEFAULT: ShotNoise = ShotNoise {
+        angle_degrees: 0.5,
+        speed_percent: 1.0,
+    };
+    pub const NONE: ShotNoise = ShotNoise {
+        angle_degrees: 0.0,
+        speed_percent: 0.0,
+    };
+
+    /// `velocity` perturbed: turned in yaw and pitch, and scaled.
+    pub fn perturb(&self, velocity: DVec3, rng: &mut ShotRng) -> DVec3 {
+        let (d_yaw, d_pitch, d_speed) = (rng.normal(), rng.normal(), rng.normal());
+        let speed = velocity.length();
+        let horizontal = DVec3::new(velocity.x, 0.0, velocity.z).length();
+        let yaw = (-velocity.x).atan2(-velocity.z) + d_yaw * self.angle_degrees.to_radians();
+        let pitch = velocity.y.atan2(horizontal) + d_pitch * self.angle_degrees.to_radians();
+        aim_direction(yaw, pitch) * speed * (1.0 + d_speed * self.speed_percent / 100.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_solved_shot_passes_through_the_target_at_the_entry_angle() {
+        let (release, target, g) = (DVec3::new(0.3, 2.2, 4.6), DVec3::new(0.0, 3.04, 0.38), 9.8);
+        let v = solve_shot(release, target, 45f64.to_radians(), g).unwrap();
+        let horizontal = DVec3::new(v.x, 0.0, v.z);
+        let t = DVec3::new(target.x - release.x, 0.0, target.z - release.z).length() / horizontal.length();
+        let at = release + v * t - DVec3::new(0.0, 0.5 * g * t * t, 0.0);
+        assert!((at - target).length() < 1e-12, "{at} vs {target}");
+        let vy = v.y - g * t;
+        assert!((vy / horizontal.length() + 1.0).abs() < 1e-12, "enters at 45 degrees");
+    }
+
+    #[test]
+    fn throw_velocity_follows_aim_and_power() {
+        let v = throw_velocity(0.0, 0.0, 0.0);
+        assert!((v - DVec3::new(0.0, 0.0, -MIN_THROW_SPEED)).length() < 1e-12);
+        let v = throw_velocity(std::f64::consts::FRAC_PI_2, 0.0, 1.0);
+        assert!((v - DVec3::new(-MAX_THROW_SPEED, 0.0, 0.0)).length() < 1e-12);
+        let v = throw_velocity(0.3, 0.8, 0.5);
+        assert!((v.length() - 8.5).abs() < 1e-12 && (v.y / v.length() - 0.8f64.sin()).abs() < 1e-12);
+        assert_eq!(
+            throw_velocity(0.0, 0.0, 7.0),
+            throw_velocity(0.0, 0.0, 1.0),
+            "power is clamped"
+        );
+    }
+
+    #[test]
+    fn zero_noise_changes_nothing_and_the_same_seed_repeats() {
+        let v = DVec3::new(0.5, 6.0, -5.0);
+        let mut rng = ShotRng::new(3);
+        assert!((ShotNoise::NONE.perturb(v, &mut rng) - v).length() < 1e-12);
+        let (mut a, mut b) = (ShotRng::new(9), ShotRng::new(9));
+        assert_eq!(
+            ShotNoise::DEFAULT.perturb(v, &mut a),
+            ShotNoise::DEFAULT.perturb(v, &mut b)
+        );
+    }
+}

@@ -1,0 +1,182 @@
+//! The game's rules in a minimal app (no window): the make rule, 2 or 3 points by spot, the ball
+//! cap, and headless shots through the same physics and scoring.
+
+use bevy::math::DVec3;
+use bevy::prelude::*;
+use swish::game::scoring::{RimCrossing, rim_crossing};
+use swish::game::shooting::{ShotNoise, solve_shot};
+use swish::game::spots::{SPOTS, Spot, THREE_POINT_DISTANCE};
+use swish::game::{self, Basket, GamePlugin, Score, shots};
+use swish::headless::HeadlessSim;
+use swish::physics::Ball;
+use swish::physics::contacts::Touches;
+use swish::scene::builtin::{self, court};
+
+/// The hoop with no ball, and the game's rules.
+fn game() -> HeadlessSim {
+    let mut scene = builtin::hoop();
+    scene.balls.clear();
+    HeadlessSim::new_with(&scene, |app| {
+        app.add_plugins(GamePlugin);
+    })
+}
+
+fn throw_and_wait(sim: &mut HeadlessSim, release: DVec3, velocity: DVec3, seconds: f64) -> Entity {
+    let ball = game::throw_ball(sim.world_mut(), release, velocity);
+    // In fixed ticks of 16 steps, as the game runs at 64 Hz with dt = 1 ms: scoring looks once a tick.
+    for _ in 0..(seconds * 1000.0 / 16.0) as u64 {
+        sim.run_steps(16);
+    }
+    ball
+}
+
+fn score(sim: &HeadlessSim) -> Score {
+    sim.world().resource::<Score>().clone()
+}
+
+#[test]
+fn the_crossing_rule() {
+    let basket = Basket::default();
+    let c = basket.center;
+    let above = c + DVec3::new(0.05, 0.1, 0.0);
+    let below = c + DVec3::new(0.05, -0.1, 0.0);
+    assert_eq!(rim_crossing(above, below, &basket), RimCrossing::DownwardInside);
+    assert_eq!(rim_crossing(below, above, &basket), RimCrossing::UpwardInside);
+    let outside = DVec3::new(0.3, 0.0, 0.0);
+    assert_eq!(
+        rim_crossing(above + outside, below + outside, &basket),
+        RimCrossing::None
+    );
+    assert_eq!(rim_crossing(above, above + DVec3::Y, &basket), RimCrossing::None);
+}
+
+#[test]
+fn a_ball_dropped_through_the_hoop_counts_once() {
+    let mut sim = game();
+    let ball = throw_and_wait(
+        &mut sim,
+        court::rim_center() + DVec3::new(0.0, 1.0, 0.0),
+        DVec3::ZERO,
+        4.0,
+    );
+    let s = score(&sim);
+    assert_eq!((s.made, s.attempts, s.points), (1, 1, 2), "{s:?}");
+    assert_eq!((s.swishes, s.streak), (1, 1));
+    assert!(
+        sim.world().get::<Touches>(ball).unwrap().has(Touches::FLOOR),
+        "it went on down to the floor"
+    );
+}
+
+#[test]
+fn a_ball_off_the_front_rim_counts_nothing() {
+    let mut sim = game();
+    let release = Spot::named("free-throw").unwrap().release_point();
+    let front_rim = court::rim_center() + DVec3::new(0.0, 0.0, court::RIM_INNER_RADIUS + court::ROD_RADIUS);
+    let velocity = solve_shot(release, front_rim, 45f64.to_radians(), 9.8).unwrap();
+    let ball = throw_and_wait(&mut sim, release, velocity, 4.0);
+    let touches = *sim.world().get::<Touches>(ball).unwrap();
+    assert!(touches.has(Touches::RIM), "the short shot hit the rim: {touches:?}");
+    let s = score(&sim);
+    assert_eq!((s.made, s.attempts, s.points, s.streak), (0, 1, 0, 0), "{s:?}");
+}
+
+#[test]
+fn a_ball_coming_up_through_the_rim_from_below_counts_nothing() {
+    // A bare rim (a playground hoop with its net gone), so the ball can go up through it and
+    // fall back down through it.
+    let mut scene = builtin::hoop();
+    scene.balls.clear();
+    scene.particles.clear();
+    scene.springs.clear();
+    let mut sim = HeadlessSim::new_with(&scene, |app| {
+        app.add_plugins(GamePlugin);
+    });
+    let under = court::rim_center() - DVec3::new(0.0, 1.2, 0.0);
+    let ball = throw_and_wait(&mut sim, under, DVec3::new(0.0, 7.0, 0.0), 4.0);
+    let shot = *sim.world().get::<game::Shot>(ball).unwrap();
+    assert!(shot.entered_from_below, "the ball went up through the rim");
+    let s = score(&sim);
+    assert_eq!(
+        (s.made, s.points),
+        (0, 0),
+        "up through the rim and back down is no basket: {s:?}"
+    );
+}
+
+#[test]
+fn spots_stand_where_they_say_and_score_two_or_three() {
+    let basket = court::rim_center();
+    for spot in SPOTS {
+        let floor = spot.floor_position();
+        let distance = DVec3::new(floor.x - basket.x, 0.0, floor.z - basket.z).length();
+        assert!((distance - spot.distance).abs() < 1e-12, "{}", spot.name);
+        let expected = if spot.distance > THREE_POINT_DISTANCE { 3 } else { 2 };
+        assert_eq!(spot.points(), expected, "{}", spot.name);
+        assert!(floor.z > 0.0, "{} is on the court, in front of the board", spot.name);
+    }
+    let points: Vec<u32> = SPOTS.iter().map(|s| s.points()).collect();
+    assert_eq!(
+        points,
+        vec![2, 2, 2, 3, 3],
+        "free throw and wings are 2, top of the key and the corner 3"
+    );
+}
+
+#[test]
+fn throwing_past_the_cap_removes_the_oldest_ball() {
+    let mut sim = game();
+    let first = game::throw_ball(sim.world_mut(), DVec3::new(3.0, 1.0, 3.0), DVec3::ZERO);
+    for i in 0..11 {
+        game::throw_ball(
+            sim.world_mut(),
+            DVec3::new(-3.0 + 0.3 * i as f64, 1.0, 3.0),
+            DVec3::ZERO,
+        );
+    }
+    sim.run_steps(1);
+    let world = sim.world_mut();
+    let balls = world.query_filtered::<Entity, With<Ball>>().iter(world).count();
+    assert_eq!(balls, 10, "at most 10 balls in play");
+    assert!(world.get_entity(first).is_err(), "the oldest ball went first");
+    assert_eq!(world.resource::<Score>().attempts, 12);
+    assert_eq!(sim.solver().model.ball_radius.len(), 10, "and left the solver");
+}
+
+#[test]
+fn headless_free_throws_with_no_noise_all_go_in() {
+    let report = shots::run_shots(&builtin::hoop(), SPOTS[0], 8, 1, ShotNoise::NONE);
+    assert_eq!((report.made, report.misses), (8, 0), "{report:?}");
+    assert_eq!(report.points, 16);
+}
+
+#[test]
+fn headless_shots_repeat_with_the_same_seed() {
+    let a = shots::run_shots(
+        &builtin::hoop(),
+        SPOTS[3],
+        12,
+        7,
+        ShotNoise {
+            angle_degrees: 1.0,
+            speed_percent: 2.0,
+        },
+    );
+    let b = shots::run_shots(
+        &builtin::hoop(),
+        SPOTS[3],
+        12,
+        7,
+        ShotNoise {
+            angle_degrees: 1.0,
+            speed_percent: 2.0,
+        },
+    );
+    assert_eq!(a, b);
+    assert!(
+        a.misses > 0 && a.made > 0,
+        "noise of 1 degree and 2% makes some and misses some: {a:?}"
+    );
+    assert_eq!(a.points, 3 * a.made, "from the top of the key every make is a three");
+    assert_eq!(a.made + a.misses, 12);
+}
