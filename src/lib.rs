@@ -5,6 +5,7 @@
 //! - [`scene`]: scene files, their validation, and the built-in nets.
 //! - [`headless`]: a minimal app around the physics plugin, stepped deterministically.
 //! - [`game`]: the game's rules (spots, throws, scoring), without rendering.
+//! - [`render`], [`play`]: the window: drawing, and the game app with its screenshot mode.
 //! - [`cli`]: the `swish` command line.
 
 // The solver's loops index several parallel arrays at once; an index reads clearer there than a
@@ -16,4 +17,6 @@ pub mod game;
 pub mod headless;
 pub mod lab;
 pub mod physics;
+pub mod play;
+pub mod render;
 pub mod scene;

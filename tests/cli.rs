@@ -231,3 +231,26 @@ fn simulate_shots_reports_the_tally_and_rejects_bad_spots_and_noise() {
         assert!(stderr.contains(named), "{stderr}");
     }
 }
+
+#[test]
+fn play_without_a_display_says_what_to_do_instead_and_exits_1() {
+    let output = Command::new(env!("CARGO_BIN_EXE_swish"))
+        .arg("play")
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("no display") && stderr.contains("swish simulate"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // With no subcommand too: the game is the default.
+    let output = Command::new(env!("CARGO_BIN_EXE_swish"))
+        .env_remove("DISPLAY")
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1));
+}

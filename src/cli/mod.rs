@@ -1,5 +1,5 @@
-//! The `swish` command line: `simulate` and `stability` run headless; with no subcommand the
-//! game will start (until it exists, the help is printed).
+//! The `swish` command line: `play` (the default) opens the game; `simulate` and `stability`
+//! run headless.
 //!
 //! Exit codes: 0 success; 1 a run-time failure (a file that cannot be written); 2 bad input
 //! (an invalid scene file, an unknown scene, a bad flag or value).
@@ -9,7 +9,7 @@ pub mod stability;
 
 use std::process::ExitCode;
 
-use clap::{CommandFactory, Parser, Subcommand};
+use clap::{Parser, Subcommand};
 
 use crate::physics::Integrator;
 use crate::scene::{self, SceneDescription};
@@ -27,6 +27,8 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Play the game in a window (the default).
+    Play(crate::play::PlayArgs),
     /// Run a scene headless and print its state as JSON.
     Simulate(simulate::SimulateArgs),
     /// Predict (and optionally measure) the largest stable dt of each explicit integrator.
@@ -57,11 +59,12 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Simulate(args)) => simulate::run(&args),
         Some(Command::Stability(args)) => stability::run(&args),
-        None => {
-            // The game is not built yet: say what there is.
-            let _ = Cli::command().print_help();
-            Ok(())
-        }
+        Some(Command::Play(args)) => crate::play::run(&args),
+        None => crate::play::run(&crate::play::PlayArgs {
+            scene: "hoop".into(),
+            frames: 240,
+            ..Default::default()
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

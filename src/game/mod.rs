@@ -6,7 +6,10 @@
 //! - `shooting`: throw velocity from aim and power; the shot a good shooter solves for; noise.
 //! - `scoring`: the make rule, the score.
 //! - `shots`: many shots thrown headless through the same physics and scoring.
+//! - `controls`, `hud`: the window's controls and HUD (the `play` app adds them; headless runs do not).
 
+pub mod controls;
+pub mod hud;
 pub mod scoring;
 pub mod shooting;
 pub mod shots;

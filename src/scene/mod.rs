@@ -178,6 +178,7 @@ pub fn spawn(world: &mut World, scene: &SceneDescription) -> Entity {
             Name::new(format!("scene {}", scene.name)),
             SceneRoot,
             Transform::IDENTITY,
+            Visibility::default(),
         ))
         .id();
     let particles: Vec<Entity> = scene

@@ -1,0 +1,193 @@
+//! The HUD: score, made / attempted, percentage and streak; the 60-second challenge; a "SWISH!"
+//! or points announcement for every make; the power meter; the help line with the keys.
+
+use bevy::prelude::*;
+
+use super::controls::{Challenge, Shooter};
+use super::{Score, ShotMade};
+use crate::physics::{PhysicsClock, PhysicsPace};
+
+/// The keys, as the help line shows them.
+pub const HELP: &str = "mouse: aim   hold left button or Space: charge, release: throw   1-5: spots   WASD: walk   \
+T: trajectory   P: pause   R: clear   G: 60 s challenge   Esc: free the mouse, again: quit";
+
+#[derive(Component)]
+struct ScoreText;
+#[derive(Component)]
+struct ChallengeText;
+#[derive(Component)]
+struct Announcement {
+    shown_for: f32,
+}
+#[derive(Component)]
+struct PowerFill;
+
+/// How long an announcement stays, s.
+const ANNOUNCEMENT_SECONDS: f32 = 1.6;
+
+pub struct HudPlugin;
+
+impl Plugin for HudPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_systems(Startup, spawn_hud)
+            .add_systems(Update, (update_score, announce_makes, update_power_meter));
+    }
+}
+
+fn spawn_hud(mut commands: Commands) {
+    let text = |size: f32| {
+        (
+            TextFont {
+                font_size: size.into(),
+                ..default()
+            },
+            TextColor(Color::WHITE),
+        )
+    };
+    commands.spawn((
+        Name::new("score"),
+        ScoreText,
+        Text::new(""),
+        text(22.0),
+        Node {
+            position_type: PositionType::Absolute,
+            top: px(12),
+            left: px(14),
+            ..default()
+        },
+    ));
+    commands.spawn((
+        Name::new("challenge"),
+        ChallengeText,
+        Text::new(""),
+        text(22.0),
+        Node {
+            position_type: PositionType::Absolute,
+            top: px(12),
+            right: px(14),
+            ..default()
+        },
+    ));
+    commands.spawn((
+        Name::new("announcement"),
+        Announcement {
+            shown_for: ANNOUNCEMENT_SECONDS,
+        },
+        Text::new(""),
+        (
+            TextFont {
+                font_size: 56.0.into(),
+                ..default()
+            },
+            TextColor(Color::srgb(1.0, 0.8, 0.2)),
+        ),
+        Node {
+            position_type: PositionType::Absolute,
+            top: percent(30),
+            width: percent(100),
+            justify_content: JustifyContent::Center,
+            ..default()
+        },
+        TextLayout::justify(Justify::Center),
+    ));
+    commands.spawn((
+        Name::new("help"),
+        Text::new(HELP),
+        (
+            TextFont {
+                font_size: 13.0.into(),
+                ..default()
+            },
+            TextColor(Color::srgba(1.0, 1.0, 1.0, 0.8)),
+        ),
+        Node {
+            position_type: PositionType::Absolute,
+            bottom: px(10),
+            left: px(14),
+            ..default()
+        },
+    ));
+    // The power meter: a frame and its fill, bottom centre.
+    commands
+        .spawn((
+            Name::new("power meter"),
+            Node {
+                position_type: PositionType::Absolute,
+                bottom: px(44),
+                left: percent(40),
+                width: percent(20),
+                height: px(14),
+                border: UiRect::all(px(2)),
+                ..default()
+            },
+            BorderColor::all(Color::WHITE),
+            BackgroundColor(Color::srgba(0.0, 0.0, 0.0, 0.4)),
+        ))
+        .with_child((
+            PowerFill,
+            Node {
+                width: percent(0),
+                height: percent(100),
+                ..default()
+            },
+            BackgroundColor(Color::srgb(1.0, 0.5, 0.1)),
+        ));
+}
+
+fn update_score(
+    score: Res<Score>,
+    challenge: Res<Challenge>,
+    clock: Res<PhysicsClock>,
+    mut score_text: Single<&mut Text, (With<ScoreText>, Without<ChallengeText>)>,
+    mut challenge_text: Single<&mut Text, (With<ChallengeText>, Without<ScoreText>)>,
+) {
+    let paused = if clock.pace == PhysicsPace::Paused {
+        "   PAUSED"
+    } else {
+        ""
+    };
+    score_text.0 = format!(
+        "Score {}   Made {}/{} ({:.0}%)   Streak {}   Swishes {}{paused}",
+        score.points,
+        score.made,
+        score.attempts,
+        score.percentage(),
+        score.streak,
+        score.swishes
+    );
+    challenge_text.0 = match challenge.remaining {
+        Some(left) => format!(
+            "60 s challenge: {left:.1} s   {} pts   best {}",
+            challenge.points, challenge.best
+        ),
+        None if challenge.best > 0 || challenge.points > 0 => format!(
+            "challenge: {} pts   best {} (G: again)",
+            challenge.points, challenge.best
+        ),
+        None => "G: 60 s challenge".to_owned(),
+    };
+}
+
+fn announce_makes(
+    time: Res<Time>,
+    mut made: MessageReader<ShotMade>,
+    announcement: Single<(&mut Text, &mut TextColor, &mut Announcement)>,
+) {
+    let (mut text, mut color, mut shown) = announcement.into_inner();
+    if let Some(make) = made.read().last() {
+        text.0 = if make.swish {
+            format!("SWISH!  +{}", make.points)
+        } else {
+            format!("+{}", make.points)
+        };
+        shown.shown_for = 0.0;
+    }
+    shown.shown_for += time.delta_secs();
+    color.0 = color
+        .0
+        .with_alpha((1.0 - shown.shown_for / ANNOUNCEMENT_SECONDS).clamp(0.0, 1.0));
+}
+
+fn update_power_meter(shooter: Res<Shooter>, mut fill: Single<&mut Node, With<PowerFill>>) {
+    fill.width = percent(100.0 * shooter.charge.map_or(0.0, Shooter::power_after) as f32);
+}

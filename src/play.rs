@@ -1,0 +1,312 @@
+//! `swish play` (and `swish` alone): the game in a window, on the same physics plugin as the
+//! tests. With `--screenshot FILE` it plays a fixed number of frames at a fixed 60 Hz clock
+//! (so the picture does not depend on how fast the machine renders), optionally throws one
+//! scripted free throw, saves a PNG, checks it, and exits.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use bevy::math::DVec3;
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, save_to_disk};
+use bevy::time::TimeUpdateStrategy;
+use clap::Args;
+
+use crate::cli::CliError;
+use crate::game::controls::{ControlsPlugin, Shooter, ShooterCamera};
+use crate::game::hud::HudPlugin;
+use crate::game::shooting::solve_shot;
+use crate::game::{Basket, GamePlugin, throw_ball};
+use crate::physics::{Ball, PhysicsPlugin, Position, Solver};
+use crate::render::SceneRenderPlugin;
+use crate::render::interpolate::SolverTickPositions;
+use crate::scene;
+
+#[derive(Debug, Args, Default)]
+pub struct PlayArgs {
+    /// The scene to play in: hoop (default), goal-net-balls, or any scene.
+    #[arg(long, default_value = "hoop")]
+    pub scene: String,
+    /// Play `--frames` frames, save a PNG here, check it and exit.
+    #[arg(long)]
+    pub screenshot: Option<PathBuf>,
+    /// Frames to play before the screenshot (at least 30).
+    #[arg(long, default_value_t = 240)]
+    pub frames: u32,
+    /// Throw one scripted free throw and take the picture as it drops into the net.
+    #[arg(long)]
+    pub auto_shoot: bool,
+}
+
+/// Runs the game; returns when the window closes.
+pub fn run(args: &PlayArgs) -> Result<(), CliError> {
+    if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
+        return Err(CliError::Runtime(
+            "no display to open a window on (DISPLAY is not set). The physics runs headless: \
+             try `swish simulate --scene hoop --shots 10`, or run the game under a virtual display \
+             (xvfb-run)"
+                .into(),
+        ));
+    }
+    if args.frames < 30 {
+        return Err(CliError::Input(format!(
+            "--frames must be at least 30, got {}",
+            args.frames
+        )));
+    }
+    let scene = scene::load(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
+
+    let mut app = App::new();
+    app.add_plugins(DefaultPlugins.set(WindowPlugin {
+        primary_window: Some(Window {
+            title: "swish".into(),
+            resolution: (1280, 720).into(),
+            ..default()
+        }),
+        ..default()
+    }))
+    .add_plugins((PhysicsPlugin, GamePlugin, SceneRenderPlugin, ControlsPlugin, HudPlugin))
+    .add_systems(Startup, move |world: &mut World| {
+        scene::spawn(world, &scene);
+    });
+    if let Some(path) = &args.screenshot {
+        app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(1.0 / 60.0)))
+            .insert_resource(ScreenshotPlan {
+                path: path.clone(),
+                frames: args.frames,
+                auto_shoot: args.auto_shoot,
+                ..default()
+            })
+            // After transforms propagate: project exactly what this frame will draw.
+            .add_systems(PostUpdate, screenshot_mode.after(TransformSystems::Propagate));
+    }
+    match app.run() {
+        AppExit::Success => Ok(()),
+        AppExit::Error(code) => Err(CliError::Runtime(format!("the game exited with code {code}"))),
+    }
+}
+
+/// What the screenshot mode does, and where it stands.
+#[derive(Resource, Debug, Default)]
+struct ScreenshotPlan {
+    path: PathBuf,
+    frames: u32,
+    auto_shoot: bool,
+    frame: u32,
+    shot: Option<Entity>,
+    /// Where the ball and the cords should appear, once the picture is asked for.
+    expected: Option<Expected>,
+    waited: u32,
+}
+
+#[derive(Debug, Clone)]
+struct Expected {
+    ball: Option<(Vec2, f32)>,
+    cords: Vec<Vec2>,
+}
+
+#[allow(clippy::too_many_arguments)] // a Bevy system: each parameter is one query or resource
+fn screenshot_mode(
+    mut plan: ResMut<ScreenshotPlan>,
+    mut commands: Commands,
+    mut exit: MessageWriter<AppExit>,
+    basket: Res<Basket>,
+    shooter: Res<Shooter>,
+    solver: Res<Solver>,
+    camera: Single<(&Camera, &GlobalTransform), With<ShooterCamera>>,
+    balls: Query<(&Position, &Ball, &GlobalTransform, Option<&crate::game::Shot>)>,
+    drawn: Res<SolverTickPositions>,
+    time: Res<Time<Fixed>>,
+) {
+    plan.frame += 1;
+    let shoot_at = plan.frames.saturating_sub(90).max(10);
+    if plan.auto_shoot && plan.frame == shoot_at {
+        let release = shooter.release_point();
+        if let Some(velocity) = solve_shot(release, basket.center, 45f64.to_radians(), 9.8) {
+            commands.queue(move |world: &mut World| {
+                let ball = throw_ball(world, release, velocity);
+                world.resource_mut::<ScreenshotPlan>().shot = Some(ball);
+            });
+        }
+    }
+    if plan.expected.is_none() {
+        // The moment: the scripted ball just inside the net, or the last frame.
+        let ball_in_net = plan
+            .shot
+            .and_then(|b| balls.get(b).ok())
+            .is_some_and(|(p, _, _, shot)| shot.is_some_and(|s| s.made) && p.y < basket.center.y - 0.15);
+        if ball_in_net || plan.frame >= plan.frames {
+            let (camera, at) = *camera;
+            let project = |p: DVec3| camera.world_to_viewport(at, p.as_vec3()).ok();
+            let ball = plan
+                .shot
+                .and_then(|b| balls.get(b).ok())
+                .and_then(|(_, ball, drawn_at, _)| {
+                    let at = drawn_at.translation().as_dvec3();
+                    let centre = project(at)?;
+                    let edge = project(at + DVec3::X * ball.radius)?;
+                    Some((centre, centre.distance(edge)))
+                });
+            let alpha = time.overstep_fraction_f64();
+            // Cord midpoints in the lower net, where the dark background is behind them.
+            let cords = solver
+                .model
+                .cords
+                .iter()
+                .map(|&c| {
+                    let row = solver.model.springs[c as usize];
+                    (drawn.at(row.a as usize, alpha) + drawn.at(row.b as usize, alpha)) * 0.5
+                })
+                .filter(|m| m.y < basket.center.y - 0.2)
+                .filter_map(project)
+                .filter(|p| ball.is_none_or(|(c, r)| p.distance(c) > r + 4.0))
+                .collect();
+            plan.expected = Some(Expected { ball, cords });
+            // An old picture at the same path must not pass for the new one.
+            let _ = std::fs::remove_file(&plan.path);
+            commands
+                .spawn(Screenshot::primary_window())
+                .observe(save_to_disk(plan.path.clone()));
+        }
+        return;
+    }
+    // Wait for the file to be written, then check it.
+    plan.waited += 1;
+    let written = std::fs::metadata(&plan.path).is_ok_and(|m| m.len() > 0);
+    if written || plan.waited > 600 {
+        let verdict = if written {
+            check_picture(&plan.path, plan.expected.as_ref().unwrap())
+        } else {
+            Err("the screenshot was never written".into())
+        };
+        match verdict {
+            Ok(report) => {
+                println!("screenshot {}: ok ({report})", plan.path.display());
+                exit.write(AppExit::Success);
+            }
+            Err(problem) => {
+                eprintln!("screenshot {}: check failed: {problem}", plan.path.display());
+                exit.write(AppExit::from_code(1));
+            }
+        }
+    }
+}
+
+/// The picture is not blank, the ball is orange where it should be, and the cords are light
+/// where they should be.
+fn check_picture(path: &std::path::Path, expected: &Expected) -> Result<String, String> {
+    // The file may still be being written: retry a few times.
+    let mut image = None;
+    for _ in 0..20 {
+        if let Ok(loaded) = image::open(path) {
+            image = Some(loaded.to_rgb8());
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let image = image.ok_or("cannot read the PNG")?;
+    let (w, h) = image.dimensions();
+    let pixel = |p: Vec2| -> Option<[u8; 3]> {
+        let (x, y) = (p.x.round() as i64, p.y.round() as i64);
+        (x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h).then(|| image.get_pixel(x as u32, y as u32).0)
+    };
+    let luminance: Vec<f64> = image
+        .pixels()
+        .map(|p| 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64)
+        .collect();
+    let mean = luminance.iter().sum::<f64>() / luminance.len() as f64;
+    let spread = (luminance.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / luminance.len() as f64).sqrt();
+    if spread < 10.0 {
+        return Err(format!("the picture is blank (luminance {mean:.0} +- {spread:.1})"));
+    }
+    let mut report = format!("{w}x{h}, luminance {mean:.0} +- {spread:.0}");
+    if let Some((centre, radius)) = expected.ball {
+        let orange = |c: [u8; 3]| c[0] > 110 && c[0] as i32 - c[2] as i32 > 50 && c[0] >= c[1];
+        let samples: Vec<Vec2> = (0..36)
+            .flat_map(|i| {
+                let angle = i as f32 / 36.0 * std::f32::consts::TAU;
+                [0.3, 0.6].map(|f| centre + Vec2::from_angle(angle) * radius * f)
+            })
+            .collect();
+        let hits = samples.iter().filter(|p| pixel(**p).is_some_and(orange)).count();
+        let share = hits as f64 / samples.len() as f64;
+        if share < 0.4 {
+            return Err(format!(
+                "the ball is not orange at {centre} (radius {radius:.1} px): {:.0}% orange",
+                share * 100.0
+            ));
+        }
+        report += &format!(
+            ", ball at ({:.0}, {:.0}) {:.0}% orange",
+            centre.x,
+            centre.y,
+            share * 100.0
+        );
+    }
+    if expected.cords.is_empty() {
+        return Err("no cord of the net is in view".into());
+    }
+    // A cord is 2 to 3 px wide: look for a light pixel within 1 px of where it should be.
+    let light = |c: [u8; 3]| c.iter().all(|&v| v > 150) && c.iter().max().unwrap() - c.iter().min().unwrap() < 60;
+    let near =
+        |p: Vec2| (-1..=1).any(|dx| (-1..=1).any(|dy| pixel(p + Vec2::new(dx as f32, dy as f32)).is_some_and(light)));
+    let seen = expected.cords.iter().filter(|p| near(**p)).count();
+    let share = seen as f64 / expected.cords.len() as f64;
+    if share < 0.5 {
+        return Err(format!(
+            "only {seen} of {} cords are drawn where they should be",
+            expected.cords.len()
+        ));
+    }
+    Ok(report + &format!(", {seen} of {} cords seen", expected.cords.len()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A dark 200 x 100 picture with an orange disk at (50, 50) and a white line along y = 80.
+    fn picture(with_ball: bool, with_net: bool) -> std::path::PathBuf {
+        let mut image = image::RgbImage::from_pixel(200, 100, image::Rgb([25, 27, 35]));
+        for (x, y, pixel) in image.enumerate_pixels_mut() {
+            let (dx, dy) = (x as f32 - 50.0, y as f32 - 50.0);
+            if with_ball && dx * dx + dy * dy < 20.0 * 20.0 {
+                *pixel = image::Rgb([220, 110, 40]);
+            }
+            if with_net && (79..=81).contains(&y) {
+                *pixel = image::Rgb([240, 240, 235]);
+            }
+            if x > 150 {
+                *pixel = image::Rgb([200, 150, 90]); // some floor, so that it is not blank
+            }
+        }
+        let path = std::env::temp_dir().join(format!("swish-check-{with_ball}-{with_net}-{}.png", std::process::id()));
+        image.save(&path).unwrap();
+        path
+    }
+
+    fn expected() -> Expected {
+        Expected {
+            ball: Some((Vec2::new(50.0, 50.0), 20.0)),
+            cords: (0..10).map(|i| Vec2::new(10.0 + 12.0 * i as f32, 80.0)).collect(),
+        }
+    }
+
+    #[test]
+    fn the_check_passes_a_picture_with_ball_and_net() {
+        assert!(check_picture(&picture(true, true), &expected()).is_ok());
+    }
+
+    #[test]
+    fn the_check_fails_without_the_ball_or_the_net_or_on_a_blank_picture() {
+        let no_ball = check_picture(&picture(false, true), &expected()).unwrap_err();
+        assert!(no_ball.contains("ball"), "{no_ball}");
+        let no_net = check_picture(&picture(true, false), &expected()).unwrap_err();
+        assert!(no_net.contains("cords"), "{no_net}");
+        let blank = std::env::temp_dir().join(format!("swish-check-blank-{}.png", std::process::id()));
+        image::RgbImage::from_pixel(64, 64, image::Rgb([0, 0, 0]))
+            .save(&blank)
+            .unwrap();
+        assert!(check_picture(&blank, &expected()).unwrap_err().contains("blank"));
+    }
+}
