@@ -334,7 +334,10 @@ mod tests {
 
     #[test]
     fn the_challenge_counts_sixty_seconds_of_points_and_keeps_the_best() {
-        let mut score = Score { points: 10, ..default() };
+        let mut score = Score {
+            points: 10,
+            ..default()
+        };
         let mut challenge = Challenge::default();
         challenge.start(&score);
         score.points = 16;
@@ -353,7 +356,10 @@ mod tests {
         let basket = crate::scene::builtin::court::rim_center();
         let shooter = Shooter::at(SPOTS[0].floor_position(), basket);
         let to_basket = (basket - shooter.eye()).normalize();
-        assert!((aim_direction(shooter.yaw, shooter.pitch) - to_basket).length() < 1e-12, "looks at the rim");
+        assert!(
+            (aim_direction(shooter.yaw, shooter.pitch) - to_basket).length() < 1e-12,
+            "looks at the rim"
+        );
         let v = shooter.throw_at(0.5);
         let launch = v.y.atan2(DVec3::new(v.x, 0.0, v.z).length());
         assert!((launch - shooter.pitch - AIM_LOFT_DEGREES.to_radians()).abs() < 1e-12);
