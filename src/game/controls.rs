@@ -157,10 +157,13 @@ impl Plugin for ControlsPlugin {
                         .chain(),
                     // The camera follows the shooter after every input is in.
                     place_camera,
-                    draw_trajectory,
                 )
                     .chain(),
             );
+        // The preview draws with gizmos, which only a rendering app has.
+        if app.is_plugin_added::<bevy::gizmos::GizmoPlugin>() {
+            app.add_systems(Update, draw_trajectory.after(place_camera));
+        }
     }
 }
 

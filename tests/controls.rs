@@ -1,0 +1,113 @@
+//! The window's controls in a minimal app: a window entity stands in for the real one and key
+//! presses are fed to `ButtonInput` directly, one frame at a time.
+
+use bevy::input::mouse::AccumulatedMouseMotion;
+use bevy::prelude::*;
+use bevy::window::CursorOptions;
+use swish::game::controls::{ControlsPlugin, Shooter};
+use swish::game::spots::SPOTS;
+use swish::game::{GamePlugin, Score, Shot};
+use swish::headless::HeadlessSim;
+use swish::physics::{Ball, PhysicsClock, PhysicsPace, Velocity};
+use swish::scene::builtin;
+
+fn game_with_controls() -> HeadlessSim {
+    let mut scene = builtin::hoop();
+    scene.balls.clear();
+    let mut sim = HeadlessSim::new_with(&scene, |app| {
+        app.add_plugins((GamePlugin, ControlsPlugin))
+            .init_resource::<ButtonInput<KeyCode>>()
+            .init_resource::<ButtonInput<MouseButton>>()
+            .init_resource::<AccumulatedMouseMotion>()
+            .add_message::<AppExit>();
+        app.world_mut().spawn((Window::default(), CursorOptions::default()));
+    });
+    // The clock follows the frames, as in the game.
+    sim.world_mut().resource_mut::<PhysicsClock>().pace = PhysicsPace::FollowClock;
+    sim
+}
+
+/// One frame with `key` newly pressed (and still held after).
+fn press(sim: &mut HeadlessSim, key: KeyCode) {
+    sim.world_mut().resource_mut::<ButtonInput<KeyCode>>().press(key);
+    frame(sim);
+}
+
+/// A key pressed for one frame and let go in the next.
+fn tap(sim: &mut HeadlessSim, key: KeyCode) {
+    press(sim, key);
+    release(sim, key);
+}
+
+fn release(sim: &mut HeadlessSim, key: KeyCode) {
+    sim.world_mut().resource_mut::<ButtonInput<KeyCode>>().release(key);
+    frame(sim);
+}
+
+fn frame(sim: &mut HeadlessSim) {
+    sim.app.update();
+    // What the input plugin does at the start of each frame.
+    sim.world_mut().resource_mut::<ButtonInput<KeyCode>>().clear();
+}
+
+fn balls(sim: &mut HeadlessSim) -> Vec<Entity> {
+    let world = sim.world_mut();
+    world.query_filtered::<Entity, With<Ball>>().iter(world).collect()
+}
+
+#[test]
+fn keys_pick_the_spot_and_space_charges_and_throws() {
+    let mut sim = game_with_controls();
+    tap(&mut sim, KeyCode::Digit4);
+    let shooter = sim.world().resource::<Shooter>().clone();
+    assert_eq!(shooter.feet, SPOTS[3].floor_position(), "4 is the top of the key");
+
+    press(&mut sim, KeyCode::Space);
+    for _ in 0..30 {
+        frame(&mut sim);
+    }
+    let charge = sim.world().resource::<Shooter>().charge.expect("holding Space charges");
+    assert!(charge > 0.4 && charge < 0.6, "about half a second of charge: {charge}");
+    release(&mut sim, KeyCode::Space);
+    let thrown = balls(&mut sim);
+    assert_eq!(thrown.len(), 1, "releasing Space throws one ball");
+    let shot = *sim.world().get::<Shot>(thrown[0]).unwrap();
+    assert_eq!(shot.points, 3, "from the top of the key");
+    // The throw left at the shooter's aim with the power of the charge; a frame of flight has
+    // passed since, under gravity alone.
+    let expected = shooter.throw_at(Shooter::power_after(charge));
+    let velocity = sim.world().get::<Velocity>(thrown[0]).unwrap().0;
+    let horizontal = |v: bevy::math::DVec3| bevy::math::DVec3::new(v.x, 0.0, v.z);
+    assert!(
+        (horizontal(velocity) - horizontal(expected)).length() < 1e-9,
+        "{velocity} vs {expected}"
+    );
+    assert_eq!(sim.world().resource::<Score>().attempts, 1);
+}
+
+#[test]
+fn p_pauses_r_clears_t_previews_and_esc_quits() {
+    let mut sim = game_with_controls();
+    press(&mut sim, KeyCode::Space);
+    release(&mut sim, KeyCode::Space);
+    assert_eq!(balls(&mut sim).len(), 1);
+
+    tap(&mut sim, KeyCode::KeyP);
+    assert_eq!(sim.clock().pace, PhysicsPace::Paused);
+    let steps = sim.clock().steps;
+    frame(&mut sim);
+    assert_eq!(sim.clock().steps, steps, "paused: no physics steps");
+    tap(&mut sim, KeyCode::KeyP);
+    assert_eq!(sim.clock().pace, PhysicsPace::FollowClock);
+
+    tap(&mut sim, KeyCode::KeyR);
+    frame(&mut sim);
+    assert!(balls(&mut sim).is_empty(), "R clears the balls");
+
+    tap(&mut sim, KeyCode::KeyT);
+    assert!(sim.world().resource::<Shooter>().show_trajectory);
+
+    press(&mut sim, KeyCode::Escape);
+    let exits = sim.world().resource::<Messages<AppExit>>();
+    assert!(!exits.is_empty(), "Esc with the mouse already free quits");
+}
