@@ -254,3 +254,31 @@ fn play_without_a_display_says_what_to_do_instead_and_exits_1() {
         .unwrap();
     assert_eq!(output.status.code(), Some(1));
 }
+
+#[test]
+fn bench_reports_every_scene_and_the_scaling_as_json() {
+    let report = json(&swish(&["bench", "--quick", "--json"]));
+    let methods = report["methods"].as_array().unwrap();
+    for scene in ["hoop, 1 ball", "hoop, 10 balls", "goal-net", "sheet 100x100"] {
+        let rows: Vec<_> = methods.iter().filter(|m| m["scene"] == scene).collect();
+        assert_eq!(rows.len(), 5, "{scene}: one row per integrator");
+        for m in rows {
+            for key in ["ecs_step_us", "plain_step_us", "ecs_over_plain", "realtime_factor"] {
+                assert!(
+                    m[key].as_f64().is_some_and(|v| v.is_finite() && v > 0.0),
+                    "{scene} {}: {key} = {}",
+                    m["integrator"],
+                    m[key]
+                );
+            }
+        }
+    }
+    let balls: Vec<u64> = report["ball_scaling"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["bodies"].as_u64().unwrap())
+        .collect();
+    assert_eq!(balls, vec![1, 10, 100, 1000]);
+    assert_eq!(report["particle_scaling"].as_array().unwrap().len(), 3);
+}

@@ -4,6 +4,7 @@
 //! Exit codes: 0 success; 1 a run-time failure (a file that cannot be written); 2 bad input
 //! (an invalid scene file, an unknown scene, a bad flag or value).
 
+pub mod bench;
 pub mod simulate;
 pub mod stability;
 
@@ -33,6 +34,8 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Predict (and optionally measure) the largest stable dt of each explicit integrator.
     Stability(stability::StabilityArgs),
+    /// Time every integrator on the ECS path and on plain arrays, and the scaling.
+    Bench(bench::BenchArgs),
 }
 
 /// A failure, with the exit code it maps to.
@@ -59,6 +62,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Simulate(args)) => simulate::run(&args),
         Some(Command::Stability(args)) => stability::run(&args),
+        Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Play(args)) => crate::play::run(&args),
         None => crate::play::run(&crate::play::PlayArgs {
             scene: "hoop".into(),

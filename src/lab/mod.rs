@@ -1,5 +1,7 @@
 //! The physics lab: measurements made by running scenes, for the CLI, the charts and the tests.
 
+pub mod bench;
+
 use crate::headless::HeadlessSim;
 use crate::physics::Integrator;
 use crate::physics::stability::{self, StabilityPrediction};

@@ -1,0 +1,72 @@
+//! `swish bench`: step times of every integrator on the ECS path and on plain arrays, and
+//! scaling with particles and balls (see `lab::bench`).
+
+use clap::Args;
+
+use super::CliError;
+use crate::lab::bench;
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Print JSON instead of tables.
+    #[arg(long)]
+    pub json: bool,
+    /// One short repeat of each measurement instead of the median of five (a smoke test).
+    #[arg(long)]
+    pub quick: bool,
+}
+
+pub fn run(args: &BenchArgs) -> Result<(), CliError> {
+    let report = bench::run(args.quick);
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report).map_err(|e| CliError::Runtime(e.to_string()))?
+        );
+        return Ok(());
+    }
+    println!(
+        "swish bench: {}, {} thread, medians of {} runs",
+        report.build,
+        report.threads,
+        if args.quick { 1 } else { 5 }
+    );
+    println!();
+    println!(
+        "{:<18} {:<17} {:>8} {:>11} {:>11} {:>9} {:>8} {:>10} {:>10}",
+        "scene", "integrator", "dt (ms)", "ECS (us)", "plain (us)", "ECS/plain", "forces", "ns/spring", "x realtime"
+    );
+    for m in &report.methods {
+        println!(
+            "{:<18} {:<17} {:>8.3} {:>11.1} {:>11.1} {:>9.3} {:>8.1} {:>10} {:>10.1}",
+            m.scene,
+            m.integrator,
+            m.dt * 1e3,
+            m.ecs_step_us,
+            m.plain_step_us,
+            m.ecs_over_plain,
+            m.force_evaluations_per_step,
+            m.ns_per_spring_evaluation
+                .map_or("-".to_owned(), |ns| format!("{ns:.1}")),
+            m.realtime_factor
+        );
+    }
+    for (title, points) in [
+        ("RK4 on sheets (particles)", &report.particle_scaling),
+        ("balls on a floor", &report.ball_scaling),
+    ] {
+        println!();
+        println!("{title}: {:>8} {:>12} {:>12}", "bodies", "step (us)", "ns / body");
+        for p in points.iter() {
+            println!(
+                "{:>width$} {:>8} {:>12.1} {:>12.1}",
+                "",
+                p.bodies,
+                p.step_us,
+                p.ns_per_body,
+                width = title.len() + 1
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,250 @@
+//! `swish bench`: step times of every integrator on the ECS path and on the plain arrays, side by
+//! side in one run, and how the cost scales with particles and balls.
+//!
+//! Each figure is the median of several timed runs. The ECS path steps a minimal app in ticks of
+//! 16 steps (the game's 64 Hz at dt = 1 ms), so its sync in and out of the arrays is counted;
+//! the plain-array kernel is the same `Solver::step` called in a loop on a copy of the same
+//! arrays, with no app around it. Everything runs on one thread.
+
+use std::time::Instant;
+
+use bevy::math::DVec3;
+use serde::Serialize;
+
+use crate::headless::HeadlessSim;
+use crate::physics::Integrator;
+use crate::physics::stability;
+use crate::scene::nets::{Sheet, SheetPins};
+use crate::scene::{self, BallDescription, SceneDescription, builtin};
+
+/// Steps per tick on the ECS path, as in the game.
+const STEPS_PER_TICK: u64 = 16;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct MethodTiming {
+    pub scene: String,
+    pub integrator: &'static str,
+    pub dt: f64,
+    pub particles: usize,
+    pub springs: usize,
+    pub balls: usize,
+    /// Median wall time of one step through the ECS app, microseconds.
+    pub ecs_step_us: f64,
+    /// Median wall time of one step of the plain-array kernel, microseconds.
+    pub plain_step_us: f64,
+    /// ecs / plain.
+    pub ecs_over_plain: f64,
+    pub force_evaluations_per_step: f64,
+    /// Plain-kernel time per spring per force evaluation, nanoseconds.
+    pub ns_per_spring_evaluation: Option<f64>,
+    /// Simulated seconds per wall second on the ECS path at this dt.
+    pub realtime_factor: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ScalingPoint {
+    pub bodies: usize,
+    pub step_us: f64,
+    /// step time per body, nanoseconds: flat means linear scaling.
+    pub ns_per_body: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchReport {
+    pub build: &'static str,
+    pub threads: usize,
+    pub methods: Vec<MethodTiming>,
+    /// RK4 on sheets of growing size.
+    pub particle_scaling: Vec<ScalingPoint>,
+    /// Symplectic Euler on balls falling onto a floor, from 1 to 1000.
+    pub ball_scaling: Vec<ScalingPoint>,
+}
+
+fn median(mut samples: Vec<f64>) -> f64 {
+    samples.sort_by(|a, b| a.total_cmp(b));
+    samples[samples.len() / 2]
+}
+
+/// The hoop with `balls` balls dropping through and around the rim.
+pub fn hoop_with_balls(balls: usize) -> SceneDescription {
+    let mut scene = builtin::hoop();
+    let rim = builtin::court::rim_center();
+    scene.balls = (0..balls)
+        .map(|i| {
+            let angle = i as f64 * 2.4;
+            let offset = if i == 0 {
+                DVec3::ZERO
+            } else {
+                DVec3::new(angle.cos(), 0.0, angle.sin()) * (0.3 + 0.1 * i as f64)
+            };
+            BallDescription {
+                name: format!("ball {i}"),
+                position: rim + offset + DVec3::new(0.0, 0.35 + 0.3 * i as f64, 0.0),
+                velocity: DVec3::new(0.0, -2.0, 0.0),
+                radius: builtin::court::BALL_RADIUS,
+                mass: builtin::court::BALL_MASS,
+            }
+        })
+        .collect();
+    scene.name = format!("hoop, {balls} ball{}", if balls == 1 { "" } else { "s" });
+    scene
+}
+
+/// A sheet of `n` x `n` particles hung by two corners, with the goal net's spacing and
+/// parameters (0.2 kg, ks 2500, kd 50), so that RK4 is stable at dt = 1 ms as there.
+pub fn sheet(n: u32) -> SceneDescription {
+    let mut scene = SceneDescription::empty(format!("sheet {n}x{n}"));
+    let extent = 0.2 * (n - 1) as f64;
+    Sheet {
+        counts: (n, n),
+        size: (extent, extent),
+        mass: 0.2,
+        stiffness: 2500.0,
+        damping: 50.0,
+        pinned: SheetPins::TwoCorners,
+        ..Default::default()
+    }
+    .build(&mut scene);
+    scene
+}
+
+/// `n` balls on a grid above a floor.
+pub fn ball_field(n: usize) -> SceneDescription {
+    let mut scene = SceneDescription::empty(format!("{n} balls"));
+    scene.obstacles = vec![builtin::floor(
+        crate::physics::contacts::materials::BALL_FLOOR,
+        crate::physics::contacts::materials::SEED,
+    )];
+    let side = (n as f64).sqrt().ceil() as usize;
+    scene.balls = (0..n)
+        .map(|i| BallDescription {
+            name: format!("ball {i}"),
+            position: DVec3::new(
+                (i % side) as f64 * 0.3,
+                0.2 + 0.05 * (i % 7) as f64,
+                (i / side) as f64 * 0.3,
+            ),
+            velocity: DVec3::new(0.1 * ((i % 5) as f64 - 2.0), 0.0, 0.0),
+            radius: builtin::court::BALL_RADIUS,
+            mass: builtin::court::BALL_MASS,
+        })
+        .collect();
+    scene
+}
+
+/// Times `integrator` on `scene` at `dt`: `repeats` runs of `ticks` ticks of 16 steps each.
+pub fn time_method(
+    scene: &SceneDescription,
+    integrator: Integrator,
+    dt: f64,
+    ticks: u64,
+    repeats: usize,
+) -> MethodTiming {
+    let mut run = scene.clone();
+    run.integrator = integrator;
+    run.dt = dt;
+    let steps = ticks * STEPS_PER_TICK;
+    let mut ecs_samples = Vec::new();
+    let mut plain_samples = Vec::new();
+    let mut evaluations = 0.0;
+    for _ in 0..repeats {
+        let mut sim = HeadlessSim::new(&run);
+        sim.run_steps(STEPS_PER_TICK); // warm: first tick lays out the arrays and fills the caches
+        let mut plain = sim.solver().clone();
+        let before = sim.solver().force_evaluations;
+        let start = Instant::now();
+        for _ in 0..ticks {
+            sim.run_steps(STEPS_PER_TICK);
+        }
+        ecs_samples.push(start.elapsed().as_secs_f64() / steps as f64);
+        evaluations = (sim.solver().force_evaluations - before) as f64 / steps as f64;
+        let start = Instant::now();
+        for _ in 0..steps {
+            plain.step(integrator, dt);
+        }
+        plain_samples.push(start.elapsed().as_secs_f64() / steps as f64);
+    }
+    let (ecs, plain) = (median(ecs_samples), median(plain_samples));
+    let springs = scene.springs.len();
+    MethodTiming {
+        scene: scene.name.clone(),
+        integrator: integrator.name(),
+        dt,
+        particles: scene.particles.len(),
+        springs,
+        balls: scene.balls.len(),
+        ecs_step_us: ecs * 1e6,
+        plain_step_us: plain * 1e6,
+        ecs_over_plain: ecs / plain,
+        force_evaluations_per_step: evaluations,
+        ns_per_spring_evaluation: (springs > 0 && evaluations > 0.0)
+            .then(|| plain * 1e9 / (evaluations * springs as f64)),
+        realtime_factor: dt / ecs,
+    }
+}
+
+/// Every measurement of the report. `quick` runs fewer, shorter repeats (for a smoke test).
+pub fn run(quick: bool) -> BenchReport {
+    let (repeats, scale) = if quick { (1, 0.1) } else { (5, 1.0) };
+    let ticks = |base: f64| ((base * scale).ceil() as u64).max(1);
+    let scenes: Vec<(SceneDescription, u64)> = vec![
+        (hoop_with_balls(1), ticks(40.0)),
+        (hoop_with_balls(10), ticks(40.0)),
+        (scene::built_in("goal-net").expect("built in"), ticks(10.0)),
+        (sheet(100), ticks(2.0)),
+    ];
+    let mut methods = Vec::new();
+    for (scene, ticks) in &scenes {
+        let prediction = {
+            let sim = HeadlessSim::new(scene);
+            stability::predict(&sim.solver().model, &sim.solver().position)
+        };
+        for integrator in Integrator::ALL {
+            // The scene's dt where the method is stable there, else 80% of its bound.
+            let dt = scene.dt.min(0.8 * prediction.dt_max(integrator));
+            if dt > 0.0 {
+                methods.push(time_method(scene, integrator, dt, *ticks, repeats));
+            }
+        }
+    }
+    let particle_scaling = [10, 32, 100]
+        .iter()
+        .map(|&n| {
+            let timing = time_method(
+                &sheet(n),
+                Integrator::Rk4,
+                0.001,
+                ticks(if n == 100 { 2.0 } else { 10.0 }),
+                repeats,
+            );
+            let bodies = (n * n) as usize;
+            ScalingPoint {
+                bodies,
+                step_us: timing.plain_step_us,
+                ns_per_body: timing.plain_step_us * 1e3 / bodies as f64,
+            }
+        })
+        .collect();
+    let ball_scaling = [1, 10, 100, 1000]
+        .iter()
+        .map(|&n| {
+            let timing = time_method(&ball_field(n), Integrator::SymplecticEuler, 0.001, ticks(10.0), repeats);
+            ScalingPoint {
+                bodies: n,
+                step_us: timing.plain_step_us,
+                ns_per_body: timing.plain_step_us * 1e3 / n as f64,
+            }
+        })
+        .collect();
+    BenchReport {
+        build: if cfg!(debug_assertions) {
+            "dev profile: this crate at opt-level 3 with debug assertions, dependencies unoptimized"
+        } else {
+            "release profile"
+        },
+        threads: 1,
+        methods,
+        particle_scaling,
+        ball_scaling,
+    }
+}
