@@ -200,8 +200,9 @@ pub fn run(quick: bool) -> BenchReport {
             stability::predict(&sim.solver().model, &sim.solver().position)
         };
         for integrator in Integrator::ALL {
-            // The scene's dt where the method is stable there, else 80% of its bound.
-            let dt = scene.dt.min(0.8 * prediction.dt_max(integrator));
+            // The scene's dt where the method is stable there (with 5% to spare), else 80% of its bound.
+            let bound = prediction.dt_max(integrator);
+            let dt = if scene.dt <= 0.95 * bound { scene.dt } else { 0.8 * bound };
             if dt > 0.0 {
                 methods.push(time_method(scene, integrator, dt, *ticks, repeats));
             }
