@@ -68,6 +68,8 @@ pub fn run(args: &PlayArgs) -> Result<(), CliError> {
     .add_plugins((PhysicsPlugin, GamePlugin, SceneRenderPlugin, ControlsPlugin, HudPlugin))
     .add_systems(Startup, move |world: &mut World| {
         scene::spawn(world, &scene);
+        // A player must never see a blow-up: roll back and retry smaller instead.
+        world.resource_mut::<crate::physics::PhysicsSettings>().on_blow_up = crate::physics::BlowUpPolicy::Recover;
     });
     if let Some(path) = &args.screenshot {
         app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(1.0 / 60.0)))

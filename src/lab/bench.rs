@@ -202,7 +202,11 @@ pub fn run(quick: bool) -> BenchReport {
         for integrator in Integrator::ALL {
             // The scene's dt where the method is stable there (with 5% to spare), else 80% of its bound.
             let bound = prediction.dt_max(integrator);
-            let dt = if scene.dt <= 0.95 * bound { scene.dt } else { 0.8 * bound };
+            let dt = if scene.dt <= 0.95 * bound {
+                scene.dt
+            } else {
+                0.8 * bound
+            };
             if dt > 0.0 {
                 methods.push(time_method(scene, integrator, dt, *ticks, repeats));
             }

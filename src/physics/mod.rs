@@ -47,7 +47,25 @@ pub struct PhysicsSettings {
     /// At most this many steps per fixed tick when following the clock, so that a slow frame
     /// slows the simulation down instead of piling up ever more work.
     pub max_steps_per_tick: u32,
+    /// What a step that blows up does: stop there (the CLI and the tests, which must see it), or
+    /// roll back and retry smaller (the game, where a player must never see it).
+    pub on_blow_up: BlowUpPolicy,
 }
+
+/// What happens when a step leaves a non-finite state or a body faster than 1000 m/s.
+#[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BlowUpPolicy {
+    /// Stop stepping and record the step (`PhysicsClock::blown_up_at_step`).
+    #[default]
+    Stop,
+    /// Roll the step back to the last good state and take it again in 2, 4, 8 and then 16
+    /// substeps; if even that blows up, with implicit Euler. The rest of that tick keeps the
+    /// smaller step. Each rollback is counted in `PhysicsClock::recoveries`.
+    Recover,
+}
+
+/// The most substeps a recovering step is cut into before implicit Euler takes over.
+pub const MAX_RECOVERY_SUBSTEPS: u32 = 16;
 
 impl Default for PhysicsSettings {
     fn default() -> Self {
@@ -56,6 +74,7 @@ impl Default for PhysicsSettings {
             integrator: Integrator::default(),
             gravity: SEED_GRAVITY,
             max_steps_per_tick: 200,
+            on_blow_up: BlowUpPolicy::Stop,
         }
     }
 }
@@ -88,6 +107,10 @@ pub struct PhysicsClock {
     pub ticks: u64,
     /// The step at which the state went non-finite or too fast. Stepping stops there.
     pub blown_up_at_step: Option<u64>,
+    /// Steps rolled back and retried smaller (`BlowUpPolicy::Recover`).
+    pub recoveries: u64,
+    /// Fixed ticks in which a step had to be taken smaller or implicitly: the overlay says so.
+    pub last_recovery_tick: Option<u64>,
 }
 
 impl PhysicsClock {
@@ -245,21 +268,101 @@ fn run_physics_steps(world: &mut World) {
     if steps == 0 {
         return;
     }
-    world.schedule_scope(PhysicsStep, |world, schedule| {
-        for _ in 0..steps {
-            schedule.run(world);
-            let blown_up = world.resource::<Solver>().is_blown_up();
-            let mut clock = world.resource_mut::<PhysicsClock>();
-            clock.steps += 1;
-            clock.time += settings.dt;
-            if blown_up {
-                clock.blown_up_at_step = Some(clock.steps);
-                warn!(
-                    "the simulation blew up at step {} (t = {:.4} s)",
-                    clock.steps, clock.time
-                );
-                break;
+    world.schedule_scope(PhysicsStep, |world, schedule| match settings.on_blow_up {
+        BlowUpPolicy::Stop => {
+            for _ in 0..steps {
+                schedule.run(world);
+                let blown_up = world.resource::<Solver>().is_blown_up();
+                let mut clock = world.resource_mut::<PhysicsClock>();
+                clock.steps += 1;
+                clock.time += settings.dt;
+                if blown_up {
+                    clock.blown_up_at_step = Some(clock.steps);
+                    warn!(
+                        "the simulation blew up at step {} (t = {:.4} s)",
+                        clock.steps, clock.time
+                    );
+                    break;
+                }
             }
         }
+        BlowUpPolicy::Recover => run_recovering(world, schedule, steps, &settings),
     });
+}
+
+/// Runs `steps` steps, rolling back any that blows up and retrying it in ever more substeps.
+fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, settings: &PhysicsSettings) {
+    let mut substeps = 1u32;
+    let mut implicit = false;
+    let (mut good_position, mut good_velocity) = (Vec::new(), Vec::new());
+    for _ in 0..steps {
+        {
+            let solver = world.resource::<Solver>();
+            good_position.clone_from(&solver.position);
+            good_velocity.clone_from(&solver.velocity);
+        }
+        loop {
+            if step_in_parts(world, schedule, settings, substeps, implicit) {
+                break;
+            }
+            // Roll back to the state before this step and take it smaller.
+            {
+                let mut solver = world.resource_mut::<Solver>();
+                solver.position.clone_from(&good_position);
+                solver.velocity.clone_from(&good_velocity);
+            }
+            {
+                let mut clock = world.resource_mut::<PhysicsClock>();
+                clock.recoveries += 1;
+                clock.last_recovery_tick = Some(clock.ticks);
+            }
+            if implicit {
+                // Even implicit Euler blew up: keep the last good state and stop this tick.
+                warn!("a step blew up even with implicit Euler; the state is held at the last good one");
+                return;
+            }
+            if substeps < MAX_RECOVERY_SUBSTEPS {
+                substeps *= 2;
+            } else {
+                implicit = true;
+                substeps = 1;
+            }
+        }
+        let mut clock = world.resource_mut::<PhysicsClock>();
+        clock.steps += 1;
+        clock.time += settings.dt;
+    }
+}
+
+/// One step of `settings.dt` as `parts` substeps (with implicit Euler if `implicit`); false if
+/// any substep blew up.
+fn step_in_parts(
+    world: &mut World,
+    schedule: &mut Schedule,
+    settings: &PhysicsSettings,
+    parts: u32,
+    implicit: bool,
+) -> bool {
+    let adjusted = parts > 1 || implicit;
+    if adjusted {
+        let mut current = world.resource_mut::<PhysicsSettings>();
+        current.dt = settings.dt / parts as f64;
+        if implicit {
+            current.integrator = Integrator::ImplicitEuler;
+        }
+    }
+    let mut ok = true;
+    for _ in 0..parts {
+        schedule.run(world);
+        if world.resource::<Solver>().is_blown_up() {
+            ok = false;
+            break;
+        }
+    }
+    if adjusted {
+        let mut current = world.resource_mut::<PhysicsSettings>();
+        current.dt = settings.dt;
+        current.integrator = settings.integrator;
+    }
+    ok
 }

@@ -37,13 +37,11 @@ fn cord_mesh(cords: usize) -> Mesh {
             indices.extend([a0, b0, a1, a1, b0, b1]);
         }
     }
-    Mesh::new(
-        bevy::mesh::PrimitiveTopology::TriangleList,
-        bevy::asset::RenderAssetUsages::default(),
+    super::triangle_mesh(
+        vec![[0.0f32; 3]; cords * 8],
+        vec![[0.0f32, 1.0, 0.0]; cords * 8],
+        indices,
     )
-    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, vec![[0.0f32; 3]; cords * 8])
-    .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, vec![[0.0f32, 1.0, 0.0]; cords * 8])
-    .with_inserted_indices(bevy::mesh::Indices::U32(indices))
 }
 
 #[allow(clippy::too_many_arguments)] // a Bevy system: each parameter is one query or resource

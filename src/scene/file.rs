@@ -308,6 +308,11 @@ fn deserialize(source: &str) -> Result<SceneFile, SceneProblem> {
     }
 }
 
+/// `name`, or the fallback when the file left it out.
+fn name_or(name: &str, fallback: impl FnOnce() -> String) -> String {
+    if name.is_empty() { fallback() } else { name.to_owned() }
+}
+
 /// Runs every check on the parsed file, noting each problem at its place in the source.
 struct Checker<'a> {
     source: &'a str,
@@ -355,11 +360,7 @@ impl Checker<'_> {
 
     fn build(&mut self, file: SceneFile, default_name: &str) -> SceneDescription {
         let root = FieldPath::default();
-        let mut scene = SceneDescription::empty(if file.name.is_empty() {
-            default_name.to_owned()
-        } else {
-            file.name.clone()
-        });
+        let mut scene = SceneDescription::empty(name_or(&file.name, || default_name.to_owned()));
         scene.gravity = self.vector(&root.field("gravity"), file.gravity);
         scene.dt = file.dt;
         self.positive(&root.field("dt"), file.dt);
@@ -443,11 +444,7 @@ impl Checker<'_> {
             self.positive(&path.field("mass"), p.mass);
             self.non_negative(&path.field("drag"), p.drag);
             scene.particles.push(ParticleDescription {
-                name: if p.name.is_empty() {
-                    format!("particle {i}")
-                } else {
-                    p.name.clone()
-                },
+                name: name_or(&p.name, || format!("particle {i}")),
                 position,
                 velocity,
                 mass: p.mass,
@@ -516,11 +513,7 @@ impl Checker<'_> {
             self.positive(&path.field("radius"), ball.radius);
             self.positive(&path.field("mass"), ball.mass);
             scene.balls.push(BallDescription {
-                name: if ball.name.is_empty() {
-                    format!("ball {i}")
-                } else {
-                    ball.name.clone()
-                },
+                name: name_or(&ball.name, || format!("ball {i}")),
                 position,
                 velocity,
                 radius: ball.radius,
@@ -532,11 +525,7 @@ impl Checker<'_> {
             let point = self.vector(&path.field("point"), plane.point);
             let normal = self.direction(&path.field("normal"), plane.normal);
             let shape = Shape::Plane { point, normal };
-            let name = if plane.name.is_empty() {
-                format!("plane {i}")
-            } else {
-                plane.name.clone()
-            };
+            let name = name_or(&plane.name, || format!("plane {i}"));
             self.obstacle(&mut scene, &path, name, shape, plane.part, plane.ball, plane.net);
         }
         for (i, solid) in file.boxes.iter().enumerate() {
@@ -550,11 +539,7 @@ impl Checker<'_> {
                 );
             }
             let shape = Shape::Box { center, half_extents };
-            let name = if solid.name.is_empty() {
-                format!("box {i}")
-            } else {
-                solid.name.clone()
-            };
+            let name = name_or(&solid.name, || format!("box {i}"));
             self.obstacle(&mut scene, &path, name, shape, solid.part, solid.ball, solid.net);
         }
         for (i, torus) in file.tori.iter().enumerate() {
@@ -569,11 +554,7 @@ impl Checker<'_> {
                 major_radius: torus.major_radius,
                 minor_radius: torus.minor_radius,
             };
-            let name = if torus.name.is_empty() {
-                format!("torus {i}")
-            } else {
-                torus.name.clone()
-            };
+            let name = name_or(&torus.name, || format!("torus {i}"));
             self.obstacle(&mut scene, &path, name, shape, torus.part, torus.ball, torus.net);
         }
         if let Some(contacts) = &file.contacts {
