@@ -180,3 +180,33 @@ fn headless_shots_repeat_with_the_same_seed() {
     assert_eq!(a.points, 3 * a.made, "from the top of the key every make is a three");
     assert_eq!(a.made + a.misses, 12);
 }
+
+#[test]
+fn a_soak_of_shots_keeps_every_invariant() {
+    // The short version of `swish simulate --scene hoop --shots 10000 --seed 1`.
+    let noise = ShotNoise {
+        angle_degrees: 2.0,
+        speed_percent: 4.0,
+    };
+    let report = shots::run_shots(&builtin::hoop(), SPOTS[0], 100, 1, noise);
+    let c = &report.checks;
+    assert!(c.all_held, "{report:?}");
+    assert_eq!(
+        (
+            c.non_finite_states,
+            c.balls_below_floor,
+            c.balls_inside_backboard,
+            c.makes_miscounted
+        ),
+        (0, 0, 0, 0)
+    );
+    assert!(
+        c.max_cord_stretch > 1.0 && c.max_cord_stretch <= shots::MAX_CORD_STRETCH,
+        "{}",
+        c.max_cord_stretch
+    );
+    assert!(
+        report.rim_hits > 0 && report.backboard_hits > 0 && report.misses > 0,
+        "the scatter tried the rim, the board and misses: {report:?}"
+    );
+}

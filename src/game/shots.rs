@@ -32,6 +32,62 @@ pub struct ShotsReport {
     pub backboard_hits: u32,
     pub misses: u32,
     pub points: u32,
+    /// What held all along (checked after every 10 steps).
+    pub checks: SoakChecks,
+}
+
+/// The invariants a long run of shots must keep: `swish simulate --scene hoop --shots 10000`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct SoakChecks {
+    /// Checks in which some position or velocity was not finite.
+    pub non_finite_states: u32,
+    /// Checks in which a ball's centre was below the floor.
+    pub balls_below_floor: u32,
+    /// Checks in which a ball's centre was inside the backboard.
+    pub balls_inside_backboard: u32,
+    /// The longest any cord got, over its rest length.
+    pub max_cord_stretch: f64,
+    /// Shots whose make changed the score by other than exactly one make.
+    pub makes_miscounted: u32,
+    /// True when every check held: finite, no ball below the floor or in the board, no cord
+    /// past 3x its rest length, every make counted once.
+    pub all_held: bool,
+}
+
+/// The longest a cord may stretch in the soak check, over its rest length.
+pub const MAX_CORD_STRETCH: f64 = 3.0;
+
+impl SoakChecks {
+    fn check(&mut self, sim: &HeadlessSim) {
+        let s = sim.solver();
+        if s.position.iter().chain(&s.velocity).any(|v| !v.is_finite()) {
+            self.non_finite_states += 1;
+        }
+        let board = s
+            .model
+            .obstacles
+            .iter()
+            .find(|o| o.part == crate::physics::contacts::SurfacePart::Backboard);
+        for i in s.model.particle_count..s.body_count() {
+            let centre = s.position[i];
+            self.balls_below_floor += u32::from(centre.y < 0.0);
+            if let Some(board) = board {
+                self.balls_inside_backboard += u32::from(board.shape.penetration(centre, 0.0).is_some());
+            }
+        }
+        for row in &s.model.springs {
+            let length = s.position[row.a as usize].distance(s.position[row.b as usize]);
+            self.max_cord_stretch = self.max_cord_stretch.max(length / row.rest_length);
+        }
+    }
+
+    fn conclude(&mut self) {
+        self.all_held = self.non_finite_states == 0
+            && self.balls_below_floor == 0
+            && self.balls_inside_backboard == 0
+            && self.max_cord_stretch <= MAX_CORD_STRETCH
+            && self.makes_miscounted == 0;
+    }
 }
 
 /// Throws `shots` shots from `spot` in `scene` (its own balls are taken out first), one after
@@ -57,10 +113,12 @@ pub fn run_shots(scene: &SceneDescription, spot: Spot, shots: u32, seed: u64, no
     let aimed = solve_shot(release, target, ENTRY_ANGLE_DEGREES.to_radians(), gravity.max(1e-9));
     for _ in 0..shots {
         let velocity = aimed.map_or(bevy::math::DVec3::ZERO, |v| noise.perturb(v, &mut rng));
+        let made_before = sim.world().resource::<super::Score>().made;
         let ball = throw_ball(sim.world_mut(), release, velocity);
         let mut elapsed = 0.0;
         loop {
             sim.run_steps(10);
+            report.checks.check(&sim);
             elapsed += 10.0 * dt;
             let shot = *sim.world().get::<Shot>(ball).expect("the shot's ball");
             let y = sim.world().get::<Position>(ball).map_or(0.0, |p| p.y);
@@ -72,6 +130,8 @@ pub fn run_shots(scene: &SceneDescription, spot: Spot, shots: u32, seed: u64, no
         }
         let shot = *sim.world().get::<Shot>(ball).unwrap();
         let touches = *sim.world().get::<Touches>(ball).unwrap();
+        let made_now = sim.world().resource::<super::Score>().made;
+        report.checks.makes_miscounted += u32::from(made_now - made_before != u32::from(shot.made));
         report.made += u32::from(shot.made);
         report.misses += u32::from(!shot.made);
         report.points += if shot.made { shot.points } else { 0 };
@@ -80,5 +140,6 @@ pub fn run_shots(scene: &SceneDescription, spot: Spot, shots: u32, seed: u64, no
         report.backboard_hits += u32::from(touches.has(Touches::BACKBOARD));
         sim.world_mut().despawn(ball);
     }
+    report.checks.conclude();
     report
 }

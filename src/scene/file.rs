@@ -308,6 +308,9 @@ fn deserialize(source: &str) -> Result<SceneFile, SceneProblem> {
     }
 }
 
+/// The most grid points a generated net may span (a 100 x 100 x 100 box, or a 1000 x 1000 sheet).
+pub const MAX_GRID_CELLS: u64 = 1_000_000;
+
 /// `name`, or the fallback when the file left it out.
 fn name_or(name: &str, fallback: impl FnOnce() -> String) -> String {
     if name.is_empty() { fallback() } else { name.to_owned() }
@@ -646,6 +649,14 @@ impl Checker<'_> {
                 &path.field("counts"),
                 format!("every count must be between 3 and 1000, got {count}"),
             );
+        } else {
+            let cells: u64 = counts.iter().map(|&c| c as u64).product();
+            if cells > MAX_GRID_CELLS {
+                self.problem(
+                    &path.field("counts"),
+                    format!("a grid of {cells} points is more than the {MAX_GRID_CELLS} allowed"),
+                );
+            }
         }
         self.positive(&path.field("mass"), mass);
         self.non_negative(&path.field("stiffness"), stiffness);
