@@ -28,6 +28,12 @@ fn floor_scene(position: DVec3, velocity: DVec3) -> SceneDescription {
     scene
 }
 
+/// What the scene's only ball has touched.
+fn only_ball_touches(sim: &mut HeadlessSim) -> Touches {
+    let world = sim.world_mut();
+    *world.query::<&Touches>().single(world).unwrap()
+}
+
 fn ball_state(sim: &HeadlessSim, ball: usize) -> (DVec3, DVec3) {
     let solver = sim.solver();
     let i = solver.model.particle_count + ball;
@@ -218,12 +224,7 @@ fn a_ball_dropped_through_the_rim_passes_the_net_slowed_and_the_net_settles() {
         max_swing > 0.02,
         "the net swings as the ball goes through ({max_swing} m)"
     );
-    let touches = sim
-        .world_mut()
-        .query::<&Touches>()
-        .single(sim.world())
-        .copied()
-        .unwrap();
+    let touches = only_ball_touches(&mut sim);
     assert!(
         touches.has(Touches::NET) && !touches.has(Touches::RIM) && !touches.has(Touches::BACKBOARD),
         "a swish: {touches:?}"
@@ -287,12 +288,7 @@ fn a_ball_thrown_at_the_rim_rod_bounces_off() {
     sim.run_steps(400);
     let (_, velocity) = ball_state(&sim, 0);
     assert!(velocity.z > 1.0, "the ball comes back off the rim: {velocity}");
-    let touches = sim
-        .world_mut()
-        .query::<&Touches>()
-        .single(sim.world())
-        .copied()
-        .unwrap();
+    let touches = only_ball_touches(&mut sim);
     assert!(touches.has(Touches::RIM), "{touches:?}");
 }
 
@@ -383,12 +379,7 @@ fn a_ball_thrown_at_the_backboard_bounces_off_with_its_restitution() {
         position.z > court::BALL_RADIUS,
         "the ball is back in front of the board: {position}"
     );
-    let touches = sim
-        .world_mut()
-        .query::<&Touches>()
-        .single(sim.world())
-        .copied()
-        .unwrap();
+    let touches = only_ball_touches(&mut sim);
     assert_eq!(touches.0, Touches::BACKBOARD, "only the board was touched: {touches:?}");
 }
 
