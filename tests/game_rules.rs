@@ -152,7 +152,18 @@ fn headless_free_throws_with_no_noise_all_go_in() {
 
 #[test]
 fn headless_shots_repeat_with_the_same_seed() {
-    let run = || shots::run_shots(&builtin::hoop(), SPOTS[3], 12, 7, ShotNoise { angle_degrees: 1.0, speed_percent: 2.0 });
+    let run = || {
+        shots::run_shots(
+            &builtin::hoop(),
+            SPOTS[3],
+            12,
+            7,
+            ShotNoise {
+                angle_degrees: 1.0,
+                speed_percent: 2.0,
+            },
+        )
+    };
     let (a, b) = (run(), run());
     assert_eq!(a, b);
     assert!(
