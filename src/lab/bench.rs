@@ -13,7 +13,6 @@ use serde::Serialize;
 
 use crate::headless::HeadlessSim;
 use crate::physics::Integrator;
-use crate::physics::stability;
 use crate::scene::nets::{Sheet, SheetPins};
 use crate::scene::{self, BallDescription, SceneDescription, builtin};
 
@@ -195,10 +194,7 @@ pub fn run(quick: bool) -> BenchReport {
     ];
     let mut methods = Vec::new();
     for (scene, ticks) in &scenes {
-        let prediction = {
-            let sim = HeadlessSim::new(scene);
-            stability::predict(&sim.solver().model, &sim.solver().position)
-        };
+        let prediction = super::predict(scene);
         for integrator in Integrator::ALL {
             // The scene's dt where the method is stable there (with 5% to spare), else 80% of its bound.
             let bound = prediction.dt_max(integrator);
