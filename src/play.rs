@@ -17,6 +17,8 @@ use crate::game::controls::{ControlsPlugin, Shooter, ShooterCamera};
 use crate::game::hud::HudPlugin;
 use crate::game::shooting::solve_shot;
 use crate::game::{Basket, GamePlugin, throw_ball};
+use crate::overlay::tuning::LoadedScene;
+use crate::overlay::{OverlayPlugin, OverlayState, set_overlay_open};
 use crate::physics::{Ball, PhysicsPlugin, Position, Solver};
 use crate::render::SceneRenderPlugin;
 use crate::render::interpolate::SolverTickPositions;
@@ -36,6 +38,10 @@ pub struct PlayArgs {
     /// Throw one scripted free throw and take the picture as it drops into the net.
     #[arg(long)]
     pub auto_shoot: bool,
+    /// Start with the debug overlay open (F1 toggles it); the screenshot check then also checks
+    /// that the overlay is drawn.
+    #[arg(long)]
+    pub overlay: bool,
 }
 
 /// Runs the game; returns when the window closes.
@@ -65,12 +71,23 @@ pub fn run(args: &PlayArgs) -> Result<(), CliError> {
         }),
         ..default()
     }))
-    .add_plugins((PhysicsPlugin, GamePlugin, SceneRenderPlugin, ControlsPlugin, HudPlugin))
+    .add_plugins((
+        PhysicsPlugin,
+        GamePlugin,
+        SceneRenderPlugin,
+        ControlsPlugin,
+        HudPlugin,
+        OverlayPlugin,
+    ))
+    .insert_resource(LoadedScene(scene.clone()))
     .add_systems(Startup, move |world: &mut World| {
         scene::spawn(world, &scene);
         // A player must never see a blow-up: roll back and retry smaller instead.
         world.resource_mut::<crate::physics::PhysicsSettings>().on_blow_up = crate::physics::BlowUpPolicy::Recover;
     });
+    if args.overlay {
+        app.add_systems(Startup, |world: &mut World| set_overlay_open(world, true));
+    }
     if let Some(path) = &args.screenshot {
         app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(1.0 / 60.0)))
             .insert_resource(ScreenshotPlan {
@@ -105,6 +122,15 @@ struct ScreenshotPlan {
 struct Expected {
     ball: Option<(Vec2, f32)>,
     cords: Vec<Vec2>,
+    /// Where the overlay's panel and windows are (min x, min y, max x, max y), if it is open:
+    /// the first is its side panel.
+    overlay: Vec<[f32; 4]>,
+}
+
+fn covered_by(rects: &[[f32; 4]], p: Vec2, margin: f32) -> bool {
+    rects
+        .iter()
+        .any(|r| p.x >= r[0] - margin && p.x <= r[2] + margin && p.y >= r[1] - margin && p.y <= r[3] + margin)
 }
 
 #[allow(clippy::too_many_arguments)] // a Bevy system: each parameter is one query or resource
@@ -119,6 +145,7 @@ fn screenshot_mode(
     balls: Query<(&Position, &Ball, &GlobalTransform, Option<&crate::game::Shot>)>,
     drawn: Res<SolverTickPositions>,
     time: Res<Time<Fixed>>,
+    overlay: Res<OverlayState>,
 ) {
     plan.frame += 1;
     let shoot_at = plan.frames.saturating_sub(90).max(10);
@@ -140,6 +167,7 @@ fn screenshot_mode(
         if ball_in_net || plan.frame >= plan.frames {
             let (camera, at) = *camera;
             let project = |p: DVec3| camera.world_to_viewport(at, p.as_vec3()).ok();
+            let hidden = overlay.covered.clone();
             let ball = plan
                 .shot
                 .and_then(|b| balls.get(b).ok())
@@ -148,7 +176,8 @@ fn screenshot_mode(
                     let centre = project(at)?;
                     let edge = project(at + DVec3::X * ball.radius)?;
                     Some((centre, centre.distance(edge)))
-                });
+                })
+                .filter(|(centre, radius)| !covered_by(&hidden, *centre, *radius));
             let alpha = time.overstep_fraction_f64();
             // Cord midpoints in the lower net, where the dark background is behind them.
             let cords = solver
@@ -162,8 +191,13 @@ fn screenshot_mode(
                 .filter(|m| m.y < basket.center.y - 0.2)
                 .filter_map(project)
                 .filter(|p| ball.is_none_or(|(c, r)| p.distance(c) > r + 4.0))
+                .filter(|p| !covered_by(&hidden, *p, 4.0))
                 .collect();
-            plan.expected = Some(Expected { ball, cords });
+            plan.expected = Some(Expected {
+                ball,
+                cords,
+                overlay: hidden,
+            });
             // An old picture at the same path must not pass for the new one.
             let _ = std::fs::remove_file(&plan.path);
             commands
@@ -260,7 +294,51 @@ fn check_picture(path: &std::path::Path, expected: &Expected) -> Result<String, 
             expected.cords.len()
         ));
     }
-    Ok(report + &format!(", {seen} of {} cords seen", expected.cords.len()))
+    report += &format!(", {seen} of {} cords seen", expected.cords.len());
+    if let Some(panel) = expected.overlay.first() {
+        report += &check_overlay_panel(&image, *panel)?;
+    }
+    Ok(report)
+}
+
+/// The overlay's side panel is drawn where egui says it is: mostly egui's dark panel fill, with
+/// light text on it.
+fn check_overlay_panel(image: &image::RgbImage, panel: [f32; 4]) -> Result<String, String> {
+    let (w, h) = image.dimensions();
+    let (x0, y0) = (panel[0].max(0.0) as u32, panel[1].max(0.0) as u32);
+    let (x1, y1) = ((panel[2] as u32).min(w), (panel[3] as u32).min(h));
+    if x1 <= x0 + 20 || y1 <= y0 + 20 {
+        return Err(format!("the overlay's panel is not on the picture ({panel:?})"));
+    }
+    let (mut fill, mut text, mut all) = (0usize, 0usize, 0usize);
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let p = image.get_pixel(x, y).0;
+            all += 1;
+            // egui's dark panel fill is grey 27.
+            if p.iter().all(|&c| (20..=36).contains(&c)) {
+                fill += 1;
+            }
+            if p.iter().all(|&c| c > 140) {
+                text += 1;
+            }
+        }
+    }
+    let (fill_share, text_share) = (fill as f64 / all as f64, text as f64 / all as f64);
+    if fill_share < 0.4 || text_share < 0.003 {
+        return Err(format!(
+            "the overlay's panel at {panel:?} is not drawn: {:.0}% panel fill, {:.2}% light text pixels",
+            fill_share * 100.0,
+            text_share * 100.0
+        ));
+    }
+    Ok(format!(
+        ", overlay panel {}x{} px: {:.0}% panel fill, {:.1}% text",
+        x1 - x0,
+        y1 - y0,
+        fill_share * 100.0,
+        text_share * 100.0
+    ))
 }
 
 #[cfg(test)]
@@ -291,6 +369,7 @@ mod tests {
         Expected {
             ball: Some((Vec2::new(50.0, 50.0), 20.0)),
             cords: (0..10).map(|i| Vec2::new(10.0 + 12.0 * i as f32, 80.0)).collect(),
+            overlay: Vec::new(),
         }
     }
 

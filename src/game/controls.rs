@@ -129,6 +129,17 @@ impl Challenge {
     }
 }
 
+/// Who the mouse and the camera answer to. A tool drawn over the game (the debug overlay) takes
+/// them while it is open; the game never needs to know what that tool is.
+#[derive(Resource, Reflect, Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[reflect(Resource)]
+pub struct ControlsFocus {
+    /// A click goes to the UI (picking, sliders): it does not grab the mouse to aim or throw.
+    pub pointer_to_ui: bool,
+    /// Something else moves the camera (the orbit camera): it does not follow the shooter.
+    pub camera_free: bool,
+}
+
 /// Marks the shooter's camera.
 #[derive(Component, Debug, Default)]
 pub struct ShooterCamera;
@@ -140,7 +151,9 @@ impl Plugin for ControlsPlugin {
     fn build(&self, app: &mut App) {
         app.register_type::<Shooter>()
             .register_type::<Challenge>()
+            .register_type::<ControlsFocus>()
             .init_resource::<Challenge>()
+            .init_resource::<ControlsFocus>()
             .add_systems(Startup, spawn_camera)
             .add_systems(
                 Update,
@@ -187,7 +200,14 @@ fn camera_transform(shooter: &Shooter) -> Transform {
     ))
 }
 
-fn place_camera(shooter: Res<Shooter>, mut cameras: Query<&mut Transform, With<ShooterCamera>>) {
+fn place_camera(
+    shooter: Res<Shooter>,
+    focus: Res<ControlsFocus>,
+    mut cameras: Query<&mut Transform, With<ShooterCamera>>,
+) {
+    if focus.camera_free {
+        return;
+    }
     for mut transform in &mut cameras {
         *transform = camera_transform(&shooter);
     }
@@ -196,18 +216,18 @@ fn place_camera(shooter: Res<Shooter>, mut cameras: Query<&mut Transform, With<S
 fn grab_or_release_cursor(
     keys: Res<ButtonInput<KeyCode>>,
     mouse: Res<ButtonInput<MouseButton>>,
+    focus: Res<ControlsFocus>,
     mut cursor: Single<&mut CursorOptions>,
     mut exit: MessageWriter<AppExit>,
 ) {
     let grabbed = cursor.grab_mode != CursorGrabMode::None;
-    if keys.just_pressed(KEY_RELEASE_OR_QUIT) {
-        if grabbed {
-            cursor.grab_mode = CursorGrabMode::None;
-            cursor.visible = true;
-        } else {
-            exit.write(AppExit::Success);
-        }
-    } else if !grabbed && mouse.just_pressed(MouseButton::Left) {
+    let release = keys.just_pressed(KEY_RELEASE_OR_QUIT) || (grabbed && focus.pointer_to_ui);
+    if release && grabbed {
+        cursor.grab_mode = CursorGrabMode::None;
+        cursor.visible = true;
+    } else if keys.just_pressed(KEY_RELEASE_OR_QUIT) {
+        exit.write(AppExit::Success);
+    } else if !grabbed && !focus.pointer_to_ui && mouse.just_pressed(MouseButton::Left) {
         cursor.grab_mode = CursorGrabMode::Locked;
         cursor.visible = false;
     }

@@ -165,6 +165,10 @@ pub struct Solver {
     pub force: Vec<DVec3>,
     /// How many times the whole system's forces were evaluated, for the cost charts.
     pub force_evaluations: u64,
+    /// Counts the layouts: one more every time the ECS sync lays the arrays out anew (a body or
+    /// spring added, removed or edited), so that anything derived from the model (the overlay's
+    /// dt_max prediction) knows when to recompute.
+    pub revision: u64,
     /// What each ball touched since the ECS last collected it (bits of `contacts::Touches`).
     pub ball_touches: Vec<u8>,
     pub scratch: Scratch,

@@ -86,6 +86,7 @@ pub(super) fn rebuild_solver(
     }
     let mut rebuilt = Solver::new(settings.gravity);
     rebuilt.force_evaluations = solver.force_evaluations;
+    rebuilt.revision = solver.revision + 1;
     let mut bodies = Vec::new();
 
     let mut sorted_particles: Vec<_> = particles.iter().collect();

@@ -40,7 +40,7 @@ pub mod materials {
 }
 
 /// Which part of the court a static shape is, so that the game can tell a swish from a rim hit.
-#[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+#[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Deserialize)]
 pub enum SurfacePart {
     #[default]
     Other,
@@ -116,6 +116,82 @@ impl Default for ContactSettings {
             resting_speed: 0.05,
         }
     }
+}
+
+/// One contact of the current state, for drawing and inspection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactPoint {
+    /// On the surface of the thing touched, m.
+    pub point: DVec3,
+    /// Unit normal from the thing touched towards the body.
+    pub normal: DVec3,
+    /// How far the body is inside, m (negative: within `margin` but not touching).
+    pub depth: f64,
+    /// The body (solver index) that touches.
+    pub body: usize,
+}
+
+/// Every contact of the current state, and every near one within `margin` m: balls and knots
+/// against the static shapes, ball against ball, ball against cord. It changes nothing (the
+/// resolving pass is [`resolve_all`]); the overlay draws these.
+pub fn current_contacts(solver: &Solver, margin: f64) -> Vec<ContactPoint> {
+    let model = &solver.model;
+    let x = &solver.position;
+    let particle_count = model.particle_count;
+    let radius_of = |i: usize| {
+        if i >= particle_count {
+            model.ball_radius[i - particle_count]
+        } else {
+            model.contacts.cord_radius
+        }
+    };
+    let mut found = Vec::new();
+    let mut add = |body: usize, center: DVec3, radius: f64, p: Penetration| {
+        found.push(ContactPoint {
+            point: center - p.normal * (radius + margin - p.depth),
+            normal: p.normal,
+            depth: p.depth - margin,
+            body,
+        });
+    };
+    for i in 0..x.len() {
+        if model.inverse_mass[i] == 0.0 {
+            continue;
+        }
+        let radius = radius_of(i);
+        for obstacle in &model.obstacles {
+            if let Some(p) = obstacle.shape.penetration(x[i], radius + margin) {
+                add(i, x[i], radius, p);
+            }
+        }
+    }
+    for a in particle_count..x.len() {
+        for b in a + 1..x.len() {
+            let (offset, reach) = (x[a] - x[b], radius_of(a) + radius_of(b) + margin);
+            let distance = offset.length();
+            if distance < reach && distance > 1e-12 {
+                let normal = offset / distance;
+                add(
+                    a,
+                    x[a],
+                    radius_of(a),
+                    Penetration {
+                        normal,
+                        depth: reach - distance,
+                    },
+                );
+            }
+        }
+        for &cord in &model.cords {
+            let spring = model.springs[cord as usize];
+            let (ends_a, ends_b) = (x[spring.a as usize], x[spring.b as usize]);
+            let cord_radius = model.contacts.cord_radius + margin;
+            if let Some((p, _)) = shapes::sphere_segment(x[a], radius_of(a), ends_a, ends_b, cord_radius) {
+                add(a, x[a], radius_of(a), p);
+            }
+        }
+    }
+    found
 }
 
 /// Resolves every contact of the current state in place: knots and balls against the static
