@@ -82,8 +82,13 @@ pub fn run(args: &PlayArgs) -> Result<(), CliError> {
     .insert_resource(LoadedScene(scene.clone()))
     .add_systems(Startup, move |world: &mut World| {
         scene::spawn(world, &scene);
-        // A player must never see a blow-up: roll back and retry smaller instead.
-        world.resource_mut::<crate::physics::PhysicsSettings>().on_blow_up = crate::physics::BlowUpPolicy::Recover;
+        // A scene without a basket is looked at from outside, with the orbit camera.
+        crate::overlay::orbit::frame_scene(world, &scene);
+        // A player must never see a blow-up: roll back and retry smaller instead. What rests
+        // sleeps, and wakes when a ball comes.
+        let mut settings = world.resource_mut::<crate::physics::PhysicsSettings>();
+        settings.on_blow_up = crate::physics::BlowUpPolicy::Recover;
+        settings.sleeping = true;
     });
     if args.overlay {
         app.add_systems(Startup, |world: &mut World| set_overlay_open(world, true));
@@ -389,5 +394,31 @@ mod tests {
             .save(&blank)
             .unwrap();
         assert!(check_picture(&blank, &expected()).unwrap_err().contains("blank"));
+    }
+
+    #[test]
+    fn the_overlay_check_wants_egui_panel_fill_with_text_where_the_panel_is() {
+        let mut image = image::RgbImage::from_pixel(200, 100, image::Rgb([60, 80, 120]));
+        let panel = [0.0, 0.0, 80.0, 100.0];
+        assert!(check_overlay_panel(&image, panel).unwrap_err().contains("not drawn"));
+        for (x, y, pixel) in image.enumerate_pixels_mut() {
+            if x < 80 {
+                // Panel grey, with a line of light "text" every 10 rows.
+                *pixel = if y % 10 == 0 && x % 3 == 0 {
+                    image::Rgb([220, 220, 220])
+                } else {
+                    image::Rgb([27, 27, 27])
+                };
+            }
+        }
+        assert!(check_overlay_panel(&image, panel).is_ok());
+        assert!(
+            check_overlay_panel(&image, [150.0, 0.0, 200.0, 100.0]).is_err(),
+            "nothing there"
+        );
+        assert!(
+            check_overlay_panel(&image, [0.0, 0.0, 5.0, 5.0]).is_err(),
+            "too small to be the panel"
+        );
     }
 }

@@ -68,5 +68,16 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             );
         }
     }
+    let idle = &report.idle;
+    println!();
+    println!("idle scene ({}), RK4 at 1 ms:", idle.scene);
+    println!(
+        "  plain arrays: {:.2} us awake, {:.3} us asleep: {:.0}x less",
+        idle.awake_step_us, idle.asleep_step_us, idle.plain_drop
+    );
+    println!(
+        "  ECS app:      {:.2} us awake, {:.3} us asleep: {:.0}x less (the app's per-tick cost stays)",
+        idle.ecs_awake_step_us, idle.ecs_asleep_step_us, idle.ecs_drop
+    );
     Ok(())
 }

@@ -5,6 +5,7 @@
 //! (an invalid scene file, an unknown scene, a bad flag or value).
 
 pub mod bench;
+pub mod chart;
 pub mod simulate;
 pub mod stability;
 
@@ -36,6 +37,8 @@ pub enum Command {
     Stability(stability::StabilityArgs),
     /// Time every integrator on the ECS path and on plain arrays, and the scaling.
     Bench(bench::BenchArgs),
+    /// Chart speed against accuracy: work-precision, the stability map, the net resolution study.
+    Chart(chart::ChartArgs),
 }
 
 /// A failure, with the exit code it maps to.
@@ -63,6 +66,7 @@ pub fn main() -> ExitCode {
         Some(Command::Simulate(args)) => simulate::run(&args),
         Some(Command::Stability(args)) => stability::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
+        Some(Command::Chart(args)) => chart::run(&args),
         Some(Command::Play(args)) => crate::play::run(&args),
         None => crate::play::run(&crate::play::PlayArgs {
             scene: "hoop".into(),

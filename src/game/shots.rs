@@ -98,6 +98,8 @@ pub fn run_shots(scene: &SceneDescription, spot: Spot, shots: u32, seed: u64, no
     let mut sim = HeadlessSim::new_with(&scene, |app| {
         app.add_plugins(GamePlugin);
     });
+    // As in the game, the net sleeps between shots and each ball wakes it: the soak covers that.
+    sim.settings_mut().sleeping = true;
     let gravity = -sim.world().resource::<crate::physics::PhysicsSettings>().gravity.y;
     let dt = sim.world().resource::<crate::physics::PhysicsSettings>().dt;
     let target = sim.world().resource::<super::Basket>().center;

@@ -48,6 +48,20 @@ pub struct ScalingPoint {
     pub ns_per_body: f64,
 }
 
+/// An idle scene (everything at rest) stepped with sleeping off and on.
+#[derive(Debug, Clone, Serialize)]
+pub struct IdleTiming {
+    pub scene: String,
+    /// Median step of the plain-array kernel, awake and asleep, microseconds.
+    pub awake_step_us: f64,
+    pub asleep_step_us: f64,
+    pub plain_drop: f64,
+    /// The same through the ECS app (ticks of 16 steps: the app's own cost per tick stays).
+    pub ecs_awake_step_us: f64,
+    pub ecs_asleep_step_us: f64,
+    pub ecs_drop: f64,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {
     pub build: &'static str,
@@ -57,6 +71,8 @@ pub struct BenchReport {
     pub particle_scaling: Vec<ScalingPoint>,
     /// Symplectic Euler on balls falling onto a floor, from 1 to 1000.
     pub ball_scaling: Vec<ScalingPoint>,
+    /// The hoop at rest with a ball on the floor: sleeping off and on.
+    pub idle: IdleTiming,
 }
 
 fn median(mut samples: Vec<f64>) -> f64 {
@@ -182,6 +198,47 @@ pub fn time_method(
     }
 }
 
+/// The hoop at rest, a ball lying on the floor: RK4 at 1 ms, timed awake (sleeping off) and
+/// asleep, on the plain arrays and through the ECS app.
+pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
+    let mut scene = builtin::hoop();
+    scene.name = "hoop at rest, a ball on the floor".into();
+    scene.balls[0].position = DVec3::new(2.0, builtin::court::BALL_RADIUS + 0.01, 4.0);
+    let steps = ticks * STEPS_PER_TICK;
+    let (mut plain, mut ecs) = ([Vec::new(), Vec::new()], [Vec::new(), Vec::new()]);
+    for _ in 0..repeats {
+        for (slot, sleeping) in [(0, false), (1, true)] {
+            let mut sim = HeadlessSim::new(&scene);
+            sim.settings_mut().sleeping = true;
+            sim.run_steps(4000); // settle: the net and the ball fall asleep
+            sim.settings_mut().sleeping = sleeping;
+            sim.run_steps(STEPS_PER_TICK);
+            let mut arrays = sim.solver().clone();
+            let start = Instant::now();
+            for _ in 0..ticks {
+                sim.run_steps(STEPS_PER_TICK);
+            }
+            ecs[slot].push(start.elapsed().as_secs_f64() / steps as f64);
+            let start = Instant::now();
+            for _ in 0..steps {
+                arrays.step(Integrator::Rk4, 0.001);
+            }
+            plain[slot].push(start.elapsed().as_secs_f64() / steps as f64);
+        }
+    }
+    let [plain_awake, plain_asleep] = plain.map(median);
+    let [ecs_awake, ecs_asleep] = ecs.map(median);
+    IdleTiming {
+        scene: scene.name,
+        awake_step_us: plain_awake * 1e6,
+        asleep_step_us: plain_asleep * 1e6,
+        plain_drop: plain_awake / plain_asleep,
+        ecs_awake_step_us: ecs_awake * 1e6,
+        ecs_asleep_step_us: ecs_asleep * 1e6,
+        ecs_drop: ecs_awake / ecs_asleep,
+    }
+}
+
 /// Every measurement of the report. `quick` runs fewer, shorter repeats (for a smoke test).
 pub fn run(quick: bool) -> BenchReport {
     let (repeats, scale) = if quick { (1, 0.1) } else { (5, 1.0) };
@@ -237,6 +294,7 @@ pub fn run(quick: bool) -> BenchReport {
             }
         })
         .collect();
+    let idle = time_idle(ticks(40.0), repeats);
     BenchReport {
         build: if cfg!(debug_assertions) {
             "dev profile: this crate at opt-level 3 with debug assertions, dependencies unoptimized"
@@ -247,5 +305,6 @@ pub fn run(quick: bool) -> BenchReport {
         methods,
         particle_scaling,
         ball_scaling,
+        idle,
     }
 }

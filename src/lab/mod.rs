@@ -1,6 +1,11 @@
 //! The physics lab: measurements made by running scenes, for the CLI, the charts and the tests.
 
 pub mod bench;
+pub mod charts;
+pub mod plot;
+pub mod resolution;
+pub mod stability_map;
+pub mod work_precision;
 
 use crate::headless::HeadlessSim;
 use crate::physics::Integrator;
@@ -34,7 +39,13 @@ pub fn measure_critical_dt(
     horizon: f64,
     precision: f64,
 ) -> Option<f64> {
-    let bounded = |dt: f64| stays_bounded(scene, integrator, dt, horizon);
+    critical_dt(|dt| stays_bounded(scene, integrator, dt, horizon), guess, precision)
+}
+
+/// The edge between `bounded(dt)` and not, to `precision` (relative), bracketed from `guess` in
+/// factors of 2 and then bisected geometrically; `None` if there is no edge within a factor of
+/// 1000 of the guess.
+pub fn critical_dt(bounded: impl Fn(f64) -> bool, guess: f64, precision: f64) -> Option<f64> {
     let (mut low, mut high) = (guess, guess);
     if bounded(guess) {
         while bounded(high) {

@@ -23,11 +23,12 @@ pub struct DrawToggles {
 
 impl Default for DrawToggles {
     fn default() -> Self {
+        // The net mesh already shows the cords: the model's lines are there to switch on.
         Self {
             knots: false,
             structural: false,
-            shear: true,
-            bending: true,
+            shear: false,
+            bending: false,
             contacts: true,
         }
     }

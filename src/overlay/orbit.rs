@@ -77,6 +77,26 @@ pub fn set_orbit(world: &mut World, enabled: bool, target: Option<Vec3>) {
     world.resource_mut::<ControlsFocus>().camera_free = enabled;
 }
 
+/// Points the orbit camera at a scene with no basket (the goal net, a sheet): at the middle of
+/// its particles, far enough back to see them all.
+pub fn frame_scene(world: &mut World, scene: &crate::scene::SceneDescription) {
+    let has_rim = scene
+        .obstacles
+        .iter()
+        .any(|o| o.obstacle.part == crate::physics::contacts::SurfacePart::Rim);
+    if has_rim || scene.particles.is_empty() {
+        return;
+    }
+    let (mut low, mut high) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for p in &scene.particles {
+        low = low.min(p.position.as_vec3());
+        high = high.max(p.position.as_vec3());
+    }
+    set_orbit(world, true, Some((low + high) * 0.5));
+    let mut orbit = world.resource_mut::<OrbitCamera>();
+    orbit.distance = ((high - low).length() * 1.1).clamp(DISTANCE_RANGE.0, DISTANCE_RANGE.1);
+}
+
 pub(super) fn drive_orbit_camera(
     mut orbit: ResMut<OrbitCamera>,
     mouse: Res<ButtonInput<MouseButton>>,

@@ -141,6 +141,13 @@ fn simulation_panel(world: &mut World, ui: &mut egui::Ui) {
             BlowUpPolicy::Stop
         };
     }
+    let mut sleeping = settings.sleeping;
+    if ui
+        .checkbox(&mut sleeping, "sleeping (what rests skips its work)")
+        .changed()
+    {
+        world.resource_mut::<PhysicsSettings>().sleeping = sleeping;
+    }
     let mut orbiting = world.resource::<orbit::OrbitCamera>().enabled;
     if ui
         .checkbox(
@@ -154,6 +161,22 @@ fn simulation_panel(world: &mut World, ui: &mut egui::Ui) {
     }
     let clock = world.resource::<PhysicsClock>().clone();
     ui.label(format!("t = {:.3} s, {} steps", clock.time, clock.steps));
+    let solver = world.resource::<Solver>();
+    if solver.sleep.enabled {
+        let balls = solver.model.ball_radius.len();
+        let sleeping_balls = (1..=balls).filter(|i| solver.sleep.is_asleep(*i)).count();
+        let net = if solver.model.particle_count == 0 {
+            "no net"
+        } else if solver.sleep.is_asleep(0) {
+            "net asleep"
+        } else {
+            "net awake"
+        };
+        ui.label(format!(
+            "{net}, {sleeping_balls} of {balls} balls asleep, {} wake-ups",
+            solver.sleep.wakes
+        ));
+    }
     if let Some(step) = clock.blown_up_at_step {
         ui.colored_label(WARNING, format!("blew up at step {step}: stopped. Reset, or lower dt"));
     }

@@ -11,11 +11,13 @@
 //! | `integrators/` | explicit and symplectic Euler, Verlet, RK4, implicit Euler |
 //! | `stability` | the predicted largest stable dt of each explicit method |
 //! | `contacts/` | floor, rim, backboard, ball-ball and ball-net contacts |
+//! | `sleep` | islands at rest skip their work and wake on contact |
 
 pub mod components;
 pub mod contacts;
 pub mod forces;
 pub mod integrators;
+pub mod sleep;
 pub mod solver;
 pub mod stability;
 pub mod sync;
@@ -50,6 +52,9 @@ pub struct PhysicsSettings {
     /// What a step that blows up does: stop there (the CLI and the tests, which must see it), or
     /// roll back and retry smaller (the game, where a player must never see it).
     pub on_blow_up: BlowUpPolicy,
+    /// Let the net and the balls fall asleep at rest (see `sleep.rs`). Off by default, so that
+    /// the lab's measurements integrate every step; the game turns it on.
+    pub sleeping: bool,
 }
 
 /// What happens when a step leaves a non-finite state or a body faster than 1000 m/s.
@@ -67,6 +72,33 @@ pub enum BlowUpPolicy {
 /// The most substeps a recovering step is cut into before implicit Euler takes over.
 pub const MAX_RECOVERY_SUBSTEPS: u32 = 16;
 
+/// No ball moves more than this fraction of its radius in one (sub)step, so none can pass
+/// through a 5 cm board or a 3 mm cord between two contact checks.
+pub const MAX_BALL_TRAVEL_PER_STEP: f64 = 0.5;
+/// The most substeps a fast ball's step is cut into.
+pub const MAX_SPEED_SUBSTEPS: u32 = 256;
+
+/// How many substeps a step of `dt` needs so that no ball moves more than
+/// [`MAX_BALL_TRAVEL_PER_STEP`] of its radius in one: 1 at the game's 1 ms up to 60 m/s, 10 for a
+/// 30 m/s ball at 20 ms.
+pub fn substeps_for_speed(solver: &Solver, dt: f64) -> u32 {
+    let first_ball = solver.model.particle_count;
+    let worst = solver
+        .model
+        .ball_radius
+        .iter()
+        .enumerate()
+        .fold(0.0f64, |worst, (b, radius)| {
+            let travel = solver.velocity[first_ball + b].length() * dt;
+            worst.max(travel / (MAX_BALL_TRAVEL_PER_STEP * radius))
+        });
+    if worst.is_finite() {
+        (worst.ceil() as u32).clamp(1, MAX_SPEED_SUBSTEPS)
+    } else {
+        1
+    }
+}
+
 impl Default for PhysicsSettings {
     fn default() -> Self {
         Self {
@@ -75,6 +107,7 @@ impl Default for PhysicsSettings {
             gravity: SEED_GRAVITY,
             max_steps_per_tick: 200,
             on_blow_up: BlowUpPolicy::Stop,
+            sleeping: false,
         }
     }
 }
@@ -250,13 +283,18 @@ fn resolve_contacts(mut solver: ResMut<Solver>, settings: Res<PhysicsSettings>) 
     solver.resolve_contacts(settings.dt);
 }
 
-/// Runs this tick's physics steps, stopping at the first blown-up state.
+/// Runs this tick's physics steps, each cut into substeps when a ball is fast for its dt, stopping
+/// at the first blown-up state.
 fn run_physics_steps(world: &mut World) {
     let tick_seconds = world.resource::<Time<Fixed>>().delta_secs_f64();
     let settings = world.resource::<PhysicsSettings>().clone();
     let contacts = *world.resource::<contacts::ContactSettings>();
     {
         let mut solver = world.resource_mut::<Solver>();
+        if solver.model.gravity != settings.gravity || !settings.sleeping {
+            solver.wake_all();
+        }
+        solver.sleep.enabled = settings.sleeping;
         solver.model.gravity = settings.gravity;
         solver.model.contacts = contacts;
     }
@@ -271,7 +309,12 @@ fn run_physics_steps(world: &mut World) {
     world.schedule_scope(PhysicsStep, |world, schedule| match settings.on_blow_up {
         BlowUpPolicy::Stop => {
             for _ in 0..steps {
-                schedule.run(world);
+                let parts = substeps_for_speed(world.resource::<Solver>(), settings.dt);
+                if parts > 1 {
+                    step_in_parts(world, schedule, &settings, parts, false);
+                } else {
+                    schedule.run(world);
+                }
                 let blown_up = world.resource::<Solver>().is_blown_up();
                 let mut clock = world.resource_mut::<PhysicsClock>();
                 clock.steps += 1;
@@ -290,7 +333,8 @@ fn run_physics_steps(world: &mut World) {
     });
 }
 
-/// Runs `steps` steps, rolling back any that blows up and retrying it in ever more substeps.
+/// Runs `steps` steps, rolling back any that blows up and retrying it in ever more substeps
+/// (and never fewer than a fast ball needs).
 fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, settings: &PhysicsSettings) {
     let mut substeps = 1u32;
     let mut implicit = false;
@@ -302,7 +346,8 @@ fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, settin
             good_velocity.clone_from(&solver.velocity);
         }
         loop {
-            if step_in_parts(world, schedule, settings, substeps, implicit) {
+            let parts = substeps.max(substeps_for_speed(world.resource::<Solver>(), settings.dt));
+            if step_in_parts(world, schedule, settings, parts, implicit) {
                 break;
             }
             // Roll back to the state before this step and take it smaller.

@@ -81,6 +81,8 @@ pub struct MassSpringModel {
     pub obstacles: Vec<crate::physics::contacts::StaticObstacle>,
     /// Copied from the `ContactSettings` resource every tick.
     pub contacts: crate::physics::contacts::ContactSettings,
+    /// The net sleeps (see `sleep.rs`): its springs are skipped.
+    pub skip_springs: bool,
 }
 
 impl MassSpringModel {
@@ -99,6 +101,9 @@ impl MassSpringModel {
     pub fn accumulate_forces(&self, x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
         for i in 0..f.len() {
             f[i] = gravity_force(self.mass[i], self.gravity) - v[i] * self.drag[i];
+        }
+        if self.skip_springs {
+            return;
         }
         for spring in &self.springs {
             let (a, b) = (spring.a as usize, spring.b as usize);
@@ -171,6 +176,8 @@ pub struct Solver {
     pub revision: u64,
     /// What each ball touched since the ECS last collected it (bits of `contacts::Touches`).
     pub ball_touches: Vec<u8>,
+    /// Which islands of bodies sleep (see `sleep.rs`).
+    pub sleep: super::sleep::SleepState,
     pub scratch: Scratch,
 }
 
@@ -238,6 +245,9 @@ impl Solver {
 
     /// Evaluates the forces at the current state into `force` (the first stage of every method).
     pub fn compute_forces(&mut self) {
+        if self.sleep.everything_asleep() {
+            return;
+        }
         self.model
             .accumulate_forces(&self.position, &self.velocity, &mut self.force);
         self.force_evaluations += 1;
@@ -251,9 +261,14 @@ impl Solver {
         self.resolve_contacts(dt);
     }
 
-    /// Resolves the contacts of the current state (`StepSystems::Collide`).
+    /// Resolves the contacts of the current state (`StepSystems::Collide`), then lets the
+    /// islands at rest fall asleep.
     pub fn resolve_contacts(&mut self, dt: f64) {
+        if self.sleep.everything_asleep() {
+            return;
+        }
         super::contacts::resolve_all(self, dt);
+        self.update_sleep(dt);
     }
 
     pub fn energy(&self) -> Energy {

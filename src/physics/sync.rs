@@ -168,7 +168,8 @@ fn usable_mass(entity: Entity, mass: f64, pinned: bool) -> (f64, bool) {
     }
 }
 
-/// Copies positions and velocities into the solver (pinned bodies keep zero velocity).
+/// Copies positions and velocities into the solver (pinned bodies keep zero velocity). A
+/// sleeping body whose state the ECS changed (an edit in the inspector) wakes its island first.
 pub(super) fn copy_state_in(
     mut solver: ResMut<Solver>,
     layout: Res<SolverLayout>,
@@ -177,6 +178,11 @@ pub(super) fn copy_state_in(
     let solver = &mut *solver;
     for (i, entity) in layout.bodies.iter().enumerate() {
         if let Ok((position, velocity)) = bodies.get(*entity) {
+            let island = super::sleep::island_of(solver, i);
+            let edited = solver.position[i] != position.0 || solver.velocity[i] != velocity.0;
+            if edited && solver.sleep.is_asleep(island) {
+                solver.wake(island);
+            }
             solver.position[i] = position.0;
             solver.velocity[i] = if solver.model.is_pinned(i) {
                 Default::default()

@@ -53,12 +53,21 @@ pub fn floor(ball: Material, net: Material) -> ObstacleDescription {
 /// A regulation hoop: floor, backboard on a pole, the rim, and a knotted net hanging from it.
 /// One ball waits above the rim's centre, so that `swish simulate --scene hoop` shows a swish.
 pub fn hoop() -> SceneDescription {
+    let net = HoopNet::default();
+    hoop_with_mesh(net.loops, net.rows)
+}
+
+/// The hoop with a net of `loops` knots around and `rows` rows below the rim (the same net,
+/// meshed finer or coarser: its mass, drag and EA are shared out by the mesh).
+pub fn hoop_with_mesh(loops: u32, rows: u32) -> SceneDescription {
     use court::*;
     let mut scene = SceneDescription::empty("hoop");
     let rim = rim_center();
     HoopNet {
         rim_center: (rim.x, rim.y, rim.z),
         rim_radius: RIM_INNER_RADIUS + ROD_RADIUS,
+        loops,
+        rows,
         ..Default::default()
     }
     .build(&mut scene);

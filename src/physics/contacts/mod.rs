@@ -207,6 +207,7 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         force,
         ball_touches,
         scratch,
+        sleep,
         ..
     } = solver;
     let settings = model.contacts;
@@ -275,6 +276,12 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         if distance >= reach || distance <= 1e-12 {
             continue;
         }
+        // An awake ball wakes a sleeping one before they collide, so that both move.
+        let (island_a, island_b) = (1 + a as usize, 1 + b as usize);
+        if sleep.is_asleep(island_a) != sleep.is_asleep(island_b) {
+            super::sleep::wake_island(model, sleep, island_a);
+            super::sleep::wake_island(model, sleep, island_b);
+        }
         let normal = offset / distance;
         let (wa, wb) = (model.inverse_mass[ia], model.inverse_mass[ib]);
         let r = response::resolve(
@@ -314,14 +321,19 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         if (position[i] - position[i].clamp(low, high)).length_squared() > reach * reach {
             continue; // nowhere near the net
         }
-        for &cord in &model.cords {
-            let spring = model.springs[cord as usize];
+        for c in 0..model.cords.len() {
+            let spring = model.springs[model.cords[c] as usize];
             let (a, b) = (spring.a as usize, spring.b as usize);
             let Some((p, t)) =
                 shapes::sphere_segment(position[i], radius, position[a], position[b], settings.cord_radius)
             else {
                 continue;
             };
+            // A moving ball wakes a sleeping net, and a moving net a ball asleep in it.
+            if sleep.is_asleep(0) != sleep.is_asleep(1 + ball) {
+                super::sleep::wake_island(model, sleep, 0);
+                super::sleep::wake_island(model, sleep, 1 + ball);
+            }
             let (wa, wb) = (model.inverse_mass[a], model.inverse_mass[b]);
             let w_cord = (1.0 - t) * (1.0 - t) * wa + t * t * wb;
             let w_ball = model.inverse_mass[i];

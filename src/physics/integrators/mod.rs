@@ -128,6 +128,9 @@ impl FromStr for Integrator {
 /// Advances `solver` by one step of `dt` with `integrator`. `solver.force` must hold the force at
 /// the current state.
 pub fn integrate(integrator: Integrator, solver: &mut Solver, dt: f64) {
+    if solver.sleep.everything_asleep() {
+        return;
+    }
     match integrator {
         Integrator::ExplicitEuler => explicit_euler::step(solver, dt),
         Integrator::SymplecticEuler => symplectic_euler::step(solver, dt),

@@ -1,0 +1,70 @@
+//! `swish chart [--out DIR]`: the work-precision charts, the stability map and the net
+//! resolution study, as SVG and PNG with their CSV (see `lab::charts`).
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliError;
+use crate::lab::charts::{ChartPlan, make_charts};
+
+#[derive(Debug, Args)]
+pub struct ChartArgs {
+    /// Where the charts go.
+    #[arg(long, default_value = "target/charts")]
+    pub out: PathBuf,
+    /// Tiny versions of every study (seconds, not minutes): a smoke test of the same code.
+    #[arg(long)]
+    pub quick: bool,
+    /// Print the whole report as JSON at the end.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: &ChartArgs) -> Result<(), CliError> {
+    let plan = if args.quick {
+        ChartPlan::quick()
+    } else {
+        ChartPlan::full()
+    };
+    let report = make_charts(&plan, &args.out, |line| eprintln!("{line}")).map_err(CliError::Runtime)?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report).map_err(|e| CliError::Runtime(e.to_string()))?
+        );
+        return Ok(());
+    }
+    for study in &report.work_precision {
+        println!(
+            "work-precision {}: reference change on halving {:.2e} m; observed orders: {}",
+            study.system,
+            study.reference_change,
+            study
+                .slopes
+                .iter()
+                .map(|(m, s)| format!("{} {s:.2}", m.name()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let r = &report.resolution;
+    println!(
+        "net resolution: coarsest mesh within {:.0}% of the finest: {} x {} ({})",
+        r.config.tolerance * 100.0,
+        r.chosen.0,
+        r.chosen.1,
+        r.runs
+            .iter()
+            .map(|m| format!("{}x{} {:.1}%", m.loops, m.rows, m.difference * 100.0))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    println!(
+        "wrote {} files to {} in {:.0} s",
+        report.files.len(),
+        args.out.display(),
+        report.seconds
+    );
+    Ok(())
+}

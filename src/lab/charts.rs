@@ -1,0 +1,390 @@
+//! `swish chart`: runs the three studies (work against precision, the stability map, the net
+//! resolution study) and writes each chart as SVG and PNG with the CSV behind it.
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::plot::{Chart, PALETTE, Series, Style, write_chart, write_csv};
+use super::resolution::{ResolutionConfig, ResolutionStudy};
+use super::stability_map::{MapConfig, StabilityMap};
+use super::work_precision::{SweepConfig, WorkPrecision};
+use crate::physics::Integrator;
+use crate::scene::{self, builtin};
+
+/// Everything `swish chart` measured, as its JSON summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct ChartReport {
+    pub work_precision: Vec<WorkPrecision>,
+    pub stability: StabilityMap,
+    pub resolution: ResolutionStudy,
+    pub files: Vec<String>,
+    pub seconds: f64,
+}
+
+/// The studies' sizes: `full` fits about 10 minutes on this 2-core machine; `quick` is a smoke
+/// test of the same code in seconds.
+#[derive(Debug, Clone)]
+pub struct ChartPlan {
+    pub goal_net: SweepConfig,
+    pub hoop: SweepConfig,
+    pub map: MapConfig,
+    pub resolution: ResolutionConfig,
+}
+
+impl ChartPlan {
+    pub fn full() -> Self {
+        Self {
+            goal_net: SweepConfig {
+                horizon: 1.0,
+                reference_dt: 0.001 / 32.0,
+                target_error: 1e-10,
+                floor_dt: 0.001 / 16.0,
+                max_run_seconds: 12.0,
+                repeats: 3,
+            },
+            hoop: SweepConfig {
+                horizon: 1.0,
+                reference_dt: 0.001 / 128.0,
+                target_error: 1e-10,
+                floor_dt: 0.001 / 64.0,
+                max_run_seconds: 8.0,
+                repeats: 3,
+            },
+            map: MapConfig::full(),
+            resolution: ResolutionConfig::full(),
+        }
+    }
+
+    pub fn quick() -> Self {
+        let sweep = SweepConfig {
+            horizon: 0.05,
+            reference_dt: 0.001 / 16.0,
+            target_error: 1e-10,
+            floor_dt: 0.001 / 4.0,
+            max_run_seconds: 1.0,
+            repeats: 1,
+        };
+        Self {
+            goal_net: sweep,
+            hoop: sweep,
+            map: MapConfig {
+                stiffnesses: vec![1e2, 1e4, 1e6],
+                dampings: vec![50.0, 0.0],
+                horizon: 0.3,
+                min_steps: 300,
+                precision: 0.05,
+                knots_per_side: 4,
+                implicit_dt: 0.02,
+            },
+            resolution: ResolutionConfig {
+                meshes: vec![(6, 4), (12, 8), (16, 11)],
+                horizon: 0.3,
+                sample_every: 0.01,
+                tolerance: 0.05,
+            },
+        }
+    }
+}
+
+fn method_color(method: Integrator) -> plotters::style::RGBColor {
+    let index = Integrator::ALL.iter().position(|m| *m == method).unwrap_or(0);
+    PALETTE[index]
+}
+
+/// Runs every study of `plan` and writes the charts into `out`.
+pub fn make_charts(plan: &ChartPlan, out: &Path, mut progress: impl FnMut(&str)) -> Result<ChartReport, String> {
+    let timer = std::time::Instant::now();
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mut files = Vec::new();
+
+    let goal_net = scene::built_in("goal-net").expect("goal-net is built in");
+    let hoop = builtin::hoop();
+    let mut work_precision = Vec::new();
+    for (scene, config, what) in [
+        (&goal_net, plan.goal_net, "goal net (1357 knots) swinging freely"),
+        (&hoop, plan.hoop, "hoop, a ball dropping through the net"),
+    ] {
+        let study = super::work_precision::sweep(scene, config, &mut progress);
+        files.extend(write_work_precision(&study, what, out)?);
+        work_precision.push(study);
+    }
+
+    progress("stability map");
+    let stability = super::stability_map::measure(&plan.map, &mut progress);
+    files.extend(write_stability_map(&stability, out)?);
+
+    progress("net resolution study");
+    let resolution = super::resolution::study(&plan.resolution, &mut progress);
+    files.extend(write_resolution(&resolution, out)?);
+
+    Ok(ChartReport {
+        work_precision,
+        stability,
+        resolution,
+        files,
+        seconds: timer.elapsed().as_secs_f64(),
+    })
+}
+
+fn stems(stem: &str) -> Vec<String> {
+    ["svg", "png", "csv"].iter().map(|e| format!("{stem}.{e}")).collect()
+}
+
+fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result<Vec<String>, String> {
+    let stem = format!("work-precision-{}", study.system);
+    let rows: Vec<Vec<String>> = study
+        .runs
+        .iter()
+        .map(|r| {
+            vec![
+                r.integrator.name().to_owned(),
+                format!("{:e}", r.dt),
+                r.error.map_or("blew up".into(), |e| format!("{e:e}")),
+                format!("{:e}", r.cost_seconds),
+                format!("{}", r.force_evaluations),
+                format!("{}", r.timed_runs),
+            ]
+        })
+        .collect();
+    write_csv(
+        out,
+        &stem,
+        &[
+            "integrator",
+            "dt_s",
+            "rms_error_m",
+            "cpu_s_per_simulated_s",
+            "force_evaluations_per_simulated_s",
+            "timed_runs",
+        ],
+        &rows,
+    )?;
+    let mut files = vec![format!("{stem}.csv")];
+    let top = study.runs.iter().filter_map(|r| r.error).fold(1e-12, f64::max) * 10.0;
+    for (suffix, x_label, cost) in [
+        ("cost", "CPU seconds per simulated second (one core)", true),
+        ("evaluations", "force evaluations per simulated second", false),
+    ] {
+        let x_of = |r: &super::work_precision::Run| if cost { r.cost_seconds } else { r.force_evaluations };
+        let mut series = Vec::new();
+        for method in Integrator::ALL {
+            let slope = study.slopes.iter().find(|(m, _)| *m == method).map(|(_, s)| *s);
+            let points: Vec<(f64, f64)> = study
+                .runs
+                .iter()
+                .filter(|r| r.integrator == method)
+                .filter_map(|r| r.error.map(|e| (x_of(r), e)))
+                .collect();
+            series.push(Series {
+                name: format!(
+                    "{} (order {})",
+                    method.name(),
+                    slope.map_or("-".into(), |s| format!("{s:.2}"))
+                ),
+                points,
+                color: method_color(method),
+                style: Style::LineAndDots,
+            });
+        }
+        let blown: Vec<(f64, f64)> = study
+            .runs
+            .iter()
+            .filter(|r| r.error.is_none())
+            .map(|r| (x_of(r), top))
+            .collect();
+        series.push(Series {
+            name: "blew up (placed at the top)".into(),
+            points: blown,
+            color: PALETTE[5],
+            style: Style::Crosses,
+        });
+        let chart = Chart {
+            title: format!(
+                "{what}: {} s; error vs RK4 at dt = {:.4} ms (halving it moves it {:.1e} m{})",
+                study.config.horizon,
+                study.config.reference_dt * 1e3,
+                study.reference_change,
+                if study.reference_change < 1e-12 {
+                    ""
+                } else {
+                    ": NOT converged"
+                }
+            ),
+            x_label: x_label.into(),
+            y_label: "RMS position error at the end (m)".into(),
+            log_x: true,
+            log_y: true,
+            series,
+        };
+        let name = format!("{stem}-{suffix}");
+        write_chart(&chart, out, &name)?;
+        files.extend([format!("{name}.svg"), format!("{name}.png")]);
+    }
+    Ok(files)
+}
+
+fn write_stability_map(map: &StabilityMap, out: &Path) -> Result<Vec<String>, String> {
+    let stem = "stability-map";
+    let mut rows: Vec<Vec<String>> = map
+        .points
+        .iter()
+        .map(|p| {
+            vec![
+                p.integrator.name().to_owned(),
+                format!("{}", p.stiffness),
+                format!("{}", p.damping),
+                format!("{:e}", p.predicted),
+                p.measured.map_or("none found".into(), |m| format!("{m:e}")),
+            ]
+        })
+        .collect();
+    rows.extend(map.implicit.iter().map(|(ks, kd, bounded)| {
+        vec![
+            Integrator::ImplicitEuler.name().to_owned(),
+            format!("{ks}"),
+            format!("{kd}"),
+            "inf".into(),
+            if *bounded {
+                format!("bounded at {:e}", map.config.implicit_dt)
+            } else {
+                format!("blew up at {:e}", map.config.implicit_dt)
+            },
+        ]
+    }));
+    write_csv(
+        out,
+        stem,
+        &[
+            "integrator",
+            "ks_n_per_m",
+            "kd_n_s_per_m",
+            "predicted_dt_max_s",
+            "measured_dt_max_s",
+        ],
+        &rows,
+    )?;
+    let mut files = vec![format!("{stem}.csv")];
+    for &damping in &map.config.dampings {
+        let mut series = Vec::new();
+        for method in Integrator::EXPLICIT {
+            let of_method = || {
+                map.points
+                    .iter()
+                    .filter(move |p| p.integrator == method && p.damping == damping)
+            };
+            series.push(Series {
+                name: format!("{} predicted", method.name()),
+                points: of_method().map(|p| (p.stiffness, p.predicted)).collect(),
+                color: method_color(method),
+                style: Style::Line,
+            });
+            series.push(Series {
+                name: format!("{} measured", method.name()),
+                points: of_method()
+                    .filter_map(|p| p.measured.map(|m| (p.stiffness, m)))
+                    .collect(),
+                color: method_color(method),
+                style: Style::Dots,
+            });
+        }
+        series.push(Series {
+            name: format!("implicit Euler stays bounded at {} ms", map.config.implicit_dt * 1e3),
+            points: map
+                .implicit
+                .iter()
+                .filter(|(_, kd, bounded)| *kd == damping && *bounded)
+                .map(|(ks, _, _)| (*ks, map.config.implicit_dt))
+                .collect(),
+            color: method_color(Integrator::ImplicitEuler),
+            style: Style::Crosses,
+        });
+        let note = if damping == 0.0 {
+            "; explicit Euler has no stable dt without damping: its dots are the largest dt bounded for the minimum steps"
+        } else {
+            ""
+        };
+        let chart = Chart {
+            title: format!("critical dt vs ks at kd = {damping}: {}{note}", map.system),
+            x_label: "spring stiffness ks (N/m)".into(),
+            y_label: "largest stable dt (s)".into(),
+            log_x: true,
+            log_y: true,
+            series,
+        };
+        let name = format!("{stem}-kd{damping}");
+        write_chart(&chart, out, &name)?;
+        files.extend([format!("{name}.svg"), format!("{name}.png")]);
+    }
+    Ok(files)
+}
+
+fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, String> {
+    let stem = "net-resolution";
+    let mut rows = Vec::new();
+    for run in &study.runs {
+        for (t, down, side) in &run.samples {
+            rows.push(vec![
+                format!("{}x{}", run.loops, run.rows),
+                format!("{t}"),
+                format!("{down:e}"),
+                format!("{side:e}"),
+                format!("{}", run.difference),
+            ]);
+        }
+    }
+    write_csv(
+        out,
+        stem,
+        &[
+            "mesh",
+            "t_s",
+            "bottom_ring_down_m",
+            "bottom_ring_sideways_m",
+            "relative_rms_difference",
+        ],
+        &rows,
+    )?;
+    let series = study
+        .runs
+        .iter()
+        .enumerate()
+        .map(|(i, run)| Series {
+            name: format!(
+                "{} x {} ({} knots): {:.1}% off{}",
+                run.loops,
+                run.rows,
+                run.knots,
+                run.difference * 100.0,
+                if (run.loops, run.rows) == study.chosen {
+                    ", chosen"
+                } else {
+                    ""
+                }
+            ),
+            points: run.samples.iter().map(|(t, down, _)| (*t, *down)).collect(),
+            color: PALETTE[i % PALETTE.len()],
+            style: if i + 1 == study.runs.len() {
+                Style::LineAndDots
+            } else {
+                Style::Line
+            },
+        })
+        .collect();
+    let chart = Chart {
+        title: format!(
+            "hoop net after a swish, RK4 at {} ms: the coarsest mesh within {:.0}% of the finest is {} x {}",
+            study.dt * 1e3,
+            study.config.tolerance * 100.0,
+            study.chosen.0,
+            study.chosen.1
+        ),
+        x_label: "time after release (s)".into(),
+        y_label: "bottom ring pushed down (m)".into(),
+        log_x: false,
+        log_y: false,
+        series,
+    };
+    write_chart(&chart, out, stem)?;
+    Ok(stems(stem))
+}

@@ -1,0 +1,149 @@
+//! The net resolution study: the same swish through the hoop's net meshed coarser and finer,
+//! the bottom ring's motion compared with the finest mesh's. The coarsest mesh within the
+//! tolerance is what the game needs, and so its default (`HoopNet::default`).
+
+use bevy::math::DVec3;
+use serde::Serialize;
+
+use super::work_precision::initial_solver;
+use crate::physics::Integrator;
+use crate::scene::builtin::{court, hoop_with_mesh};
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResolutionConfig {
+    /// `(loops, rows)` of each mesh, coarse to fine; the last is the reference.
+    pub meshes: Vec<(u32, u32)>,
+    /// Simulated seconds after the ball is released.
+    pub horizon: f64,
+    /// The bottom ring is sampled this often, s.
+    pub sample_every: f64,
+    /// A mesh is good enough within this relative RMS difference from the finest.
+    pub tolerance: f64,
+}
+
+impl ResolutionConfig {
+    pub fn full() -> Self {
+        Self {
+            meshes: vec![(6, 4), (8, 5), (10, 7), (12, 8), (16, 11), (20, 13), (24, 16), (32, 21)],
+            horizon: 1.5,
+            sample_every: 0.005,
+            tolerance: 0.05,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct MeshRun {
+    pub loops: u32,
+    pub rows: u32,
+    pub knots: usize,
+    pub cords: usize,
+    /// `(t, downward displacement, sideways displacement)` of the bottom ring's centre, m.
+    pub samples: Vec<(f64, f64, f64)>,
+    /// RMS over time of the bottom ring's displacement difference from the finest mesh, as a
+    /// fraction of the finest mesh's largest displacement.
+    pub difference: f64,
+    /// Wall seconds per simulated second.
+    pub cost_seconds: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ResolutionStudy {
+    pub config: ResolutionConfig,
+    /// The dt every mesh ran at (the finest mesh's RK4 bound, halved, to a power of two in ms).
+    pub dt: f64,
+    pub runs: Vec<MeshRun>,
+    /// The coarsest mesh within the tolerance.
+    pub chosen: (u32, u32),
+}
+
+/// Where the ball starts and how fast: 40 cm above the rim, dropping at 4 m/s with a little
+/// drift towards the board, the way a swish arrives.
+pub fn swish_start() -> (DVec3, DVec3) {
+    (
+        court::rim_center() + DVec3::new(0.0, 0.4, 0.04),
+        DVec3::new(0.0, -4.0, -0.3),
+    )
+}
+
+pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> ResolutionStudy {
+    let scene_of = |&(loops, rows): &(u32, u32)| {
+        let mut scene = hoop_with_mesh(loops, rows);
+        let (position, velocity) = swish_start();
+        scene.balls[0].position = position;
+        scene.balls[0].velocity = velocity;
+        scene
+    };
+    // One dt for every mesh, stable on the finest.
+    let finest = scene_of(config.meshes.last().expect("at least one mesh"));
+    let dt_max = super::predict(&finest).dt_max(Integrator::Rk4);
+    let dt = 0.001 * 2f64.powi(((dt_max * 0.5) / 0.001).log2().floor() as i32).min(1.0);
+    let mut runs: Vec<MeshRun> = config
+        .meshes
+        .iter()
+        .map(|mesh| {
+            let scene = scene_of(mesh);
+            let mut solver = initial_solver(&scene);
+            let loops = mesh.0 as usize;
+            let bottom: Vec<usize> = (solver.model.particle_count - loops..solver.model.particle_count).collect();
+            let centre = |x: &[DVec3]| bottom.iter().map(|&i| x[i]).sum::<DVec3>() / bottom.len() as f64;
+            let rest = centre(&solver.position);
+            let steps = (config.horizon / dt).round() as usize;
+            let every = ((config.sample_every / dt).round() as usize).max(1);
+            let mut samples = Vec::new();
+            let timer = std::time::Instant::now();
+            for step in 0..=steps {
+                if step % every == 0 {
+                    let d = centre(&solver.position) - rest;
+                    samples.push((step as f64 * dt, -d.y, (d.x * d.x + d.z * d.z).sqrt()));
+                }
+                if step < steps {
+                    solver.step(Integrator::Rk4, dt);
+                }
+            }
+            let run = MeshRun {
+                loops: mesh.0,
+                rows: mesh.1,
+                knots: solver.model.particle_count,
+                cords: solver.model.cords.len(),
+                samples,
+                difference: 0.0,
+                cost_seconds: timer.elapsed().as_secs_f64() / config.horizon,
+            };
+            progress(&format!(
+                "  mesh {:>2} x {:>2}: {:>4} knots, {:>5} cords, {:.3e} s per simulated s",
+                run.loops, run.rows, run.knots, run.cords, run.cost_seconds
+            ));
+            run
+        })
+        .collect();
+    let reference = runs.last().expect("at least one mesh").samples.clone();
+    let scale = reference
+        .iter()
+        .map(|(_, down, side)| (down * down + side * side).sqrt())
+        .fold(0.0, f64::max)
+        .max(1e-9);
+    for run in &mut runs {
+        let sum: f64 = run
+            .samples
+            .iter()
+            .zip(&reference)
+            .map(|((_, d, s), (_, rd, rs))| (d - rd).powi(2) + (s - rs).powi(2))
+            .sum();
+        run.difference = (sum / reference.len() as f64).sqrt() / scale;
+    }
+    // The coarsest mesh that, like every finer one, is within the tolerance.
+    let mut chosen = *config.meshes.last().unwrap();
+    for run in runs.iter().rev() {
+        if run.difference > config.tolerance {
+            break;
+        }
+        chosen = (run.loops, run.rows);
+    }
+    ResolutionStudy {
+        config: config.clone(),
+        dt,
+        runs,
+        chosen,
+    }
+}

@@ -1,0 +1,226 @@
+//! Work against precision: every integrator swept over dt in factors of 2, from where it blows
+//! up down to where its error reaches a target (or its runs get too dear), each run's end state
+//! compared with an RK4 reference at a far smaller dt. The runs step the plain solver arrays
+//! (`Solver::step`, the same arithmetic the ECS step runs, bit for bit) so that the cost measured
+//! is the physics, not the app around it.
+
+use std::time::Instant;
+
+use bevy::math::DVec3;
+use serde::Serialize;
+
+use crate::headless::HeadlessSim;
+use crate::physics::{Integrator, Solver};
+use crate::scene::SceneDescription;
+
+/// How a sweep runs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SweepConfig {
+    /// Simulated seconds per run.
+    pub horizon: f64,
+    /// The reference is RK4 at this dt; it is checked against RK4 at half of it.
+    pub reference_dt: f64,
+    /// A sweep stops once its error is below this, m.
+    pub target_error: f64,
+    /// ... or its dt below this ...
+    pub floor_dt: f64,
+    /// ... or its next run would take longer than this, s (each halving doubles the cost).
+    pub max_run_seconds: f64,
+    /// Timed runs of a cheap dt (under a second each); the median is kept.
+    pub repeats: usize,
+}
+
+/// One run of one method at one dt.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Run {
+    pub integrator: Integrator,
+    pub dt: f64,
+    /// RMS position error of the free bodies at the end, m; `None` if the run blew up.
+    pub error: Option<f64>,
+    /// Wall (single-thread CPU) seconds per simulated second, the median of the timed runs.
+    pub cost_seconds: f64,
+    /// Whole-system force evaluations per simulated second.
+    pub force_evaluations: f64,
+    pub timed_runs: usize,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct WorkPrecision {
+    pub system: String,
+    pub config: SweepConfig,
+    /// RMS difference between the reference and RK4 at half its dt, m: the reference's own
+    /// error is about this (RK4's error at dt/2 is 1/16 of its error at dt).
+    pub reference_change: f64,
+    pub runs: Vec<Run>,
+    /// The fitted slope of log error against log dt for each method: its observed order.
+    pub slopes: Vec<(Integrator, f64)>,
+}
+
+/// The solver of `scene` at its start, laid out by the same sync the game uses.
+pub fn initial_solver(scene: &SceneDescription) -> Solver {
+    HeadlessSim::new(scene).solver().clone()
+}
+
+/// Steps `start` with `integrator` at `dt` for `horizon` seconds; the end state, and whether it
+/// blew up on the way (stepping stops there).
+pub fn run_for(start: &Solver, integrator: Integrator, dt: f64, horizon: f64) -> (Solver, bool) {
+    let mut solver = start.clone();
+    let steps = (horizon / dt).round() as u64;
+    for step in 0..steps {
+        solver.step(integrator, dt);
+        if step % 64 == 63 && solver.is_blown_up() {
+            return (solver, true);
+        }
+    }
+    let blown_up = solver.is_blown_up();
+    (solver, blown_up)
+}
+
+/// RMS over the free bodies of the distance between two states' positions.
+pub fn rms_difference(solver: &Solver, a: &[DVec3], b: &[DVec3]) -> f64 {
+    let free: Vec<usize> = (0..a.len()).filter(|&i| !solver.model.is_pinned(i)).collect();
+    if free.is_empty() {
+        return 0.0;
+    }
+    let sum: f64 = free.iter().map(|&i| a[i].distance_squared(b[i])).sum();
+    (sum / free.len() as f64).sqrt()
+}
+
+/// The largest power-of-two multiple of 1 ms at or above `dt`.
+fn power_of_two_above(dt: f64) -> f64 {
+    0.001 * 2f64.powi((dt / 0.001).log2().ceil() as i32)
+}
+
+/// Least-squares slope of log10(y) against log10(x).
+pub fn log_log_slope(points: &[(f64, f64)]) -> Option<f64> {
+    let logs: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(x, y)| *x > 0.0 && *y > 0.0)
+        .map(|(x, y)| (x.log10(), y.log10()))
+        .collect();
+    if logs.len() < 2 {
+        return None;
+    }
+    let n = logs.len() as f64;
+    let (mx, my) = (
+        logs.iter().map(|p| p.0).sum::<f64>() / n,
+        logs.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = logs.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = logs.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// Sweeps every integrator on `scene`. The first dt of each explicit method is the power of two
+/// (in ms) just above its predicted dt_max, so that the sweep starts where it blows up; implicit
+/// Euler starts at 16 ms. `progress` hears about each run.
+pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl FnMut(&str)) -> WorkPrecision {
+    let start = initial_solver(scene);
+    let prediction = crate::physics::stability::predict(&start.model, &start.position);
+
+    // The reference and its check run side by side on the two cores.
+    let (reference, check) = std::thread::scope(|s| {
+        let fine = s.spawn(|| run_for(&start, Integrator::Rk4, config.reference_dt / 2.0, config.horizon).0);
+        let reference = run_for(&start, Integrator::Rk4, config.reference_dt, config.horizon).0;
+        (reference, fine.join().expect("the reference check run panicked"))
+    });
+    let reference_change = rms_difference(&start, &reference.position, &check.position);
+    progress(&format!(
+        "{}: reference RK4 at {:.3e} s; halving it changes the end state by {reference_change:.2e} m RMS",
+        scene.name, config.reference_dt
+    ));
+
+    let mut runs = Vec::new();
+    for integrator in Integrator::ALL {
+        let mut dt = if integrator == Integrator::ImplicitEuler {
+            0.016
+        } else {
+            power_of_two_above(prediction.dt_max(integrator) * 1.0001)
+        };
+        loop {
+            let mut costs = Vec::new();
+            let evaluations_before = start.force_evaluations;
+            let (mut end, mut blown_up, mut evaluations) = (None, false, 0);
+            while costs.len() < config.repeats.max(1) {
+                let timer = Instant::now();
+                let (state, blew) = run_for(&start, integrator, dt, config.horizon);
+                costs.push(timer.elapsed().as_secs_f64());
+                evaluations = state.force_evaluations - evaluations_before;
+                blown_up = blew;
+                end = Some(state);
+                if costs[0] > 1.0 || blown_up {
+                    break; // dear enough that one timing is steady; or it blew up
+                }
+            }
+            costs.sort_by(f64::total_cmp);
+            let run_seconds = costs[costs.len() / 2];
+            let end = end.expect("at least one run");
+            let error = (!blown_up).then(|| rms_difference(&start, &end.position, &reference.position));
+            let run = Run {
+                integrator,
+                dt,
+                error,
+                cost_seconds: run_seconds / config.horizon,
+                force_evaluations: evaluations as f64 / config.horizon,
+                timed_runs: costs.len(),
+            };
+            progress(&format!(
+                "  {:<16} dt {:>10.3e} s  error {:>10}  {:.3e} s per simulated s",
+                integrator.name(),
+                dt,
+                error.map_or("blew up".into(), |e| format!("{e:.2e}")),
+                run.cost_seconds
+            ));
+            runs.push(run);
+            let done = error.is_some_and(|e| e < config.target_error)
+                || dt / 2.0 < config.floor_dt * 0.999
+                || run_seconds * 2.0 > config.max_run_seconds;
+            if done {
+                break;
+            }
+            dt /= 2.0;
+        }
+    }
+    let slopes = Integrator::ALL
+        .iter()
+        .filter_map(|&method| {
+            // The order shows where the error is asymptotic: the finest three runs, leaving out
+            // errors near the reference's own (they say nothing about the method).
+            let mut points: Vec<(f64, f64)> = runs
+                .iter()
+                .filter(|r| r.integrator == method)
+                .filter_map(|r| r.error.map(|e| (r.dt, e)))
+                .filter(|(_, e)| *e > 100.0 * reference_change.max(1e-15))
+                .collect();
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            points.truncate(3);
+            log_log_slope(&points).map(|slope| (method, slope))
+        })
+        .collect();
+    WorkPrecision {
+        system: scene.name.clone(),
+        config,
+        reference_change,
+        runs,
+        slopes,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_slope_of_a_power_law_is_its_exponent() {
+        let points: Vec<(f64, f64)> = [1e-3, 5e-4, 2.5e-4].iter().map(|&h| (h, 3.0 * h * h * h * h)).collect();
+        assert!((log_log_slope(&points).unwrap() - 4.0).abs() < 1e-9);
+        assert_eq!(log_log_slope(&points[..1]), None);
+    }
+
+    #[test]
+    fn sweeps_start_at_the_power_of_two_above_dt_max() {
+        assert_eq!(power_of_two_above(0.0008), 0.001);
+        assert_eq!(power_of_two_above(0.0011), 0.002);
+        assert_eq!(power_of_two_above(0.0003), 0.0005);
+    }
+}

@@ -1,0 +1,150 @@
+//! Sleeping: a ball at rest on the floor falls asleep and costs nothing; another ball hitting it
+//! wakes it (a two-way impact); a settled net sleeps and a ball dropped into it wakes it; an
+//! edit through the ECS wakes what it touches; with sleeping off (the default) nothing sleeps.
+
+use bevy::math::DVec3;
+use swish::headless::HeadlessSim;
+use swish::physics::sleep::{SLEEP_SECONDS, island_of};
+use swish::physics::{PhysicsSettings, Position, Velocity};
+use swish::scene::builtin::{self, court};
+use swish::scene::{BallDescription, SceneDescription};
+
+fn ball(name: &str, position: DVec3, velocity: DVec3) -> BallDescription {
+    BallDescription {
+        name: name.into(),
+        position,
+        velocity,
+        radius: court::BALL_RADIUS,
+        mass: court::BALL_MASS,
+    }
+}
+
+/// The hoop with one ball dropped from 0.5 m onto the floor, away from the net.
+fn ball_on_the_floor() -> SceneDescription {
+    let mut scene = builtin::hoop();
+    scene.balls = vec![ball("resting", DVec3::new(2.0, 0.5, 4.0), DVec3::ZERO)];
+    scene
+}
+
+fn sleeping_sim(scene: &SceneDescription) -> HeadlessSim {
+    let mut sim = HeadlessSim::new(scene);
+    sim.settings_mut().sleeping = true;
+    sim
+}
+
+fn ball_index(sim: &HeadlessSim, ball: usize) -> usize {
+    sim.solver().model.particle_count + ball
+}
+
+#[test]
+fn a_ball_at_rest_and_the_net_fall_asleep_and_the_step_does_no_work() {
+    let mut sim = sleeping_sim(&ball_on_the_floor());
+    // The net's knots jiggle on their tension-only cords for about 4 s before they are all
+    // slower than 2 cm/s.
+    let steps_to_sleep = ((5.0 + SLEEP_SECONDS) / 0.001) as u64;
+    sim.run_steps(steps_to_sleep);
+    let b = ball_index(&sim, 0);
+    let solver = sim.solver();
+    assert!(
+        solver.sleep.is_asleep(island_of(solver, b)),
+        "the ball rests and sleeps"
+    );
+    assert!(solver.sleep.is_asleep(0), "the settled net sleeps");
+    assert!(solver.sleep.everything_asleep());
+    let resting_at = solver.position[b];
+    assert!(
+        (resting_at.y - court::BALL_RADIUS).abs() < 2e-3,
+        "on the floor: {resting_at}"
+    );
+    let evaluations = solver.force_evaluations;
+    sim.run_steps(2000);
+    let solver = sim.solver();
+    assert_eq!(
+        solver.force_evaluations, evaluations,
+        "sleeping bodies cost no force evaluation"
+    );
+    assert_eq!(solver.position[b], resting_at, "and do not move (or sink)");
+}
+
+#[test]
+fn a_ball_thrown_at_a_sleeping_ball_wakes_it_in_the_same_contact() {
+    // Everything settles with both balls on the floor apart; then the second is sent at the
+    // first through the ECS. The edit wakes the second; the contact wakes the first before
+    // it is resolved, so momentum is shared as between two free balls.
+    let mut scene = ball_on_the_floor();
+    scene
+        .balls
+        .push(ball("striker", DVec3::new(0.5, 0.5, 4.0), DVec3::ZERO));
+    let mut sim = sleeping_sim(&scene);
+    sim.run_steps(6000);
+    assert!(sim.solver().sleep.everything_asleep());
+    let (first, striker) = (ball_index(&sim, 0), ball_index(&sim, 1));
+    let layout = sim.world().resource::<swish::physics::sync::SolverLayout>().clone();
+    let striker_entity = layout.bodies[striker];
+    sim.world_mut().get_mut::<Velocity>(striker_entity).unwrap().0 = DVec3::new(4.0, 0.0, 0.0);
+    let wakes = sim.solver().sleep.wakes;
+    sim.run_steps(600);
+    let solver = sim.solver();
+    assert!(
+        solver.sleep.wakes >= wakes + 2,
+        "the edit woke the striker, the contact the other"
+    );
+    let (v1, v2) = (solver.velocity[first], solver.velocity[striker]);
+    let p1 = solver.position[first];
+    assert!(p1.x > 2.2, "the hit ball rolled away: x = {}", p1.x);
+    // Friction slows both on the floor, but right after the hit the first carries most of the
+    // momentum (e = 0.8 between balls): it is ahead and faster.
+    assert!(v1.x >= v2.x, "{v1} vs {v2}");
+}
+
+#[test]
+fn a_net_asleep_before_the_ball_arrives_is_woken_by_it() {
+    // Everything settles, a ball lying on the floor; then the ball is put above the rim,
+    // dropping (an ECS edit: it wakes the ball, not the net).
+    let mut sim = sleeping_sim(&ball_on_the_floor());
+    sim.run_steps(6000);
+    assert!(sim.solver().sleep.everything_asleep());
+    let knots_before: Vec<DVec3> = sim.solver().position[..sim.solver().model.particle_count].to_vec();
+    let b = ball_index(&sim, 0);
+    let ball_entity = sim.world().resource::<swish::physics::sync::SolverLayout>().bodies[b];
+    let mut entity = sim.world_mut().entity_mut(ball_entity);
+    entity.get_mut::<Position>().unwrap().0 = court::rim_center() + DVec3::new(0.02, 0.5, 0.0);
+    entity.get_mut::<Velocity>().unwrap().0 = DVec3::new(0.0, -2.0, 0.0);
+    sim.run_steps(50);
+    assert!(
+        sim.solver().sleep.is_asleep(0),
+        "the net still sleeps while the ball falls"
+    );
+    let wakes = sim.solver().sleep.wakes;
+    sim.run_steps(500);
+    let solver = sim.solver();
+    assert!(solver.sleep.wakes > wakes, "the ball woke the net");
+    let moved: f64 = solver.position[..solver.model.particle_count]
+        .iter()
+        .zip(&knots_before)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    assert!(moved > 0.02, "the ball pushed the net: a knot moved {moved} m");
+    assert!(
+        solver.position[b].y < court::RIM_HEIGHT - 0.45,
+        "the ball went down through the net, not stuck on a frozen one: y = {}",
+        solver.position[b].y
+    );
+}
+
+#[test]
+fn with_sleeping_off_nothing_sleeps_and_turning_it_off_wakes_everything() {
+    let mut sim = HeadlessSim::new(&ball_on_the_floor());
+    assert!(!sim.world().resource::<PhysicsSettings>().sleeping, "off by default");
+    sim.run_steps(4000);
+    assert!(!sim.solver().sleep.is_asleep(0) && !sim.solver().sleep.is_asleep(1));
+    sim.settings_mut().sleeping = true;
+    sim.run_steps(2000);
+    assert!(sim.solver().sleep.everything_asleep());
+    sim.settings_mut().sleeping = false;
+    sim.run_steps(1);
+    assert!(!sim.solver().sleep.is_asleep(0) && !sim.solver().sleep.is_asleep(1));
+    let evaluations = sim.solver().force_evaluations;
+    sim.run_steps(10);
+    assert!(sim.solver().force_evaluations > evaluations);
+}
