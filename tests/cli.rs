@@ -282,3 +282,92 @@ fn bench_reports_every_scene_and_the_scaling_as_json() {
     assert_eq!(balls, vec![1, 10, 100, 1000]);
     assert_eq!(report["particle_scaling"].as_array().unwrap().len(), 3);
 }
+
+#[test]
+fn bench_shows_the_idle_scene_dropping_by_sleeping() {
+    let report = json(&swish(&["bench", "--quick", "--json"]));
+    let idle = &report["idle"];
+    assert_eq!(idle["all_asleep"], true, "{idle}");
+    let drop = idle["plain_drop"].as_f64().unwrap();
+    // The 10x the issue asks for, measured on the same state side by side in one run.
+    assert!(drop >= 10.0, "an idle step is only {drop}x cheaper asleep: {idle}");
+    assert!(idle["ecs_drop"].as_f64().unwrap() > 1.0, "{idle}");
+}
+
+#[test]
+fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
+    let out = std::env::temp_dir().join(format!("swish-charts-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let output = swish(&["chart", "--quick", "--json", "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let report = json(&output);
+    for stem in [
+        "work-precision-goal-net-cost",
+        "work-precision-goal-net-evaluations",
+        "work-precision-hoop-cost",
+        "work-precision-hoop-evaluations",
+        "stability-map-kd50",
+        "stability-map-kd0",
+        "net-resolution",
+    ] {
+        for extension in ["svg", "png"] {
+            let path = out.join(format!("{stem}.{extension}"));
+            assert!(
+                std::fs::metadata(&path).is_ok_and(|m| m.len() > 1000),
+                "{} missing",
+                path.display()
+            );
+        }
+    }
+    for csv in [
+        "work-precision-goal-net",
+        "work-precision-hoop",
+        "stability-map",
+        "net-resolution",
+    ] {
+        let text = std::fs::read_to_string(out.join(format!("{csv}.csv"))).unwrap();
+        assert!(text.lines().count() > 5, "{csv}.csv has no rows");
+    }
+    // The goal net has no contacts: each method shows its order, against a converged reference.
+    let goal_net = &report["work_precision"][0];
+    assert_eq!(goal_net["system"], "goal-net");
+    assert!(goal_net["reference_change"].as_f64().unwrap() < 1e-12);
+    let slope = |method: &str| {
+        goal_net["slopes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| s[0] == method)
+            .and_then(|s| s[1].as_f64())
+            .unwrap_or_else(|| panic!("no slope for {method}"))
+    };
+    for (method, low, high) in [
+        ("symplectic-euler", 0.8, 1.2),
+        ("verlet", 1.8, 2.2),
+        ("rk4", 3.5, 5.0),
+        ("implicit-euler", 0.8, 1.2),
+    ] {
+        let s = slope(method);
+        assert!(s > low && s < high, "{method}: order {s}");
+    }
+    // The stability map: where a method has a bound, the measured edge is within 10% of it.
+    for point in report["stability"]["points"].as_array().unwrap() {
+        let predicted = point["predicted"].as_f64().unwrap();
+        if predicted > 0.0 && point["damping"] == 50.0 {
+            let measured = point["measured"].as_f64().unwrap();
+            assert!(
+                (measured / predicted - 1.0).abs() < 0.1,
+                "{} at ks {}: measured {measured}, predicted {predicted}",
+                point["integrator"],
+                point["stiffness"]
+            );
+        }
+    }
+    assert!(
+        report["stability"]["implicit"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|p| p[2] == true)
+    );
+}

@@ -60,6 +60,8 @@ pub struct IdleTiming {
     pub ecs_awake_step_us: f64,
     pub ecs_asleep_step_us: f64,
     pub ecs_drop: f64,
+    /// Whether the settled scene was wholly asleep when timed.
+    pub all_asleep: bool,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -206,11 +208,14 @@ pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
     scene.balls[0].position = DVec3::new(2.0, builtin::court::BALL_RADIUS + 0.01, 4.0);
     let steps = ticks * STEPS_PER_TICK;
     let (mut plain, mut ecs) = ([Vec::new(), Vec::new()], [Vec::new(), Vec::new()]);
+    let mut all_asleep = true;
     for _ in 0..repeats {
         for (slot, sleeping) in [(0, false), (1, true)] {
             let mut sim = HeadlessSim::new(&scene);
             sim.settings_mut().sleeping = true;
-            sim.run_steps(4000); // settle: the net and the ball fall asleep
+            // Settle: the net's knots jiggle for about 4 s before all are under the sleep speed.
+            sim.run_steps(6000);
+            all_asleep &= sim.solver().sleep.everything_asleep();
             sim.settings_mut().sleeping = sleeping;
             sim.run_steps(STEPS_PER_TICK);
             let mut arrays = sim.solver().clone();
@@ -236,6 +241,7 @@ pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
         ecs_awake_step_us: ecs_awake * 1e6,
         ecs_asleep_step_us: ecs_asleep * 1e6,
         ecs_drop: ecs_awake / ecs_asleep,
+        all_asleep,
     }
 }
 

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::plot::{Chart, PALETTE, Series, Style, write_chart, write_csv};
+use super::plot::{Chart, Corner, PALETTE, Series, Style, write_chart, write_csv};
 use super::resolution::{ResolutionConfig, ResolutionStudy};
 use super::stability_map::{MapConfig, StabilityMap};
 use super::work_precision::{SweepConfig, WorkPrecision};
@@ -216,6 +216,7 @@ fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result
             log_x: true,
             log_y: true,
             series,
+            legend: Corner::LowerLeft,
         };
         let name = format!("{stem}-{suffix}");
         write_chart(&chart, out, &name)?;
@@ -311,6 +312,7 @@ fn write_stability_map(map: &StabilityMap, out: &Path) -> Result<Vec<String>, St
             log_x: true,
             log_y: true,
             series,
+            legend: Corner::LowerLeft,
         };
         let name = format!("{stem}-kd{damping}");
         write_chart(&chart, out, &name)?;
@@ -384,6 +386,7 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
         log_x: false,
         log_y: false,
         series,
+        legend: Corner::UpperRight,
     };
     write_chart(&chart, out, stem)?;
     Ok(stems(stem))

@@ -36,6 +36,16 @@ pub struct Chart {
     pub log_x: bool,
     pub log_y: bool,
     pub series: Vec<Series>,
+    /// Where the legend goes: the corner the data leave empty.
+    pub legend: Corner,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Corner {
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
 }
 
 /// One colour per integrator (and a few more), readable on white.
@@ -194,7 +204,12 @@ where
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK.mix(0.3))
         .label_font(("sans-serif", 14))
-        .position(SeriesLabelPosition::LowerRight)
+        .position(match chart.legend {
+            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Corner::LowerRight => SeriesLabelPosition::LowerRight,
+        })
         .draw()?;
     Ok(())
 }
@@ -256,6 +271,7 @@ mod tests {
                     style: Style::Crosses,
                 },
             ],
+            legend: Corner::LowerLeft,
         };
         write_chart(&chart, &dir, "test").unwrap();
         let svg = std::fs::read_to_string(dir.join("test.svg")).unwrap();
