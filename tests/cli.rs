@@ -370,4 +370,7 @@ fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
             .iter()
             .all(|p| p[2] == true)
     );
+    let bad = swish(&["chart", "--quick", "--only", "everything"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--only must be one of"));
 }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use crate::lab::charts::{ChartPlan, make_charts};
+use crate::lab::charts::{ChartPlan, STUDIES, make_charts};
 
 #[derive(Debug, Args)]
 pub struct ChartArgs {
@@ -19,14 +19,26 @@ pub struct ChartArgs {
     /// Print the whole report as JSON at the end.
     #[arg(long)]
     pub json: bool,
+    /// Run one study only: work-precision, stability or resolution.
+    #[arg(long)]
+    pub only: Option<String>,
 }
 
 pub fn run(args: &ChartArgs) -> Result<(), CliError> {
-    let plan = if args.quick {
+    let mut plan = if args.quick {
         ChartPlan::quick()
     } else {
         ChartPlan::full()
     };
+    if let Some(only) = &args.only {
+        if !STUDIES.contains(&only.as_str()) {
+            return Err(CliError::Input(format!(
+                "--only must be one of {}, got {only:?}",
+                STUDIES.join(", ")
+            )));
+        }
+        plan.only = Some(only.clone());
+    }
     let report = make_charts(&plan, &args.out, |line| eprintln!("{line}")).map_err(CliError::Runtime)?;
     if args.json {
         println!(
@@ -48,18 +60,19 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
                 .join(", ")
         );
     }
-    let r = &report.resolution;
-    println!(
-        "net resolution: coarsest mesh within {:.0}% of the finest: {} x {} ({})",
-        r.config.tolerance * 100.0,
-        r.chosen.0,
-        r.chosen.1,
-        r.runs
-            .iter()
-            .map(|m| format!("{}x{} {:.1}%", m.loops, m.rows, m.difference * 100.0))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    if let Some(r) = &report.resolution {
+        println!(
+            "net resolution: coarsest mesh within {:.0}% of the finest: {} x {} ({})",
+            r.config.tolerance * 100.0,
+            r.chosen.0,
+            r.chosen.1,
+            r.runs
+                .iter()
+                .map(|m| format!("{}x{} {:.1}%", m.loops, m.rows, m.difference * 100.0))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     println!(
         "wrote {} files to {} in {:.0} s",
         report.files.len(),

@@ -12,12 +12,12 @@ use super::work_precision::{SweepConfig, WorkPrecision};
 use crate::physics::Integrator;
 use crate::scene::{self, builtin};
 
-/// Everything `swish chart` measured, as its JSON summary.
+/// Everything `swish chart` measured, as its JSON summary (a study left out is `None`).
 #[derive(Debug, Clone, Serialize)]
 pub struct ChartReport {
     pub work_precision: Vec<WorkPrecision>,
-    pub stability: StabilityMap,
-    pub resolution: ResolutionStudy,
+    pub stability: Option<StabilityMap>,
+    pub resolution: Option<ResolutionStudy>,
     pub files: Vec<String>,
     pub seconds: f64,
 }
@@ -30,7 +30,12 @@ pub struct ChartPlan {
     pub hoop: SweepConfig,
     pub map: MapConfig,
     pub resolution: ResolutionConfig,
+    /// Run only this study: "work-precision", "stability" or "resolution".
+    pub only: Option<String>,
 }
+
+/// The studies `--only` accepts.
+pub const STUDIES: [&str; 3] = ["work-precision", "stability", "resolution"];
 
 impl ChartPlan {
     pub fn full() -> Self {
@@ -53,6 +58,7 @@ impl ChartPlan {
             },
             map: MapConfig::full(),
             resolution: ResolutionConfig::full(),
+            only: None,
         }
     }
 
@@ -83,6 +89,7 @@ impl ChartPlan {
                 sample_every: 0.01,
                 tolerance: 0.05,
             },
+            only: None,
         }
     }
 }
@@ -98,25 +105,34 @@ pub fn make_charts(plan: &ChartPlan, out: &Path, mut progress: impl FnMut(&str))
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut files = Vec::new();
 
+    let runs = |study: &str| plan.only.as_deref().is_none_or(|only| only == study);
     let goal_net = scene::built_in("goal-net").expect("goal-net is built in");
     let hoop = builtin::hoop();
     let mut work_precision = Vec::new();
-    for (scene, config, what) in [
-        (&goal_net, plan.goal_net, "goal net (1357 knots) swinging freely"),
-        (&hoop, plan.hoop, "hoop, a ball dropping through the net"),
-    ] {
-        let study = super::work_precision::sweep(scene, config, &mut progress);
-        files.extend(write_work_precision(&study, what, out)?);
-        work_precision.push(study);
+    if runs("work-precision") {
+        for (scene, config, what) in [
+            (&goal_net, plan.goal_net, "goal net (1357 knots) swinging freely"),
+            (&hoop, plan.hoop, "hoop, a ball dropping through the net"),
+        ] {
+            let study = super::work_precision::sweep(scene, config, &mut progress);
+            files.extend(write_work_precision(&study, what, out)?);
+            work_precision.push(study);
+        }
     }
-
-    progress("stability map");
-    let stability = super::stability_map::measure(&plan.map, &mut progress);
-    files.extend(write_stability_map(&stability, out)?);
-
-    progress("net resolution study");
-    let resolution = super::resolution::study(&plan.resolution, &mut progress);
-    files.extend(write_resolution(&resolution, out)?);
+    let mut stability = None;
+    if runs("stability") {
+        progress("stability map");
+        let map = super::stability_map::measure(&plan.map, &mut progress);
+        files.extend(write_stability_map(&map, out)?);
+        stability = Some(map);
+    }
+    let mut resolution = None;
+    if runs("resolution") {
+        progress("net resolution study");
+        let study = super::resolution::study(&plan.resolution, &mut progress);
+        files.extend(write_resolution(&study, out)?);
+        resolution = Some(study);
+    }
 
     Ok(ChartReport {
         work_precision,
@@ -300,13 +316,8 @@ fn write_stability_map(map: &StabilityMap, out: &Path) -> Result<Vec<String>, St
             color: method_color(Integrator::ImplicitEuler),
             style: Style::Crosses,
         });
-        let note = if damping == 0.0 {
-            "; explicit Euler has no stable dt without damping: its dots are the largest dt bounded for the minimum steps"
-        } else {
-            ""
-        };
         let chart = Chart {
-            title: format!("critical dt vs ks at kd = {damping}: {}{note}", map.system),
+            title: format!("critical dt vs ks at kd = {damping}: {}", map.system),
             x_label: "spring stiffness ks (N/m)".into(),
             y_label: "largest stable dt (s)".into(),
             log_x: true,

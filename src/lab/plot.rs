@@ -216,7 +216,7 @@ where
 
 /// 0.001 -> "1e-3", 250 -> "250", 0.5 -> "0.5".
 fn short_number(v: f64) -> String {
-    if v == 0.0 {
+    if v.abs() < 1e-12 {
         return "0".into();
     }
     let magnitude = v.abs().log10();

@@ -25,7 +25,9 @@ impl ResolutionConfig {
     pub fn full() -> Self {
         Self {
             meshes: vec![(6, 4), (8, 5), (10, 7), (12, 8), (16, 11), (20, 13), (24, 16), (32, 21)],
-            horizon: 1.5,
+            // The swish and the net's swing, until the ball comes back up from the floor (at
+            // about 0.95 s) and hits the net from below.
+            horizon: 0.9,
             sample_every: 0.005,
             tolerance: 0.05,
         }
@@ -40,8 +42,8 @@ pub struct MeshRun {
     pub cords: usize,
     /// `(t, downward displacement, sideways displacement)` of the bottom ring's centre, m.
     pub samples: Vec<(f64, f64, f64)>,
-    /// RMS over time of the bottom ring's displacement difference from the finest mesh, as a
-    /// fraction of the finest mesh's largest displacement.
+    /// RMS over time of the bottom ring's downward displacement's difference from the finest
+    /// mesh's, as a fraction of the finest mesh's largest downward displacement.
     pub difference: f64,
     /// Wall seconds per simulated second.
     pub cost_seconds: f64,
@@ -118,17 +120,13 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         })
         .collect();
     let reference = runs.last().expect("at least one mesh").samples.clone();
-    let scale = reference
-        .iter()
-        .map(|(_, down, side)| (down * down + side * side).sqrt())
-        .fold(0.0, f64::max)
-        .max(1e-9);
+    let scale = reference.iter().map(|(_, down, _)| down.abs()).fold(0.0, f64::max).max(1e-9);
     for run in &mut runs {
         let sum: f64 = run
             .samples
             .iter()
             .zip(&reference)
-            .map(|((_, d, s), (_, rd, rs))| (d - rd).powi(2) + (s - rs).powi(2))
+            .map(|((_, down, _), (_, reference_down, _))| (down - reference_down).powi(2))
             .sum();
         run.difference = (sum / reference.len() as f64).sqrt() / scale;
     }

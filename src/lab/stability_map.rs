@@ -154,7 +154,7 @@ pub fn measure(config: &MapConfig, mut progress: impl FnMut(&str)) -> StabilityM
     StabilityMap {
         config: config.clone(),
         system: format!(
-            "{n} x {n} sheet (1 m, 0.2 kg knots, edge hung), runs of {h} s and at least {s} steps",
+            "{n} x {n} sheet, 0.2 kg knots; runs of {h} s, >= {s} steps",
             n = config.knots_per_side,
             h = config.horizon,
             s = config.min_steps
