@@ -76,7 +76,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         idle.awake_step_us, idle.asleep_step_us, idle.plain_drop
     );
     println!(
-        "  ECS app:      {:.2} us awake, {:.3} us asleep: {:.0}x less (the app's per-tick cost stays)",
+        "  ECS app:      {:.2} us awake, {:.3} us asleep: {:.1}x less (the app's per-tick cost stays)",
         idle.ecs_awake_step_us, idle.ecs_asleep_step_us, idle.ecs_drop
     );
     Ok(())

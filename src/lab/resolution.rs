@@ -120,7 +120,11 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         })
         .collect();
     let reference = runs.last().expect("at least one mesh").samples.clone();
-    let scale = reference.iter().map(|(_, down, _)| down.abs()).fold(0.0, f64::max).max(1e-9);
+    let scale = reference
+        .iter()
+        .map(|(_, down, _)| down.abs())
+        .fold(0.0, f64::max)
+        .max(1e-9);
     for run in &mut runs {
         let sum: f64 = run
             .samples
