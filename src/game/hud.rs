@@ -22,6 +22,22 @@ struct Announcement {
 #[derive(Component)]
 struct PowerFill;
 
+/// How much of the window's left and right edges something drawn over the game covers (the
+/// debug overlay's panels), in logical pixels: the HUD's corner texts move inwards by that much.
+#[derive(Resource, Debug, Clone, Copy, PartialEq, Default)]
+pub struct HudMargins {
+    pub left: f32,
+    pub right: f32,
+}
+
+#[derive(Component)]
+struct LeftAligned;
+#[derive(Component)]
+struct RightAligned;
+
+/// The HUD's own gap to the window's edge, px.
+const EDGE_GAP: f32 = 14.0;
+
 /// How long an announcement stays, s.
 const ANNOUNCEMENT_SECONDS: f32 = 1.6;
 
@@ -29,8 +45,30 @@ pub struct HudPlugin;
 
 impl Plugin for HudPlugin {
     fn build(&self, app: &mut App) {
-        app.add_systems(Startup, spawn_hud)
-            .add_systems(Update, (update_score, announce_makes, update_power_meter));
+        app.init_resource::<HudMargins>()
+            .add_systems(Startup, spawn_hud)
+            .add_systems(
+                Update,
+                (
+                    update_score,
+                    announce_makes,
+                    update_power_meter,
+                    keep_clear_of_margins.run_if(resource_changed::<HudMargins>),
+                ),
+            );
+    }
+}
+
+fn keep_clear_of_margins(
+    margins: Res<HudMargins>,
+    mut left: Query<&mut Node, (With<LeftAligned>, Without<RightAligned>)>,
+    mut right: Query<&mut Node, (With<RightAligned>, Without<LeftAligned>)>,
+) {
+    for mut node in &mut left {
+        node.left = px(EDGE_GAP + margins.left.max(0.0));
+    }
+    for mut node in &mut right {
+        node.right = px(EDGE_GAP + margins.right.max(0.0));
     }
 }
 
@@ -47,24 +85,26 @@ fn spawn_hud(mut commands: Commands) {
     commands.spawn((
         Name::new("score"),
         ScoreText,
+        LeftAligned,
         Text::new(""),
         text(22.0),
         Node {
             position_type: PositionType::Absolute,
             top: px(12),
-            left: px(14),
+            left: px(EDGE_GAP),
             ..default()
         },
     ));
     commands.spawn((
         Name::new("challenge"),
         ChallengeText,
+        RightAligned,
         Text::new(""),
         text(22.0),
         Node {
             position_type: PositionType::Absolute,
             top: px(12),
-            right: px(14),
+            right: px(EDGE_GAP),
             ..default()
         },
     ));
@@ -92,6 +132,7 @@ fn spawn_hud(mut commands: Commands) {
     ));
     commands.spawn((
         Name::new("help"),
+        LeftAligned,
         Text::new(HELP),
         (
             TextFont {
@@ -103,7 +144,7 @@ fn spawn_hud(mut commands: Commands) {
         Node {
             position_type: PositionType::Absolute,
             bottom: px(10),
-            left: px(14),
+            left: px(EDGE_GAP),
             ..default()
         },
     ));

@@ -104,6 +104,9 @@ pub fn set_overlay_open(world: &mut World, open: bool) {
     if !open {
         world.resource_mut::<OverlayState>().covered.clear();
         world.resource_mut::<UiHasPointer>().0 = false;
+        if let Some(mut margins) = world.get_resource_mut::<crate::game::hud::HudMargins>() {
+            *margins = default();
+        }
     }
 }
 

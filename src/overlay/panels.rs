@@ -73,6 +73,17 @@ pub(super) fn overlay_ui(world: &mut World) {
     if let Some(inspector) = inspector {
         covered.push(inspector.response.rect);
     }
+    // Keep the HUD's score and help line clear of the panel. (The challenge line at the top
+    // right stays: moved in, it would run into the score; the Entities window folds away.)
+    let margins = crate::game::hud::HudMargins {
+        left: panel.response.rect.right(),
+        right: 0.0,
+    };
+    if let Some(mut current) = world.get_resource_mut::<crate::game::hud::HudMargins>()
+        && *current != margins
+    {
+        *current = margins;
+    }
     let scale = ctx.pixels_per_point();
     world.resource_mut::<OverlayState>().covered = covered
         .iter()
