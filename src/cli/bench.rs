@@ -76,6 +76,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         idle.awake_step_us, idle.asleep_step_us, idle.plain_drop
     );
     println!(
+        "  ECS step:     {:.2} us awake, {:.3} us asleep: {:.0}x less (inside PhysicsSystems::Step)",
+        idle.step_set_awake_us, idle.step_set_asleep_us, idle.step_set_drop
+    );
+    println!(
         "  ECS app:      {:.2} us awake, {:.3} us asleep: {:.1}x less (the app's per-tick cost stays)",
         idle.ecs_awake_step_us, idle.ecs_asleep_step_us, idle.ecs_drop
     );

@@ -60,6 +60,11 @@ pub struct IdleTiming {
     pub ecs_awake_step_us: f64,
     pub ecs_asleep_step_us: f64,
     pub ecs_drop: f64,
+    /// The ECS path's step alone: the wall time inside `PhysicsSystems::Step` per step
+    /// (`PhysicsClock::last_tick_step_seconds`), what the overlay shows as the step time.
+    pub step_set_awake_us: f64,
+    pub step_set_asleep_us: f64,
+    pub step_set_drop: f64,
     /// Whether the settled scene was wholly asleep when timed.
     pub all_asleep: bool,
 }
@@ -208,6 +213,7 @@ pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
     scene.balls[0].position = DVec3::new(2.0, builtin::court::BALL_RADIUS + 0.01, 4.0);
     let steps = ticks * STEPS_PER_TICK;
     let (mut plain, mut ecs) = ([Vec::new(), Vec::new()], [Vec::new(), Vec::new()]);
+    let mut inside = [Vec::new(), Vec::new()];
     let mut all_asleep = true;
     for _ in 0..repeats {
         for (slot, sleeping) in [(0, false), (1, true)] {
@@ -220,10 +226,13 @@ pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
             sim.run_steps(STEPS_PER_TICK);
             let mut arrays = sim.solver().clone();
             let start = Instant::now();
+            let mut in_step_set = 0.0;
             for _ in 0..ticks {
                 sim.run_steps(STEPS_PER_TICK);
+                in_step_set += sim.clock().last_tick_step_seconds;
             }
             ecs[slot].push(start.elapsed().as_secs_f64() / steps as f64);
+            inside[slot].push(in_step_set / steps as f64);
             let start = Instant::now();
             for _ in 0..steps {
                 arrays.step(Integrator::Rk4, 0.001);
@@ -233,6 +242,7 @@ pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
     }
     let [plain_awake, plain_asleep] = plain.map(median);
     let [ecs_awake, ecs_asleep] = ecs.map(median);
+    let [set_awake, set_asleep] = inside.map(median);
     IdleTiming {
         scene: scene.name,
         awake_step_us: plain_awake * 1e6,
@@ -241,6 +251,9 @@ pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
         ecs_awake_step_us: ecs_awake * 1e6,
         ecs_asleep_step_us: ecs_asleep * 1e6,
         ecs_drop: ecs_awake / ecs_asleep,
+        step_set_awake_us: set_awake * 1e6,
+        step_set_asleep_us: set_asleep * 1e6,
+        step_set_drop: set_awake / set_asleep,
         all_asleep,
     }
 }

@@ -14,7 +14,8 @@
 //!
 //! Order: `Update` toggles the overlay and picks (with last frame's idea of whether egui has the
 //! pointer), measures and draws; `EguiPrimaryContextPass` (in `PostUpdate`) draws the panels.
-//! The step timer brackets `PhysicsSystems::Step` in `FixedUpdate`.
+//! The step time is averaged in `FixedUpdate` after `PhysicsSystems::Step`, from the wall time
+//! the physics records for each tick's steps.
 
 pub mod draw;
 pub mod orbit;
@@ -66,17 +67,7 @@ impl Plugin for OverlayPlugin {
             .init_resource::<stats::EnergyHistory>()
             .init_resource::<stats::PredictedLimits>()
             .init_resource::<orbit::OrbitCamera>()
-            .add_systems(
-                FixedUpdate,
-                (
-                    stats::start_step_timer
-                        .after(PhysicsSystems::SyncIn)
-                        .before(PhysicsSystems::Step),
-                    stats::stop_step_timer
-                        .after(PhysicsSystems::Step)
-                        .before(PhysicsSystems::SyncOut),
-                ),
-            )
+            .add_systems(FixedUpdate, stats::average_step_time.after(PhysicsSystems::Step))
             .add_systems(
                 Update,
                 (

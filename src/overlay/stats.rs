@@ -26,27 +26,22 @@ impl MovingAverage {
     }
 }
 
-/// How long the physics takes, measured around `PhysicsSystems::Step` each fixed tick.
+/// How long the physics takes (from `PhysicsClock`, measured around each tick's steps), and how
+/// fast simulated time goes.
 #[derive(Resource, Debug, Default)]
 pub struct StepTiming {
     /// Wall seconds per physics step.
     pub step_seconds: MovingAverage,
     /// Simulated seconds per wall second, over the frames.
     pub sim_rate: MovingAverage,
-    tick_started: Option<(Instant, u64)>,
     last_frame: Option<(Instant, f64)>,
 }
 
-pub(super) fn start_step_timer(mut timing: ResMut<StepTiming>, clock: Res<PhysicsClock>) {
-    timing.tick_started = Some((Instant::now(), clock.steps));
-}
-
-pub(super) fn stop_step_timer(mut timing: ResMut<StepTiming>, clock: Res<PhysicsClock>) {
-    if let Some((started, steps)) = timing.tick_started.take() {
-        let taken = clock.steps.saturating_sub(steps);
-        if taken > 0 {
-            timing.step_seconds.add(started.elapsed().as_secs_f64() / taken as f64);
-        }
+pub(super) fn average_step_time(mut timing: ResMut<StepTiming>, clock: Res<PhysicsClock>) {
+    if clock.last_tick_steps > 0 {
+        timing
+            .step_seconds
+            .add(clock.last_tick_step_seconds / clock.last_tick_steps as f64);
     }
 }
 

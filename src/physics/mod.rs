@@ -144,6 +144,10 @@ pub struct PhysicsClock {
     pub recoveries: u64,
     /// Fixed ticks in which a step had to be taken smaller or implicitly: the overlay says so.
     pub last_recovery_tick: Option<u64>,
+    /// Wall seconds the last tick spent running its physics steps, and how many it ran: the
+    /// step time the overlay and the benchmark show (the app's own per-tick work left out).
+    pub last_tick_step_seconds: f64,
+    pub last_tick_steps: u64,
 }
 
 impl PhysicsClock {
@@ -301,9 +305,22 @@ fn run_physics_steps(world: &mut World) {
     let steps = {
         let mut clock = world.resource_mut::<PhysicsClock>();
         clock.ticks += 1;
+        clock.last_tick_steps = 0;
         clock.steps_for_tick(tick_seconds, settings.dt, settings.max_steps_per_tick)
     };
     if steps == 0 {
+        return;
+    }
+    let started = std::time::Instant::now();
+    let steps_before = world.resource::<PhysicsClock>().steps;
+    if world.resource::<Solver>().sleep.everything_asleep() {
+        // Everything sleeps: no step has anything to do, so none is run; time goes on. (What
+        // could wake an island, an ECS edit or a new body, arrives before this set.)
+        let mut clock = world.resource_mut::<PhysicsClock>();
+        clock.steps += steps;
+        clock.time += steps as f64 * settings.dt;
+        clock.last_tick_step_seconds = started.elapsed().as_secs_f64();
+        clock.last_tick_steps = steps;
         return;
     }
     world.schedule_scope(PhysicsStep, |world, schedule| match settings.on_blow_up {
@@ -331,6 +348,9 @@ fn run_physics_steps(world: &mut World) {
         }
         BlowUpPolicy::Recover => run_recovering(world, schedule, steps, &settings),
     });
+    let mut clock = world.resource_mut::<PhysicsClock>();
+    clock.last_tick_step_seconds = started.elapsed().as_secs_f64();
+    clock.last_tick_steps = clock.steps - steps_before;
 }
 
 /// Runs `steps` steps, rolling back any that blows up and retrying it in ever more substeps
