@@ -218,7 +218,9 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
     let particle_count = model.particle_count;
     ball_touches.resize(model.ball_radius.len(), 0);
 
-    // Knots (as points of the cord's thickness) and balls against the static shapes.
+    // Knots (as points of the cord's thickness) and balls against the static shapes; a body
+    // outside a shape's bounding sphere cannot touch it.
+    let bounds: Vec<Option<(DVec3, f64)>> = model.obstacles.iter().map(|o| o.shape.bounding_sphere()).collect();
     for i in 0..position.len() {
         let w = model.inverse_mass[i];
         if w == 0.0 {
@@ -230,7 +232,13 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         } else {
             settings.cord_radius
         };
-        for obstacle in &model.obstacles {
+        for (obstacle, bound) in model.obstacles.iter().zip(&bounds) {
+            if let Some((centre, reach)) = *bound {
+                let reach = reach + radius;
+                if position[i].distance_squared(centre) > reach * reach {
+                    continue;
+                }
+            }
             if let Some(p) = obstacle.shape.penetration(position[i], radius) {
                 let material = if is_ball { obstacle.ball } else { obstacle.net };
                 // A ball moves under gravity alone between contacts, so its bounce can be put at

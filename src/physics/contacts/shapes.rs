@@ -30,6 +30,21 @@ pub struct Penetration {
 }
 
 impl Shape {
+    /// A sphere around the whole shape, `(centre, radius)`, for a cheap early out; `None` for
+    /// the unbounded plane.
+    pub fn bounding_sphere(&self) -> Option<(DVec3, f64)> {
+        match *self {
+            Shape::Plane { .. } => None,
+            Shape::Box { center, half_extents } => Some((center, half_extents.length())),
+            Shape::Torus {
+                center,
+                major_radius,
+                minor_radius,
+                ..
+            } => Some((center, major_radius + minor_radius)),
+        }
+    }
+
     /// The sphere at `center` with `radius` against this shape.
     pub fn penetration(&self, center: DVec3, radius: f64) -> Option<Penetration> {
         match *self {
