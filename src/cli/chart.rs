@@ -61,11 +61,15 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
         );
     }
     if let Some(r) = &report.resolution {
+        let finest = r.config.meshes.last().copied().unwrap_or_default();
+        let verdict = if r.chosen == finest {
+            "none coarser than the finest".to_owned()
+        } else {
+            format!("{} x {}", r.chosen.0, r.chosen.1)
+        };
         println!(
-            "net resolution: coarsest mesh within {:.0}% of the finest: {} x {} ({})",
+            "net resolution: coarsest mesh within {:.0}% of the finest: {verdict} ({})",
             r.config.tolerance * 100.0,
-            r.chosen.0,
-            r.chosen.1,
             r.runs
                 .iter()
                 .map(|m| format!("{}x{} {:.1}%", m.loops, m.rows, m.difference * 100.0))

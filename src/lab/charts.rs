@@ -369,8 +369,10 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
                 run.rows,
                 run.knots,
                 run.difference * 100.0,
-                if (run.loops, run.rows) == study.chosen {
+                if (run.loops, run.rows) == study.chosen && i + 1 < study.runs.len() {
                     ", chosen"
+                } else if i + 1 == study.runs.len() {
+                    ", the reference"
                 } else {
                     ""
                 }
@@ -385,13 +387,25 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
         })
         .collect();
     let chart = Chart {
-        title: format!(
-            "hoop net after a swish, RK4 at {} ms: the coarsest mesh within {:.0}% of the finest is {} x {}",
-            study.dt * 1e3,
-            study.config.tolerance * 100.0,
-            study.chosen.0,
-            study.chosen.1
-        ),
+        title: {
+            let finest = study.config.meshes.last().copied().unwrap_or_default();
+            let verdict = if study.chosen == finest {
+                format!(
+                    "no coarser mesh is within {:.0}% of the finest ({} x {})",
+                    study.config.tolerance * 100.0,
+                    finest.0,
+                    finest.1
+                )
+            } else {
+                format!(
+                    "the coarsest mesh within {:.0}% of the finest is {} x {}",
+                    study.config.tolerance * 100.0,
+                    study.chosen.0,
+                    study.chosen.1
+                )
+            };
+            format!("hoop net after a swish, RK4 at {} ms: {verdict}", study.dt * 1e3)
+        },
         x_label: "time after release (s)".into(),
         y_label: "bottom ring pushed down (m)".into(),
         log_x: false,
