@@ -411,3 +411,37 @@ fn the_goal_net_catches_the_balls_thrown_into_it() {
         );
     }
 }
+
+#[test]
+fn the_contact_listing_finds_every_touching_pair_of_many_balls() {
+    // 20 balls in a row, each 1 cm into the next (more than the grid's brute-force limit).
+    let mut scene = SceneDescription::empty("row");
+    scene.gravity = DVec3::ZERO;
+    let step = 2.0 * court::BALL_RADIUS - 0.01;
+    scene.balls = (0..20)
+        .map(|i| ball(DVec3::new(i as f64 * step, 2.0, 0.0), DVec3::ZERO))
+        .collect();
+    let sim = HeadlessSim::new(&scene);
+    let contacts = swish::physics::contacts::current_contacts(sim.solver(), 0.0);
+    assert_eq!(contacts.len(), 19, "one contact per touching neighbour pair");
+    assert!(
+        contacts
+            .iter()
+            .all(|c| (c.depth - 0.01).abs() < 1e-9 && c.normal.x.abs() > 0.999)
+    );
+    // Within a 2 cm margin a gap of 1 cm counts too.
+    let mut apart = scene.clone();
+    apart
+        .balls
+        .iter_mut()
+        .enumerate()
+        .for_each(|(i, b)| b.position.x = i as f64 * (2.0 * court::BALL_RADIUS + 0.01));
+    let sim = HeadlessSim::new(&apart);
+    assert!(swish::physics::contacts::current_contacts(sim.solver(), 0.0).is_empty());
+    let near = swish::physics::contacts::current_contacts(sim.solver(), 0.02);
+    assert_eq!(near.len(), 19);
+    assert!(
+        near.iter().all(|c| (c.depth + 0.01).abs() < 1e-9),
+        "negative depth: a gap"
+    );
+}

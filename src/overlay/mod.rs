@@ -73,7 +73,7 @@ impl Plugin for OverlayPlugin {
                 (
                     (toggle_overlay, pick_on_click).chain(),
                     stats::measure_sim_rate,
-                    stats::record_energy,
+                    stats::record_energy.run_if(overlay_open),
                     stats::update_prediction.run_if(overlay_open),
                     orbit::drive_orbit_camera,
                     draw::draw_model.run_if(overlay_open),

@@ -2,6 +2,8 @@
 //! readouts), selection, model, and the world inspector. Every change goes through
 //! `tuning`, which clamps it, so the panels hold no physics of their own.
 
+use std::ops::RangeInclusive;
+
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy_egui::{EguiContext, PrimaryEguiContext, egui};
@@ -327,6 +329,12 @@ fn selection_panel(world: &mut World, ui: &mut egui::Ui) {
         .show(ui, |ui| bevy_inspector::ui_for_entity(world, selected, ui));
 }
 
+/// A number field with its prefix, kept to `range`, dragged in steps of `speed`; true if changed.
+fn number(ui: &mut egui::Ui, value: &mut f64, range: RangeInclusive<f64>, speed: f64, prefix: &str) -> bool {
+    ui.add(egui::DragValue::new(value).range(range).speed(speed).prefix(prefix))
+        .changed()
+}
+
 fn model_panel(world: &mut World, ui: &mut egui::Ui) {
     ui.label("springs: ks (N/m), kd (N s/m), medians; edits scale every spring of the kind");
     egui::Grid::new("springs").show(ui, |ui| {
@@ -338,22 +346,8 @@ fn model_panel(world: &mut World, ui: &mut egui::Ui) {
             let (mut ks, mut kd) = (summary.stiffness, summary.damping);
             let (ks_speed, kd_speed) = (ks.max(1.0) * 0.01, kd.max(0.01) * 0.01);
             ui.label(format!("{} ({})", kind.label(), summary.count));
-            let ks_changed = ui
-                .add(
-                    egui::DragValue::new(&mut ks)
-                        .range(tuning::STIFFNESS_RANGE)
-                        .speed(ks_speed)
-                        .prefix("ks "),
-                )
-                .changed();
-            let kd_changed = ui
-                .add(
-                    egui::DragValue::new(&mut kd)
-                        .range(tuning::DAMPING_RANGE)
-                        .speed(kd_speed)
-                        .prefix("kd "),
-                )
-                .changed();
+            let ks_changed = number(ui, &mut ks, tuning::STIFFNESS_RANGE, ks_speed, "ks ");
+            let kd_changed = number(ui, &mut kd, tuning::DAMPING_RANGE, kd_speed, "kd ");
             if ks_changed || kd_changed {
                 tuning::set_spring_kind(world, kind, ks, kd);
             }
@@ -361,16 +355,8 @@ fn model_panel(world: &mut World, ui: &mut egui::Ui) {
         }
     });
     if let Some(mut mass) = tuning::knot_mass(world) {
-        let (range, speed) = (tuning::KNOT_MASS_RANGE, mass * 0.01);
-        if ui
-            .add(
-                egui::DragValue::new(&mut mass)
-                    .range(range)
-                    .speed(speed)
-                    .prefix("knot mass (kg) "),
-            )
-            .changed()
-        {
+        let speed = mass * 0.01;
+        if number(ui, &mut mass, tuning::KNOT_MASS_RANGE, speed, "knot mass (kg) ") {
             tuning::set_knot_mass(world, mass);
         }
     }
@@ -379,9 +365,7 @@ fn model_panel(world: &mut World, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         ui.label("gravity (m/s^2)");
         for component in [&mut gravity.x, &mut gravity.y, &mut gravity.z] {
-            changed |= ui
-                .add(egui::DragValue::new(component).range(tuning::GRAVITY_RANGE).speed(0.05))
-                .changed();
+            changed |= number(ui, component, tuning::GRAVITY_RANGE, 0.05, "");
         }
     });
     if changed {
@@ -391,22 +375,8 @@ fn model_panel(world: &mut World, ui: &mut egui::Ui) {
     egui::Grid::new("materials").show(ui, |ui| {
         for (pair, mut material) in tuning::contact_pairs(world) {
             ui.label(pair.label());
-            let e = ui
-                .add(
-                    egui::DragValue::new(&mut material.restitution)
-                        .range(tuning::RESTITUTION_RANGE)
-                        .speed(0.01)
-                        .prefix("e "),
-                )
-                .changed();
-            let mu = ui
-                .add(
-                    egui::DragValue::new(&mut material.friction)
-                        .range(tuning::FRICTION_RANGE)
-                        .speed(0.01)
-                        .prefix("mu "),
-                )
-                .changed();
+            let e = number(ui, &mut material.restitution, tuning::RESTITUTION_RANGE, 0.01, "e ");
+            let mu = number(ui, &mut material.friction, tuning::FRICTION_RANGE, 0.01, "mu ");
             if e || mu {
                 tuning::set_material(world, pair, material);
             }

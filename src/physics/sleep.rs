@@ -54,10 +54,6 @@ pub fn island_of(solver: &Solver, body: usize) -> usize {
     if body < particles { 0 } else { 1 + body - particles }
 }
 
-fn bodies_of(solver: &Solver, island: usize) -> std::ops::Range<usize> {
-    island_bodies(&solver.model, island)
-}
-
 fn island_bodies(model: &MassSpringModel, island: usize) -> std::ops::Range<usize> {
     let particles = model.particle_count;
     if island == 0 {
@@ -127,7 +123,7 @@ impl Solver {
             if self.sleep.asleep[island] {
                 continue;
             }
-            let bodies = bodies_of(self, island);
+            let bodies = island_bodies(&self.model, island);
             let still = bodies
                 .clone()
                 .all(|b| self.model.inverse_mass[b] == 0.0 || self.velocity[b].length_squared() < limit_sq);

@@ -165,23 +165,34 @@ pub fn current_contacts(solver: &Solver, margin: f64) -> Vec<ContactPoint> {
             }
         }
     }
-    for a in particle_count..x.len() {
-        for b in a + 1..x.len() {
-            let (offset, reach) = (x[a] - x[b], radius_of(a) + radius_of(b) + margin);
-            let distance = offset.length();
-            if distance < reach && distance > 1e-12 {
-                let normal = offset / distance;
-                add(
-                    a,
-                    x[a],
-                    radius_of(a),
-                    Penetration {
-                        normal,
-                        depth: reach - distance,
-                    },
-                );
-            }
+    // Ball pairs from the same grid the contact pass uses, each radius grown by half the margin.
+    let balls = particle_count..x.len();
+    let grown: Vec<f64> = model.ball_radius.iter().map(|r| r + margin / 2.0).collect();
+    let mut pairs = Vec::new();
+    broadphase::ball_pairs(
+        &x[balls.clone()],
+        &grown,
+        &mut broadphase::BallGrid::default(),
+        &mut pairs,
+    );
+    for (a, b) in pairs {
+        let (a, b) = (particle_count + a as usize, particle_count + b as usize);
+        let (offset, reach) = (x[a] - x[b], radius_of(a) + radius_of(b) + margin);
+        let distance = offset.length();
+        if distance < reach && distance > 1e-12 {
+            let normal = offset / distance;
+            add(
+                a,
+                x[a],
+                radius_of(a),
+                Penetration {
+                    normal,
+                    depth: reach - distance,
+                },
+            );
         }
+    }
+    for a in balls {
         for &cord in &model.cords {
             let spring = model.springs[cord as usize];
             let (ends_a, ends_b) = (x[spring.a as usize], x[spring.b as usize]);
