@@ -57,18 +57,26 @@ pub fn hoop() -> SceneDescription {
     hoop_with_mesh(net.loops, net.rows)
 }
 
-/// The hoop with a net of `loops` knots around and `rows` rows below the rim (the same net,
-/// meshed finer or coarser: its mass, drag and EA are shared out by the mesh).
+/// The hoop with a net of `loops` knots around and `rows` rows below the rim: the same net as
+/// the regulation 12 loops, meshed finer or coarser. Its mass and drag are shared out by the
+/// knots; along a cord, `ks = EA / L` keeps the stiffness of a chain of cords whatever their
+/// number; around the net, each of the `2 loops` cords of a row stands for `12 / loops` of a
+/// regulation cord, so its EA and damping are scaled by that (unscaled, a 32-loop net would be
+/// 2.7 times as stiff as the 12-loop one).
 pub fn hoop_with_mesh(loops: u32, rows: u32) -> SceneDescription {
     use court::*;
     let mut scene = SceneDescription::empty("hoop");
     let rim = rim_center();
+    let regulation = HoopNet::default();
+    let width_share = regulation.loops as f64 / loops.max(1) as f64;
     HoopNet {
         rim_center: (rim.x, rim.y, rim.z),
         rim_radius: RIM_INNER_RADIUS + ROD_RADIUS,
         loops,
         rows,
-        ..Default::default()
+        axial_stiffness: regulation.axial_stiffness * width_share,
+        axial_damping: regulation.axial_damping * width_share,
+        ..regulation
     }
     .build(&mut scene);
     let board = materials::BALL_BACKBOARD;
