@@ -9,10 +9,17 @@ use crate::physics::{Energy, PhysicsClock, PhysicsPace, PhysicsPlugin, PhysicsSe
 use crate::scene::{self, SceneDescription};
 
 /// `MinimalPlugins` plus the physics plugin; each `update` runs exactly one fixed tick.
+///
+/// The fixed tick's schedule runs on a single-threaded executor: its systems are one chain
+/// (`PhysicsSystems`), so threads have nothing to overlap, and handing each system to another
+/// thread cost more than the copies themselves (about 3 us of every hoop step, in ticks of 16).
 pub fn minimal_app() -> App {
     let mut app = App::new();
     app.add_plugins((MinimalPlugins, PhysicsPlugin))
         .insert_resource(TimeUpdateStrategy::FixedTimesteps(1));
+    app.edit_schedule(FixedUpdate, |schedule| {
+        schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::default());
+    });
     app
 }
 

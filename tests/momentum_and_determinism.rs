@@ -66,6 +66,34 @@ fn the_ecs_step_is_bit_identical_to_the_plain_array_kernel() {
 }
 
 #[test]
+fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
+    let scene = goal_net(Integrator::Rk4, 0.001);
+    assert!(
+        scene.springs.len() >= swish::physics::solver::SPLIT_SPRINGS_AT,
+        "the goal net is big enough to split its spring loop"
+    );
+    let runs: Vec<HeadlessSim> = [1, 2]
+        .map(|threads| {
+            let mut sim = HeadlessSim::new(&scene);
+            sim.settings_mut().force_threads = threads;
+            assert_eq!(sim.run_steps(300), 300);
+            assert_eq!(sim.solver().model.force_threads, threads);
+            sim
+        })
+        .into();
+    let (one, two) = (runs[0].solver(), runs[1].solver());
+    assert!(
+        one.position == two.position && one.velocity == two.velocity && one.force == two.force,
+        "one thread and two differ"
+    );
+    let start = HeadlessSim::new(&scene);
+    assert!(
+        one.position != start.solver().position,
+        "the net moved, so the comparison means something"
+    );
+}
+
+#[test]
 fn a_run_split_into_many_ticks_matches_one_long_tick() {
     let scene = goal_net(Integrator::Rk4, 0.001);
     let whole = run(&scene, 120);

@@ -35,18 +35,24 @@ pub fn damper_force(xa: DVec3, xb: DVec3, va: DVec3, vb: DVec3, damping: f64) ->
 }
 
 /// Spring plus damper on end `a`, from the separation `d = xa - xb` and the relative velocity
-/// `w = va - vb`, with one square root: the form the solver's hot loop calls.
+/// `w = va - vb`: `d` times [`spring_damper_coefficient`].
 #[inline(always)]
 pub fn spring_damper_force(d: DVec3, w: DVec3, rest_length: f64, stiffness: f64, damping: f64) -> DVec3 {
+    d * spring_damper_coefficient(d, w, rest_length, stiffness, damping)
+}
+
+/// The spring plus damper force on end `a` is `d` times this scalar:
+/// `-(ks (l - r) + kd (w . d) / l) / l` with `l = |d|`, one square root and one division (the
+/// form the solver's hot loop calls). Coincident ends give 0.
+#[inline(always)]
+pub fn spring_damper_coefficient(d: DVec3, w: DVec3, rest_length: f64, stiffness: f64, damping: f64) -> f64 {
     let length_sq = d.length_squared();
     if length_sq <= f64::MIN_POSITIVE {
-        return DVec3::ZERO;
+        return 0.0;
     }
     let inv_length = length_sq.sqrt().recip();
     let length = length_sq * inv_length;
-    let u = d * inv_length;
-    let magnitude = stiffness * (length - rest_length) + damping * w.dot(u);
-    u * -magnitude
+    -(stiffness * (length - rest_length) + damping * w.dot(d) * inv_length) * inv_length
 }
 
 /// Potential energy stored in a Hooke spring: `ks (l - r)^2 / 2`.

@@ -55,6 +55,9 @@ pub struct PhysicsSettings {
     /// Let the net and the balls fall asleep at rest (see `sleep.rs`). Off by default, so that
     /// the lab's measurements integrate every step; the game turns it on.
     pub sleeping: bool,
+    /// Threads for the spring loop of a system of [`solver::SPLIT_SPRINGS_AT`] springs or more:
+    /// 2 (the default) or 1. The results are the same either way, bit for bit.
+    pub force_threads: u32,
 }
 
 /// What happens when a step leaves a non-finite state or a body faster than 1000 m/s.
@@ -108,6 +111,7 @@ impl Default for PhysicsSettings {
             max_steps_per_tick: 200,
             on_blow_up: BlowUpPolicy::Stop,
             sleeping: false,
+            force_threads: 2,
         }
     }
 }
@@ -148,6 +152,25 @@ pub struct PhysicsClock {
     /// step time the overlay and the benchmark show (the app's own per-tick work left out).
     pub last_tick_step_seconds: f64,
     pub last_tick_steps: u64,
+    /// Wall seconds the last tick spent in the whole physics pipeline, from the start of
+    /// `PhysicsSystems::SyncIn` to the end of `WriteTransforms`: the steps plus the copies between
+    /// the ECS and the arrays and the scheduling of those systems (what `swish bench` calls the
+    /// ECS step).
+    pub last_tick_seconds: f64,
+}
+
+/// When the current tick's physics pipeline started (see `PhysicsClock::last_tick_seconds`).
+#[derive(Resource, Debug, Default)]
+struct PipelineTimer(Option<std::time::Instant>);
+
+fn start_pipeline_timer(mut timer: ResMut<PipelineTimer>) {
+    timer.0 = Some(std::time::Instant::now());
+}
+
+fn stop_pipeline_timer(mut timer: ResMut<PipelineTimer>, mut clock: ResMut<PhysicsClock>) {
+    if let Some(started) = timer.0.take() {
+        clock.last_tick_seconds = started.elapsed().as_secs_f64();
+    }
 }
 
 impl PhysicsClock {
@@ -231,6 +254,7 @@ impl Plugin for PhysicsPlugin {
             .init_resource::<contacts::ContactSettings>()
             .init_resource::<PhysicsSettings>()
             .init_resource::<PhysicsClock>()
+            .init_resource::<PipelineTimer>()
             .init_resource::<Solver>()
             .init_resource::<sync::SolverLayout>()
             .init_resource::<sync::NextBodyOrder>()
@@ -252,12 +276,14 @@ impl Plugin for PhysicsPlugin {
             (
                 // Rebuilding is rare (a spawn, a despawn, an edited mass or spring) and returns at
                 // once when nothing changed; the state copy runs every tick.
-                (sync::rebuild_solver, sync::copy_state_in)
+                (start_pipeline_timer, sync::rebuild_solver, sync::copy_state_in)
                     .chain()
                     .in_set(PhysicsSystems::SyncIn),
                 run_physics_steps.in_set(PhysicsSystems::Step),
                 sync::copy_state_out.in_set(PhysicsSystems::SyncOut),
-                sync::write_transforms.in_set(PhysicsSystems::WriteTransforms),
+                (sync::write_transforms, stop_pipeline_timer)
+                    .chain()
+                    .in_set(PhysicsSystems::WriteTransforms),
             ),
         );
 
@@ -301,6 +327,7 @@ fn run_physics_steps(world: &mut World) {
         solver.sleep.enabled = settings.sleeping;
         solver.model.gravity = settings.gravity;
         solver.model.contacts = contacts;
+        solver.model.force_threads = settings.force_threads;
     }
     let steps = {
         let mut clock = world.resource_mut::<PhysicsClock>();

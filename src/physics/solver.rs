@@ -9,7 +9,7 @@
 use bevy::math::DVec3;
 use bevy::prelude::Resource;
 
-use super::forces::{gravity_force, spring_damper_force, spring_potential_energy};
+use super::forces::{gravity_force, spring_damper_coefficient, spring_potential_energy};
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
 /// (The seed checked 1e6; a ball or a knot has no business near 1000 m/s.)
@@ -83,6 +83,54 @@ pub struct MassSpringModel {
     pub contacts: crate::physics::contacts::ContactSettings,
     /// The net sleeps (see `sleep.rs`): its springs are skipped.
     pub skip_springs: bool,
+    /// Threads for the spring loop of a large system (see [`SPLIT_SPRINGS_AT`]): 2 runs its two
+    /// halves side by side, anything else one after the other. The result is the same bit for bit.
+    /// Copied from `PhysicsSettings::force_threads` every tick.
+    pub force_threads: u32,
+}
+
+/// A system with at least this many springs sums their forces in two fixed halves (each in its
+/// own buffer, added at the end), so that the halves can run on two threads and give the same
+/// result, bit for bit, as on one. Below it (the hoop's 192 cords) a second thread's start-up
+/// would cost more than the half it takes over.
+pub const SPLIT_SPRINGS_AT: usize = 2048;
+
+std::thread_local! {
+    /// The second half's force buffer, kept between evaluations so that none allocates.
+    static SECOND_HALF_FORCE: std::cell::RefCell<Vec<DVec3>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Springs per pass of [`add_spring_forces`].
+const SPRING_CHUNK: usize = 128;
+
+/// Adds every spring and damper of `springs`, equal and opposite on the two ends, into `f`.
+///
+/// In chunks, two passes each: first every spring's scalar (`spring_damper_coefficient`, zero
+/// for a slack cord), with no store into `f` in between, so that the square roots and divisions
+/// of many springs are in flight at once; then the scatter of `d` times it into both ends. (In
+/// one pass each spring's add into `f` waited on its own square root and division, and the loop
+/// ran nearer their latency: `swish bench` measured about 18 ns per spring on the goal net
+/// then, 15 now.)
+#[inline]
+fn add_spring_forces(springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
+    let mut coefficients = [0.0f64; SPRING_CHUNK];
+    for chunk in springs.chunks(SPRING_CHUNK) {
+        for (spring, coefficient) in chunk.iter().zip(coefficients.iter_mut()) {
+            let (a, b) = (spring.a as usize, spring.b as usize);
+            let d = x[a] - x[b];
+            *coefficient = if spring.is_slack(d) {
+                0.0
+            } else {
+                spring_damper_coefficient(d, v[a] - v[b], spring.rest_length, spring.stiffness, spring.damping)
+            };
+        }
+        for (spring, coefficient) in chunk.iter().zip(coefficients.iter()) {
+            let (a, b) = (spring.a as usize, spring.b as usize);
+            let fa = (x[a] - x[b]) * *coefficient;
+            f[a] += fa;
+            f[b] -= fa;
+        }
+    }
 }
 
 impl MassSpringModel {
@@ -105,16 +153,29 @@ impl MassSpringModel {
         if self.skip_springs {
             return;
         }
-        for spring in &self.springs {
-            let (a, b) = (spring.a as usize, spring.b as usize);
-            let d = x[a] - x[b];
-            if spring.is_slack(d) {
-                continue;
-            }
-            let fa = spring_damper_force(d, v[a] - v[b], spring.rest_length, spring.stiffness, spring.damping);
-            f[a] += fa;
-            f[b] -= fa;
+        if self.springs.len() < SPLIT_SPRINGS_AT {
+            add_spring_forces(&self.springs, x, v, f);
+            return;
         }
+        let (first, second) = self.springs.split_at(self.springs.len() / 2);
+        SECOND_HALF_FORCE.with_borrow_mut(|half| {
+            half.clear();
+            half.resize(f.len(), DVec3::ZERO);
+            if self.force_threads == 2 {
+                let pool = bevy::tasks::ComputeTaskPool::get_or_init(bevy::tasks::TaskPool::default);
+                pool.scope(|scope| {
+                    let half = &mut *half;
+                    scope.spawn(async move { add_spring_forces(second, x, v, half) });
+                    add_spring_forces(first, x, v, f);
+                });
+            } else {
+                add_spring_forces(first, x, v, f);
+                add_spring_forces(second, x, v, half);
+            }
+            for (total, part) in f.iter_mut().zip(half.iter()) {
+                *total += *part;
+            }
+        });
     }
 
     /// Energy of state `(x, v)`. Gravity's potential is `-m g . x` (zero at the origin).
@@ -157,6 +218,8 @@ pub struct Scratch {
     pub implicit: super::integrators::implicit_euler::ImplicitScratch,
     pub ball_grid: super::contacts::broadphase::BallGrid,
     pub ball_pairs: Vec<(u32, u32)>,
+    /// Each static obstacle's bounding sphere, for the contact pass's early out.
+    pub obstacle_bounds: Vec<Option<(DVec3, f64)>>,
 }
 
 /// The whole simulated system as plain arrays: the model, the state, and the force at the start

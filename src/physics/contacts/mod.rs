@@ -231,7 +231,9 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
 
     // Knots (as points of the cord's thickness) and balls against the static shapes; a body
     // outside a shape's bounding sphere cannot touch it.
-    let bounds: Vec<Option<(DVec3, f64)>> = model.obstacles.iter().map(|o| o.shape.bounding_sphere()).collect();
+    let bounds = &mut scratch.obstacle_bounds;
+    bounds.clear();
+    bounds.extend(model.obstacles.iter().map(|o| o.shape.bounding_sphere()));
     for i in 0..position.len() {
         let w = model.inverse_mass[i];
         if w == 0.0 {
@@ -243,7 +245,7 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         } else {
             settings.cord_radius
         };
-        for (obstacle, bound) in model.obstacles.iter().zip(&bounds) {
+        for (obstacle, bound) in model.obstacles.iter().zip(bounds.iter()) {
             if let Some((centre, reach)) = *bound {
                 let reach = reach + radius;
                 if position[i].distance_squared(centre) > reach * reach {

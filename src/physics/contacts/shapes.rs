@@ -66,7 +66,12 @@ impl Shape {
                 minor_radius,
             } => {
                 let w = center - torus_center;
-                let radial = w - axis * axis.dot(w);
+                let along_axis = axis.dot(w);
+                // Farther from the torus' plane than the tube's radius: nowhere near the tube.
+                if along_axis.abs() >= minor_radius + radius {
+                    return None;
+                }
+                let radial = w - axis * along_axis;
                 let length = radial.length();
                 // On the axis every point of the circle is equally close: pick any direction.
                 let direction = if length > 1e-12 {
@@ -82,10 +87,12 @@ impl Shape {
 
 fn sphere_point(center: DVec3, point: DVec3, reach: f64) -> Option<Penetration> {
     let offset = center - point;
-    let distance = offset.length();
-    if distance >= reach {
+    // Most tests miss: compare squares, and take the root only for a contact.
+    let distance_sq = offset.length_squared();
+    if distance_sq >= reach * reach {
         return None;
     }
+    let distance = distance_sq.sqrt();
     let normal = if distance > 1e-12 { offset / distance } else { DVec3::Y };
     Some(Penetration {
         normal,
