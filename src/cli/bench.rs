@@ -33,12 +33,22 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     );
     println!();
     println!(
-        "{:<18} {:<17} {:>8} {:>11} {:>11} {:>9} {:>8} {:>10} {:>10}",
-        "scene", "integrator", "dt (ms)", "ECS (us)", "plain (us)", "ECS/plain", "forces", "ns/spring", "x realtime"
+        "{:<18} {:<17} {:>8} {:>9} {:>11} {:>9} {:>8} {:>10} {:>10} {:>9} {:>9}",
+        "scene",
+        "integrator",
+        "dt (ms)",
+        "ECS (us)",
+        "plain (us)",
+        "ECS/plain",
+        "forces",
+        "ns/spring",
+        "x realtime",
+        "app (us)",
+        "app x rt"
     );
     for m in &report.methods {
         println!(
-            "{:<18} {:<17} {:>8.3} {:>11.1} {:>11.1} {:>9.3} {:>8.1} {:>10} {:>10.1}",
+            "{:<18} {:<17} {:>8.3} {:>9.1} {:>11.1} {:>9.3} {:>8.1} {:>10} {:>10.1} {:>9.1} {:>9.1}",
             m.scene,
             m.integrator,
             m.dt * 1e3,
@@ -48,7 +58,37 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             m.force_evaluations_per_step,
             m.ns_per_spring_evaluation
                 .map_or("-".to_owned(), |ns| format!("{ns:.1}")),
-            m.realtime_factor
+            m.realtime_factor,
+            m.app_step_us,
+            m.app_realtime_factor
+        );
+    }
+    println!(
+        "(ECS: the physics pipeline of each fixed tick, components in, 16 steps, components and \
+         transforms out; app: the whole app update around it)"
+    );
+    println!();
+    println!("RK4 at 1 ms, the spring loop on one thread and on two (the same result bit for bit):");
+    println!(
+        "{:<18} {:>14} {:>14} {:>9} {:>14} {:>14}",
+        "scene", "1 thread (us)", "2 threads (us)", "speed-up", "1 x realtime", "2 x realtime"
+    );
+    for two in &report.two_threads {
+        let Some(one) = report
+            .methods
+            .iter()
+            .find(|m| m.scene == two.scene && m.integrator == two.integrator && m.dt == two.dt)
+        else {
+            continue;
+        };
+        println!(
+            "{:<18} {:>14.1} {:>14.1} {:>9.2} {:>14.2} {:>14.2}",
+            two.scene,
+            one.ecs_step_us,
+            two.ecs_step_us,
+            one.ecs_step_us / two.ecs_step_us,
+            one.realtime_factor,
+            two.realtime_factor
         );
     }
     for (title, points) in [

@@ -24,11 +24,20 @@ pub struct MethodTiming {
     pub scene: String,
     pub integrator: &'static str,
     pub dt: f64,
+    /// Threads of the spring loop (`PhysicsSettings::force_threads`; only systems of
+    /// `SPLIT_SPRINGS_AT` springs or more use a second one).
+    pub threads: u32,
     pub particles: usize,
     pub springs: usize,
     pub balls: usize,
-    /// Median wall time of one step through the ECS app, microseconds.
+    /// Median wall time of one step through the ECS: the physics pipeline of each fixed tick
+    /// (`PhysicsClock::last_tick_seconds`: the systems that copy the components in, run the
+    /// steps' schedule and copy the results back to the components and transforms) divided by
+    /// its steps, microseconds.
     pub ecs_step_us: f64,
+    /// The same for the whole app update around it (Bevy's main loop with its time and empty
+    /// schedules included), microseconds.
+    pub app_step_us: f64,
     /// Median wall time of one step of the plain-array kernel, microseconds.
     pub plain_step_us: f64,
     /// ecs / plain.
@@ -38,6 +47,8 @@ pub struct MethodTiming {
     pub ns_per_spring_evaluation: Option<f64>,
     /// Simulated seconds per wall second on the ECS path at this dt.
     pub realtime_factor: f64,
+    /// The same for the whole app update.
+    pub app_realtime_factor: f64,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -72,8 +83,12 @@ pub struct IdleTiming {
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {
     pub build: &'static str,
+    /// Threads of the main table's runs.
     pub threads: usize,
     pub methods: Vec<MethodTiming>,
+    /// RK4 at 1 ms on the scenes with `SPLIT_SPRINGS_AT` springs or more, the spring loop on
+    /// two threads (the same rows with one thread are in `methods`).
+    pub two_threads: Vec<MethodTiming>,
     /// RK4 on sheets of growing size.
     pub particle_scaling: Vec<ScalingPoint>,
     /// Symplectic Euler on balls falling onto a floor, from 1 to 1000.
@@ -154,11 +169,13 @@ pub fn ball_field(n: usize) -> SceneDescription {
     scene
 }
 
-/// Times `integrator` on `scene` at `dt`: `repeats` runs of `ticks` ticks of 16 steps each.
+/// Times `integrator` on `scene` at `dt` with `threads` for the spring loop: `repeats` runs of
+/// `ticks` ticks of 16 steps each.
 pub fn time_method(
     scene: &SceneDescription,
     integrator: Integrator,
     dt: f64,
+    threads: u32,
     ticks: u64,
     repeats: usize,
 ) -> MethodTiming {
@@ -166,19 +183,23 @@ pub fn time_method(
     run.integrator = integrator;
     run.dt = dt;
     let steps = ticks * STEPS_PER_TICK;
-    let mut ecs_samples = Vec::new();
+    let (mut ecs_samples, mut app_samples) = (Vec::new(), Vec::new());
     let mut plain_samples = Vec::new();
     let mut evaluations = 0.0;
     for _ in 0..repeats {
         let mut sim = HeadlessSim::new(&run);
+        sim.settings_mut().force_threads = threads;
         sim.run_steps(STEPS_PER_TICK); // warm: first tick lays out the arrays and fills the caches
         let mut plain = sim.solver().clone();
         let before = sim.solver().force_evaluations;
         let start = Instant::now();
+        let mut in_pipeline = 0.0;
         for _ in 0..ticks {
             sim.run_steps(STEPS_PER_TICK);
+            in_pipeline += sim.clock().last_tick_seconds;
         }
-        ecs_samples.push(start.elapsed().as_secs_f64() / steps as f64);
+        app_samples.push(start.elapsed().as_secs_f64() / steps as f64);
+        ecs_samples.push(in_pipeline / steps as f64);
         evaluations = (sim.solver().force_evaluations - before) as f64 / steps as f64;
         let start = Instant::now();
         for _ in 0..steps {
@@ -186,22 +207,25 @@ pub fn time_method(
         }
         plain_samples.push(start.elapsed().as_secs_f64() / steps as f64);
     }
-    let (ecs, plain) = (median(ecs_samples), median(plain_samples));
+    let (ecs, app, plain) = (median(ecs_samples), median(app_samples), median(plain_samples));
     let springs = scene.springs.len();
     MethodTiming {
         scene: scene.name.clone(),
         integrator: integrator.name(),
         dt,
+        threads,
         particles: scene.particles.len(),
         springs,
         balls: scene.balls.len(),
         ecs_step_us: ecs * 1e6,
+        app_step_us: app * 1e6,
         plain_step_us: plain * 1e6,
         ecs_over_plain: ecs / plain,
         force_evaluations_per_step: evaluations,
         ns_per_spring_evaluation: (springs > 0 && evaluations > 0.0)
             .then(|| plain * 1e9 / (evaluations * springs as f64)),
         realtime_factor: dt / ecs,
+        app_realtime_factor: dt / app,
     }
 }
 
@@ -280,7 +304,7 @@ pub fn run(quick: bool) -> BenchReport {
                 0.8 * bound
             };
             if dt > 0.0 {
-                methods.push(time_method(scene, integrator, dt, *ticks, repeats));
+                methods.push(time_method(scene, integrator, dt, 1, *ticks, repeats));
             }
         }
     }
@@ -291,6 +315,7 @@ pub fn run(quick: bool) -> BenchReport {
                 &sheet(n),
                 Integrator::Rk4,
                 0.001,
+                1,
                 ticks(if n == 100 { 2.0 } else { 10.0 }),
                 repeats,
             );
@@ -305,13 +330,26 @@ pub fn run(quick: bool) -> BenchReport {
     let ball_scaling = [1, 10, 100, 1000]
         .iter()
         .map(|&n| {
-            let timing = time_method(&ball_field(n), Integrator::SymplecticEuler, 0.001, ticks(10.0), repeats);
+            let timing = time_method(
+                &ball_field(n),
+                Integrator::SymplecticEuler,
+                0.001,
+                1,
+                ticks(10.0),
+                repeats,
+            );
             ScalingPoint {
                 bodies: n,
                 step_us: timing.plain_step_us,
                 ns_per_body: timing.plain_step_us * 1e3 / n as f64,
             }
         })
+        .collect();
+    // RK4 at 1 ms with the spring loop on two threads, on the scenes big enough to split it.
+    let two_threads = scenes
+        .iter()
+        .filter(|(scene, _)| scene.springs.len() >= crate::physics::solver::SPLIT_SPRINGS_AT)
+        .map(|(scene, ticks)| time_method(scene, Integrator::Rk4, 0.001, 2, *ticks, repeats))
         .collect();
     let idle = time_idle(ticks(40.0), repeats);
     BenchReport {
@@ -322,6 +360,7 @@ pub fn run(quick: bool) -> BenchReport {
         },
         threads: 1,
         methods,
+        two_threads,
         particle_scaling,
         ball_scaling,
         idle,
