@@ -56,9 +56,12 @@ pub struct WorkPrecision {
     pub slopes: Vec<(Integrator, f64)>,
 }
 
-/// The solver of `scene` at its start, laid out by the same sync the game uses.
+/// The solver of `scene` at its start, laid out by the same sync the game uses, with its spring
+/// loop on one thread (the studies' costs are one core's; the results are the same either way).
 pub fn initial_solver(scene: &SceneDescription) -> Solver {
-    HeadlessSim::new(scene).solver().clone()
+    let mut solver = HeadlessSim::new(scene).solver().clone();
+    solver.model.force_threads = 1;
+    solver
 }
 
 /// Steps `start` with `integrator` at `dt` for `horizon` seconds; the end state, and whether it
