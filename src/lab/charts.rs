@@ -143,10 +143,6 @@ pub fn make_charts(plan: &ChartPlan, out: &Path, mut progress: impl FnMut(&str))
     })
 }
 
-fn stems(stem: &str) -> Vec<String> {
-    ["svg", "png", "csv"].iter().map(|e| format!("{stem}.{e}")).collect()
-}
-
 fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result<Vec<String>, String> {
     let stem = format!("work-precision-{}", study.system);
     let rows: Vec<Vec<String>> = study
@@ -163,7 +159,7 @@ fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result
             ]
         })
         .collect();
-    write_csv(
+    let mut files = vec![write_csv(
         out,
         &stem,
         &[
@@ -175,8 +171,7 @@ fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result
             "timed_runs",
         ],
         &rows,
-    )?;
-    let mut files = vec![format!("{stem}.csv")];
+    )?];
     let top = study.runs.iter().filter_map(|r| r.error).fold(1e-12, f64::max) * 10.0;
     for (suffix, x_label, cost) in [
         ("cost", "CPU seconds per simulated second (one core)", true),
@@ -235,8 +230,7 @@ fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result
             legend: Corner::LowerLeft,
         };
         let name = format!("{stem}-{suffix}");
-        write_chart(&chart, out, &name)?;
-        files.extend([format!("{name}.svg"), format!("{name}.png")]);
+        files.extend(write_chart(&chart, out, &name)?);
     }
     Ok(files)
 }
@@ -269,7 +263,7 @@ fn write_stability_map(map: &StabilityMap, out: &Path) -> Result<Vec<String>, St
             },
         ]
     }));
-    write_csv(
+    let mut files = vec![write_csv(
         out,
         stem,
         &[
@@ -280,8 +274,7 @@ fn write_stability_map(map: &StabilityMap, out: &Path) -> Result<Vec<String>, St
             "measured_dt_max_s",
         ],
         &rows,
-    )?;
-    let mut files = vec![format!("{stem}.csv")];
+    )?];
     for &damping in &map.config.dampings {
         let mut series = Vec::new();
         for method in Integrator::EXPLICIT {
@@ -326,8 +319,7 @@ fn write_stability_map(map: &StabilityMap, out: &Path) -> Result<Vec<String>, St
             legend: Corner::LowerLeft,
         };
         let name = format!("{stem}-kd{damping}");
-        write_chart(&chart, out, &name)?;
-        files.extend([format!("{name}.svg"), format!("{name}.png")]);
+        files.extend(write_chart(&chart, out, &name)?);
     }
     Ok(files)
 }
@@ -346,7 +338,7 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
             ]);
         }
     }
-    write_csv(
+    let csv = write_csv(
         out,
         stem,
         &[
@@ -413,6 +405,7 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
         series,
         legend: Corner::UpperRight,
     };
-    write_chart(&chart, out, stem)?;
-    Ok(stems(stem))
+    let mut files = vec![csv];
+    files.extend(write_chart(&chart, out, stem)?);
+    Ok(files)
 }

@@ -70,8 +70,8 @@ fn register_font() {
     });
 }
 
-/// Writes `chart` to `dir/stem.svg` and `dir/stem.png`.
-pub fn write_chart(chart: &Chart, dir: &Path, stem: &str) -> Result<(), String> {
+/// Writes `chart` to `dir/stem.svg` and `dir/stem.png`; the two file names.
+pub fn write_chart(chart: &Chart, dir: &Path, stem: &str) -> Result<[String; 2], String> {
     register_font();
     let svg = dir.join(format!("{stem}.svg"));
     let png = dir.join(format!("{stem}.png"));
@@ -79,17 +79,19 @@ pub fn write_chart(chart: &Chart, dir: &Path, stem: &str) -> Result<(), String> 
         .map_err(|e| format!("cannot draw {}: {e}", svg.display()))?;
     draw(BitMapBackend::new(&png, SIZE).into_drawing_area(), chart)
         .map_err(|e| format!("cannot draw {}: {e}", png.display()))?;
-    Ok(())
+    Ok([format!("{stem}.svg"), format!("{stem}.png")])
 }
 
-/// Writes rows of values under a header as `dir/stem.csv`.
-pub fn write_csv(dir: &Path, stem: &str, header: &[&str], rows: &[Vec<String>]) -> Result<(), String> {
+/// Writes rows of values under a header as `dir/stem.csv`; the file name.
+pub fn write_csv(dir: &Path, stem: &str, header: &[&str], rows: &[Vec<String>]) -> Result<String, String> {
     let mut text = header.join(",") + "\n";
     for row in rows {
         text += &(row.join(",") + "\n");
     }
-    let path = dir.join(format!("{stem}.csv"));
-    std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    let name = format!("{stem}.csv");
+    let path = dir.join(&name);
+    std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(name)
 }
 
 /// The range covering every finite point (positive only on a log axis), padded a little.
