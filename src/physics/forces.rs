@@ -42,17 +42,32 @@ pub fn spring_damper_force(d: DVec3, w: DVec3, rest_length: f64, stiffness: f64,
 }
 
 /// The spring plus damper force on end `a` is `d` times this scalar:
-/// `-(ks (l - r) + kd (w . d) / l) / l` with `l = |d|`, one square root and one division (the
-/// form the solver's hot loop calls). Coincident ends give 0.
+/// `-(ks (l - r) + kd (w . d) / l) / l` with `l = |d|`, one square root and one division.
+/// Coincident ends give 0.
 #[inline(always)]
 pub fn spring_damper_coefficient(d: DVec3, w: DVec3, rest_length: f64, stiffness: f64, damping: f64) -> f64 {
-    let length_sq = d.length_squared();
-    if length_sq <= f64::MIN_POSITIVE {
-        return 0.0;
-    }
+    spring_damper_coefficient_from(d.length_squared(), w.dot(d), rest_length, stiffness, damping)
+}
+
+/// [`spring_damper_coefficient`] from `|d|^2` and `w . d` alone (the form the solver's hot loop
+/// calls, on arrays of them). Written without a branch, so that a loop of it vectorizes: the
+/// coincident case is chosen at the end.
+#[inline(always)]
+pub fn spring_damper_coefficient_from(
+    length_sq: f64,
+    w_dot_d: f64,
+    rest_length: f64,
+    stiffness: f64,
+    damping: f64,
+) -> f64 {
     let inv_length = length_sq.sqrt().recip();
     let length = length_sq * inv_length;
-    -(stiffness * (length - rest_length) + damping * w.dot(d) * inv_length) * inv_length
+    let coefficient = -(stiffness * (length - rest_length) + damping * w_dot_d * inv_length) * inv_length;
+    if length_sq <= f64::MIN_POSITIVE {
+        0.0
+    } else {
+        coefficient
+    }
 }
 
 /// Potential energy stored in a Hooke spring: `ks (l - r)^2 / 2`.

@@ -290,7 +290,7 @@ impl Plugin for PhysicsPlugin {
         let mut step = Schedule::new(PhysicsStep);
         // A handful of systems on one resource, a thousand times a simulated second: threads
         // would only add overhead.
-        step.set_executor(SingleThreadedExecutor::default());
+        step.set_executor(SingleThreadedExecutor::new());
         step.configure_sets((StepSystems::Forces, StepSystems::Integrate, StepSystems::Collide).chain());
         step.add_systems((
             compute_forces.in_set(StepSystems::Forces),

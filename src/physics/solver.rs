@@ -9,7 +9,7 @@
 use bevy::math::DVec3;
 use bevy::prelude::Resource;
 
-use super::forces::{gravity_force, spring_damper_coefficient, spring_potential_energy};
+use super::forces::{gravity_force, spring_damper_coefficient_from, spring_potential_energy};
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
 /// (The seed checked 1e6; a ball or a knot has no business near 1000 m/s.)
@@ -102,32 +102,53 @@ std::thread_local! {
 }
 
 /// Springs per pass of [`add_spring_forces`].
-const SPRING_CHUNK: usize = 128;
+const SPRING_CHUNK: usize = 32;
 
 /// Adds every spring and damper of `springs`, equal and opposite on the two ends, into `f`.
 ///
-/// In chunks, two passes each: first every spring's scalar (`spring_damper_coefficient`, zero
-/// for a slack cord), with no store into `f` in between, so that the square roots and divisions
-/// of many springs are in flight at once; then the scatter of `d` times it into both ends. (In
-/// one pass each spring's add into `f` waited on its own square root and division, and the loop
-/// ran nearer their latency: `swish bench` measured about 18 ns per spring on the goal net
-/// then, 15 now.)
+/// In chunks, three passes each:
+/// 1. gather: each spring's separation `d`, `|d|^2`, `w . d` and its parameters into small local
+///    arrays;
+/// 2. the scalar of each spring ([`spring_damper_coefficient_from`], zero for a slack cord), a
+///    loop over those arrays alone that the compiler turns into two-lane vector code, square roots
+///    and divisions two at a time and many in flight;
+/// 3. scatter: `d` times the scalar into both ends.
+///
+/// The arithmetic is the same operation for operation as one spring at a time, so the forces
+/// are the same bit for bit; only the order of the work differs. (One pass per spring ran near
+/// the latency of its square root and division: `swish bench` measured about 18 ns per spring on
+/// the goal net then.)
 #[inline]
 fn add_spring_forces(springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
-    let mut coefficients = [0.0f64; SPRING_CHUNK];
+    let mut separation = [DVec3::ZERO; SPRING_CHUNK];
+    let mut length_sq = [0.0f64; SPRING_CHUNK];
+    let mut w_dot_d = [0.0f64; SPRING_CHUNK];
+    let mut rest_length = [0.0f64; SPRING_CHUNK];
+    let mut stiffness = [0.0f64; SPRING_CHUNK];
+    let mut damping = [0.0f64; SPRING_CHUNK];
+    let mut tension_only = [false; SPRING_CHUNK];
+    let mut coefficient = [0.0f64; SPRING_CHUNK];
     for chunk in springs.chunks(SPRING_CHUNK) {
-        for (spring, coefficient) in chunk.iter().zip(coefficients.iter_mut()) {
+        let n = chunk.len();
+        for (k, spring) in chunk.iter().enumerate() {
             let (a, b) = (spring.a as usize, spring.b as usize);
             let d = x[a] - x[b];
-            *coefficient = if spring.is_slack(d) {
-                0.0
-            } else {
-                spring_damper_coefficient(d, v[a] - v[b], spring.rest_length, spring.stiffness, spring.damping)
-            };
+            separation[k] = d;
+            length_sq[k] = d.length_squared();
+            w_dot_d[k] = (v[a] - v[b]).dot(d);
+            rest_length[k] = spring.rest_length;
+            stiffness[k] = spring.stiffness;
+            damping[k] = spring.damping;
+            tension_only[k] = spring.tension_only;
         }
-        for (spring, coefficient) in chunk.iter().zip(coefficients.iter()) {
+        for k in 0..n {
+            let slack = tension_only[k] & (length_sq[k] < rest_length[k] * rest_length[k]);
+            let c = spring_damper_coefficient_from(length_sq[k], w_dot_d[k], rest_length[k], stiffness[k], damping[k]);
+            coefficient[k] = if slack { 0.0 } else { c };
+        }
+        for (k, spring) in chunk.iter().enumerate() {
             let (a, b) = (spring.a as usize, spring.b as usize);
-            let fa = (x[a] - x[b]) * *coefficient;
+            let fa = separation[k] * coefficient[k];
             f[a] += fa;
             f[b] -= fa;
         }
@@ -148,8 +169,8 @@ impl MassSpringModel {
     /// their zero inverse mass keeps them still.
     #[inline]
     pub fn accumulate_forces(&self, x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
-        for i in 0..f.len() {
-            f[i] = gravity_force(self.mass[i], self.gravity) - v[i] * self.drag[i];
+        for (((f, mass), v), drag) in f.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
+            *f = gravity_force(*mass, self.gravity) - *v * *drag;
         }
         if self.skip_springs {
             return;
@@ -219,8 +240,9 @@ pub struct Scratch {
     pub implicit: super::integrators::implicit_euler::ImplicitScratch,
     pub ball_grid: super::contacts::broadphase::BallGrid,
     pub ball_pairs: Vec<(u32, u32)>,
-    /// Each static obstacle's bounding sphere, for the contact pass's early out.
-    pub obstacle_bounds: Vec<Option<(DVec3, f64)>>,
+    /// Each static obstacle's bounding box, and whether it can reach the net's knots this step,
+    /// for the contact pass's early outs.
+    pub obstacle_bounds: Vec<(Option<super::contacts::shapes::Aabb>, bool)>,
 }
 
 /// The whole simulated system as plain arrays: the model, the state, and the force at the start

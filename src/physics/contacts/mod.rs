@@ -16,6 +16,7 @@ pub mod shapes;
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
+use shapes::Aabb;
 
 pub use response::Material;
 pub use shapes::{Penetration, Shape};
@@ -230,10 +231,16 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
     ball_touches.resize(model.ball_radius.len(), 0);
 
     // Knots (as points of the cord's thickness) and balls against the static shapes; a body
-    // outside a shape's bounding sphere cannot touch it.
+    // outside a shape's bounding box cannot touch it, and a knot that has not been pushed in this
+    // pass is inside the net's box, so a shape whose box is clear of the net's is skipped for it
+    // without a test (the board and the pole, unless the net swings back against them).
+    let net_bounds = Aabb::around(&position[..particle_count]);
     let bounds = &mut scratch.obstacle_bounds;
     bounds.clear();
-    bounds.extend(model.obstacles.iter().map(|o| o.shape.bounding_sphere()));
+    bounds.extend(model.obstacles.iter().map(|o| {
+        let reaches_net = net_bounds.is_some_and(|net| o.shape.may_touch_region(&net, settings.cord_radius));
+        (o.shape.bounds(), reaches_net)
+    }));
     for i in 0..position.len() {
         let w = model.inverse_mass[i];
         if w == 0.0 {
@@ -245,12 +252,13 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         } else {
             settings.cord_radius
         };
-        for (obstacle, bound) in model.obstacles.iter().zip(bounds.iter()) {
-            if let Some((centre, reach)) = *bound {
-                let reach = reach + radius;
-                if position[i].distance_squared(centre) > reach * reach {
-                    continue;
-                }
+        let mut pushed = false;
+        for (obstacle, &(shape_bounds, reaches_net)) in model.obstacles.iter().zip(bounds.iter()) {
+            if !is_ball && !pushed && !reaches_net {
+                continue;
+            }
+            if shape_bounds.is_some_and(|b| !b.may_touch_sphere(position[i], radius)) {
+                continue;
             }
             if let Some(p) = obstacle.shape.penetration(position[i], radius) {
                 let material = if is_ball { obstacle.ball } else { obstacle.net };
@@ -273,6 +281,7 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
                     r.separation
                 };
                 position[i] += p.normal * push + (change - p.normal * change.dot(p.normal)) * inside;
+                pushed = true;
                 if is_ball {
                     ball_touches[i - particle_count] |= obstacle.part.touch_flag();
                 }
@@ -330,21 +339,25 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
     if model.cords.is_empty() {
         return;
     }
-    let (mut low, mut high) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for x in &position[..particle_count] {
-        low = low.min(*x);
-        high = high.max(*x);
-    }
+    // The knots may have been pushed out of the static shapes above: the net's box anew.
+    let Some(net_bounds) = Aabb::around(&position[..particle_count]) else {
+        return;
+    };
     for ball in 0..model.ball_radius.len() {
         let i = particle_count + ball;
         let radius = model.ball_radius[ball];
         let reach = radius + settings.cord_radius;
-        if (position[i] - position[i].clamp(low, high)).length_squared() > reach * reach {
+        if !net_bounds.may_touch_sphere(position[i], reach) {
             continue; // nowhere near the net
         }
         for c in 0..model.cords.len() {
             let spring = model.springs[model.cords[c] as usize];
             let (a, b) = (spring.a as usize, spring.b as usize);
+            // Most cords are far from the ball: a box test before the closest point.
+            let (low, high) = (position[a].min(position[b]), position[a].max(position[b]));
+            if !(Aabb { low, high }).may_touch_sphere(position[i], reach) {
+                continue;
+            }
             let Some((p, t)) =
                 shapes::sphere_segment(position[i], radius, position[a], position[b], settings.cord_radius)
             else {

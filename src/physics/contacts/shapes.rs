@@ -22,6 +22,37 @@ pub enum Shape {
     },
 }
 
+/// An axis-aligned box, `low` to `high`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aabb {
+    pub low: DVec3,
+    pub high: DVec3,
+}
+
+impl Aabb {
+    /// The box around `points`; `None` for none.
+    pub fn around(points: &[DVec3]) -> Option<Self> {
+        let first = *points.first()?;
+        let (low, high) = points
+            .iter()
+            .fold((first, first), |(low, high), p| (low.min(*p), high.max(*p)));
+        Some(Self { low, high })
+    }
+
+    /// Whether a sphere at `center` of `radius` can touch anything inside the box: false when its
+    /// centre is `radius` or more outside it on some axis.
+    #[inline]
+    pub fn may_touch_sphere(&self, center: DVec3, radius: f64) -> bool {
+        center.cmpgt(self.low - radius).all() && center.cmplt(self.high + radius).all()
+    }
+
+    /// Whether this box, grown by `margin` on every side, overlaps `other`.
+    #[inline]
+    pub fn overlaps(&self, other: &Aabb, margin: f64) -> bool {
+        (self.low - margin).cmplt(other.high).all() && other.low.cmplt(self.high + margin).all()
+    }
+}
+
 /// Where a sphere touches something: the unit normal towards the sphere, and how deep it is in.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Penetration {
@@ -30,18 +61,46 @@ pub struct Penetration {
 }
 
 impl Shape {
-    /// A sphere around the whole shape, `(centre, radius)`, for a cheap early out; `None` for
-    /// the unbounded plane.
-    pub fn bounding_sphere(&self) -> Option<(DVec3, f64)> {
+    /// The axis-aligned box around the whole shape, `(low, high)`, for a cheap early out; `None`
+    /// for the unbounded plane. A sphere whose centre is farther than its radius outside this box
+    /// (on any axis) cannot touch the shape.
+    pub fn bounds(&self) -> Option<Aabb> {
         match *self {
             Shape::Plane { .. } => None,
-            Shape::Box { center, half_extents } => Some((center, half_extents.length())),
+            Shape::Box { center, half_extents } => Some(Aabb {
+                low: center - half_extents,
+                high: center + half_extents,
+            }),
             Shape::Torus {
                 center,
+                axis,
                 major_radius,
                 minor_radius,
-                ..
-            } => Some((center, major_radius + minor_radius)),
+            } => {
+                // The circle's reach along world axis e is major * sqrt(1 - (axis . e)^2).
+                let axis = axis.normalize_or(DVec3::Y);
+                let circle = (DVec3::ONE - axis * axis).max(DVec3::ZERO).map(f64::sqrt) * major_radius;
+                let half = circle + DVec3::splat(minor_radius);
+                Some(Aabb {
+                    low: center - half,
+                    high: center + half,
+                })
+            }
+        }
+    }
+
+    /// Whether a sphere of `radius` anywhere inside `region` could touch this shape: false when
+    /// the shape's bounding box, grown by `radius`, is clear of the region, or for a plane when the
+    /// whole region is `radius` or more above it.
+    pub fn may_touch_region(&self, region: &Aabb, radius: f64) -> bool {
+        match (*self, self.bounds()) {
+            (Shape::Plane { point, normal }, _) => {
+                // The corner of the region deepest along -normal.
+                let deepest = DVec3::select(normal.cmpge(DVec3::ZERO), region.low, region.high);
+                normal.dot(deepest - point) < radius
+            }
+            (_, Some(bounds)) => bounds.overlaps(region, radius),
+            (_, None) => true,
         }
     }
 
@@ -185,6 +244,78 @@ mod tests {
         assert!((p.depth - 0.0093).abs() < 1e-12);
         // A ball through the middle clears it.
         assert!(rim.penetration(DVec3::new(0.0, 0.0, 0.0), 0.1213).is_none());
+    }
+
+    #[test]
+    fn bounds_hold_every_contact() {
+        let shapes = [
+            Shape::Box {
+                center: DVec3::new(0.3, 2.0, -1.0),
+                half_extents: DVec3::new(0.9, 0.5, 0.025),
+            },
+            Shape::Torus {
+                center: DVec3::new(0.0, 3.05, 0.0),
+                axis: DVec3::Y,
+                major_radius: 0.2366,
+                minor_radius: 0.008,
+            },
+            Shape::Torus {
+                center: DVec3::ZERO,
+                axis: DVec3::new(1.0, 2.0, -0.5).normalize(),
+                major_radius: 0.5,
+                minor_radius: 0.05,
+            },
+        ];
+        let radius = 0.12;
+        // Every touching sphere of a dense grid of centres lies within the box grown by its radius,
+        // and the box is tight: some centre near each face touches.
+        for shape in shapes {
+            let bounds = shape.bounds().unwrap();
+            let (low, high) = (bounds.low - 0.3, bounds.high + 0.3);
+            let mut touched = Aabb {
+                low: DVec3::INFINITY,
+                high: DVec3::NEG_INFINITY,
+            };
+            let n = 40;
+            for i in 0..=n {
+                for j in 0..=n {
+                    for k in 0..=n {
+                        let f = DVec3::new(i as f64, j as f64, k as f64) / n as f64;
+                        let centre = low + (high - low) * f;
+                        if shape.penetration(centre, radius).is_some() {
+                            assert!(bounds.may_touch_sphere(centre, radius), "{shape:?} at {centre}");
+                            touched.low = touched.low.min(centre);
+                            touched.high = touched.high.max(centre);
+                        }
+                    }
+                }
+            }
+            let step = (high - low) / n as f64;
+            assert!(
+                (touched.low - (bounds.low - radius)).abs().cmple(step).all()
+                    && (touched.high - (bounds.high + radius)).abs().cmple(step).all(),
+                "{shape:?}: touched {touched:?}, bounds {bounds:?}"
+            );
+        }
+        let floor = Shape::Plane {
+            point: DVec3::ZERO,
+            normal: DVec3::Y,
+        };
+        assert!(floor.bounds().is_none());
+        // A region whose lowest corner is a radius above the floor cannot touch it, one lower can.
+        let region = |low_y: f64| Aabb {
+            low: DVec3::new(-1.0, low_y, -1.0),
+            high: DVec3::new(1.0, low_y + 0.5, 1.0),
+        };
+        assert!(!floor.may_touch_region(&region(0.12), 0.12));
+        assert!(floor.may_touch_region(&region(0.119), 0.12));
+        let tilted = Shape::Plane {
+            point: DVec3::ZERO,
+            normal: DVec3::new(1.0, 1.0, 0.0).normalize(),
+        };
+        // The corner (-1, 0.5, z) of region(0.5) is at height (-1 + 0.5)/sqrt(2) below zero.
+        assert!(tilted.may_touch_region(&region(0.5), 0.01));
+        assert!(!tilted.may_touch_region(&region(2.5), 0.01));
     }
 
     #[test]

@@ -140,9 +140,15 @@ pub fn integrate(integrator: Integrator, solver: &mut Solver, dt: f64) {
     }
 }
 
-/// Makes `buffer` hold `len` elements, reusing its allocation.
+/// Makes `buffer` hold `len` elements, all reset to the default, reusing its allocation.
 pub(crate) fn fit<T: Default + Clone>(buffer: &mut Vec<T>, len: usize) {
     buffer.clear();
+    buffer.resize(len, T::default());
+}
+
+/// Makes `buffer` hold `len` elements, keeping the old values (no clearing pass): for a stage
+/// buffer whose every element the step writes before reading it.
+pub(crate) fn fit_to_overwrite<T: Default + Clone>(buffer: &mut Vec<T>, len: usize) {
     buffer.resize(len, T::default());
 }
 

@@ -1,7 +1,7 @@
 //! The classic 4-stage Runge-Kutta over the whole coupled state (every position and velocity at
 //! once), each stage re-evaluating every spring and damper, as in the seed.
 
-use super::fit;
+use super::fit_to_overwrite;
 use crate::physics::solver::Solver;
 
 pub fn step(solver: &mut Solver, dt: f64) {
@@ -22,17 +22,24 @@ pub fn step(solver: &mut Solver, dt: f64) {
         &mut scratch.sum_position,
         &mut scratch.sum_velocity,
     ] {
-        fit(buffer, n);
+        fit_to_overwrite(buffer, n);
     }
-    let im = &model.inverse_mass;
+    // Every array cut to the same length, so that the loops below need no bounds checks.
+    let im = &model.inverse_mass[..n];
+    let (position, velocity, force) = (&mut position[..n], &mut velocity[..n], &force[..n]);
+    let sum_position = &mut scratch.sum_position[..n];
+    let sum_velocity = &mut scratch.sum_velocity[..n];
 
     // k1 from the start state; the stage-2 state is start + dt/2 k1.
-    for i in 0..n {
-        let (kx, kv) = (velocity[i], force[i] * im[i]);
-        scratch.sum_position[i] = kx;
-        scratch.sum_velocity[i] = kv;
-        scratch.stage_position[i] = position[i] + kx * (0.5 * dt);
-        scratch.stage_velocity[i] = velocity[i] + kv * (0.5 * dt);
+    {
+        let (stage_position, stage_velocity) = (&mut scratch.stage_position[..n], &mut scratch.stage_velocity[..n]);
+        for i in 0..n {
+            let (kx, kv) = (velocity[i], force[i] * im[i]);
+            sum_position[i] = kx;
+            sum_velocity[i] = kv;
+            stage_position[i] = position[i] + kx * (0.5 * dt);
+            stage_velocity[i] = velocity[i] + kv * (0.5 * dt);
+        }
     }
     // k2 and k3, each weighted 2 in the sum; the next stage is start + c dt k.
     for next_stage_fraction in [0.5, 1.0] {
@@ -42,12 +49,14 @@ pub fn step(solver: &mut Solver, dt: f64) {
             &mut scratch.stage_force,
         );
         *force_evaluations += 1;
+        let (stage_position, stage_velocity) = (&mut scratch.stage_position[..n], &mut scratch.stage_velocity[..n]);
+        let stage_force = &scratch.stage_force[..n];
         for i in 0..n {
-            let (kx, kv) = (scratch.stage_velocity[i], scratch.stage_force[i] * im[i]);
-            scratch.sum_position[i] += kx * 2.0;
-            scratch.sum_velocity[i] += kv * 2.0;
-            scratch.stage_position[i] = position[i] + kx * (next_stage_fraction * dt);
-            scratch.stage_velocity[i] = velocity[i] + kv * (next_stage_fraction * dt);
+            let (kx, kv) = (stage_velocity[i], stage_force[i] * im[i]);
+            sum_position[i] += kx * 2.0;
+            sum_velocity[i] += kv * 2.0;
+            stage_position[i] = position[i] + kx * (next_stage_fraction * dt);
+            stage_velocity[i] = velocity[i] + kv * (next_stage_fraction * dt);
         }
     }
     // k4, then the weighted average (k1 + 2 k2 + 2 k3 + k4) / 6.
@@ -57,10 +66,11 @@ pub fn step(solver: &mut Solver, dt: f64) {
         &mut scratch.stage_force,
     );
     *force_evaluations += 1;
+    let (stage_velocity, stage_force) = (&scratch.stage_velocity[..n], &scratch.stage_force[..n]);
     let sixth = dt / 6.0;
     for i in 0..n {
-        let (kx, kv) = (scratch.stage_velocity[i], scratch.stage_force[i] * im[i]);
-        position[i] += (scratch.sum_position[i] + kx) * sixth;
-        velocity[i] += (scratch.sum_velocity[i] + kv) * sixth;
+        let (kx, kv) = (stage_velocity[i], stage_force[i] * im[i]);
+        position[i] += (sum_position[i] + kx) * sixth;
+        velocity[i] += (sum_velocity[i] + kv) * sixth;
     }
 }

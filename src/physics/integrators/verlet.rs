@@ -6,7 +6,7 @@
 //! instead, which keeps second order with damping. With no damping the force ignores velocity and
 //! this is exactly the classic, symplectic velocity Verlet.
 
-use super::fit;
+use super::fit_to_overwrite;
 use crate::physics::solver::Solver;
 
 pub fn step(solver: &mut Solver, dt: f64) {
@@ -21,8 +21,8 @@ pub fn step(solver: &mut Solver, dt: f64) {
         ..
     } = solver;
     let n = position.len();
-    fit(&mut scratch.stage_velocity, n);
-    fit(&mut scratch.stage_force, n);
+    fit_to_overwrite(&mut scratch.stage_velocity, n);
+    fit_to_overwrite(&mut scratch.stage_force, n);
     for i in 0..n {
         let kick = force[i] * model.inverse_mass[i] * half;
         velocity[i] += kick; // half-step velocity
