@@ -8,19 +8,28 @@ use serde::Serialize;
 use crate::physics::{Energy, PhysicsClock, PhysicsPace, PhysicsPlugin, PhysicsSettings, Solver};
 use crate::scene::{self, SceneDescription};
 
-/// `MinimalPlugins` plus the physics plugin; each `update` runs exactly one fixed tick.
-///
-/// The fixed tick's schedule runs on a single-threaded executor: its systems are one chain
-/// (`PhysicsSystems`), so threads have nothing to overlap, and handing each system to another
-/// thread cost more than the copies themselves (about 3 us of every hoop step, in ticks of 16).
+/// `MinimalPlugins` plus the physics plugin; each `update` runs exactly one fixed tick, every
+/// schedule on one thread (see [`run_schedules_on_one_thread`]).
 pub fn minimal_app() -> App {
     let mut app = App::new();
     app.add_plugins((MinimalPlugins, PhysicsPlugin))
         .insert_resource(TimeUpdateStrategy::FixedTimesteps(1));
-    app.edit_schedule(FixedUpdate, |schedule| {
-        schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::default());
-    });
+    run_schedules_on_one_thread(&mut app);
     app
+}
+
+/// Gives every schedule of `app` the single-threaded executor. A headless app's schedules hold
+/// a few small systems each, and the fixed tick's are one chain (`PhysicsSystems`): threads have
+/// nothing to overlap, and waking them cost more than the systems. (Measured on the hoop in ticks
+/// of 16 steps: the fixed tick's own executor cost about 3 us a step, the other schedules' about
+/// 5.5 us of the whole app update's 12.5 with symplectic Euler.)
+pub fn run_schedules_on_one_thread(app: &mut App) {
+    let mut schedules = app.world_mut().resource_mut::<bevy::ecs::schedule::Schedules>();
+    for (_, schedule) in schedules.iter_mut() {
+        // `new`, not `default`: the derived default never applies the systems' commands at the
+        // end of the schedule (the controls tests fail with it: the shooter is never inserted).
+        schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
+    }
 }
 
 /// A scene running in a minimal app.
@@ -40,6 +49,7 @@ impl HeadlessSim {
     pub fn new_with(scene: &SceneDescription, extend: impl FnOnce(&mut App)) -> Self {
         let mut app = minimal_app();
         extend(&mut app);
+        run_schedules_on_one_thread(&mut app); // and those `extend` added
         scene::spawn(app.world_mut(), scene);
         let mut sim = Self {
             app,
