@@ -39,6 +39,13 @@ pub struct AccumulatedForce(pub DVec3);
 #[reflect(Component)]
 pub struct BodyOrder(pub u64);
 
+/// Where a body's state sits in the solver arrays: set each time they are laid out, `None`
+/// before. It lets the copies in and out of the arrays walk the bodies in table order instead of
+/// looking each entity up.
+#[derive(Component, Reflect, Debug, Default, Clone, Copy, PartialEq, Eq)]
+#[reflect(Component)]
+pub struct SolverIndex(pub Option<u32>);
+
 /// Linear drag on a body, N s/m: a force `-drag v`. A net's cords are light and wide, so the air
 /// (and the friction in the knots) is what brings a swinging net to rest.
 #[derive(Component, Reflect, Debug, Default, Clone, Copy, PartialEq, Deref, DerefMut)]
@@ -48,7 +55,7 @@ pub struct LinearDrag(pub f64);
 /// A mass point of a net (a knot). Pinned particles never move.
 #[derive(Component, Reflect, Debug, Default, Clone, Copy, PartialEq)]
 #[reflect(Component)]
-#[require(Position, Velocity, Mass, AccumulatedForce, BodyOrder, Transform)]
+#[require(Position, Velocity, Mass, AccumulatedForce, BodyOrder, SolverIndex, Transform)]
 pub struct Particle {
     pub pinned: bool,
 }
@@ -63,6 +70,7 @@ pub struct Particle {
     Mass,
     AccumulatedForce,
     BodyOrder,
+    SolverIndex,
     Transform,
     crate::physics::contacts::Touches
 )]

@@ -27,7 +27,7 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 
 pub use components::{
-    AccumulatedForce, Ball, BodyOrder, LinearDrag, Mass, Particle, Position, Spring, SpringKind, Velocity,
+    AccumulatedForce, Ball, BodyOrder, LinearDrag, Mass, Particle, Position, SolverIndex, Spring, SpringKind, Velocity,
 };
 pub use integrators::Integrator;
 pub use solver::{Energy, Solver};
@@ -242,6 +242,7 @@ impl Plugin for PhysicsPlugin {
             .register_type::<Mass>()
             .register_type::<AccumulatedForce>()
             .register_type::<BodyOrder>()
+            .register_type::<SolverIndex>()
             .register_type::<Particle>()
             .register_type::<LinearDrag>()
             .register_type::<Ball>()

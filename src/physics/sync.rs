@@ -6,7 +6,9 @@ use bevy::prelude::*;
 
 use super::PhysicsSettings;
 use super::components::SpringKind;
-use super::components::{AccumulatedForce, Ball, BodyOrder, LinearDrag, Mass, Particle, Position, Spring, Velocity};
+use super::components::{
+    AccumulatedForce, Ball, BodyOrder, LinearDrag, Mass, Particle, Position, SolverIndex, Spring, Velocity,
+};
 use super::contacts::{StaticObstacle, Touches};
 use super::solver::{Solver, SpringParameters};
 
@@ -80,6 +82,7 @@ pub(super) fn rebuild_solver(
     balls: Query<(BodyRow, &Ball), Without<Particle>>,
     springs: Query<(Entity, &Spring, Option<&Name>)>,
     obstacles: Query<(Entity, &StaticObstacle)>,
+    mut indices: Query<&mut SolverIndex>,
 ) {
     if !changes.any() {
         return;
@@ -152,6 +155,11 @@ pub(super) fn rebuild_solver(
 
     rebuilt.scratch = std::mem::take(&mut solver.scratch);
     *solver = rebuilt;
+    for (i, entity) in bodies.iter().enumerate() {
+        if let Ok(mut index) = indices.get_mut(*entity) {
+            index.0 = Some(i as u32);
+        }
+    }
     *layout = SolverLayout {
         bodies,
         springs: spring_entities,
@@ -172,52 +180,61 @@ fn usable_mass(entity: Entity, mass: f64, pinned: bool) -> (f64, bool) {
 /// sleeping body whose state the ECS changed (an edit in the inspector) wakes its island first.
 pub(super) fn copy_state_in(
     mut solver: ResMut<Solver>,
-    layout: Res<SolverLayout>,
-    bodies: Query<(&Position, &Velocity)>,
+    bodies: Query<(&SolverIndex, &Position, &Velocity), SimulatedBodyFilter>,
 ) {
     let solver = &mut *solver;
-    for (i, entity) in layout.bodies.iter().enumerate() {
-        if let Ok((position, velocity)) = bodies.get(*entity) {
-            let island = super::sleep::island_of(solver, i);
-            let edited = solver.position[i] != position.0 || solver.velocity[i] != velocity.0;
-            if edited && solver.sleep.is_asleep(island) {
-                solver.wake(island);
-            }
-            solver.position[i] = position.0;
-            solver.velocity[i] = if solver.model.is_pinned(i) {
-                Default::default()
-            } else {
-                velocity.0
-            };
+    for (index, position, velocity) in &bodies {
+        let Some(i) = laid_out(index, solver) else {
+            continue;
+        };
+        let island = super::sleep::island_of(solver, i);
+        let edited = solver.position[i] != position.0 || solver.velocity[i] != velocity.0;
+        if edited && solver.sleep.is_asleep(island) {
+            solver.wake(island);
         }
+        solver.position[i] = position.0;
+        solver.velocity[i] = if solver.model.is_pinned(i) {
+            Default::default()
+        } else {
+            velocity.0
+        };
     }
+}
+
+/// The body's index in the solver arrays, if it has one there.
+fn laid_out(index: &SolverIndex, solver: &Solver) -> Option<usize> {
+    index.0.map(|i| i as usize).filter(|&i| i < solver.body_count())
 }
 
 /// Writes the state and the last start-of-step force back to the components.
 pub(super) fn copy_state_out(
     mut solver: ResMut<Solver>,
-    layout: Res<SolverLayout>,
-    mut bodies: Query<(
-        &mut Position,
-        &mut Velocity,
-        &mut AccumulatedForce,
-        Option<&mut Touches>,
-    )>,
+    mut bodies: Query<
+        (
+            &SolverIndex,
+            &mut Position,
+            &mut Velocity,
+            &mut AccumulatedForce,
+            Option<&mut Touches>,
+        ),
+        SimulatedBodyFilter,
+    >,
 ) {
     let solver = &mut *solver;
     let particle_count = solver.model.particle_count;
-    for (i, entity) in layout.bodies.iter().enumerate() {
-        if let Ok((mut position, mut velocity, mut force, touches)) = bodies.get_mut(*entity) {
-            position.0 = solver.position[i];
-            velocity.0 = solver.velocity[i];
-            force.0 = solver.force[i];
-            // What a ball touched is kept until the game clears it.
-            if let (Some(mut touches), Some(new)) = (
-                touches,
-                i.checked_sub(particle_count).and_then(|b| solver.ball_touches.get(b)),
-            ) {
-                touches.0 |= *new;
-            }
+    for (index, mut position, mut velocity, mut force, touches) in &mut bodies {
+        let Some(i) = laid_out(index, solver) else {
+            continue;
+        };
+        position.0 = solver.position[i];
+        velocity.0 = solver.velocity[i];
+        force.0 = solver.force[i];
+        // What a ball touched is kept until the game clears it.
+        if let (Some(mut touches), Some(new)) = (
+            touches,
+            i.checked_sub(particle_count).and_then(|b| solver.ball_touches.get(b)),
+        ) {
+            touches.0 |= *new;
         }
     }
     solver.ball_touches.iter_mut().for_each(|t| *t = 0);
