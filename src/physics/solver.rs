@@ -92,8 +92,8 @@ pub struct MassSpringModel {
 /// A system with at least this many springs sums their forces in two fixed halves (each in its
 /// own buffer, added at the end), so that the halves can run on two threads and give the same
 /// result, bit for bit, as on one. Even on the goal net (about 3,950 springs a half) the second
-/// thread takes only 8% off a step (`swish bench`), so a system much smaller than that (the
-/// hoop's 192 cords) is left on one.
+/// thread takes only 2% to 32% off a step, varying from run to run (`swish bench`), so a system
+/// much smaller than that (the hoop's 192 cords) is left on one.
 pub const SPLIT_SPRINGS_AT: usize = 2048;
 
 std::thread_local! {
