@@ -1,5 +1,6 @@
 //! The measured convergence order of each integrator on the goal net (no contacts), against a
-//! reference run of RK4 at a step far below the sweep.
+//! reference run of RK4 at a step far below the sweep; and why no such reference converges on the
+//! hoop's net of tension-only cords.
 
 mod common;
 
@@ -47,4 +48,53 @@ fn each_method_converges_at_its_theoretical_order() {
     }
     println!("{report}");
     assert!(!failed, "measured orders off by more than 0.15:\n{report}");
+}
+
+/// Why no RK4 reference converges on the hoop: its tension-only cords switch between slack and
+/// taut, and a taut cord's damper force appears and vanishes at once, at instants the integrator
+/// steps over. Where the switches fall between steps then decides the end state: halving dt
+/// moves it by far more than 1e-12 m, and a 1e-12 m nudge that moves one switch into the next
+/// step grows by orders of magnitude. The same kicked net with two-way springs has no switches,
+/// and its reference converges as the goal net's does. (`cargo test --test convergence --
+/// --nocapture` prints the four figures.)
+#[test]
+fn a_net_of_slack_cords_magnifies_a_nudge_and_two_way_springs_do_not() {
+    use bevy::math::DVec3;
+    use swish::lab::work_precision::{initial_solver, nudged, rms_difference, run_for};
+    let mut scene = swish::scene::builtin::hoop();
+    scene.balls.clear();
+    let mut start = initial_solver(&scene);
+    // Kick the net: every free knot moves sideways and down, the lower ones faster.
+    let knots = start.model.particle_count;
+    for i in 0..knots {
+        if !start.model.is_pinned(i) {
+            start.velocity[i] = DVec3::new(0.8, -0.5, 0.3) * (i as f64 / knots as f64);
+        }
+    }
+    let (dt, horizon) = (0.001 / 64.0, 0.25);
+    let growth_and_change = |start: &swish::physics::Solver| {
+        let end = run_for(start, Integrator::Rk4, dt, horizon).0;
+        let from_nudged = run_for(&nudged(start, 1e-12), Integrator::Rk4, dt, horizon).0;
+        let finer = run_for(start, Integrator::Rk4, dt / 2.0, horizon).0;
+        (
+            rms_difference(start, &end.position, &from_nudged.position),
+            rms_difference(start, &end.position, &finer.position),
+        )
+    };
+    let (slack_growth, slack_change) = growth_and_change(&start);
+    let mut two_way = start.clone();
+    two_way.model.springs.iter_mut().for_each(|s| s.tension_only = false);
+    let (two_way_growth, two_way_change) = growth_and_change(&two_way);
+    println!(
+        "kicked hoop net, RK4 at 1/64 ms for {horizon} s: tension-only cords: nudge grew to {slack_growth:.2e} m, \
+         halving dt moved the end by {slack_change:.2e} m; two-way springs: {two_way_growth:.2e} m and {two_way_change:.2e} m"
+    );
+    assert!(
+        two_way_growth < 1e-10 && two_way_change < 1e-12,
+        "two-way springs: a 1e-12 m nudge grew to {two_way_growth:.2e} m, halving dt moved the end by {two_way_change:.2e} m"
+    );
+    assert!(
+        slack_growth > 1e-9 && slack_change > 1e-9,
+        "tension-only cords: a 1e-12 m nudge grew to only {slack_growth:.2e} m, halving dt moved the end by {slack_change:.2e} m"
+    );
 }

@@ -49,9 +49,11 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
     }
     for study in &report.work_precision {
         println!(
-            "work-precision {}: reference change on halving {:.2e} m; observed orders: {}",
+            "work-precision {}: reference change on halving {:.2e} m; a {:.0e} m nudge grows to {:.2e} m; observed orders: {}",
             study.system,
             study.reference_change,
+            crate::lab::work_precision::NUDGE,
+            study.nudge_growth,
             study
                 .slopes
                 .iter()

@@ -112,7 +112,7 @@ pub fn make_charts(plan: &ChartPlan, out: &Path, mut progress: impl FnMut(&str))
     if runs("work-precision") {
         for (scene, config, what) in [
             (&goal_net, plan.goal_net, "goal net (1357 knots) swinging freely"),
-            (&hoop, plan.hoop, "hoop, a ball dropping through the net"),
+            (&hoop, plan.hoop, "hoop, a ball through the net"),
         ] {
             let study = super::work_precision::sweep(scene, config, &mut progress);
             files.extend(write_work_precision(&study, what, out)?);
@@ -211,17 +211,23 @@ fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result
             style: Style::Crosses,
         });
         let chart = Chart {
-            title: format!(
-                "{what}: {} s; error vs RK4 at dt = {:.4} ms (halving it moves it {:.1e} m{})",
-                study.config.horizon,
-                study.config.reference_dt * 1e3,
-                study.reference_change,
-                if study.reference_change < 1e-12 {
-                    ""
-                } else {
-                    ": NOT converged"
-                }
-            ),
+            title: if study.reference_change < 1e-12 {
+                format!(
+                    "{what}: {} s; error vs RK4 at dt = {:.4} ms (halving it moves it {:.1e} m)",
+                    study.config.horizon,
+                    study.config.reference_dt * 1e3,
+                    study.reference_change,
+                )
+            } else {
+                format!(
+                    "{what}, {} s, vs RK4 at {:.4} ms: NOT converged (halving dt: {:.0e} m; a {:.0e} m nudge: {:.0e} m)",
+                    study.config.horizon,
+                    study.config.reference_dt * 1e3,
+                    study.reference_change,
+                    super::work_precision::NUDGE,
+                    study.nudge_growth
+                )
+            },
             x_label: x_label.into(),
             y_label: "RMS position error at the end (m)".into(),
             log_x: true,

@@ -51,9 +51,29 @@ pub struct WorkPrecision {
     /// RMS difference between the reference and RK4 at half its dt, m: the reference's own
     /// error is about this (RK4's error at dt/2 is 1/16 of its error at dt).
     pub reference_change: f64,
+    /// RMS difference at the end between the reference and the same run with one free body
+    /// moved by [`NUDGE`] at the start, m: how much a difference of that size (a step's error,
+    /// or round-off) grows over the horizon. A reference cannot be trusted below about this
+    /// times its per-step errors over `NUDGE`, however small its dt.
+    pub nudge_growth: f64,
     pub runs: Vec<Run>,
     /// The fitted slope of log error against log dt for each method: its observed order.
     pub slopes: Vec<(Integrator, f64)>,
+}
+
+/// The start-state nudge of [`WorkPrecision::nudge_growth`], m.
+pub const NUDGE: f64 = 1e-12;
+
+/// `start` with its middle free body moved by `distance` along x.
+pub fn nudged(start: &Solver, distance: f64) -> Solver {
+    let mut nudged = start.clone();
+    let free: Vec<usize> = (0..nudged.body_count())
+        .filter(|&i| !nudged.model.is_pinned(i))
+        .collect();
+    if let Some(&i) = free.get(free.len() / 2) {
+        nudged.position[i].x += distance;
+    }
+    nudged
 }
 
 /// The solver of `scene` at its start, laid out by the same sync the game uses, with its spring
@@ -121,15 +141,25 @@ pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl F
     let start = initial_solver(scene);
     let prediction = crate::physics::stability::predict(&start.model, &start.position);
 
-    // The reference and its check run side by side on the two cores.
-    let (reference, check) = std::thread::scope(|s| {
+    // The reference, its check at half the dt, and the reference from a nudged start, side by
+    // side on the two cores.
+    let (reference, check, from_nudged) = std::thread::scope(|s| {
         let fine = s.spawn(|| run_for(&start, Integrator::Rk4, config.reference_dt / 2.0, config.horizon).0);
+        let nudged_start = nudged(&start, NUDGE);
+        let from_nudged =
+            s.spawn(move || run_for(&nudged_start, Integrator::Rk4, config.reference_dt, config.horizon).0);
         let reference = run_for(&start, Integrator::Rk4, config.reference_dt, config.horizon).0;
-        (reference, fine.join().expect("the reference check run panicked"))
+        (
+            reference,
+            fine.join().expect("the reference check run panicked"),
+            from_nudged.join().expect("the nudged reference run panicked"),
+        )
     });
     let reference_change = rms_difference(&start, &reference.position, &check.position);
+    let nudge_growth = rms_difference(&start, &reference.position, &from_nudged.position);
     progress(&format!(
-        "{}: reference RK4 at {:.3e} s; halving it changes the end state by {reference_change:.2e} m RMS",
+        "{}: reference RK4 at {:.3e} s; halving it changes the end state by {reference_change:.2e} m RMS; \
+         a {NUDGE:.0e} m nudge of one body at the start grows to {nudge_growth:.2e} m",
         scene.name, config.reference_dt
     ));
 
@@ -204,6 +234,7 @@ pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl F
         system: scene.name.clone(),
         config,
         reference_change,
+        nudge_growth,
         runs,
         slopes,
     }
