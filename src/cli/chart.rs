@@ -70,13 +70,14 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
             format!("{} x {}", r.chosen.0, r.chosen.1)
         };
         println!(
-            "net resolution: coarsest mesh within {:.0}% of the finest: {verdict} ({})",
+            "net resolution: coarsest mesh within {:.0}% of the finest: {verdict} ({}); the finest at half the dt: {:.1}%",
             r.config.tolerance * 100.0,
             r.runs
                 .iter()
                 .map(|m| format!("{}x{} {:.1}%", m.loops, m.rows, m.difference * 100.0))
                 .collect::<Vec<_>>()
-                .join(", ")
+                .join(", "),
+            r.finest_at_half_dt.difference * 100.0
         );
     }
     println!(

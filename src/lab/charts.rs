@@ -332,11 +332,21 @@ fn write_stability_map(map: &StabilityMap, out: &Path) -> Result<Vec<String>, St
 
 fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, String> {
     let stem = "net-resolution";
+    let half_dt_label =
+        |run: &super::resolution::MeshRun| format!("{} x {} at {} ms", run.loops, run.rows, study.dt * 0.5e3);
     let mut rows = Vec::new();
-    for run in &study.runs {
+    let labelled = study
+        .runs
+        .iter()
+        .map(|run| (format!("{}x{}", run.loops, run.rows), run))
+        .chain(std::iter::once((
+            half_dt_label(&study.finest_at_half_dt),
+            &study.finest_at_half_dt,
+        )));
+    for (label, run) in labelled {
         for (t, down, side) in &run.samples {
             rows.push(vec![
-                format!("{}x{}", run.loops, run.rows),
+                label.clone(),
                 format!("{t}"),
                 format!("{down:e}"),
                 format!("{side:e}"),
@@ -383,6 +393,21 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
                 Style::Line
             },
         })
+        .chain(std::iter::once(Series {
+            name: format!(
+                "{}: {:.1}% off (the step's own share)",
+                half_dt_label(&study.finest_at_half_dt),
+                study.finest_at_half_dt.difference * 100.0
+            ),
+            points: study
+                .finest_at_half_dt
+                .samples
+                .iter()
+                .map(|(t, down, _)| (*t, *down))
+                .collect(),
+            color: plotters::style::BLACK,
+            style: Style::Line,
+        }))
         .collect();
     let chart = Chart {
         title: {
