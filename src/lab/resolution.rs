@@ -1,6 +1,8 @@
 //! The net resolution study: the same swish through the hoop's net meshed coarser and finer,
-//! the bottom ring's motion compared with the finest mesh's. The coarsest mesh within the
-//! tolerance is what the game needs, and so its default (`HoopNet::default`).
+//! the bottom ring's motion compared with the finest mesh's, and the finest again at half the dt
+//! (the step's own share of a difference). The coarsest mesh within the tolerance is what a
+//! scene needs; today none coarser than the finest is, and the game's `HoopNet::default` (12 x 8)
+//! is a choice for speed (see the README).
 
 use bevy::math::DVec3;
 use serde::Serialize;
