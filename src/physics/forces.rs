@@ -35,23 +35,17 @@ pub fn damper_force(xa: DVec3, xb: DVec3, va: DVec3, vb: DVec3, damping: f64) ->
 }
 
 /// Spring plus damper on end `a`, from the separation `d = xa - xb` and the relative velocity
-/// `w = va - vb`: `d` times [`spring_damper_coefficient`].
+/// `w = va - vb`: `d` times [`spring_damper_coefficient_from`].
 #[inline(always)]
 pub fn spring_damper_force(d: DVec3, w: DVec3, rest_length: f64, stiffness: f64, damping: f64) -> DVec3 {
-    d * spring_damper_coefficient(d, w, rest_length, stiffness, damping)
+    d * spring_damper_coefficient_from(d.length_squared(), w.dot(d), rest_length, stiffness, damping)
 }
 
-/// The spring plus damper force on end `a` is `d` times this scalar:
-/// `-(ks (l - r) + kd (w . d) / l) / l` with `l = |d|`, one square root and one division.
-/// Coincident ends give 0.
-#[inline(always)]
-pub fn spring_damper_coefficient(d: DVec3, w: DVec3, rest_length: f64, stiffness: f64, damping: f64) -> f64 {
-    spring_damper_coefficient_from(d.length_squared(), w.dot(d), rest_length, stiffness, damping)
-}
-
-/// [`spring_damper_coefficient`] from `|d|^2` and `w . d` alone (the form the solver's hot loop
-/// calls, on arrays of them). Written without a branch, so that a loop of it vectorizes: the
-/// coincident case is chosen at the end.
+/// The spring plus damper force on end `a` is `d` times this scalar,
+/// `-(ks (l - r) + kd (w . d) / l) / l` with `l = |d|` (one square root and one division), from
+/// `|d|^2` and `w . d` alone: the form the solver's hot loop calls, on arrays of them. Coincident
+/// ends give 0. Written without a branch, so that a loop of it vectorizes: the coincident case is
+/// chosen at the end.
 #[inline(always)]
 pub fn spring_damper_coefficient_from(
     length_sq: f64,

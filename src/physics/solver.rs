@@ -31,8 +31,16 @@ impl SpringRow {
     /// A tension-only cord shorter than its rest length pushes nothing: it is slack.
     #[inline(always)]
     pub fn is_slack(&self, d: DVec3) -> bool {
-        self.tension_only && d.length_squared() < self.rest_length * self.rest_length
+        is_slack(self.tension_only, d.length_squared(), self.rest_length)
     }
+}
+
+/// The slack rule from `|d|^2` alone: a tension-only spring shorter than its rest length. Both
+/// operands are always evaluated (`&`, not `&&`), so that a loop of it has no branch and
+/// vectorizes.
+#[inline(always)]
+pub fn is_slack(tension_only: bool, length_sq: f64, rest_length: f64) -> bool {
+    tension_only & (length_sq < rest_length * rest_length)
 }
 
 /// The parameters of a spring being added to a solver.
@@ -142,7 +150,7 @@ fn add_spring_forces(springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [D
             tension_only[k] = spring.tension_only;
         }
         for k in 0..n {
-            let slack = tension_only[k] & (length_sq[k] < rest_length[k] * rest_length[k]);
+            let slack = is_slack(tension_only[k], length_sq[k], rest_length[k]);
             let c = spring_damper_coefficient_from(length_sq[k], w_dot_d[k], rest_length[k], stiffness[k], damping[k]);
             coefficient[k] = if slack { 0.0 } else { c };
         }

@@ -234,7 +234,8 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
     // outside a shape's bounding box cannot touch it, and a knot that has not been pushed in this
     // pass is inside the net's box, so a shape whose box is clear of the net's is skipped for it
     // without a test (the board and the pole, unless the net swings back against them).
-    let net_bounds = Aabb::around(&position[..particle_count]);
+    let mut net_bounds = Aabb::around(&position[..particle_count]);
+    let mut knots_pushed = false;
     let bounds = &mut scratch.obstacle_bounds;
     bounds.clear();
     bounds.extend(model.obstacles.iter().map(|o| {
@@ -282,6 +283,7 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
                 };
                 position[i] += p.normal * push + (change - p.normal * change.dot(p.normal)) * inside;
                 pushed = true;
+                knots_pushed |= !is_ball;
                 if is_ball {
                     ball_touches[i - particle_count] |= obstacle.part.touch_flag();
                 }
@@ -339,8 +341,11 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
     if model.cords.is_empty() {
         return;
     }
-    // The knots may have been pushed out of the static shapes above: the net's box anew.
-    let Some(net_bounds) = Aabb::around(&position[..particle_count]) else {
+    // A knot pushed out of a static shape above may have left the net's box: lay it anew then.
+    if knots_pushed {
+        net_bounds = Aabb::around(&position[..particle_count]);
+    }
+    let Some(net_bounds) = net_bounds else {
         return;
     };
     for ball in 0..model.ball_radius.len() {
