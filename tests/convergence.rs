@@ -1,6 +1,6 @@
 //! The measured convergence order of each integrator on the goal net (no contacts), against a
-//! reference run of RK4 at a step far below the sweep; and why no such reference converges on the
-//! hoop's net of tension-only cords.
+//! reference run of RK4 at a step far below the sweep; why no such reference converges on the
+//! hoop's net of tension-only cords; and that one does on the smooth hoop.
 
 mod common;
 
@@ -96,5 +96,49 @@ fn a_net_of_slack_cords_magnifies_a_nudge_and_two_way_springs_do_not() {
     assert!(
         slack_growth > 1e-9 && slack_change > 1e-9,
         "tension-only cords: a 1e-12 m nudge grew to only {slack_growth:.2e} m, halving dt moved the end by {slack_change:.2e} m"
+    );
+}
+
+/// The smooth hoop (two-way cords, the penalty cord contact) is an ordinary ODE through the
+/// ball's passage: the work-precision chart's reference (RK4 at 1/256 ms for 0.55 s) moves by
+/// under 1e-12 m when its dt is halved, while the ball falls through the net, touching only the
+/// cords, and leaves it below.
+#[test]
+fn the_smooth_hoops_reference_converges_while_the_ball_goes_through_the_net() {
+    use swish::lab::work_precision::{initial_solver, run_for};
+    use swish::physics::contacts::Touches;
+    let config = swish::lab::charts::ChartPlan::full().hoop_smooth;
+    let start = initial_solver(&swish::scene::builtin::hoop_smooth());
+    let (reference, finer) = std::thread::scope(|s| {
+        let finer = s.spawn(|| run_for(&start, Integrator::Rk4, config.reference_dt / 2.0, config.horizon).0);
+        let reference = run_for(&start, Integrator::Rk4, config.reference_dt, config.horizon).0;
+        (reference, finer.join().expect("the finer run"))
+    });
+    let change = swish::lab::work_precision::rms_difference(&start, &reference.position, &finer.position);
+    println!(
+        "smooth hoop, RK4 at {} s for {} s: halving dt moves the end by {change:.2e} m",
+        config.reference_dt, config.horizon
+    );
+    assert!(
+        change < 1e-12,
+        "halving the reference's dt moved the end by {change:.2e} m"
+    );
+
+    let knots = reference.model.particle_count;
+    let ball = reference.position[knots];
+    let lowest_knot = reference.position[..knots]
+        .iter()
+        .map(|p| p.y)
+        .fold(f64::INFINITY, f64::min);
+    let radius = reference.model.ball_radius[0];
+    assert!(
+        ball.y + radius < lowest_knot,
+        "the ball ({:.3} m, radius {radius}) is below the net's lowest knot ({lowest_knot:.3} m)",
+        ball.y
+    );
+    assert_eq!(
+        reference.ball_touches[0],
+        Touches::NET,
+        "the ball touched the cords and nothing else"
     );
 }

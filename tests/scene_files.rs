@@ -194,10 +194,42 @@ fn bad_obstacles_and_materials_are_rejected_at_their_field() {
             "negative",
         ),
         ("nets: [HoopNet(rows: 0)]", "nets[0].rows", "between 1 and 200"),
+        (
+            "contacts: (cord_contact: Penalty(stiffness: -1.0, samples: 4))",
+            "contacts.cord_contact.stiffness",
+            "greater than zero",
+        ),
+        (
+            "contacts: (cord_contact: Penalty(stiffness: 1e7, samples: 0))",
+            "contacts.cord_contact.samples",
+            "from 1 to 64",
+        ),
     ];
     for (extra, field, words) in cases {
         let (line, _, found, message) = first_problem(&with(extra));
         assert_eq!((line, found.as_str()), (3, field), "{extra}: {message}");
         assert!(message.contains(words), "{extra}: {message}");
     }
+}
+
+#[test]
+fn the_smooth_cord_contact_is_read_from_a_file() {
+    use swish::physics::contacts::CordContact;
+    let scene = file::parse(
+        &edited(
+            "dt: 0.001,",
+            "dt: 0.001,\n    contacts: (cord_contact: Penalty(stiffness: 2e6, samples: 3)),",
+        ),
+        "test",
+    )
+    .expect("valid");
+    assert_eq!(
+        scene.contacts.cord_contact,
+        CordContact::Penalty {
+            stiffness: 2e6,
+            samples: 3
+        }
+    );
+    let default = file::parse(VALID, "test").expect("valid");
+    assert_eq!(default.contacts.cord_contact, CordContact::Impulse);
 }

@@ -28,6 +28,7 @@ pub struct ChartReport {
 pub struct ChartPlan {
     pub goal_net: SweepConfig,
     pub hoop: SweepConfig,
+    pub hoop_smooth: SweepConfig,
     pub map: MapConfig,
     pub resolution: ResolutionConfig,
     /// Run only this study: "work-precision", "stability" or "resolution".
@@ -56,6 +57,19 @@ impl ChartPlan {
                 max_run_seconds: 8.0,
                 repeats: 3,
             },
+            // The ball's fall and its passage through the net: it leaves the net's bottom at about
+            // 0.54 s. Later the two-way cords, pushed together as the net springs back, buckle,
+            // and a 1e-12 m difference grows e-fold every 20 ms or so: at 0.75 s no reference
+            // in f64 is within 1e-10 m. At 1/256 ms round-off and RK4's error are about equal;
+            // a finer reference is no better (at 1/512 ms halving moves it 8e-12 m).
+            hoop_smooth: SweepConfig {
+                horizon: 0.55,
+                reference_dt: 0.001 / 256.0,
+                target_error: 1e-10,
+                floor_dt: 0.001 / 64.0,
+                max_run_seconds: 8.0,
+                repeats: 3,
+            },
             map: MapConfig::full(),
             resolution: ResolutionConfig::full(),
             only: None,
@@ -74,6 +88,7 @@ impl ChartPlan {
         Self {
             goal_net: sweep,
             hoop: sweep,
+            hoop_smooth: sweep,
             map: MapConfig {
                 stiffnesses: vec![1e2, 1e4, 1e6],
                 dampings: vec![50.0, 0.0],
@@ -108,11 +123,17 @@ pub fn make_charts(plan: &ChartPlan, out: &Path, mut progress: impl FnMut(&str))
     let runs = |study: &str| plan.only.as_deref().is_none_or(|only| only == study);
     let goal_net = scene::built_in("goal-net").expect("goal-net is built in");
     let hoop = builtin::hoop();
+    let hoop_smooth = builtin::hoop_smooth();
     let mut work_precision = Vec::new();
     if runs("work-precision") {
         for (scene, config, what) in [
             (&goal_net, plan.goal_net, "goal net (1357 knots) swinging freely"),
-            (&hoop, plan.hoop, "hoop, a ball through the net"),
+            (&hoop, plan.hoop, "hoop as played"),
+            (
+                &hoop_smooth,
+                plan.hoop_smooth,
+                "smooth hoop (two-way cords, penalty contact)",
+            ),
         ] {
             let study = super::work_precision::sweep(scene, config, &mut progress);
             files.extend(write_work_precision(&study, what, out)?);
@@ -213,14 +234,14 @@ fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result
         let chart = Chart {
             title: if study.reference_change < 1e-12 {
                 format!(
-                    "{what}: {} s; error vs RK4 at dt = {:.4} ms (halving it moves it {:.1e} m)",
+                    "{what}: {} s; vs RK4 at dt = {:.4} ms (halving it moves it {:.1e} m)",
                     study.config.horizon,
                     study.config.reference_dt * 1e3,
                     study.reference_change,
                 )
             } else {
                 format!(
-                    "{what}, {} s, vs RK4 at {:.4} ms: NOT converged (halving dt: {:.0e} m; a {:.0e} m nudge: {:.0e} m)",
+                    "{what}, {} s: NOT converged vs RK4 at {:.4} ms (halving: {:.0e} m; {:.0e} m nudge: {:.0e} m)",
                     study.config.horizon,
                     study.config.reference_dt * 1e3,
                     study.reference_change,

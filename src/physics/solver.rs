@@ -180,6 +180,7 @@ impl MassSpringModel {
         for (((f, mass), v), drag) in f.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
             *f = gravity_force(*mass, self.gravity) - *v * *drag;
         }
+        super::contacts::penalty::add_cord_penalty_forces(self, x, f);
         if self.skip_springs {
             return;
         }
@@ -251,6 +252,8 @@ pub struct Scratch {
     /// Each static obstacle's bounding box, and whether it can reach the net's knots this step,
     /// for the contact pass's early outs.
     pub obstacle_bounds: Vec<(Option<super::contacts::shapes::Aabb>, bool)>,
+    /// The balls touching a cord, with the penalty cord contact.
+    pub touching_balls: Vec<u32>,
 }
 
 /// The whole simulated system as plain arrays: the model, the state, and the force at the start

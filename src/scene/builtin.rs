@@ -1,10 +1,11 @@
-//! The built-in scenes with contacts: the regulation hoop, and the seed's goal net with balls.
+//! The built-in scenes with contacts: the regulation hoop (and its smooth variant for the lab),
+//! and the seed's goal net with balls.
 
 use bevy::math::DVec3;
 
 use super::nets::{GoalNet, HoopNet};
 use super::{BallDescription, ObstacleDescription, SceneDescription};
-use crate::physics::contacts::{ContactSettings, Material, Shape, StaticObstacle, SurfacePart, materials};
+use crate::physics::contacts::{ContactSettings, CordContact, Material, Shape, StaticObstacle, SurfacePart, materials};
 
 /// Regulation sizes (FIBA/NBA), m.
 pub mod court {
@@ -64,8 +65,34 @@ pub fn hoop() -> SceneDescription {
 /// regulation cord, so its EA and damping are scaled by that (unscaled, a 32-loop net would be
 /// 2.7 times as stiff as the 12-loop one).
 pub fn hoop_with_mesh(loops: u32, rows: u32) -> SceneDescription {
+    hoop_scene("hoop", loops, rows, true)
+}
+
+/// The stiffness of the smooth hoop's penalty contact, N/m^3: a point pressed with 1 N is about
+/// 5 mm in (a ball held up by a dozen cords sinks that far into them).
+pub const SMOOTH_CORD_STIFFNESS: f64 = 1e7;
+/// Contact points along each of the smooth hoop's cords: 4 on its 4 to 12 cm cords are 1 to 3 cm
+/// apart, and between two of them a ball's surface is within 1 mm of the cord's line.
+pub const SMOOTH_CORD_SAMPLES: u32 = 4;
+
+/// The hoop made an ordinary ODE, for the work-precision study: the regulation net with cords
+/// that push as well as pull (a tension-only cord's damper switches on and off as it goes taut),
+/// and the ball meeting them through the smooth penalty force (`CordContact::Penalty`) in place
+/// of the game's impulses. Everything else is the hoop's. Until the ball reaches the floor (after
+/// about 0.9 s) no impulse acts, and a run converges as its dt falls.
+pub fn hoop_smooth() -> SceneDescription {
+    let net = HoopNet::default();
+    let mut scene = hoop_scene("hoop-smooth", net.loops, net.rows, false);
+    scene.contacts.cord_contact = CordContact::Penalty {
+        stiffness: SMOOTH_CORD_STIFFNESS,
+        samples: SMOOTH_CORD_SAMPLES,
+    };
+    scene
+}
+
+fn hoop_scene(name: &str, loops: u32, rows: u32, tension_only: bool) -> SceneDescription {
     use court::*;
-    let mut scene = SceneDescription::empty("hoop");
+    let mut scene = SceneDescription::empty(name);
     let rim = rim_center();
     let regulation = HoopNet::default();
     let width_share = regulation.loops as f64 / loops.max(1) as f64;
@@ -76,6 +103,7 @@ pub fn hoop_with_mesh(loops: u32, rows: u32) -> SceneDescription {
         rows,
         axial_stiffness: regulation.axial_stiffness * width_share,
         axial_damping: regulation.axial_damping * width_share,
+        tension_only,
         ..regulation
     }
     .build(&mut scene);

@@ -22,7 +22,7 @@ use super::ObstacleDescription;
 use super::locate::{FieldPath, locate};
 use super::nets::{GoalNet, HoopNet, Sheet};
 use super::{BallDescription, ParticleDescription, SceneDescription, SpringDescription};
-use crate::physics::contacts::{Material, Shape, StaticObstacle, SurfacePart, materials};
+use crate::physics::contacts::{CordContact, Material, Shape, StaticObstacle, SurfacePart, materials};
 use crate::physics::{Integrator, SEED_DT, SpringKind};
 
 type Vector = (f64, f64, f64);
@@ -120,7 +120,21 @@ struct ContactsFile {
     cord_radius: Option<f64>,
     #[serde(default)]
     resting_speed: Option<f64>,
+    /// `Impulse` (the default) or `Penalty(stiffness: N/m^3, samples: points per cord)`.
+    #[serde(default)]
+    cord_contact: Option<CordContactFile>,
 }
+
+/// How a ball meets the cords (`CordContact`), as written in a file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+enum CordContactFile {
+    Impulse,
+    Penalty { stiffness: f64, samples: u32 },
+}
+
+/// The most contact points a cord may have.
+const MAX_CORD_SAMPLES: u32 = 64;
 
 fn seed_gravity() -> Vector {
     (0.0, -9.8, 0.0)
@@ -575,6 +589,21 @@ impl Checker<'_> {
             if let Some(speed) = contacts.resting_speed {
                 self.non_negative(&path.field("resting_speed"), speed);
                 scene.contacts.resting_speed = speed;
+            }
+            match contacts.cord_contact {
+                None => {}
+                Some(CordContactFile::Impulse) => scene.contacts.cord_contact = CordContact::Impulse,
+                Some(CordContactFile::Penalty { stiffness, samples }) => {
+                    let path = path.field("cord_contact");
+                    self.positive(&path.field("stiffness"), stiffness);
+                    if !(1..=MAX_CORD_SAMPLES).contains(&samples) {
+                        self.problem(
+                            &path.field("samples"),
+                            format!("must be from 1 to {MAX_CORD_SAMPLES} contact points per cord, got {samples}"),
+                        );
+                    }
+                    scene.contacts.cord_contact = CordContact::Penalty { stiffness, samples };
+                }
             }
         }
         scene

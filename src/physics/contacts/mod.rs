@@ -11,6 +11,7 @@
 //! accuracy (RK4 stays fourth order through the smooth phases).
 
 pub mod broadphase;
+pub mod penalty;
 pub mod response;
 pub mod shapes;
 
@@ -106,6 +107,22 @@ pub struct ContactSettings {
     /// steps, stop instead of bouncing: a bounce of 5 cm/s would rise 0.13 mm, and resting
     /// contacts must not jitter.
     pub resting_speed: f64,
+    /// How a ball meets a cord.
+    pub cord_contact: CordContact,
+}
+
+/// How a ball meets the net's cords.
+#[derive(Reflect, Debug, Clone, Copy, PartialEq, Default)]
+pub enum CordContact {
+    /// The game's: after each step, an impulse with the `ball_net` restitution and friction, and
+    /// a push out of the cord (in [`resolve_all`], like every other contact).
+    #[default]
+    Impulse,
+    /// The lab's smooth contact: a force `stiffness * depth^3` (N, depth in m) at `samples`
+    /// points along each cord, inside every force evaluation (see `penalty`), elastic and
+    /// frictionless. Used where a run must converge as dt falls (the hoop's work-precision
+    /// reference).
+    Penalty { stiffness: f64, samples: u32 },
 }
 
 impl Default for ContactSettings {
@@ -115,6 +132,7 @@ impl Default for ContactSettings {
             ball_net: materials::BALL_NET,
             cord_radius: 0.003,
             resting_speed: 0.05,
+            cord_contact: CordContact::Impulse,
         }
     }
 }
@@ -339,6 +357,24 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
     // knots where the mesh is open. The impulse at the contact point is shared by the cord's two
     // ends by where along the cord it lands, so momentum is conserved.
     if model.cords.is_empty() {
+        return;
+    }
+    if let CordContact::Penalty { samples, .. } = settings.cord_contact {
+        // The forces did the work; here only what a ball touched, and who wakes.
+        let touching = &mut scratch.touching_balls;
+        touching.clear();
+        penalty::for_each_cord_contact(model, position, samples, |touch| {
+            touching.push((touch.ball - particle_count) as u32)
+        });
+        touching.dedup();
+        for &ball in touching.iter() {
+            let ball = ball as usize;
+            if sleep.is_asleep(0) != sleep.is_asleep(1 + ball) {
+                super::sleep::wake_island(model, sleep, 0);
+                super::sleep::wake_island(model, sleep, 1 + ball);
+            }
+            ball_touches[ball] |= Touches::NET;
+        }
         return;
     }
     // A knot pushed out of a static shape above may have left the net's box: lay it anew then.
