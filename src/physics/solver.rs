@@ -381,12 +381,50 @@ impl Solver {
     }
 
     /// True when any position or velocity is non-finite, or any body moves faster than
-    /// [`BLOW_UP_SPEED`].
+    /// [`BLOW_UP_SPEED`]. The ECS pipeline asks after every step, so both scans are branch-free
+    /// folds of "and": a NaN or infinite speed fails `<=`, and a coordinate times zero is zero
+    /// unless it is NaN or infinite. (`any` with `is_finite` branched on every coordinate.)
     pub fn is_blown_up(&self) -> bool {
         let limit_sq = BLOW_UP_SPEED * BLOW_UP_SPEED;
-        self.velocity
+        let all_slow = self
+            .velocity
             .iter()
-            .any(|v| !v.is_finite() || v.length_squared() > limit_sq)
-            || self.position.iter().any(|x| !x.is_finite())
+            .fold(true, |all, v| all & (v.length_squared() <= limit_sq));
+        let all_finite = self
+            .position
+            .iter()
+            .fold(true, |all, x| all & ((*x * 0.0).element_sum() == 0.0));
+        !(all_slow & all_finite)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_state_is_blown_up_by_any_non_finite_value_or_a_body_too_fast() {
+        let mut solver = Solver::new(DVec3::ZERO);
+        for i in 0..5 {
+            solver.add_particle(
+                DVec3::new(i as f64, 3.0, -2.0),
+                DVec3::new(0.0, -900.0, 0.0),
+                0.1,
+                false,
+            );
+        }
+        assert!(!solver.is_blown_up(), "900 m/s and finite positions are not blown up");
+        let bad_values = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+        for (k, bad) in bad_values.into_iter().enumerate() {
+            let mut position = solver.clone();
+            position.position[k + 1].z = bad;
+            assert!(position.is_blown_up(), "a position of {bad}");
+            let mut velocity = solver.clone();
+            velocity.velocity[k + 1].x = bad;
+            assert!(velocity.is_blown_up(), "a velocity of {bad}");
+        }
+        let mut fast = solver.clone();
+        fast.velocity[4] = DVec3::new(600.0, 0.0, -900.0);
+        assert!(fast.is_blown_up(), "1082 m/s is over the limit");
     }
 }
