@@ -375,4 +375,7 @@ fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
     let bad = swish(&["chart", "--quick", "--only", "everything"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--only must be one of"));
+    let bad = swish(&["chart", "--quick", "--only", "resolution", "--meshes", "12x8,6x4"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("`6x4` is not finer than 12x8"));
 }

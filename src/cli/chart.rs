@@ -22,6 +22,36 @@ pub struct ChartArgs {
     /// Run one study only: work-precision, stability or resolution.
     #[arg(long)]
     pub only: Option<String>,
+    /// The resolution study's meshes, loops x rows, coarse to fine, the last the reference:
+    /// for example `12x8,24x16,48x32,64x42` (default: 6x4 up to 48x32).
+    #[arg(long, value_delimiter = ',')]
+    pub meshes: Option<Vec<String>>,
+}
+
+/// Reads `LOOPSxROWS` meshes (3 to 200 loops, 1 to 200 rows, as a scene file's `HoopNet`), at
+/// least two, each finer than the one before it.
+pub fn parse_meshes(texts: &[String]) -> Result<Vec<(u32, u32)>, String> {
+    let mut meshes: Vec<(u32, u32)> = Vec::new();
+    for text in texts {
+        let bad = || format!("--meshes: `{text}` is not LOOPSxROWS (for example 12x8)");
+        let (loops, rows) = text.trim().split_once('x').ok_or_else(bad)?;
+        let (loops, rows): (u32, u32) = (loops.parse().map_err(|_| bad())?, rows.parse().map_err(|_| bad())?);
+        if !(3..=200).contains(&loops) || !(1..=200).contains(&rows) {
+            return Err(format!("--meshes: `{text}` needs 3 to 200 loops and 1 to 200 rows"));
+        }
+        if let Some(&(last_loops, last_rows)) = meshes.last()
+            && (loops < last_loops || rows < last_rows || (loops, rows) == (last_loops, last_rows))
+        {
+            return Err(format!(
+                "--meshes: `{text}` is not finer than {last_loops}x{last_rows}: list them coarse to fine, the reference last"
+            ));
+        }
+        meshes.push((loops, rows));
+    }
+    if meshes.len() < 2 {
+        return Err("--meshes: give at least two meshes, the finest last (it is the reference)".into());
+    }
+    Ok(meshes)
 }
 
 pub fn run(args: &ChartArgs) -> Result<(), CliError> {
@@ -38,6 +68,9 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
             )));
         }
         plan.only = Some(only.clone());
+    }
+    if let Some(meshes) = &args.meshes {
+        plan.resolution.meshes = parse_meshes(meshes).map_err(CliError::Input)?;
     }
     let report = make_charts(&plan, &args.out, |line| eprintln!("{line}")).map_err(CliError::Runtime)?;
     if args.json {
@@ -87,4 +120,37 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
         report.seconds
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_meshes;
+
+    fn texts(list: &[&str]) -> Vec<String> {
+        list.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn meshes_are_read_coarse_to_fine() {
+        assert_eq!(
+            parse_meshes(&texts(&["12x8", " 24x16", "64x42"])),
+            Ok(vec![(12, 8), (24, 16), (64, 42)])
+        );
+    }
+
+    #[test]
+    fn bad_meshes_are_named() {
+        for (list, words) in [
+            (&["12x8", "24-16"][..], "`24-16` is not LOOPSxROWS"),
+            (&["12x8", "ax16"][..], "`ax16` is not LOOPSxROWS"),
+            (&["2x8", "24x16"][..], "3 to 200 loops"),
+            (&["12x8", "24x0"][..], "1 to 200 rows"),
+            (&["24x16", "12x8"][..], "`12x8` is not finer than 24x16"),
+            (&["12x8", "12x8"][..], "not finer"),
+            (&["12x8"][..], "at least two meshes"),
+        ] {
+            let error = parse_meshes(&texts(list)).expect_err("rejected");
+            assert!(error.contains(words), "{list:?}: {error}");
+        }
+    }
 }
