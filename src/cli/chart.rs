@@ -7,6 +7,7 @@ use clap::Args;
 
 use super::CliError;
 use crate::lab::charts::{ChartPlan, STUDIES, make_charts};
+use crate::scene::nets::HoopNet;
 
 #[derive(Debug, Args)]
 pub struct ChartArgs {
@@ -28,16 +29,23 @@ pub struct ChartArgs {
     pub meshes: Option<Vec<String>>,
 }
 
-/// Reads `LOOPSxROWS` meshes (3 to 200 loops, 1 to 200 rows, as a scene file's `HoopNet`), at
-/// least two, each finer than the one before it.
+/// Reads `LOOPSxROWS` meshes (within `HoopNet::LOOPS` and `HoopNet::ROWS`, as a scene file's
+/// `HoopNet`), at least two, each finer than the one before it.
 pub fn parse_meshes(texts: &[String]) -> Result<Vec<(u32, u32)>, String> {
     let mut meshes: Vec<(u32, u32)> = Vec::new();
     for text in texts {
         let bad = || format!("--meshes: `{text}` is not LOOPSxROWS (for example 12x8)");
         let (loops, rows) = text.trim().split_once('x').ok_or_else(bad)?;
         let (loops, rows): (u32, u32) = (loops.parse().map_err(|_| bad())?, rows.parse().map_err(|_| bad())?);
-        if !(3..=200).contains(&loops) || !(1..=200).contains(&rows) {
-            return Err(format!("--meshes: `{text}` needs 3 to 200 loops and 1 to 200 rows"));
+        let (loop_range, row_range) = (HoopNet::LOOPS, HoopNet::ROWS);
+        if !loop_range.contains(&loops) || !row_range.contains(&rows) {
+            return Err(format!(
+                "--meshes: `{text}` needs {} to {} loops and {} to {} rows",
+                loop_range.start(),
+                loop_range.end(),
+                row_range.start(),
+                row_range.end()
+            ));
         }
         if let Some(&(last_loops, last_rows)) = meshes.last()
             && (loops < last_loops || rows < last_rows || (loops, rows) == (last_loops, last_rows))

@@ -122,15 +122,7 @@ struct ContactsFile {
     resting_speed: Option<f64>,
     /// `Impulse` (the default) or `Penalty(stiffness: N/m^3, samples: points per cord)`.
     #[serde(default)]
-    cord_contact: Option<CordContactFile>,
-}
-
-/// How a ball meets the cords (`CordContact`), as written in a file.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-enum CordContactFile {
-    Impulse,
-    Penalty { stiffness: f64, samples: u32 },
+    cord_contact: Option<CordContact>,
 }
 
 /// The most contact points a cord may have.
@@ -420,16 +412,22 @@ impl Checker<'_> {
                     self.non_negative(&path.field("axial_stiffness"), net.axial_stiffness);
                     self.non_negative(&path.field("axial_damping"), net.axial_damping);
                     self.non_negative(&path.field("drag"), net.drag);
-                    if !(3..=200).contains(&net.loops) {
+                    let (loops, rows) = (HoopNet::LOOPS, HoopNet::ROWS);
+                    if !loops.contains(&net.loops) {
                         self.problem(
                             &path.field("loops"),
-                            format!("must be between 3 and 200, got {}", net.loops),
+                            format!(
+                                "must be between {} and {}, got {}",
+                                loops.start(),
+                                loops.end(),
+                                net.loops
+                            ),
                         );
                     }
-                    if !(1..=200).contains(&net.rows) {
+                    if !rows.contains(&net.rows) {
                         self.problem(
                             &path.field("rows"),
-                            format!("must be between 1 and 200, got {}", net.rows),
+                            format!("must be between {} and {}, got {}", rows.start(), rows.end(), net.rows),
                         );
                     }
                     if self.problems.len() == before {
@@ -590,10 +588,8 @@ impl Checker<'_> {
                 self.non_negative(&path.field("resting_speed"), speed);
                 scene.contacts.resting_speed = speed;
             }
-            match contacts.cord_contact {
-                None => {}
-                Some(CordContactFile::Impulse) => scene.contacts.cord_contact = CordContact::Impulse,
-                Some(CordContactFile::Penalty { stiffness, samples }) => {
+            if let Some(contact) = contacts.cord_contact {
+                if let CordContact::Penalty { stiffness, samples } = contact {
                     let path = path.field("cord_contact");
                     self.positive(&path.field("stiffness"), stiffness);
                     if !(1..=MAX_CORD_SAMPLES).contains(&samples) {
@@ -602,8 +598,8 @@ impl Checker<'_> {
                             format!("must be from 1 to {MAX_CORD_SAMPLES} contact points per cord, got {samples}"),
                         );
                     }
-                    scene.contacts.cord_contact = CordContact::Penalty { stiffness, samples };
                 }
+                scene.contacts.cord_contact = contact;
             }
         }
         scene

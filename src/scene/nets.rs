@@ -264,6 +264,11 @@ impl Default for HoopNet {
 }
 
 impl HoopNet {
+    /// The knots around a net may be (a scene file's and `swish chart --meshes`' bounds).
+    pub const LOOPS: std::ops::RangeInclusive<u32> = 3..=200;
+    /// The rows below the rim a net may have.
+    pub const ROWS: std::ops::RangeInclusive<u32> = 1..=200;
+
     /// Appends the net's knots and cords to `scene`.
     pub fn build(&self, scene: &mut SceneDescription) {
         let (loops, rows) = (self.loops as usize, self.rows as usize);

@@ -111,8 +111,10 @@ pub struct ContactSettings {
     pub cord_contact: CordContact,
 }
 
-/// How a ball meets the net's cords.
-#[derive(Reflect, Debug, Clone, Copy, PartialEq, Default)]
+/// How a ball meets the net's cords (in a scene file: `Impulse` or
+/// `Penalty(stiffness: 1e7, samples: 4)`).
+#[derive(Reflect, Debug, Clone, Copy, PartialEq, Default, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum CordContact {
     /// The game's: after each step, an impulse with the `ball_net` restitution and friction, and
     /// a push out of the cord (in [`resolve_all`], like every other contact).
