@@ -1,6 +1,7 @@
 //! The measured convergence order of each integrator on the goal net (no contacts), against a
 //! reference run of RK4 at a step far below the sweep; why no such reference converges on the
-//! hoop's net of tension-only cords; and that one does on the smooth hoop.
+//! hoop's net of tension-only cords; that one does on the smooth hoop; and that the hoop net's
+//! swish converges as its mesh refines.
 
 mod common;
 
@@ -140,5 +141,45 @@ fn the_smooth_hoops_reference_converges_while_the_ball_goes_through_the_net() {
         reference.ball_touches[0],
         Touches::NET,
         "the ball touched the cords and nothing else"
+    );
+}
+
+/// The resolution study's physics, on four meshes of one shape: each net settles still, the
+/// ball whips its bottom ring up (the finest nearly to the rim), and each finer mesh is closer to
+/// the finest than the coarser one, while halving the finest's dt moves it far less.
+#[test]
+fn a_settled_hoop_nets_swish_converges_as_its_mesh_refines() {
+    use swish::lab::resolution::{ResolutionConfig, study};
+    let config = ResolutionConfig {
+        meshes: vec![(12, 8), (18, 12), (24, 16), (36, 24)],
+        horizon: 0.45,
+        ..ResolutionConfig::full()
+    };
+    let study = study(&config, |line| println!("{line}"));
+    let differences: Vec<f64> = study.runs.iter().map(|run| run.difference).collect();
+    println!(
+        "differences from 36 x 24: {differences:?}, at half the dt: {}",
+        study.finest_at_half_dt.difference
+    );
+    for run in &study.runs {
+        assert!(
+            run.settled_speed < 1e-5,
+            "{} x {} still moves at {} m/s",
+            run.loops,
+            run.rows,
+            run.settled_speed
+        );
+    }
+    let finest = study.runs.last().unwrap();
+    let rise = finest.samples.iter().map(|(_, rise, _)| *rise).fold(f64::MIN, f64::max);
+    assert!(rise > 0.3, "the finest net's bottom ring rose only {rise} m");
+    assert!(
+        differences.windows(2).all(|pair| pair[0] > pair[1]),
+        "no steady convergence: {differences:?}"
+    );
+    assert!(
+        study.finest_at_half_dt.difference < differences[2] / 2.0,
+        "the step's share ({}) is not well below the mesh's ({differences:?})",
+        study.finest_at_half_dt.difference
     );
 }

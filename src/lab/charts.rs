@@ -99,8 +99,9 @@ impl ChartPlan {
                 implicit_dt: 0.02,
             },
             resolution: ResolutionConfig {
-                meshes: vec![(6, 4), (12, 8), (16, 11)],
+                meshes: vec![(6, 4), (9, 6), (12, 8)],
                 horizon: 0.3,
+                settle: 1.0,
                 sample_every: 0.01,
                 tolerance: 0.05,
             },
@@ -365,11 +366,11 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
             &study.finest_at_half_dt,
         )));
     for (label, run) in labelled {
-        for (t, down, side) in &run.samples {
+        for (t, rise, side) in &run.samples {
             rows.push(vec![
                 label.clone(),
                 format!("{t}"),
-                format!("{down:e}"),
+                format!("{rise:e}"),
                 format!("{side:e}"),
                 format!("{}", run.difference),
             ]);
@@ -381,7 +382,7 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
         &[
             "mesh",
             "t_s",
-            "bottom_ring_down_m",
+            "bottom_ring_rise_m",
             "bottom_ring_sideways_m",
             "relative_rms_difference",
         ],
@@ -406,7 +407,7 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
                     ""
                 }
             ),
-            points: run.samples.iter().map(|(t, down, _)| (*t, *down)).collect(),
+            points: run.samples.iter().map(|(t, rise, _)| (*t, *rise)).collect(),
             color: PALETTE[i % PALETTE.len()],
             style: if i + 1 == study.runs.len() {
                 Style::LineAndDots
@@ -424,7 +425,7 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
                 .finest_at_half_dt
                 .samples
                 .iter()
-                .map(|(t, down, _)| (*t, *down))
+                .map(|(t, rise, _)| (*t, *rise))
                 .collect(),
             color: plotters::style::BLACK,
             style: Style::Line,
@@ -451,7 +452,7 @@ fn write_resolution(study: &ResolutionStudy, out: &Path) -> Result<Vec<String>, 
             format!("hoop net after a swish, RK4 at {} ms: {verdict}", study.dt * 1e3)
         },
         x_label: "time after release (s)".into(),
-        y_label: "bottom ring pushed down (m)".into(),
+        y_label: "bottom ring's rise from where it hung (m)".into(),
         log_x: false,
         log_y: false,
         series,

@@ -1,14 +1,13 @@
 //! The net resolution study: the same swish through the hoop's net meshed coarser and finer,
-//! the bottom ring's motion compared with the finest mesh's, and the finest again at half the dt
-//! (the step's own share of a difference). The coarsest mesh within the tolerance is what a
-//! scene needs; today none coarser than the finest is, and the game's `HoopNet::default` (12 x 8)
-//! is a choice for speed (see the README).
+//! each net first settled at rest (as a game's net hangs long before the first shot), the bottom
+//! ring's motion compared with the finest mesh's, and the finest again at half the dt (the step's
+//! own share of a difference). The coarsest mesh within the tolerance is what a scene needs.
 
 use bevy::math::DVec3;
 use serde::Serialize;
 
 use super::work_precision::initial_solver;
-use crate::physics::Integrator;
+use crate::physics::{Integrator, Solver};
 use crate::scene::builtin::{court, hoop_with_mesh};
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -17,6 +16,9 @@ pub struct ResolutionConfig {
     pub meshes: Vec<(u32, u32)>,
     /// Simulated seconds after the ball is released.
     pub horizon: f64,
+    /// Seconds each net hangs with [`SETTLE_DRAG_FACTOR`] times its drag before the ball is
+    /// released, the ball parked on the floor away from it.
+    pub settle: f64,
     /// The bottom ring is sampled this often, s.
     pub sample_every: f64,
     /// A mesh is good enough within this relative RMS difference from the finest.
@@ -26,28 +28,32 @@ pub struct ResolutionConfig {
 impl ResolutionConfig {
     pub fn full() -> Self {
         Self {
-            // Up to 48 x 32: the finer meshes share one response (a second peak 0.38 s after
-            // release) that the coarser miss; these show whether it has settled.
+            // One shape of mesh (3 loops to 2 rows, the regulation 12 x 8's), coarser and finer:
+            // the same diamonds at every size, so only their size changes.
             meshes: vec![
                 (6, 4),
-                (8, 5),
-                (10, 7),
+                (9, 6),
                 (12, 8),
-                (16, 11),
-                (20, 13),
+                (18, 12),
                 (24, 16),
-                (32, 21),
-                (40, 27),
+                (30, 20),
+                (36, 24),
                 (48, 32),
             ],
-            // The swish and the net's swing, until the ball comes back up from the floor (at
-            // about 0.95 s) and hits the net from below.
+            // The swish, the net whipping up and falling back, until the ball comes back up
+            // from the floor (at about 0.95 s) and hits the net from below.
             horizon: 0.9,
+            settle: 3.0,
             sample_every: 0.005,
             tolerance: 0.05,
         }
     }
 }
+
+/// The settling drag, as a multiple of the net's: about critical for its swing (the net's own
+/// drag takes half a second to lose each e-fold of it), so that 3 s leave every knot under
+/// 1 um/s on every mesh of the study.
+pub const SETTLE_DRAG_FACTOR: f64 = 5.0;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct MeshRun {
@@ -55,10 +61,12 @@ pub struct MeshRun {
     pub rows: u32,
     pub knots: usize,
     pub cords: usize,
-    /// `(t, downward displacement, sideways displacement)` of the bottom ring's centre, m.
+    /// The fastest knot when the ball is released, m/s (how still the settled net hangs).
+    pub settled_speed: f64,
+    /// `(t, rise, sideways displacement)` of the bottom ring's centre from where it hung, m.
     pub samples: Vec<(f64, f64, f64)>,
-    /// RMS over time of the bottom ring's downward displacement's difference from the finest
-    /// mesh's, as a fraction of the finest mesh's largest downward displacement.
+    /// RMS over time of the bottom ring's rise's difference from the finest mesh's, as a
+    /// fraction of the finest mesh's largest rise (or fall).
     pub difference: f64,
     /// Wall seconds per simulated second.
     pub cost_seconds: f64,
@@ -79,7 +87,7 @@ pub struct ResolutionStudy {
 }
 
 /// Where the ball starts and how fast: 40 cm above the rim, dropping at 4 m/s with a little
-/// drift towards the board, the way a swish arrives.
+/// drift towards the board, the way a swish arrives (5.3 m/s when it meets the net).
 pub fn swish_start() -> (DVec3, DVec3) {
     (
         court::rim_center() + DVec3::new(0.0, 0.4, 0.04),
@@ -87,16 +95,16 @@ pub fn swish_start() -> (DVec3, DVec3) {
     )
 }
 
-/// RMS over the reference's sample times of the downward displacement's difference, over
+/// RMS over the reference's sample times of the rise's difference, over
 /// `scale`. A run's samples are matched to the reference's by time (within a quarter of `dt`), so
 /// a run at a finer dt, sampled more often, compares at the same instants.
 fn relative_rms_difference(samples: &[(f64, f64, f64)], reference: &[(f64, f64, f64)], scale: f64, dt: f64) -> f64 {
     let mut sum = 0.0;
     let mut rest = samples.iter().peekable();
-    for (t, reference_down, _) in reference {
+    for (t, reference_rise, _) in reference {
         while rest.next_if(|(ts, _, _)| *ts < t - dt / 4.0).is_some() {}
-        let down = rest.peek().map_or(0.0, |(_, down, _)| *down);
-        sum += (down - reference_down).powi(2);
+        let rise = rest.peek().map_or(0.0, |(_, rise, _)| *rise);
+        sum += (rise - reference_rise).powi(2);
     }
     (sum / reference.len().max(1) as f64).sqrt() / scale
 }
@@ -104,22 +112,35 @@ fn relative_rms_difference(samples: &[(f64, f64, f64)], reference: &[(f64, f64, 
 pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> ResolutionStudy {
     let scene_of = |&(loops, rows): &(u32, u32)| {
         let mut scene = hoop_with_mesh(loops, rows);
-        let (position, velocity) = swish_start();
-        scene.balls[0].position = position;
-        scene.balls[0].velocity = velocity;
+        // Parked on the floor, away from the net, while it settles.
+        scene.balls[0].position = DVec3::new(3.0, court::BALL_RADIUS, 3.0);
         scene
     };
     // One dt for every mesh, stable on the finest.
     let finest = scene_of(config.meshes.last().expect("at least one mesh"));
     let dt_max = super::predict(&finest).dt_max(Integrator::Rk4);
     let dt = 0.001 * 2f64.powi(((dt_max * 0.5) / 0.001).log2().floor() as i32).min(1.0);
-    let run_mesh = |mesh: &(u32, u32), dt: f64, progress: &mut dyn FnMut(&str)| {
-        let scene = scene_of(mesh);
-        let mut solver = initial_solver(&scene);
+    let settled = |mesh: &(u32, u32)| {
+        let mut solver = initial_solver(&scene_of(mesh));
+        let drag = solver.model.drag.clone();
+        solver.model.drag.iter_mut().for_each(|d| *d *= SETTLE_DRAG_FACTOR);
+        for _ in 0..(config.settle / dt).round() as usize {
+            solver.step(Integrator::Rk4, dt);
+        }
+        solver.model.drag = drag;
+        let ball = solver.model.particle_count;
+        (solver.position[ball], solver.velocity[ball]) = swish_start();
+        solver
+    };
+    let run_mesh = |mut solver: Solver, mesh: &(u32, u32), dt: f64, progress: &mut dyn FnMut(&str)| {
         let loops = mesh.0 as usize;
-        let bottom: Vec<usize> = (solver.model.particle_count - loops..solver.model.particle_count).collect();
+        let knots = solver.model.particle_count;
+        let bottom: Vec<usize> = (knots - loops..knots).collect();
         let centre = |x: &[DVec3]| bottom.iter().map(|&i| x[i]).sum::<DVec3>() / bottom.len() as f64;
         let rest = centre(&solver.position);
+        let still = solver.velocity[..knots]
+            .iter()
+            .fold(0.0f64, |fastest, v| fastest.max(v.length()));
         let steps = (config.horizon / dt).round() as usize;
         let every = ((config.sample_every / dt).round() as usize).max(1);
         let mut samples = Vec::new();
@@ -127,7 +148,7 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         for step in 0..=steps {
             if step % every == 0 {
                 let d = centre(&solver.position) - rest;
-                samples.push((step as f64 * dt, -d.y, (d.x * d.x + d.z * d.z).sqrt()));
+                samples.push((step as f64 * dt, d.y, (d.x * d.x + d.z * d.z).sqrt()));
             }
             if step < steps {
                 solver.step(Integrator::Rk4, dt);
@@ -136,41 +157,47 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         let run = MeshRun {
             loops: mesh.0,
             rows: mesh.1,
-            knots: solver.model.particle_count,
+            knots,
             cords: solver.model.cords.len(),
+            settled_speed: still,
             samples,
             difference: 0.0,
             cost_seconds: timer.elapsed().as_secs_f64() / config.horizon,
         };
         progress(&format!(
-            "  mesh {:>2} x {:>2} at {:.4} ms: {:>4} knots, {:>5} cords, {:.3e} s per simulated s",
+            "  mesh {:>2} x {:>2} at {:.4} ms: {:>4} knots, {:>5} cords, settled to {:.0e} m/s, {:.3e} s per simulated s",
             run.loops,
             run.rows,
             dt * 1e3,
             run.knots,
             run.cords,
+            run.settled_speed,
             run.cost_seconds
         ));
         run
     };
-    let mut runs: Vec<MeshRun> = config
-        .meshes
-        .iter()
-        .map(|mesh| run_mesh(mesh, dt, &mut progress))
-        .collect();
     let finest_mesh = *config.meshes.last().expect("at least one mesh");
-    let mut finest_at_half_dt = run_mesh(&finest_mesh, dt / 2.0, &mut progress);
+    let mut finest_at_half_dt = None;
+    let mut runs = Vec::new();
+    for mesh in &config.meshes {
+        let solver = settled(mesh);
+        if *mesh == finest_mesh {
+            finest_at_half_dt = Some(run_mesh(solver.clone(), mesh, dt / 2.0, &mut progress));
+        }
+        runs.push(run_mesh(solver, mesh, dt, &mut progress));
+    }
+    let mut finest_at_half_dt = finest_at_half_dt.expect("the finest mesh ran");
     let reference = runs.last().expect("at least one mesh").samples.clone();
     let scale = reference
         .iter()
-        .map(|(_, down, _)| down.abs())
+        .map(|(_, rise, _)| rise.abs())
         .fold(0.0, f64::max)
         .max(1e-9);
     for run in runs.iter_mut().chain(std::iter::once(&mut finest_at_half_dt)) {
         run.difference = relative_rms_difference(&run.samples, &reference, scale, dt);
     }
     // The coarsest mesh that, like every finer one, is within the tolerance.
-    let mut chosen = *config.meshes.last().unwrap();
+    let mut chosen = finest_mesh;
     for run in runs.iter().rev() {
         if run.difference > config.tolerance {
             break;

@@ -356,7 +356,7 @@ fn model_panel(world: &mut World, ui: &mut egui::Ui) {
     });
     if let Some(mut mass) = tuning::knot_mass(world) {
         let speed = mass * 0.01;
-        if number(ui, &mut mass, tuning::KNOT_MASS_RANGE, speed, "knot mass (kg) ") {
+        if number(ui, &mut mass, tuning::KNOT_MASS_RANGE, speed, "knot mass, median (kg) ") {
             tuning::set_knot_mass(world, mass);
         }
     }

@@ -148,20 +148,28 @@ pub fn set_spring_kind(world: &mut World, kind: SpringKind, stiffness: f64, damp
     }
 }
 
-/// The mass of the first knot (the built-in nets give all knots one mass).
+/// The median mass of the knots (a hoop net's knots carry their cords' shares, so they differ).
 pub fn knot_mass(world: &mut World) -> Option<f64> {
     let mut knots = world.query_filtered::<&Mass, With<Particle>>();
-    knots.iter(world).next().map(|m| m.0)
+    let mut masses: Vec<f64> = knots.iter(world).map(|m| m.0).collect();
+    masses.sort_by(f64::total_cmp);
+    masses.get(masses.len() / 2).copied()
 }
 
-/// Gives every knot `mass` kg, clamped to [`KNOT_MASS_RANGE`].
+/// Sets the knots' median mass to `mass` kg, clamped to [`KNOT_MASS_RANGE`]: every knot is
+/// scaled by the same factor, so the net keeps how its mass is spread.
 pub fn set_knot_mass(world: &mut World, mass: f64) -> f64 {
     let old = knot_mass(world).unwrap_or(*KNOT_MASS_RANGE.start());
     let mass = clamped(mass, &KNOT_MASS_RANGE, old);
     let mut knots = world.query_filtered::<&mut Mass, With<Particle>>();
     for mut m in knots.iter_mut(world) {
-        if m.0 != mass {
-            m.0 = mass;
+        let scaled = if m.0 == old {
+            mass
+        } else {
+            clamped(m.0 * (mass / old), &KNOT_MASS_RANGE, mass)
+        };
+        if m.0 != scaled {
+            m.0 = scaled;
         }
     }
     mass

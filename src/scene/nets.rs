@@ -232,14 +232,16 @@ pub struct HoopNet {
     pub length: f64,
     /// Radius of the bottom row, m (about half the rim's).
     pub bottom_radius: f64,
-    /// Mass of the whole net, kg.
+    /// Mass of the whole net, kg, spread evenly along its cords: each knot carries half of every
+    /// cord tied to it (the rim carries half of the top row's cords), so a finer mesh of the same
+    /// net moves the same mass in the same places.
     pub mass: f64,
     /// Axial stiffness EA of a cord, N: a cord of length L gets ks = EA / L.
     pub axial_stiffness: f64,
     /// Axial damping of a cord, N s: a cord of length L gets kd = this / L.
     pub axial_damping: f64,
     pub tension_only: bool,
-    /// Linear drag of the whole net, N s/m, shared by its knots like its mass: the air on the
+    /// Linear drag of the whole net, N s/m, shared out along its cords like its mass: the air on the
     /// cords and the friction in the knots, which bring a swinging net to rest in a second or two.
     /// (Without it only the cords' axial dampers act, and a swinging net never settles.)
     pub drag: f64,
@@ -274,8 +276,6 @@ impl HoopNet {
         let (loops, rows) = (self.loops as usize, self.rows as usize);
         let center = vec3(self.rim_center);
         let first = scene.particles.len();
-        let knot_mass = self.mass / ((rows + 1) * loops) as f64;
-        let knot_drag = self.drag / ((rows + 1) * loops) as f64;
         for row in 0..=rows {
             let along = row as f64 / rows as f64;
             let radius = self.rim_radius + (self.bottom_radius - self.rim_radius) * along;
@@ -285,13 +285,14 @@ impl HoopNet {
                     name: format!("knot r{row} c{column}"),
                     position: center + DVec3::new(radius * angle.cos(), -self.length * along, radius * angle.sin()),
                     velocity: DVec3::ZERO,
-                    mass: knot_mass,
+                    mass: 0.0,
                     pinned: row == 0,
-                    drag: knot_drag,
+                    drag: 0.0,
                 });
             }
         }
         let at = |row: usize, column: usize| first + row * loops + column % loops;
+        let first_cord = scene.springs.len();
         for row in 0..rows {
             for column in 0..loops {
                 // Knot (row, c) sits half a mesh before (row + 1, c) and half after (row + 1, c - 1).
@@ -309,6 +310,60 @@ impl HoopNet {
                     });
                 }
             }
+        }
+        // Each knot carries half of every cord tied to it; a cord's share of the net is its length's.
+        let length: f64 = scene.springs[first_cord..].iter().map(|cord| cord.rest_length).sum();
+        for cord in first_cord..scene.springs.len() {
+            let SpringDescription { a, b, rest_length, .. } = scene.springs[cord];
+            let share = 0.5 * rest_length / length;
+            for knot in [a, b] {
+                scene.particles[knot].mass += self.mass * share;
+                scene.particles[knot].drag += self.drag * share;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hoop_net(loops: u32, rows: u32) -> SceneDescription {
+        let mut scene = SceneDescription::empty("net");
+        HoopNet {
+            loops,
+            rows,
+            ..HoopNet::default()
+        }
+        .build(&mut scene);
+        scene
+    }
+
+    #[test]
+    fn a_hoop_nets_mass_and_drag_lie_along_its_cords() {
+        for (loops, rows) in [(12, 8), (5, 2), (48, 32)] {
+            let scene = hoop_net(loops, rows);
+            let net = HoopNet::default();
+            let mass: f64 = scene.particles.iter().map(|p| p.mass).sum();
+            let drag: f64 = scene.particles.iter().map(|p| p.drag).sum();
+            assert!(
+                (mass - net.mass).abs() < 1e-12 && (drag - net.drag).abs() < 1e-12,
+                "{loops} x {rows}"
+            );
+            // The knots' centre of mass is the cords' own (each cord's mass at its middle).
+            let knots: DVec3 = scene.particles.iter().map(|p| p.mass * p.position).sum::<DVec3>() / mass;
+            let length: f64 = scene.springs.iter().map(|s| s.rest_length).sum();
+            let cords: DVec3 = scene
+                .springs
+                .iter()
+                .map(|s| s.rest_length * 0.5 * (scene.particles[s.a].position + scene.particles[s.b].position))
+                .sum::<DVec3>()
+                / length;
+            assert!(knots.distance(cords) < 1e-12, "{loops} x {rows}: {knots} vs {cords}");
+            // The bottom row's knots hang from two cords, the row above's (not the rim's) from four.
+            let bottom = &scene.particles[scene.particles.len() - 1];
+            let above = &scene.particles[scene.particles.len() - 1 - loops as usize];
+            assert!(bottom.mass < 0.75 * above.mass, "{loops} x {rows}");
         }
     }
 }
