@@ -146,7 +146,8 @@ fn the_smooth_hoops_reference_converges_while_the_ball_goes_through_the_net() {
 
 /// The resolution study's physics, on four meshes of one shape: each net settles still, the
 /// ball whips its bottom ring up (the finest nearly to the rim), and each finer mesh is closer to
-/// the finest than the coarser one, while halving the finest's dt moves it far less.
+/// the finest than the coarser one, while halving the finest's dt moves it far less; the ball
+/// leaves every net at about the same velocity.
 #[test]
 fn a_settled_hoop_nets_swish_converges_as_its_mesh_refines() {
     use swish::lab::resolution::{ResolutionConfig, study};
@@ -177,6 +178,23 @@ fn a_settled_hoop_nets_swish_converges_as_its_mesh_refines() {
         differences.windows(2).all(|pair| pair[0] > pair[1]),
         "no steady convergence: {differences:?}"
     );
+    // What the player sees of the ball barely depends on the mesh: it leaves every net at
+    // nearly the finest's velocity.
+    for run in &study.runs {
+        assert!(
+            run.ball_exit.is_some(),
+            "the ball is still in the {} x {} net",
+            run.loops,
+            run.rows
+        );
+        assert!(
+            run.ball_exit_difference < 0.02,
+            "{} x {}: the ball leaves {:.1}% off",
+            run.loops,
+            run.rows,
+            run.ball_exit_difference * 100.0
+        );
+    }
     assert!(
         study.finest_at_half_dt.difference < differences[2] / 2.0,
         "the step's share ({}) is not well below the mesh's ({differences:?})",

@@ -120,6 +120,23 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
                 .join(", "),
             r.finest_at_half_dt.difference * 100.0
         );
+        println!(
+            "net resolution: the ball's velocity as it leaves the net, off the finest's: {}",
+            r.runs
+                .iter()
+                .map(|m| match m.ball_exit {
+                    Some((t, v)) => format!(
+                        "{}x{} {:.2}% ({:.3} m/s at {t:.3} s)",
+                        m.loops,
+                        m.rows,
+                        m.ball_exit_difference * 100.0,
+                        v.length()
+                    ),
+                    None => format!("{}x{} still in the net", m.loops, m.rows),
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
     }
     println!(
         "wrote {} files to {} in {:.0} s",

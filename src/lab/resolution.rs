@@ -68,6 +68,10 @@ pub struct MeshRun {
     /// RMS over time of the bottom ring's rise's difference from the finest mesh's, as a
     /// fraction of the finest mesh's largest rise (or fall).
     pub difference: f64,
+    /// The ball's velocity when it has left the net (its top below every knot), m/s, and when, s.
+    pub ball_exit: Option<(f64, DVec3)>,
+    /// How far that velocity is from the finest mesh's, relative to the finest's speed.
+    pub ball_exit_difference: f64,
     /// Wall seconds per simulated second.
     pub cost_seconds: f64,
 }
@@ -144,11 +148,21 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         let steps = (config.horizon / dt).round() as usize;
         let every = ((config.sample_every / dt).round() as usize).max(1);
         let mut samples = Vec::new();
+        let mut ball_exit = None;
+        let ball = knots;
         let timer = std::time::Instant::now();
         for step in 0..=steps {
             if step % every == 0 {
                 let d = centre(&solver.position) - rest;
                 samples.push((step as f64 * dt, d.y, (d.x * d.x + d.z * d.z).sqrt()));
+                let lowest_knot = solver.position[..knots]
+                    .iter()
+                    .map(|p| p.y)
+                    .fold(f64::INFINITY, f64::min);
+                let top = solver.position[ball].y + solver.model.ball_radius[0];
+                if ball_exit.is_none() && top < lowest_knot {
+                    ball_exit = Some((step as f64 * dt, solver.velocity[ball]));
+                }
             }
             if step < steps {
                 solver.step(Integrator::Rk4, dt);
@@ -162,6 +176,8 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
             settled_speed: still,
             samples,
             difference: 0.0,
+            ball_exit,
+            ball_exit_difference: 0.0,
             cost_seconds: timer.elapsed().as_secs_f64() / config.horizon,
         };
         progress(&format!(
@@ -193,8 +209,13 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         .map(|(_, rise, _)| rise.abs())
         .fold(0.0, f64::max)
         .max(1e-9);
+    let reference_exit = runs.last().expect("at least one mesh").ball_exit;
     for run in runs.iter_mut().chain(std::iter::once(&mut finest_at_half_dt)) {
         run.difference = relative_rms_difference(&run.samples, &reference, scale, dt);
+        run.ball_exit_difference = match (run.ball_exit, reference_exit) {
+            (Some((_, v)), Some((_, reference))) => (v - reference).length() / reference.length(),
+            _ => f64::INFINITY,
+        };
     }
     // The coarsest mesh that, like every finer one, is within the tolerance.
     let mut chosen = finest_mesh;

@@ -59,8 +59,8 @@ pub fn hoop() -> SceneDescription {
 }
 
 /// The hoop with a net of `loops` knots around and `rows` rows below the rim: the same net as
-/// the regulation 12 loops, meshed finer or coarser. Its mass and drag are shared out by the
-/// knots; along a cord, `ks = EA / L` keeps the stiffness of a chain of cords whatever their
+/// the regulation 12 loops, meshed finer or coarser. Its mass and drag lie along its cords
+/// (`HoopNet::mass`); along a cord, `ks = EA / L` keeps the stiffness of a chain of cords whatever their
 /// number; around the net, each of the `2 loops` cords of a row stands for `12 / loops` of a
 /// regulation cord, so its EA and damping are scaled by that (unscaled, a 32-loop net would be
 /// 2.7 times as stiff as the 12-loop one).
