@@ -259,7 +259,13 @@ fn play_without_a_display_says_what_to_do_instead_and_exits_1() {
 fn bench_reports_every_scene_and_the_scaling_as_json() {
     let report = json(&swish(&["bench", "--quick", "--json"]));
     let methods = report["methods"].as_array().unwrap();
-    for scene in ["hoop, 1 ball", "hoop, 10 balls", "goal-net", "sheet 100x100"] {
+    for scene in [
+        "hoop, 1 ball",
+        "hoop, 10 balls",
+        "hoop-fine, 1 ball",
+        "goal-net",
+        "sheet 100x100",
+    ] {
         let rows: Vec<_> = methods.iter().filter(|m| m["scene"] == scene).collect();
         assert_eq!(rows.len(), 5, "{scene}: one row per integrator");
         for m in rows {

@@ -203,3 +203,26 @@ fn a_soak_of_shots_keeps_every_invariant() {
         "the scatter tried the rim, the board and misses: {report:?}"
     );
 }
+
+/// The hoop with the resolution study's net (30 x 20 at 0.25 ms) plays the same game: free
+/// throws with no noise all go in, and scattered shots keep every invariant.
+#[test]
+fn the_fine_hoop_plays_the_same_game() {
+    let scene = swish::scene::built_in("hoop-fine").expect("built in");
+    assert_eq!(scene.particles.len(), 21 * 30);
+    let report = shots::run_shots(&scene, SPOTS[0], 4, 1, ShotNoise::NONE);
+    assert_eq!((report.made, report.misses), (4, 0), "{report:?}");
+    let noise = ShotNoise {
+        angle_degrees: 2.0,
+        speed_percent: 4.0,
+    };
+    let report = shots::run_shots(&scene, SPOTS[0], 12, 1, noise);
+    let c = &report.checks;
+    assert!(c.all_held, "{report:?}");
+    assert!(
+        c.max_cord_stretch > 1.0 && c.max_cord_stretch <= shots::MAX_CORD_STRETCH,
+        "{}",
+        c.max_cord_stretch
+    );
+    assert!(report.made > 0 && report.rim_hits > 0, "{report:?}");
+}

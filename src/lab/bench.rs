@@ -104,7 +104,11 @@ fn median(mut samples: Vec<f64>) -> f64 {
 
 /// The hoop with `balls` balls dropping through and around the rim.
 pub fn hoop_with_balls(balls: usize) -> SceneDescription {
-    let mut scene = builtin::hoop();
+    balls_through(builtin::hoop(), balls)
+}
+
+/// `hoop` (the regulation or the fine one) with `balls` balls dropping through and around its rim.
+fn balls_through(mut scene: SceneDescription, balls: usize) -> SceneDescription {
     let rim = builtin::court::rim_center();
     scene.balls = (0..balls)
         .map(|i| {
@@ -123,7 +127,7 @@ pub fn hoop_with_balls(balls: usize) -> SceneDescription {
             }
         })
         .collect();
-    scene.name = format!("hoop, {balls} ball{}", if balls == 1 { "" } else { "s" });
+    scene.name = format!("{}, {balls} ball{}", scene.name, if balls == 1 { "" } else { "s" });
     scene
 }
 
@@ -289,6 +293,8 @@ pub fn run(quick: bool) -> BenchReport {
     let scenes: Vec<(SceneDescription, u64)> = vec![
         (hoop_with_balls(1), ticks(40.0)),
         (hoop_with_balls(10), ticks(40.0)),
+        // The resolution study's net, to weigh it against the game's 12 x 8 in one run.
+        (balls_through(builtin::hoop_fine(), 1), ticks(10.0)),
         (scene::built_in("goal-net").expect("built in"), ticks(10.0)),
         (sheet(100), ticks(2.0)),
     ];

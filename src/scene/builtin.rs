@@ -68,6 +68,21 @@ pub fn hoop_with_mesh(loops: u32, rows: u32) -> SceneDescription {
     hoop_scene("hoop", loops, rows, true)
 }
 
+/// The net the resolution study chooses (`swish chart --only resolution`): the coarsest mesh
+/// whose motion after a swish is within 5% of the finest's.
+pub const FINE_NET: (u32, u32) = (30, 20);
+/// The fine hoop's step: RK4's bound on its net is 0.39 ms (its cords' dampers set it).
+pub const FINE_NET_DT: f64 = 0.000_25;
+
+/// The hoop with the study's [`FINE_NET`] at [`FINE_NET_DT`]: the net's whip after a swish as
+/// the finest meshes move it, at about 25 times the regulation 12 x 8's cost per second.
+pub fn hoop_fine() -> SceneDescription {
+    let (loops, rows) = FINE_NET;
+    let mut scene = hoop_scene("hoop-fine", loops, rows, true);
+    scene.dt = FINE_NET_DT;
+    scene
+}
+
 /// The stiffness of the smooth hoop's penalty contact, N/m^3: a point pressed with 1 N is about
 /// 5 mm in (a ball held up by a dozen cords sinks that far into them).
 pub const SMOOTH_CORD_STIFFNESS: f64 = 1e7;

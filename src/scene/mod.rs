@@ -98,7 +98,7 @@ impl SceneDescription {
 }
 
 /// The scenes built into the binary, by name.
-pub const BUILT_IN: [&str; 4] = ["goal-net", "goal-net-balls", "hoop", "hoop-smooth"];
+pub const BUILT_IN: [&str; 5] = ["goal-net", "goal-net-balls", "hoop", "hoop-fine", "hoop-smooth"];
 
 /// The built-in scene `name`, if there is one.
 pub fn built_in(name: &str) -> Option<SceneDescription> {
@@ -110,6 +110,7 @@ pub fn built_in(name: &str) -> Option<SceneDescription> {
         }
         "goal-net-balls" => Some(builtin::goal_net_balls()),
         "hoop" => Some(builtin::hoop()),
+        "hoop-fine" => Some(builtin::hoop_fine()),
         "hoop-smooth" => Some(builtin::hoop_smooth()),
         _ => None,
     }
