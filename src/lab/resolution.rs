@@ -99,9 +99,9 @@ pub fn swish_start() -> (DVec3, DVec3) {
     )
 }
 
-/// RMS over the reference's sample times of the rise's difference, over
-/// `scale`. A run's samples are matched to the reference's by time (within a quarter of `dt`), so
-/// a run at a finer dt, sampled more often, compares at the same instants.
+/// RMS over the reference's sample times of the rise's difference, over `scale`. A run's samples
+/// are matched to the reference's by time (within a quarter of `dt`), so a run at a finer dt,
+/// sampled more often, compares at the same instants.
 fn relative_rms_difference(samples: &[(f64, f64, f64)], reference: &[(f64, f64, f64)], scale: f64, dt: f64) -> f64 {
     let mut sum = 0.0;
     let mut rest = samples.iter().peekable();
