@@ -101,14 +101,17 @@ pub fn swish_start() -> (DVec3, DVec3) {
 
 /// RMS over the reference's sample times of the rise's difference, over `scale`. A run's samples
 /// are matched to the reference's by time (within a quarter of `dt`), so a run at a finer dt,
-/// sampled more often, compares at the same instants.
+/// sampled more often, compares at the same instants. A run with no sample at one of those
+/// instants is infinitely far off.
 fn relative_rms_difference(samples: &[(f64, f64, f64)], reference: &[(f64, f64, f64)], scale: f64, dt: f64) -> f64 {
     let mut sum = 0.0;
     let mut rest = samples.iter().peekable();
     for (t, reference_rise, _) in reference {
         while rest.next_if(|(ts, _, _)| *ts < t - dt / 4.0).is_some() {}
-        let rise = rest.peek().map_or(0.0, |(_, rise, _)| *rise);
-        sum += (rise - reference_rise).powi(2);
+        match rest.peek() {
+            Some((ts, rise, _)) if (ts - t).abs() <= dt / 4.0 => sum += (rise - reference_rise).powi(2),
+            _ => return f64::INFINITY,
+        }
     }
     (sum / reference.len().max(1) as f64).sqrt() / scale
 }
@@ -231,5 +234,23 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         runs,
         chosen,
         finest_at_half_dt,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::relative_rms_difference;
+
+    #[test]
+    fn a_difference_is_measured_at_the_references_instants_and_a_missing_one_is_infinite() {
+        let reference = [(0.0, 0.0, 0.0), (0.01, 1.0, 0.0), (0.02, 2.0, 0.0)];
+        // Sampled twice as often, 0.1 m high at every instant: 10% of the reference's scale of 1.
+        let finer: Vec<_> = (0..5).map(|i| (i as f64 * 0.005, i as f64 * 0.5 + 0.1, 0.0)).collect();
+        let difference = relative_rms_difference(&finer, &reference, 1.0, 0.001);
+        assert!((difference - 0.1).abs() < 1e-12, "{difference}");
+        assert_eq!(
+            relative_rms_difference(&finer[..3], &reference, 1.0, 0.001),
+            f64::INFINITY
+        );
     }
 }
