@@ -262,14 +262,7 @@ fn a_fast_ball_at_the_side_of_the_net_does_not_pass_through_it() {
         let mut deepest: f64 = 0.0;
         for _ in 0..300 {
             sim.run_steps(1);
-            let s = sim.solver();
-            let centre = s.position[s.model.particle_count];
-            for &cord in &s.model.cords {
-                let row = s.model.springs[cord as usize];
-                let (a, b) = (s.position[row.a as usize], s.position[row.b as usize]);
-                let t = swish::physics::contacts::shapes::segment_closest_fraction(a, b, centre);
-                deepest = deepest.max(reach - centre.distance(a.lerp(b, t)));
-            }
+            deepest = deepest.max(common::deepest_cord_overlap(sim.solver(), reach));
         }
         assert!(
             deepest < 0.5 * court::BALL_RADIUS,

@@ -3,11 +3,12 @@
 //! contact at the step where the ball is found inside pushes it out on the side it came from; at
 //! 1 ms even 30 m/s is 3 cm a step, far less than the ball's 12 cm radius, and at 10 ms (30 cm a
 //! step) the physics cuts each step into substeps sized by the fastest ball's speed. (The net's
-//! cords need implicit Euler at 10 ms: RK4's bound on the hoop is 1.7 ms.)
+//! cords need implicit Euler at 10 ms: RK4's bound on the hoop is 1.6 ms.)
+
+mod common;
 
 use bevy::math::DVec3;
 use swish::headless::HeadlessSim;
-use swish::physics::contacts::shapes::segment_closest_fraction;
 use swish::scene::builtin::{self, court};
 use swish::scene::{BallDescription, SceneDescription};
 
@@ -122,14 +123,8 @@ fn the_net_holds_at_any_speed() {
             let scene = hoop_with(target + DVec3::new(0.6, 0.0, 0.0), DVec3::new(-speed, 0.0, 0.0), dt);
             let reach = court::BALL_RADIUS + scene.contacts.cord_radius;
             let mut deepest: f64 = 0.0;
-            follow(&scene, 0.15, |sim, centre| {
-                let s = sim.solver();
-                for &cord in &s.model.cords {
-                    let row = s.model.springs[cord as usize];
-                    let (a, b) = (s.position[row.a as usize], s.position[row.b as usize]);
-                    let t = segment_closest_fraction(a, b, centre);
-                    deepest = deepest.max(reach - centre.distance(a.lerp(b, t)));
-                }
+            follow(&scene, 0.15, |sim, _| {
+                deepest = deepest.max(common::deepest_cord_overlap(sim.solver(), reach));
             });
             assert!(
                 deepest < 0.5 * court::BALL_RADIUS,
