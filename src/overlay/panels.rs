@@ -107,28 +107,12 @@ fn simulation_panel(world: &mut World, ui: &mut egui::Ui) {
     if integrator != settings.integrator {
         tuning::set_integrator(world, integrator);
     }
-    let mut dt_ms = settings.dt * 1e3;
-    let (low, high) = (*tuning::DT_RANGE.start() * 1e3, *tuning::DT_RANGE.end() * 1e3);
-    if ui
-        .add(
-            egui::Slider::new(&mut dt_ms, low..=high)
-                .logarithmic(true)
-                .text("dt (ms)"),
-        )
-        .changed()
-    {
+    let dt_ms_range = *tuning::DT_RANGE.start() * 1e3..=*tuning::DT_RANGE.end() * 1e3;
+    if let Some(dt_ms) = log_slider(ui, settings.dt * 1e3, dt_ms_range, "dt (ms)") {
         tuning::set_dt(world, dt_ms * 1e-3);
     }
-    let mut scale = world.resource::<Time<Virtual>>().relative_speed_f64();
-    let (low, high) = (*tuning::TIME_SCALE_RANGE.start(), *tuning::TIME_SCALE_RANGE.end());
-    if ui
-        .add(
-            egui::Slider::new(&mut scale, low..=high)
-                .logarithmic(true)
-                .text("time scale"),
-        )
-        .changed()
-    {
+    let scale = world.resource::<Time<Virtual>>().relative_speed_f64();
+    if let Some(scale) = log_slider(ui, scale, tuning::TIME_SCALE_RANGE, "time scale") {
         tuning::set_time_scale(world, scale);
     }
     ui.horizontal(|ui| {
@@ -404,4 +388,11 @@ fn model_panel(world: &mut World, ui: &mut egui::Ui) {
     ui.label(format!(
         "ECS: {particles} particles, {springs} springs, {balls} balls, {obstacles} static shapes"
     ));
+}
+
+/// A logarithmic slider over `range`; the new value when the user moved it.
+fn log_slider(ui: &mut egui::Ui, mut value: f64, range: std::ops::RangeInclusive<f64>, text: &str) -> Option<f64> {
+    ui.add(egui::Slider::new(&mut value, range).logarithmic(true).text(text))
+        .changed()
+        .then_some(value)
 }
