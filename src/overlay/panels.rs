@@ -64,7 +64,8 @@ pub(super) fn overlay_ui(world: &mut World) {
         });
     let mut covered = vec![panel.response.rect];
     let inspector = egui::Window::new("Entities")
-        .default_pos(ctx.viewport_rect().right_top() + egui::vec2(-330.0, 10.0))
+        // Below the HUD's top line, so the challenge line at the top right stays in sight.
+        .default_pos(ctx.viewport_rect().right_top() + egui::vec2(-330.0, 56.0))
         .default_size((320.0, 380.0))
         .show(ctx, |ui| {
             egui::ScrollArea::both().show(ui, |ui| {
@@ -76,7 +77,7 @@ pub(super) fn overlay_ui(world: &mut World) {
         covered.push(inspector.response.rect);
     }
     // Keep the HUD's score and help line clear of the panel. (The challenge line at the top
-    // right stays: moved in, it would run into the score; the Entities window folds away.)
+    // right stays where it is: the Entities window opens below it.)
     let margins = crate::game::hud::HudMargins {
         left: panel.response.rect.right(),
         right: 0.0,
