@@ -124,8 +124,8 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         scene
     };
     // One dt for every mesh, stable on the finest.
-    let finest = scene_of(config.meshes.last().expect("at least one mesh"));
-    let dt_max = super::predict(&finest).dt_max(Integrator::Rk4);
+    let finest_mesh = *config.meshes.last().expect("at least one mesh");
+    let dt_max = super::predict(&scene_of(&finest_mesh)).dt_max(Integrator::Rk4);
     let dt = 0.001 * 2f64.powi(((dt_max * 0.5) / 0.001).log2().floor() as i32).min(1.0);
     let settled = |mesh: &(u32, u32)| {
         let mut solver = initial_solver(&scene_of(mesh));
@@ -145,7 +145,7 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         let bottom: Vec<usize> = (knots - loops..knots).collect();
         let centre = |x: &[DVec3]| bottom.iter().map(|&i| x[i]).sum::<DVec3>() / bottom.len() as f64;
         let rest = centre(&solver.position);
-        let still = solver.velocity[..knots]
+        let settled_speed = solver.velocity[..knots]
             .iter()
             .fold(0.0f64, |fastest, v| fastest.max(v.length()));
         let steps = (config.horizon / dt).round() as usize;
@@ -158,13 +158,14 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
             if step % every == 0 {
                 let d = centre(&solver.position) - rest;
                 samples.push((step as f64 * dt, d.y, (d.x * d.x + d.z * d.z).sqrt()));
-                let lowest_knot = solver.position[..knots]
-                    .iter()
-                    .map(|p| p.y)
-                    .fold(f64::INFINITY, f64::min);
-                let top = solver.position[ball].y + solver.model.ball_radius[0];
-                if ball_exit.is_none() && top < lowest_knot {
-                    ball_exit = Some((step as f64 * dt, solver.velocity[ball]));
+                if ball_exit.is_none() {
+                    let lowest_knot = solver.position[..knots]
+                        .iter()
+                        .map(|p| p.y)
+                        .fold(f64::INFINITY, f64::min);
+                    if solver.position[ball].y + solver.model.ball_radius[0] < lowest_knot {
+                        ball_exit = Some((step as f64 * dt, solver.velocity[ball]));
+                    }
                 }
             }
             if step < steps {
@@ -176,7 +177,7 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
             rows: mesh.1,
             knots,
             cords: solver.model.cords.len(),
-            settled_speed: still,
+            settled_speed,
             samples,
             difference: 0.0,
             ball_exit,
@@ -195,7 +196,6 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         ));
         run
     };
-    let finest_mesh = *config.meshes.last().expect("at least one mesh");
     let mut finest_at_half_dt = None;
     let mut runs = Vec::new();
     for mesh in &config.meshes {
