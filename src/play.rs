@@ -19,15 +19,16 @@ use crate::game::shooting::solve_shot;
 use crate::game::{Basket, GamePlugin, throw_ball};
 use crate::overlay::tuning::LoadedScene;
 use crate::overlay::{OverlayPlugin, OverlayState, set_overlay_open};
-use crate::physics::{Ball, PhysicsPlugin, Position, Solver};
+use crate::physics::{Ball, PhysicsPlugin, Position};
 use crate::render::SceneRenderPlugin;
-use crate::render::interpolate::SolverTickPositions;
+use crate::render::net::DrawnCords;
 use crate::scene;
 
 #[derive(Debug, Args, Default)]
 pub struct PlayArgs {
-    /// The scene to play in: hoop (default), goal-net-balls, or any scene.
-    #[arg(long, default_value = "hoop")]
+    /// The scene to play in: hoop-fine (default), hoop (its coarse 12 x 8 net), goal-net-balls,
+    /// or any scene.
+    #[arg(long, default_value = scene::GAME_SCENE)]
     pub scene: String,
     /// Play `--frames` frames, save a PNG here, check it and exit.
     #[arg(long)]
@@ -126,6 +127,9 @@ struct ScreenshotPlan {
 #[derive(Debug, Clone)]
 struct Expected {
     ball: Option<(Vec2, f32)>,
+    /// The cords that pass in front of the ball, end to end on the picture: the ball's colour is
+    /// looked for only where none of them covers it.
+    cords_over_ball: Vec<[Vec2; 2]>,
     cords: Vec<Vec2>,
     /// Where the overlay's panel and windows are (min x, min y, max x, max y), if it is open:
     /// the first is its side panel.
@@ -145,11 +149,9 @@ fn screenshot_mode(
     mut exit: MessageWriter<AppExit>,
     basket: Res<Basket>,
     shooter: Res<Shooter>,
-    solver: Res<Solver>,
     camera: Single<(&Camera, &GlobalTransform), With<ShooterCamera>>,
     balls: Query<(&Position, &Ball, &GlobalTransform, Option<&crate::game::Shot>)>,
-    drawn: Res<SolverTickPositions>,
-    time: Res<Time<Fixed>>,
+    drawn_cords: Res<DrawnCords>,
     overlay: Res<OverlayState>,
 ) {
     plan.frame += 1;
@@ -173,26 +175,36 @@ fn screenshot_mode(
             let (camera, at) = *camera;
             let project = |p: DVec3| camera.world_to_viewport(at, p.as_vec3()).ok();
             let hidden = overlay.covered.clone();
-            let ball = plan
+            let ball_at = plan
                 .shot
                 .and_then(|b| balls.get(b).ok())
-                .and_then(|(_, ball, drawn_at, _)| {
-                    let at = drawn_at.translation().as_dvec3();
+                .map(|(_, ball, drawn_at, _)| (drawn_at.translation().as_dvec3(), ball.radius));
+            let ball = ball_at
+                .and_then(|(at, radius)| {
                     let centre = project(at)?;
-                    let edge = project(at + DVec3::X * ball.radius)?;
+                    let edge = project(at + DVec3::X * radius)?;
                     Some((centre, centre.distance(edge)))
                 })
                 .filter(|(centre, radius)| !covered_by(&hidden, *centre, *radius));
-            let alpha = time.overstep_fraction_f64();
-            // Cord midpoints in the lower net, where the dark background is behind them.
-            let cords = solver
-                .model
-                .cords
-                .iter()
-                .map(|&c| {
-                    let row = solver.model.springs[c as usize];
-                    (drawn.at(row.a as usize, alpha) + drawn.at(row.b as usize, alpha)) * 0.5
+            let eye = at.translation().as_dvec3();
+            let cords_over_ball = ball_at
+                .map(|(centre, _)| {
+                    drawn_cords
+                        .0
+                        .iter()
+                        .map(|ends| ends.map(|p| p.as_dvec3()))
+                        .filter_map(|[a, b]| {
+                            let in_front = ((a + b) * 0.5).distance(eye) < centre.distance(eye);
+                            in_front.then(|| Some([project(a)?, project(b)?]))?
+                        })
+                        .collect()
                 })
+                .unwrap_or_default();
+            // Cord midpoints in the lower net, where the dark background is behind them.
+            let cords = drawn_cords
+                .0
+                .iter()
+                .map(|[a, b]| ((*a + *b) * 0.5).as_dvec3())
                 .filter(|m| m.y < basket.center.y - 0.2)
                 .filter_map(project)
                 .filter(|p| ball.is_none_or(|(c, r)| p.distance(c) > r + 4.0))
@@ -200,6 +212,7 @@ fn screenshot_mode(
                 .collect();
             plan.expected = Some(Expected {
                 ball,
+                cords_over_ball,
                 cords,
                 overlay: hidden,
             });
@@ -263,25 +276,42 @@ fn check_picture(path: &std::path::Path, expected: &Expected) -> Result<String, 
     let mut report = format!("{w}x{h}, luminance {mean:.0} +- {spread:.0}");
     if let Some((centre, radius)) = expected.ball {
         let orange = |c: [u8; 3]| c[0] > 110 && c[0] as i32 - c[2] as i32 > 50 && c[0] >= c[1];
-        let samples: Vec<Vec2> = (0..36)
+        // Where no cord in front covers it (a cord is 2 to 3 px wide, and smoothed at its edges).
+        let samples: Vec<Vec2> = (0..48)
             .flat_map(|i| {
-                let angle = i as f32 / 36.0 * std::f32::consts::TAU;
-                [0.3, 0.6].map(|f| centre + Vec2::from_angle(angle) * radius * f)
+                let angle = i as f32 / 48.0 * std::f32::consts::TAU;
+                [0.2, 0.4, 0.6].map(|f| centre + Vec2::from_angle(angle) * radius * f)
+            })
+            .filter(|p| {
+                !expected
+                    .cords_over_ball
+                    .iter()
+                    .any(|&[a, b]| distance_to_segment(*p, a, b) < 2.5)
             })
             .collect();
+        if samples.len() < 12 {
+            return Err(format!(
+                "the ball at {centre} (radius {radius:.1} px) is all but hidden by the cords in front of it: \
+                 {} of 144 points clear",
+                samples.len()
+            ));
+        }
         let hits = samples.iter().filter(|p| pixel(**p).is_some_and(orange)).count();
         let share = hits as f64 / samples.len() as f64;
         if share < 0.4 {
             return Err(format!(
-                "the ball is not orange at {centre} (radius {radius:.1} px): {:.0}% orange",
-                share * 100.0
+                "the ball is not orange at {centre} (radius {radius:.1} px): {:.0}% of the {} points \
+                 no cord covers are orange",
+                share * 100.0,
+                samples.len()
             ));
         }
         report += &format!(
-            ", ball at ({:.0}, {:.0}) {:.0}% orange",
+            ", ball at ({:.0}, {:.0}) {:.0}% orange of {} points clear of the cords",
             centre.x,
             centre.y,
-            share * 100.0
+            share * 100.0,
+            samples.len()
         );
     }
     if expected.cords.is_empty() {
@@ -304,6 +334,13 @@ fn check_picture(path: &std::path::Path, expected: &Expected) -> Result<String, 
         report += &check_overlay_panel(&image, *panel)?;
     }
     Ok(report)
+}
+
+/// How far `p` is from the segment `a`-`b`.
+fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    let along = b - a;
+    let t = ((p - a).dot(along) / along.length_squared().max(f32::EPSILON)).clamp(0.0, 1.0);
+    p.distance(a + along * t)
 }
 
 /// The overlay's side panel is drawn where egui says it is: mostly egui's dark panel fill, with
@@ -373,6 +410,7 @@ mod tests {
     fn expected() -> Expected {
         Expected {
             ball: Some((Vec2::new(50.0, 50.0), 20.0)),
+            cords_over_ball: Vec::new(),
             cords: (0..10).map(|i| Vec2::new(10.0 + 12.0 * i as f32, 80.0)).collect(),
             overlay: Vec::new(),
         }
@@ -394,6 +432,55 @@ mod tests {
             .save(&blank)
             .unwrap();
         assert!(check_picture(&blank, &expected()).unwrap_err().contains("blank"));
+    }
+
+    #[test]
+    fn the_game_plays_the_net_the_resolution_study_chose_drawn_as_the_regulation_net() {
+        use clap::Parser;
+        let Some(crate::cli::Command::Play(args)) = crate::cli::Cli::parse_from(["swish", "play"]).command else {
+            panic!("`swish play` is the play command");
+        };
+        assert_eq!(args.scene, scene::GAME_SCENE);
+        let played = scene::load(&args.scene).unwrap();
+        let net = played.hoop_nets[0];
+        assert_eq!(net.mesh, scene::builtin::FINE_NET);
+        let regulation = scene::nets::HoopNet::default();
+        assert_eq!(net.drawn_cords, (regulation.loops, regulation.rows));
+    }
+
+    #[test]
+    fn the_ball_is_looked_for_between_the_cords_in_front_of_it() {
+        // A fine net in front of the ball: white cords 4 px wide every 6 px, so that only 1 in 3
+        // of the ball's pixels shows orange.
+        let path = picture(true, true);
+        let mut image = image::open(&path).unwrap().to_rgb8();
+        for (x, _, pixel) in image.enumerate_pixels_mut() {
+            if x < 150 && x % 6 < 4 {
+                *pixel = image::Rgb([240, 240, 235]);
+            }
+        }
+        let netted = std::env::temp_dir().join(format!("swish-check-netted-{}.png", std::process::id()));
+        image.save(&netted).unwrap();
+        let cords_every = |step: usize, first: f32| -> Vec<[Vec2; 2]> {
+            (0..150 / step)
+                .map(|k| first + (k * step) as f32)
+                .map(|x| [Vec2::new(x, 0.0), Vec2::new(x, 100.0)])
+                .collect()
+        };
+        let unaware = check_picture(&netted, &expected()).unwrap_err();
+        assert!(unaware.contains("not orange"), "{unaware}");
+        let aware = Expected {
+            cords_over_ball: cords_every(6, 1.5),
+            ..expected()
+        };
+        assert!(check_picture(&netted, &aware).is_ok());
+        // Cords said to be in front everywhere: nothing left to look at is a failure, not a pass.
+        let hidden = Expected {
+            cords_over_ball: cords_every(3, 0.0),
+            ..expected()
+        };
+        let hidden = check_picture(&netted, &hidden).unwrap_err();
+        assert!(hidden.contains("hidden"), "{hidden}");
     }
 
     #[test]

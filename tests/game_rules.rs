@@ -88,6 +88,7 @@ fn a_ball_coming_up_through_the_rim_from_below_counts_nothing() {
     let mut scene = builtin::hoop();
     scene.balls.clear();
     scene.particles.clear();
+    scene.hoop_nets.clear();
     scene.springs.clear();
     let mut sim = HeadlessSim::new_with(&scene, |app| {
         app.add_plugins(GamePlugin);

@@ -69,7 +69,7 @@ pub fn main() -> ExitCode {
         Some(Command::Chart(args)) => chart::run(&args),
         Some(Command::Play(args)) => crate::play::run(&args),
         None => crate::play::run(&crate::play::PlayArgs {
-            scene: "hoop".into(),
+            scene: crate::scene::GAME_SCENE.into(),
             frames: 240,
             ..Default::default()
         }),

@@ -122,6 +122,10 @@ fn hoop_scene(name: &str, loops: u32, rows: u32, tension_only: bool) -> SceneDes
         ..regulation
     }
     .build(&mut scene);
+    // However finely it is meshed, it is drawn as the regulation net's cords.
+    if let Some(net) = scene.hoop_nets.last_mut() {
+        net.drawn_cords = (regulation.loops, regulation.rows);
+    }
     let board = materials::BALL_BACKBOARD;
     scene.obstacles = vec![
         floor(materials::BALL_FLOOR, materials::SEED),

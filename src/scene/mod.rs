@@ -39,6 +39,30 @@ pub struct SceneDescription {
     pub obstacles: Vec<ObstacleDescription>,
     /// Ball-ball and ball-net materials, the cord radius, the resting speed.
     pub contacts: ContactSettings,
+    /// Where each hoop net's knots lie among `particles`, and which cords it is drawn with.
+    pub hoop_nets: Vec<HoopNetLayout>,
+}
+
+/// A hoop net's knots among a scene's particles: `mesh.0` loops around times `mesh.1 + 1` rows
+/// from the rim's, row by row from `first_knot` (knot (row, column) sits at `column + row / 2`
+/// knots around; see `nets::HoopNet`). `drawn_cords` is the net the game draws: the real net's
+/// loops and rows, each of its cords laid through the simulated mesh, which may be finer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoopNetLayout {
+    pub first_knot: usize,
+    pub mesh: (u32, u32),
+    pub drawn_cords: (u32, u32),
+}
+
+/// A hoop net's knot entities, rim row first (see [`HoopNetLayout`]), for drawing it.
+#[derive(Component, Reflect, Debug, Clone, PartialEq)]
+#[reflect(Component)]
+pub struct HoopNetKnots {
+    pub knots: Vec<Entity>,
+    /// Loops around and rows below the rim of the simulated mesh.
+    pub mesh: (u32, u32),
+    /// Loops and rows of the cords drawn.
+    pub drawn_cords: (u32, u32),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -93,9 +117,15 @@ impl SceneDescription {
             balls: Vec::new(),
             obstacles: Vec::new(),
             contacts: ContactSettings::default(),
+            hoop_nets: Vec::new(),
         }
     }
 }
+
+/// The scene `swish` and `swish play` open: the hoop with the net the resolution study chooses
+/// (`builtin::FINE_NET`; `swish chart --only resolution`). `hoop`, its regulation 12 x 8 mesh,
+/// stays built in as the fast one (25 times cheaper a simulated second, its net's whip 25% off).
+pub const GAME_SCENE: &str = "hoop-fine";
 
 /// The scenes built into the binary, by name.
 pub const BUILT_IN: [&str; 5] = ["goal-net", "goal-net-balls", "hoop", "hoop-fine", "hoop-smooth"];
@@ -218,6 +248,23 @@ pub fn spawn(world: &mut World, scene: &SceneDescription) -> Entity {
                 damping: s.damping,
                 kind: s.kind,
                 tension_only: s.tension_only,
+            },
+            ChildOf(root),
+        ));
+    }
+    for net in &scene.hoop_nets {
+        let (loops, rows) = net.mesh;
+        let end = net.first_knot + (loops * (rows + 1)) as usize;
+        // A net whose knots were taken out of the description (a bare rim) is not drawn as one.
+        let Some(knots) = particles.get(net.first_knot..end) else {
+            continue;
+        };
+        world.spawn((
+            Name::new("hoop net"),
+            HoopNetKnots {
+                knots: knots.to_vec(),
+                mesh: net.mesh,
+                drawn_cords: net.drawn_cords,
             },
             ChildOf(root),
         ));

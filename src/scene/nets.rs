@@ -271,11 +271,17 @@ impl HoopNet {
     /// The rows below the rim a net may have.
     pub const ROWS: std::ops::RangeInclusive<u32> = 1..=200;
 
-    /// Appends the net's knots and cords to `scene`.
+    /// Appends the net's knots and cords to `scene`, and its layout to `scene.hoop_nets` (drawn
+    /// with its own cords).
     pub fn build(&self, scene: &mut SceneDescription) {
         let (loops, rows) = (self.loops as usize, self.rows as usize);
         let center = vec3(self.rim_center);
         let first = scene.particles.len();
+        scene.hoop_nets.push(super::HoopNetLayout {
+            first_knot: first,
+            mesh: (self.loops, self.rows),
+            drawn_cords: (self.loops, self.rows),
+        });
         for row in 0..=rows {
             let along = row as f64 / rows as f64;
             let radius = self.rim_radius + (self.bottom_radius - self.rim_radius) * along;
