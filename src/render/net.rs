@@ -235,18 +235,7 @@ pub fn hoop_net_cords(
 mod tests {
     use super::*;
     use crate::scene::SceneDescription;
-    use crate::scene::nets::HoopNet;
-
-    fn hoop_net(loops: u32, rows: u32) -> SceneDescription {
-        let mut scene = SceneDescription::empty("net");
-        HoopNet {
-            loops,
-            rows,
-            ..HoopNet::default()
-        }
-        .build(&mut scene);
-        scene
-    }
+    use crate::scene::nets::tests::hoop_net;
 
     fn knots(scene: &SceneDescription) -> impl Fn(usize, usize) -> DVec3 + '_ {
         let loops = scene.hoop_nets[0].mesh.0 as usize;

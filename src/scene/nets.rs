@@ -331,10 +331,11 @@ impl HoopNet {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn hoop_net(loops: u32, rows: u32) -> SceneDescription {
+    /// The regulation net meshed `loops` x `rows`, alone in an empty scene.
+    pub(crate) fn hoop_net(loops: u32, rows: u32) -> SceneDescription {
         let mut scene = SceneDescription::empty("net");
         HoopNet {
             loops,
