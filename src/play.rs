@@ -130,7 +130,8 @@ struct Expected {
     /// The cords that pass in front of the ball, end to end on the picture: the ball's colour is
     /// looked for only where none of them covers it.
     cords_over_ball: Vec<[Vec2; 2]>,
-    cords: Vec<Vec2>,
+    /// Where cords should be seen on the picture: each one's midpoint, and its direction there.
+    cords: Vec<(Vec2, Vec2)>,
     /// Where the overlay's panel and windows are (min x, min y, max x, max y), if it is open:
     /// the first is its side panel.
     overlay: Vec<[f32; 4]>,
@@ -200,15 +201,18 @@ fn screenshot_mode(
                         .collect()
                 })
                 .unwrap_or_default();
-            // Cord midpoints in the lower net, where the dark background is behind them.
+            // Cord midpoints below the rim (on the hoop, the dark background is behind them).
             let cords = drawn_cords
                 .0
                 .iter()
-                .map(|[a, b]| ((*a + *b) * 0.5).as_dvec3())
-                .filter(|m| m.y < basket.center.y - 0.2)
-                .filter_map(project)
-                .filter(|p| ball.is_none_or(|(c, r)| p.distance(c) > r + 4.0))
-                .filter(|p| !covered_by(&hidden, *p, 4.0))
+                .map(|ends| ends.map(|p| p.as_dvec3()))
+                .filter(|[a, b]| (a.y + b.y) * 0.5 < basket.center.y - 0.2)
+                .filter_map(|[a, b]| {
+                    let (a, b) = (project(a)?, project(b)?);
+                    Some(((a + b) * 0.5, b - a))
+                })
+                .filter(|(p, _)| ball.is_none_or(|(c, r)| p.distance(c) > r + 4.0))
+                .filter(|(p, _)| !covered_by(&hidden, *p, 4.0))
                 .collect();
             plan.expected = Some(Expected {
                 ball,
@@ -317,11 +321,26 @@ fn check_picture(path: &std::path::Path, expected: &Expected) -> Result<String, 
     if expected.cords.is_empty() {
         return Err("no cord of the net is in view".into());
     }
-    // A cord is 2 to 3 px wide: look for a light pixel within 1 px of where it should be.
-    let light = |c: [u8; 3]| c.iter().all(|&v| v > 150) && c.iter().max().unwrap() - c.iter().min().unwrap() < 60;
-    let near =
-        |p: Vec2| (-1..=1).any(|dx| (-1..=1).any(|dy| pixel(p + Vec2::new(dx as f32, dy as f32)).is_some_and(light)));
-    let seen = expected.cords.iter().filter(|p| near(**p)).count();
+    // A cord is 1 to 3 px wide: look within 1 px of where it should be for a light pixel, or for a
+    // grey one (a cord in its own shade) that the picture 4 px to either side of the cord is
+    // lighter or darker than, both sides alike: a thin grey line, not the edge of something grey.
+    let spread = |c: [u8; 3]| c.iter().max().unwrap() - c.iter().min().unwrap();
+    let light = |c: [u8; 3]| c.iter().all(|&v| v > 150) && spread(c) < 60;
+    let luma = |c: [u8; 3]| 0.2126 * c[0] as f32 + 0.7152 * c[1] as f32 + 0.0722 * c[2] as f32;
+    let grey_line = |q: Vec2, c: [u8; 3], across: Vec2| {
+        let sides = [q + across * 4.0, q - across * 4.0].map(|side| pixel(side).map(|s| luma(s) - luma(c)));
+        spread(c) < 30 && matches!(sides, [Some(a), Some(b)] if (a > 25.0 && b > 25.0) || (a < -25.0 && b < -25.0))
+    };
+    let near = |(p, along): (Vec2, Vec2)| {
+        let across = along.perp().normalize_or_zero();
+        (-1..=1).any(|dx| {
+            (-1..=1).any(|dy| {
+                let q = p + Vec2::new(dx as f32, dy as f32);
+                pixel(q).is_some_and(|c| light(c) || grey_line(q, c, across))
+            })
+        })
+    };
+    let seen = expected.cords.iter().filter(|cord| near(**cord)).count();
     let share = seen as f64 / expected.cords.len() as f64;
     if share < 0.5 {
         return Err(format!(
@@ -411,7 +430,9 @@ mod tests {
         Expected {
             ball: Some((Vec2::new(50.0, 50.0), 20.0)),
             cords_over_ball: Vec::new(),
-            cords: (0..10).map(|i| Vec2::new(10.0 + 12.0 * i as f32, 80.0)).collect(),
+            cords: (0..10)
+                .map(|i| (Vec2::new(10.0 + 12.0 * i as f32, 80.0), Vec2::X))
+                .collect(),
             overlay: Vec::new(),
         }
     }
@@ -446,6 +467,35 @@ mod tests {
         assert_eq!(net.mesh, scene::builtin::FINE_NET);
         let regulation = scene::nets::HoopNet::default();
         assert_eq!(net.drawn_cords, (regulation.loops, regulation.rows));
+    }
+
+    #[test]
+    fn a_thin_grey_cord_on_the_floor_is_seen_and_the_edge_of_a_grey_block_is_not() {
+        // The goal net from above: cords in their own shade, 1 px wide, on the tan floor.
+        let floor = |grey: Option<std::ops::RangeInclusive<u32>>| {
+            let mut image = image::RgbImage::from_pixel(200, 100, image::Rgb([220, 175, 128]));
+            for (x, y, pixel) in image.enumerate_pixels_mut() {
+                if grey.as_ref().is_some_and(|rows| rows.contains(&y)) && x < 150 {
+                    *pixel = image::Rgb([114, 114, 112]);
+                }
+                if x >= 150 {
+                    *pixel = image::Rgb([25, 27, 35]); // some background, so that it is not blank
+                }
+            }
+            let path = std::env::temp_dir().join(format!("swish-check-floor-{grey:?}-{}.png", std::process::id()));
+            image.save(&path).unwrap();
+            path
+        };
+        let expected = Expected {
+            ball: None,
+            ..expected()
+        };
+        assert!(check_picture(&floor(Some(80..=80)), &expected).is_ok(), "a grey line");
+        let bare = check_picture(&floor(None), &expected).unwrap_err();
+        assert!(bare.contains("cords"), "{bare}");
+        // A grey block from y = 80 down: its edge is grey, but only one side of it is not.
+        let edge = check_picture(&floor(Some(80..=99)), &expected).unwrap_err();
+        assert!(edge.contains("cords"), "{edge}");
     }
 
     #[test]
