@@ -293,7 +293,7 @@ pub fn run(quick: bool) -> BenchReport {
     let scenes: Vec<(SceneDescription, u64)> = vec![
         (hoop_with_balls(1), ticks(40.0)),
         (hoop_with_balls(10), ticks(40.0)),
-        // The resolution study's net, to weigh it against the game's 12 x 8 in one run.
+        // The resolution study's net, the game's, to weigh it against the 12 x 8 in one run.
         (balls_through(builtin::hoop_fine(), 1), ticks(10.0)),
         (scene::built_in("goal-net").expect("built in"), ticks(10.0)),
         (sheet(100), ticks(2.0)),

@@ -82,7 +82,7 @@ pub const MAX_BALL_TRAVEL_PER_STEP: f64 = 0.5;
 pub const MAX_SPEED_SUBSTEPS: u32 = 256;
 
 /// How many substeps a step of `dt` needs so that no ball moves more than
-/// [`MAX_BALL_TRAVEL_PER_STEP`] of its radius in one: 1 at the game's 1 ms up to 60 m/s, 10 for a
+/// [`MAX_BALL_TRAVEL_PER_STEP`] of its radius in one: 1 at 1 ms up to 60 m/s, 10 for a
 /// 30 m/s ball at 20 ms.
 pub fn substeps_for_speed(solver: &Solver, dt: f64) -> u32 {
     let first_ball = solver.model.particle_count;

@@ -51,7 +51,8 @@ pub fn floor(ball: Material, net: Material) -> ObstacleDescription {
     )
 }
 
-/// A regulation hoop: floor, backboard on a pole, the rim, and a knotted net hanging from it.
+/// A regulation hoop: floor, backboard on a pole, the rim, and a knotted net hanging from it,
+/// meshed as its real cords (12 loops, 8 rows; the game plays it finer: [`hoop_fine`]).
 /// One ball waits above the rim's centre, so that `swish simulate --scene hoop` shows a swish.
 pub fn hoop() -> SceneDescription {
     let net = HoopNet::default();
