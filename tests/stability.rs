@@ -1,4 +1,5 @@
-//! Stability where the methods fail: the predicted dt_max against real runs on the goal net.
+//! Stability where the methods fail: the predicted dt_max against real runs on the goal net, and
+//! implicit Euler far past the explicit bounds on the goal net and on the smooth hoop.
 
 mod common;
 
@@ -40,5 +41,36 @@ fn implicit_euler_holds_at_twenty_times_the_explicit_euler_bound() {
     assert!(
         lab::stays_bounded(&scene, Integrator::ImplicitEuler, dt, HORIZON),
         "implicit Euler blew up at dt = {dt} s"
+    );
+}
+
+/// The smooth hoop's penalty contact is in implicit Euler's linearization: at 16 ms (25 times
+/// RK4's bound on that hoop) it holds the ball in the net, where leaving the contact out of its
+/// Jacobian blew it up. (It damps: at 0.55 s its ball is still in the net's bottom, which RK4's
+/// leaves at 0.54 s.)
+#[test]
+fn implicit_euler_holds_the_smooth_hoops_ball_in_the_net_at_sixteen_ms() {
+    use swish::lab::work_precision::{initial_solver, run_for};
+    let horizon = swish::lab::charts::ChartPlan::full().hoop_smooth.horizon;
+    let start = initial_solver(&swish::scene::builtin::hoop_smooth());
+    let (end, blown_up) = run_for(&start, Integrator::ImplicitEuler, 0.016, horizon);
+    assert!(!blown_up, "implicit Euler blew up at 16 ms on the smooth hoop");
+    let knots = end.model.particle_count;
+    let (ball, radius) = (end.position[knots], end.model.ball_radius[0]);
+    let rim = swish::scene::builtin::court::rim_center();
+    let off_axis = (ball - rim).with_y(0.0).length();
+    assert!(
+        ball.y < rim.y - radius && off_axis < swish::scene::builtin::court::RIM_INNER_RADIUS,
+        "the ball went down through the rim: at {ball}, {off_axis:.3} m off its axis"
+    );
+    let stretch = end
+        .model
+        .springs
+        .iter()
+        .map(|s| end.position[s.a as usize].distance(end.position[s.b as usize]) / s.rest_length)
+        .fold(0.0, f64::max);
+    assert!(
+        stretch < 1.5,
+        "no cord is torn: the longest is {stretch:.2} times its rest length"
     );
 }

@@ -28,6 +28,17 @@ pub fn penalty_force(depth: f64, stiffness: f64) -> f64 {
     }
 }
 
+/// How fast the push grows with depth, N/m: `3 stiffness depth^2`, the derivative of
+/// [`penalty_force`] (implicit Euler's linearization of the contact).
+#[inline]
+pub fn penalty_stiffness(depth: f64, stiffness: f64) -> f64 {
+    if depth > 0.0 {
+        3.0 * stiffness * depth * depth
+    } else {
+        0.0
+    }
+}
+
 /// The place along a cord (0 at its first knot, 1 at its second) of contact point `k` of
 /// `samples`.
 #[inline]
@@ -124,6 +135,19 @@ mod tests {
             (f2 / f1 - 8.0).abs() < 1e-9,
             "doubling the depth pushes 8 times as hard"
         );
+    }
+
+    #[test]
+    fn the_penalty_stiffness_is_the_pushs_derivative() {
+        for depth in [-0.001, 0.0, 0.0005, 0.003] {
+            let h = 1e-9;
+            let numeric = (penalty_force(depth + h, 1e7) - penalty_force(depth - h, 1e7)) / (2.0 * h);
+            let exact = penalty_stiffness(depth, 1e7);
+            assert!(
+                (numeric - exact).abs() <= 1e-5 * exact.abs() + 1e-6,
+                "at {depth}: {numeric} vs {exact}"
+            );
+        }
     }
 
     #[test]

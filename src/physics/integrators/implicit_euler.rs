@@ -11,13 +11,18 @@
 //! Per spring, `-df/dx` is `ks u u^T + ks max(0, 1 - r/l) (I - u u^T)` (the compressed geometric
 //! term clamped, as Baraff & Witkin do, so the matrix stays symmetric positive definite) and
 //! `-df/dv` is `kd u u^T`, plus each body's linear drag on the diagonal. The damper's dependence on position through `u` is left out, as is
-//! usual: any bounded Jacobian keeps the method first order and it stays stable at any dt. The
+//! usual: any bounded Jacobian keeps the method first order and it stays stable at any dt. A
+//! penalty contact (`contacts::penalty`, the smooth hoop's) is linearized the same way: a spring
+//! of stiffness `3 k depth^2` along the push, between the ball and its point on the cord (shared
+//! by the cord's knots as `(1 - s, s)`), its transverse term left out as a compressed spring's is. The
 //! matrix is never assembled: CG applies it spring by spring. Pinned bodies are filtered out of
 //! the solve (their rows are held at zero), and a Jacobi preconditioner takes the diagonal.
 
 use bevy::math::DVec3;
 
 use super::fit;
+use crate::physics::contacts::CordContact;
+use crate::physics::contacts::penalty::{for_each_cord_contact, penalty_stiffness};
 use crate::physics::forces::hooke_jacobian;
 use crate::physics::solver::Solver;
 
@@ -42,10 +47,40 @@ impl LinearizedSpring {
     }
 }
 
+/// A linearized penalty contact: `T d = axial n (n . r)` on the ball and `-(1 - s)`, `-s` of it on
+/// the cord's knots `a`, `b`, where `r = d_ball - (1 - s) d_a - s d_b` is the ball's motion
+/// relative to its contact point and `axial` is `dt^2` times the push's growth with depth.
+#[derive(Debug, Clone, Copy, Default)]
+struct LinearizedTouch {
+    ball: usize,
+    a: usize,
+    b: usize,
+    s: f64,
+    direction: DVec3,
+    axial: f64,
+}
+
+impl LinearizedTouch {
+    #[inline(always)]
+    fn apply(&self, d: &[DVec3]) -> DVec3 {
+        let relative = d[self.ball] - d[self.a] * (1.0 - self.s) - d[self.b] * self.s;
+        self.direction * (self.axial * self.direction.dot(relative))
+    }
+
+    /// Adds `c` on the ball and its share against it on the cord's two knots.
+    #[inline(always)]
+    fn scatter(&self, c: DVec3, out: &mut [DVec3]) {
+        out[self.ball] += c;
+        out[self.a] -= c * (1.0 - self.s);
+        out[self.b] -= c * self.s;
+    }
+}
+
 /// Buffers for the linear solve, kept between steps so that a step allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub struct ImplicitScratch {
     springs: Vec<LinearizedSpring>,
+    touches: Vec<LinearizedTouch>,
     rhs: Vec<DVec3>,
     delta_velocity: Vec<DVec3>,
     residual: Vec<DVec3>,
@@ -107,6 +142,27 @@ pub fn step(solver: &mut Solver, dt: f64) {
         s.inverse_diagonal[a] += diagonal;
         s.inverse_diagonal[b] += diagonal;
     }
+    s.touches.clear();
+    if let CordContact::Penalty { stiffness, samples } = model.contacts.cord_contact {
+        for_each_cord_contact(model, position, samples, |touch| {
+            s.touches.push(LinearizedTouch {
+                ball: touch.ball,
+                a: touch.a,
+                b: touch.b,
+                s: touch.s,
+                direction: touch.offset / touch.offset.length(),
+                axial: dt * dt * penalty_stiffness(touch.depth, stiffness),
+            });
+        });
+    }
+    for touch in &s.touches {
+        // dt^2 df/dx v0 of the contact (its `axial` holds the dt^2).
+        touch.scatter(-touch.apply(velocity), &mut s.rhs);
+        let diagonal = touch.direction * touch.direction * touch.axial;
+        s.inverse_diagonal[touch.ball] += diagonal;
+        s.inverse_diagonal[touch.a] += diagonal * (1.0 - touch.s).powi(2);
+        s.inverse_diagonal[touch.b] += diagonal * touch.s.powi(2);
+    }
     for i in 0..n {
         if model.is_pinned(i) {
             s.rhs[i] = DVec3::ZERO;
@@ -122,11 +178,11 @@ pub fn step(solver: &mut Solver, dt: f64) {
     }
 }
 
-/// `product = A p` with `A = M + sum of spring blocks`, pinned rows held at zero.
+/// `product = A p` with `A = M + sum of spring and contact blocks`, pinned rows held at zero.
 fn apply_system(
     dt: f64,
     model: &crate::physics::solver::MassSpringModel,
-    springs: &[LinearizedSpring],
+    (springs, touches): (&[LinearizedSpring], &[LinearizedTouch]),
     p: &[DVec3],
     product: &mut [DVec3],
 ) {
@@ -138,6 +194,9 @@ fn apply_system(
         let coupling = linear.apply(p[a] - p[b]);
         product[a] += coupling;
         product[b] -= coupling;
+    }
+    for touch in touches {
+        touch.scatter(touch.apply(p), product);
     }
     for i in 0..p.len() {
         if model.is_pinned(i) {
@@ -165,7 +224,7 @@ fn conjugate_gradient(dt: f64, model: &crate::physics::solver::MassSpringModel, 
         if dot(&s.residual, &s.residual) <= target {
             return iteration;
         }
-        apply_system(dt, model, &s.springs, &s.direction, &mut s.product);
+        apply_system(dt, model, (&s.springs, &s.touches), &s.direction, &mut s.product);
         let curvature = dot(&s.direction, &s.product);
         if curvature.is_nan() || curvature <= 0.0 {
             return iteration; // converged to round-off, or a non-finite state
