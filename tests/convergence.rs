@@ -127,10 +127,7 @@ fn the_smooth_hoops_reference_converges_while_the_ball_goes_through_the_net() {
 
     let knots = reference.model.particle_count;
     let ball = reference.position[knots];
-    let lowest_knot = reference.position[..knots]
-        .iter()
-        .map(|p| p.y)
-        .fold(f64::INFINITY, f64::min);
+    let lowest_knot = reference.lowest_particle_height();
     let radius = reference.model.ball_radius[0];
     assert!(
         ball.y + radius < lowest_knot,

@@ -63,12 +63,7 @@ fn implicit_euler_holds_the_smooth_hoops_ball_in_the_net_at_sixteen_ms() {
         ball.y < rim.y - radius && off_axis < swish::scene::builtin::court::RIM_INNER_RADIUS,
         "the ball went down through the rim: at {ball}, {off_axis:.3} m off its axis"
     );
-    let stretch = end
-        .model
-        .springs
-        .iter()
-        .map(|s| end.position[s.a as usize].distance(end.position[s.b as usize]) / s.rest_length)
-        .fold(0.0, f64::max);
+    let stretch = end.longest_spring_stretch();
     assert!(
         stretch < 1.5,
         "no cord is torn: the longest is {stretch:.2} times its rest length"

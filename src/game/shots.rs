@@ -75,10 +75,7 @@ impl SoakChecks {
                 self.balls_inside_backboard += u32::from(board.shape.penetration(centre, 0.0).is_some());
             }
         }
-        for row in &s.model.springs {
-            let length = s.position[row.a as usize].distance(s.position[row.b as usize]);
-            self.max_cord_stretch = self.max_cord_stretch.max(length / row.rest_length);
-        }
+        self.max_cord_stretch = self.max_cord_stretch.max(s.longest_spring_stretch());
     }
 
     fn conclude(&mut self) {

@@ -158,14 +158,10 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
             if step % every == 0 {
                 let d = centre(&solver.position) - rest;
                 samples.push((step as f64 * dt, d.y, (d.x * d.x + d.z * d.z).sqrt()));
-                if ball_exit.is_none() {
-                    let lowest_knot = solver.position[..knots]
-                        .iter()
-                        .map(|p| p.y)
-                        .fold(f64::INFINITY, f64::min);
-                    if solver.position[ball].y + solver.model.ball_radius[0] < lowest_knot {
-                        ball_exit = Some((step as f64 * dt, solver.velocity[ball]));
-                    }
+                if ball_exit.is_none()
+                    && solver.position[ball].y + solver.model.ball_radius[0] < solver.lowest_particle_height()
+                {
+                    ball_exit = Some((step as f64 * dt, solver.velocity[ball]));
                 }
             }
             if step < steps {

@@ -340,6 +340,23 @@ impl Solver {
         self.position.len()
     }
 
+    /// The longest any spring is now, over its rest length.
+    pub fn longest_spring_stretch(&self) -> f64 {
+        self.model
+            .springs
+            .iter()
+            .map(|row| self.position[row.a as usize].distance(self.position[row.b as usize]) / row.rest_length)
+            .fold(0.0, f64::max)
+    }
+
+    /// The height of the lowest particle (a net's lowest knot), m; infinite with none.
+    pub fn lowest_particle_height(&self) -> f64 {
+        self.position[..self.model.particle_count]
+            .iter()
+            .map(|p| p.y)
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// Evaluates the forces at the current state into `force` (the first stage of every method).
     pub fn compute_forces(&mut self) {
         if self.sleep.everything_asleep() {
