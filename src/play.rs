@@ -281,10 +281,12 @@ fn check_picture(path: &std::path::Path, expected: &Expected) -> Result<String, 
     if let Some((centre, radius)) = expected.ball {
         let orange = |c: [u8; 3]| c[0] > 110 && c[0] as i32 - c[2] as i32 > 50 && c[0] >= c[1];
         // Where no cord in front covers it (a cord is 2 to 3 px wide, and smoothed at its edges).
-        let samples: Vec<Vec2> = (0..48)
+        let (angles, rings) = (48, [0.2, 0.4, 0.6]);
+        let looked_at = angles * rings.len();
+        let samples: Vec<Vec2> = (0..angles)
             .flat_map(|i| {
-                let angle = i as f32 / 48.0 * std::f32::consts::TAU;
-                [0.2, 0.4, 0.6].map(|f| centre + Vec2::from_angle(angle) * radius * f)
+                let angle = i as f32 / angles as f32 * std::f32::consts::TAU;
+                rings.map(|f| centre + Vec2::from_angle(angle) * radius * f)
             })
             .filter(|p| {
                 !expected
@@ -296,7 +298,7 @@ fn check_picture(path: &std::path::Path, expected: &Expected) -> Result<String, 
         if samples.len() < 12 {
             return Err(format!(
                 "the ball at {centre} (radius {radius:.1} px) is all but hidden by the cords in front of it: \
-                 {} of 144 points clear",
+                 {} of {looked_at} points clear",
                 samples.len()
             ));
         }
