@@ -132,6 +132,7 @@ impl HeadlessSim {
             steps: clock.steps,
             time: clock.time,
             stable: clock.blown_up_at_step.is_none(),
+            implicit_capped_steps: clock.implicit_capped_steps,
             particles,
             balls,
             energy: solver.energy(),
@@ -148,6 +149,9 @@ pub struct Snapshot {
     pub steps: u64,
     pub time: f64,
     pub stable: bool,
+    /// Implicit Euler steps whose linear solve stopped at its iteration cap (0 for the other
+    /// methods, and for implicit Euler whenever it converged).
+    pub implicit_capped_steps: u64,
     pub particles: Vec<ParticleState>,
     pub balls: Vec<BallState>,
     pub energy: Energy,

@@ -106,6 +106,99 @@ fn a_ball_sliding_on_the_floor_decelerates_at_mu_g() {
     );
 }
 
+/// A plane through the origin tilted `degrees` about z (its downhill along +x), with friction
+/// `mu` for balls and knots alike, and on it at rest either a lone 0.2 kg knot or a ball.
+/// Returns the scene, the plane's normal and its downhill direction.
+fn on_a_slope(degrees: f64, mu: f64, with_ball: bool, integrator: Integrator) -> (SceneDescription, DVec3, DVec3) {
+    let tilt = degrees.to_radians();
+    let normal = DVec3::new(tilt.sin(), tilt.cos(), 0.0);
+    let downhill = DVec3::new(tilt.cos(), -tilt.sin(), 0.0);
+    let mut scene = SceneDescription::empty("slope");
+    scene.integrator = integrator;
+    let mut plane = builtin::floor(Material::new(0.0, mu), Material::new(0.0, mu));
+    plane.obstacle.shape = swish::physics::contacts::Shape::Plane {
+        point: DVec3::ZERO,
+        normal,
+    };
+    scene.obstacles = vec![plane];
+    if with_ball {
+        scene.balls = vec![ball(normal * court::BALL_RADIUS, DVec3::ZERO)];
+    } else {
+        scene.particles = vec![scene::ParticleDescription {
+            name: "knot".into(),
+            position: normal * scene.contacts.cord_radius,
+            velocity: DVec3::ZERO,
+            mass: 0.2,
+            pinned: false,
+            drag: 0.0,
+        }];
+    }
+    (scene, normal, downhill)
+}
+
+/// Static friction holds: a knot or a ball at rest on a 20 degree slope with mu 0.5 (above
+/// tan 20 = 0.364) stays within 10 um of where it was put, at every step of 2 s, with every
+/// explicit integrator.
+///
+/// Fails when a sticking contact does not take back the step's slide (the `r.sticks` branch in
+/// `contacts::resolve_all` removed): the knot creeps 1.3 to 3.4 mm a second.
+#[test]
+fn static_friction_holds_a_knot_and_a_ball_on_a_slope_without_creep() {
+    for integrator in Integrator::EXPLICIT {
+        for with_ball in [false, true] {
+            let (scene, _, _) = on_a_slope(20.0, 0.5, with_ball, integrator);
+            let mut sim = HeadlessSim::new(&scene);
+            let start = sim.solver().position[0];
+            let mut farthest: f64 = 0.0;
+            for _ in 0..2000 {
+                sim.run_steps(1);
+                farthest = farthest.max(sim.solver().position[0].distance(start));
+            }
+            let what = if with_ball { "ball" } else { "knot" };
+            assert!(
+                farthest < 1e-5,
+                "{integrator}: the {what} moved {farthest:e} m on a slope its friction holds"
+            );
+        }
+    }
+}
+
+/// Below the friction that holds, a knot and a ball slide down at `g (sin - mu cos)`: with mu
+/// 0.2 on 20 degrees, 1.51 m/s^2, within 1% of the closed-form speed and distance after 1 s.
+///
+/// Fails if static friction is applied while sliding (the slide taken back every step): they
+/// stay put.
+#[test]
+fn below_its_static_limit_a_body_slides_down_at_the_closed_form_rate() {
+    let (degrees, mu) = (20.0f64, 0.2);
+    let theta = degrees.to_radians();
+    let acceleration = 9.8 * (theta.sin() - mu * theta.cos());
+    for integrator in Integrator::EXPLICIT {
+        for with_ball in [false, true] {
+            let (scene, normal, downhill) = on_a_slope(degrees, mu, with_ball, integrator);
+            let mut sim = HeadlessSim::new(&scene);
+            let start = sim.solver().position[0];
+            sim.run_steps(1000);
+            let (x, v) = (sim.solver().position[0], sim.solver().velocity[0]);
+            let (speed, distance) = (v.dot(downhill), (x - start).dot(downhill));
+            let what = if with_ball { "ball" } else { "knot" };
+            assert!(
+                (speed / acceleration - 1.0).abs() < 0.01,
+                "{integrator}: the {what} slides at {speed} m/s after 1 s, closed form {acceleration}"
+            );
+            assert!(
+                (distance / (0.5 * acceleration) - 1.0).abs() < 0.01,
+                "{integrator}: the {what} slid {distance} m in 1 s, closed form {}",
+                0.5 * acceleration
+            );
+            assert!(
+                (x - start).dot(normal).abs() < 1e-4,
+                "{integrator}: the {what} stays on the slope"
+            );
+        }
+    }
+}
+
 /// Two balls in empty space, gravity off: returns their masses and the app.
 fn two_balls(restitution: f64, a: (DVec3, DVec3), b: (DVec3, DVec3)) -> (HeadlessSim, [f64; 2]) {
     let mut scene = SceneDescription::empty("two balls");

@@ -13,7 +13,6 @@ use swish::overlay::picking::{self, Hit, body_readout, pick, ray_segment, ray_sp
 use swish::overlay::stats::EnergyHistory;
 use swish::overlay::tuning::{self, ContactPair, LoadedScene};
 use swish::physics::contacts::{ContactSettings, Material, StaticObstacle, SurfacePart};
-use swish::physics::stability::predict;
 use swish::physics::{
     Ball, Energy, Integrator, Mass, Particle, PhysicsClock, PhysicsPace, PhysicsSettings, Solver, Spring, SpringKind,
 };
@@ -168,7 +167,7 @@ fn every_tuning_value_is_clamped_and_a_non_finite_one_is_refused() {
 fn a_changed_parameter_takes_effect_on_the_next_step_and_the_prediction_follows() {
     let mut sim = HeadlessSim::new(&goal_net(Integrator::Rk4, 0.001));
     let before = sim.solver().revision;
-    let predicted = predict(&sim.solver().model, &sim.solver().position);
+    let predicted = sim.solver().stability_prediction();
 
     tuning::set_spring_kind(sim.world_mut(), SpringKind::Structural, 10_000.0, 50.0);
     tuning::set_spring_kind(sim.world_mut(), SpringKind::Shear, 10_000.0, 50.0);
@@ -184,12 +183,12 @@ fn a_changed_parameter_takes_effect_on_the_next_step_and_the_prediction_follows(
     // The prediction for the edited model is the one for a net built with those values from
     // the start, and it moved (the seed's kd = 50 binds the goal net through its most damped
     // mode, whose rate kd / m the doubled mass halves).
-    let after = predict(&solver.model, &solver.position);
+    let after = solver.stability_prediction();
     let mut built = goal_net(Integrator::Rk4, 0.001);
     built.springs.iter_mut().for_each(|s| s.stiffness = 10_000.0);
     built.particles.iter_mut().for_each(|p| p.mass = 0.4);
     let fresh = HeadlessSim::new(&built);
-    let expected = predict(&fresh.solver().model, &fresh.solver().position);
+    let expected = fresh.solver().stability_prediction();
     for method in Integrator::EXPLICIT {
         let (edited, built) = (after.dt_max(method), expected.dt_max(method));
         assert!((edited / built - 1.0).abs() < 0.01, "{method:?}: {edited} vs {built}");
@@ -257,7 +256,7 @@ fn pause_single_step_and_reset_keep_the_score() {
     });
     let world = sim.world_mut();
     world.resource_mut::<Score>().points = 7;
-    // The seed's Euler at 1 ms is beyond its dt_max (0.81 ms): it blows up and stops.
+    // Forward Euler at the seed's 1 ms is beyond its dt_max (0.81 ms): it blows up and stops.
     sim.run_steps(3000);
     assert!(
         sim.clock().blown_up_at_step.is_some(),

@@ -1,6 +1,8 @@
 //! Robustness in a minimal app: a step that blows up is rolled back and retried smaller, so the
-//! game carries on with finite values; no non-finite value reaches a `Transform`.
+//! game carries on with finite values; no non-finite value reaches a `Transform`; a rollback puts
+//! back who sleeps with the state.
 
+use bevy::math::DVec3;
 use bevy::prelude::*;
 use swish::headless::HeadlessSim;
 use swish::physics::{BlowUpPolicy, Integrator, PhysicsSettings, Position};
@@ -58,4 +60,70 @@ fn with_recovery_it_carries_on_with_finite_values() {
     for (position, transform) in world.query::<(&Position, &Transform)>().iter(world) {
         assert!(position.is_finite() && transform.translation.is_finite());
     }
+}
+
+/// A ball resting on the floor falls asleep in the very step that a knot crosses the blow-up
+/// speed (falling at 1000 m/s): that step is rolled back, and with it the ball's falling
+/// asleep. After the rollback the ball is as it was before the step: awake, its mass back.
+///
+/// Fails when the rollback restores positions and velocities alone (`StepSnapshot::restore`
+/// cut down to those): the ball stays asleep, held by a zero inverse mass, in a state that no
+/// step that was kept ever put it in.
+#[test]
+fn a_rolled_back_step_takes_back_the_sleep_it_put_a_ball_into() {
+    let r = builtin::court::BALL_RADIUS;
+    let mut scene = scene::SceneDescription::empty("sleep and blow up");
+    scene.obstacles = vec![builtin::floor(
+        swish::physics::contacts::materials::BALL_FLOOR,
+        swish::physics::contacts::materials::SEED,
+    )];
+    scene.balls = vec![scene::BallDescription {
+        name: "resting".into(),
+        position: DVec3::new(0.0, r, 0.0),
+        velocity: DVec3::ZERO,
+        radius: r,
+        mass: builtin::court::BALL_MASS,
+    }];
+    let sleeping_sim = |scene: &scene::SceneDescription| {
+        let mut sim = HeadlessSim::new(scene);
+        sim.settings_mut().sleeping = true;
+        sim.settings_mut().on_blow_up = BlowUpPolicy::Recover;
+        sim
+    };
+    // The step in which the ball falls asleep, alone.
+    let mut alone = sleeping_sim(&scene);
+    let falls_asleep_at = (1..=2000u64)
+        .find(|_| {
+            alone.run_steps(1);
+            alone.solver().sleep.is_asleep(1)
+        })
+        .expect("the resting ball falls asleep");
+    // A knot high above, falling so that it passes 1000 m/s in that same step.
+    let dt = scene.dt;
+    let initial_speed = 1000.0 - 9.8 * dt * (falls_asleep_at as f64 - 0.5);
+    scene.particles = vec![scene::ParticleDescription {
+        name: "meteor".into(),
+        position: DVec3::new(50.0, 1e4, 0.0),
+        velocity: DVec3::new(0.0, -initial_speed, 0.0),
+        mass: 0.2,
+        pinned: false,
+        drag: 0.0,
+    }];
+    let mut sim = sleeping_sim(&scene);
+    sim.run_steps(falls_asleep_at - 1);
+    let ball = sim.solver().model.particle_count;
+    assert!(!sim.solver().sleep.is_asleep(1), "awake before the step");
+    assert_eq!(sim.clock().recoveries, 0, "no step has failed yet");
+    sim.run_steps(1);
+    let solver = sim.solver();
+    assert!(sim.clock().recoveries > 0, "the step blew up and was rolled back");
+    assert!(
+        !solver.sleep.is_asleep(1),
+        "the ball's falling asleep in the failed step was rolled back too"
+    );
+    assert_eq!(
+        solver.model.inverse_mass[ball],
+        1.0 / builtin::court::BALL_MASS,
+        "and its mass is back"
+    );
 }

@@ -9,6 +9,7 @@ use swish::physics::{PhysicsSettings, Position, Velocity};
 use swish::scene::builtin::{self, court};
 use swish::scene::{BallDescription, SceneDescription};
 
+
 fn ball(name: &str, position: DVec3, velocity: DVec3) -> BallDescription {
     BallDescription {
         name: name.into(),
@@ -147,4 +148,75 @@ fn with_sleeping_off_nothing_sleeps_and_turning_it_off_wakes_everything() {
     let evaluations = sim.solver().force_evaluations;
     sim.run_steps(10);
     assert!(sim.solver().force_evaluations > evaluations);
+}
+
+/// A ball asleep on another wakes when its support wakes, in the same tick, and falls when the
+/// support is sent away: it does not hover where the other ball was.
+///
+/// Fails when a waking island does not wake what rests on it (the `islands_touch` cascade in
+/// `sleep::wake_island` removed): the top ball stays asleep 0.24 m above the floor.
+#[test]
+fn a_ball_asleep_on_a_ball_falls_when_its_support_is_sent_away() {
+    let mut scene = SceneDescription::empty("stack");
+    scene.obstacles = vec![builtin::floor(
+        swish::physics::contacts::materials::BALL_FLOOR,
+        swish::physics::contacts::materials::SEED,
+    )];
+    let r = court::BALL_RADIUS;
+    scene.balls = vec![
+        ball("support", DVec3::new(0.0, r, 0.0), DVec3::ZERO),
+        ball("on top", DVec3::new(0.0, 3.0 * r, 0.0), DVec3::ZERO),
+    ];
+    let mut sim = sleeping_sim(&scene);
+    sim.run_steps(2000);
+    let (support, top) = (ball_index(&sim, 0), ball_index(&sim, 1));
+    let solver = sim.solver();
+    assert!(solver.sleep.everything_asleep(), "the stack settles and sleeps");
+    assert!(
+        (solver.position[top].y - 3.0 * r).abs() < 2e-3,
+        "the top ball rests on the other: {}",
+        solver.position[top]
+    );
+    let support_entity = sim.world().resource::<swish::physics::sync::SolverLayout>().bodies[support];
+    sim.world_mut().get_mut::<Velocity>(support_entity).unwrap().0 = DVec3::new(3.0, 0.0, 0.0);
+    sim.run_steps(1);
+    let solver = sim.solver();
+    assert!(
+        !solver.sleep.is_asleep(island_of(solver, support)) && !solver.sleep.is_asleep(island_of(solver, top)),
+        "the edit woke the support, and the support the ball resting on it"
+    );
+    let mut lowest = f64::INFINITY;
+    for _ in 0..600 {
+        sim.run_steps(1);
+        lowest = lowest.min(sim.solver().position[top].y);
+    }
+    assert!(
+        lowest < r + 2e-3,
+        "the top ball fell to the floor once its support left: its lowest was y = {lowest}"
+    );
+}
+
+/// With the net asleep, the overlay's dt_max prediction is the awake net's: the sleeping knots
+/// are held still only while they sleep.
+///
+/// Fails when the prediction runs on the sleeping model (its knots' inverse masses zero): every
+/// explicit method reads an infinite dt_max.
+#[test]
+fn the_predicted_dt_max_is_the_nets_while_it_sleeps() {
+    let mut sim = sleeping_sim(&ball_on_the_floor());
+    sim.run_steps(6000);
+    assert!(sim.solver().sleep.is_asleep(0), "the net sleeps");
+    let asleep = sim.solver().stability_prediction();
+    // The same net one step after waking up (sleeping switched off).
+    sim.settings_mut().sleeping = false;
+    sim.run_steps(1);
+    assert!(!sim.solver().sleep.is_asleep(0));
+    let awake = sim.solver().stability_prediction();
+    for method in swish::physics::Integrator::EXPLICIT {
+        let (now, woken) = (asleep.dt_max(method), awake.dt_max(method));
+        assert!(
+            now.is_finite() && (now / woken - 1.0).abs() < 0.05,
+            "{method}: {now} s asleep, {woken} s awake"
+        );
+    }
 }

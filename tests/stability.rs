@@ -69,3 +69,55 @@ fn implicit_euler_holds_the_smooth_hoops_ball_in_the_net_at_sixteen_ms() {
         "no cord is torn: the longest is {stretch:.2} times its rest length"
     );
 }
+
+/// Implicit Euler's claim, "bounded at any dt", where it matters: the game's net (`hoop-fine`,
+/// tension-only cords whose slack and taut switches its one Newton step cannot see coming),
+/// with gravity and its ball dropped through it, at 16 and 20 ms (64 and 80 times the game's
+/// dt). At every step nothing blows up and no knot strays more than 0.5 m from where it hung;
+/// the ball goes down through the rim and out of the bottom of the net. Bounded is all it is: a
+/// cord slack at the start of a step is not in that step's linearization, so one that pulls
+/// taut during it overshoots: cords reach about 2.8 times their rest length for a step at 16 ms
+/// and 4 times at 20 ms (printed below; 1.05 at 1 ms).
+///
+/// Fails when the springs are left out of the linear system (`apply_system` with the mass
+/// alone: then the step is symplectic Euler, far past its bound): it blows up.
+#[test]
+fn implicit_euler_holds_the_games_net_with_a_ball_through_it_at_sixteen_and_twenty_ms() {
+    use swish::scene::builtin::{self, court};
+    let rim = court::rim_center();
+    for dt in [0.016, 0.020] {
+        let mut scene = builtin::hoop_fine();
+        scene.integrator = Integrator::ImplicitEuler;
+        scene.dt = dt;
+        let mut sim = swish::headless::HeadlessSim::new(&scene);
+        let ball = sim.solver().model.particle_count;
+        let hanging = sim.solver().position[..ball].to_vec();
+        let (mut longest, mut strayed, mut lowest): (f64, f64, f64) = (0.0, 0.0, f64::INFINITY);
+        for _ in 0..(1.5 / dt).round() as u32 {
+            sim.run_steps(1);
+            assert!(sim.is_stable(), "implicit Euler blew up at {dt} s on hoop-fine");
+            let solver = sim.solver();
+            longest = longest.max(solver.longest_spring_stretch());
+            strayed = solver.position[..ball]
+                .iter()
+                .zip(&hanging)
+                .map(|(a, b)| a.distance(*b))
+                .fold(strayed, f64::max);
+            let centre = solver.position[ball];
+            if centre.y > rim.y - 0.5 {
+                let off_axis = (centre - rim).with_y(0.0).length();
+                assert!(
+                    off_axis < court::RIM_INNER_RADIUS,
+                    "at {dt} s the ball left the net's axis above its bottom: {centre}"
+                );
+            }
+            lowest = lowest.min(centre.y);
+        }
+        println!("implicit Euler at {dt} s on hoop-fine: longest cord {longest:.2} x rest, a knot {strayed:.3} m from its place");
+        assert!(strayed < 0.5, "at {dt} s a knot went {strayed} m from where it hung");
+        assert!(
+            lowest < rim.y - 0.5 - court::BALL_RADIUS,
+            "at {dt} s the ball never came out of the bottom of the net (lowest {lowest} m)"
+        );
+    }
+}

@@ -9,14 +9,12 @@ pub mod work_precision;
 
 use crate::headless::HeadlessSim;
 use crate::physics::Integrator;
-use crate::physics::stability::{self, StabilityPrediction};
+use crate::physics::stability::StabilityPrediction;
 use crate::scene::SceneDescription;
 
 /// Predicts each method's dt_max for `scene` at its initial state.
 pub fn predict(scene: &SceneDescription) -> StabilityPrediction {
-    let sim = HeadlessSim::new(scene);
-    let solver = sim.solver();
-    stability::predict(&solver.model, &solver.position)
+    HeadlessSim::new(scene).solver().stability_prediction()
 }
 
 /// Runs `scene` with `integrator` at `dt` for `horizon` simulated seconds; true if it never blew up.

@@ -139,7 +139,7 @@ pub fn log_log_slope(points: &[(f64, f64)]) -> Option<f64> {
 /// Euler starts at 16 ms. `progress` hears about each run.
 pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl FnMut(&str)) -> WorkPrecision {
     let start = initial_solver(scene);
-    let prediction = crate::physics::stability::predict(&start.model, &start.position);
+    let prediction = start.stability_prediction();
 
     // The reference, its check at half the dt, and the reference from a nudged start, side by
     // side on the two cores.

@@ -226,6 +226,9 @@ fn stats_panel(world: &mut World, ui: &mut egui::Ui) {
                 plot.line(series("kinetic", |e| e.kinetic, Color32::from_rgb(255, 170, 60)));
                 plot.line(series("gravity", |e| e.gravity, Color32::from_rgb(120, 170, 255)));
                 plot.line(series("spring", |e| e.spring, Color32::from_rgb(110, 230, 120)));
+                if history.samples.iter().any(|(_, e)| e.contact != 0.0) {
+                    plot.line(series("contact", |e| e.contact, Color32::from_rgb(230, 110, 200)));
+                }
                 plot.line(series("total", |e| e.total, Color32::WHITE));
             });
     }

@@ -164,13 +164,14 @@ pub fn spring_readout(solver: &Solver, index: usize) -> Option<SpringReadout> {
     let (a, b) = (spring.a as usize, spring.b as usize);
     let d = solver.position[a] - solver.position[b];
     let length = d.length();
-    let slack = spring.is_slack(d);
+    let w = solver.velocity[a] - solver.velocity[b];
+    let slack = spring.exerts_nothing(d, w);
     let tension = if slack || length == 0.0 {
         0.0
     } else {
         let on_a = spring_damper_force(
             d,
-            solver.velocity[a] - solver.velocity[b],
+            w,
             spring.rest_length,
             spring.stiffness,
             spring.damping,

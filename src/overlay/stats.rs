@@ -137,11 +137,17 @@ pub(super) fn update_prediction(mut limits: ResMut<PredictedLimits>, solver: Res
     if solver.position.iter().any(|x| !x.is_finite()) {
         return; // nothing to linearize about
     }
-    let (model, position, revision) = (solver.model.clone(), solver.position.clone(), solver.revision);
+    // On the model as it is awake: a sleeping net's springs still bound the dt once it wakes.
+    let (model, position, velocity, revision) = (
+        solver.awake_model(),
+        solver.position.clone(),
+        solver.velocity.clone(),
+        solver.revision,
+    );
     let slot = Arc::new(Mutex::new(None));
     let filled = slot.clone();
     std::thread::spawn(move || {
-        let prediction = predict(&model, &position);
+        let prediction = predict(&model, &position, &velocity);
         if let Ok(mut slot) = filled.lock() {
             *slot = Some(prediction);
         }

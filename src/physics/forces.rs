@@ -64,6 +64,32 @@ pub fn spring_damper_coefficient_from(
     }
 }
 
+/// The coefficient of [`spring_damper_coefficient_from`] for a spring that may be a tension-only
+/// cord: a cord pulls or does nothing. It is slack (no force) when shorter than its rest length,
+/// and its tension `ks (l - r) + kd (w . d) / l` is clamped at zero, so that a taut cord whose
+/// ends close faster than its spring can follow goes slack instead of pushing them apart.
+/// Branch-free like the coefficient itself (the solver's hot loop calls it on arrays).
+#[inline(always)]
+pub fn cord_or_spring_coefficient(
+    tension_only: bool,
+    length_sq: f64,
+    w_dot_d: f64,
+    rest_length: f64,
+    stiffness: f64,
+    damping: f64,
+) -> f64 {
+    let coefficient = spring_damper_coefficient_from(length_sq, w_dot_d, rest_length, stiffness, damping);
+    let shorter = length_sq < rest_length * rest_length;
+    // The force on end a is `d` times the coefficient, so a pull (positive tension) is a
+    // coefficient of at most zero.
+    let pulling = coefficient.min(0.0);
+    match (tension_only, shorter) {
+        (false, _) => coefficient,
+        (true, true) => 0.0,
+        (true, false) => pulling,
+    }
+}
+
 /// Potential energy stored in a Hooke spring: `ks (l - r)^2 / 2`.
 #[inline]
 pub fn spring_potential_energy(xa: DVec3, xb: DVec3, rest_length: f64, stiffness: f64) -> f64 {
@@ -221,6 +247,25 @@ mod tests {
         assert_eq!(stretched.transverse, 50.0);
         let p = DVec3::new(1.0, 2.0, 3.0);
         assert_eq!(stretched.stiffness_times(p), -(stretched.matrix() * p));
+    }
+
+    #[test]
+    fn a_cord_pulls_or_does_nothing() {
+        let (rest, ks, kd) = (0.5, 1000.0, 5.0);
+        let d = DVec3::new(0.5001, 0.0, 0.0);
+        let closing = DVec3::new(-1.0, 0.0, 0.0); // the ends approach at 1 m/s
+        let c = |tension_only, d: DVec3, w: DVec3| {
+            cord_or_spring_coefficient(tension_only, d.length_squared(), w.dot(d), rest, ks, kd)
+        };
+        // ks * 1e-4 m = 0.1 N of spring against kd * 1 m/s = 5 N of damper: a spring pushes.
+        assert!(c(false, d, closing) > 0.0, "a two-way spring pushes its closing ends apart");
+        assert_eq!(c(true, d, closing), 0.0, "a cord's tension never goes below zero");
+        let opening = -closing;
+        let expected = spring_damper_coefficient_from(d.length_squared(), opening.dot(d), rest, ks, kd);
+        assert_eq!(c(true, d, opening), expected, "a taut cord pulls as a spring");
+        let short = DVec3::new(0.4, 0.0, 0.0);
+        assert_eq!(c(true, short, opening), 0.0, "a cord shorter than its rest length is slack");
+        assert!(c(false, short, DVec3::ZERO) > 0.0, "a compressed spring pushes");
     }
 
     #[test]

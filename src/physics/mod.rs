@@ -146,6 +146,9 @@ pub struct PhysicsClock {
     pub blown_up_at_step: Option<u64>,
     /// Steps rolled back and retried smaller (`BlowUpPolicy::Recover`).
     pub recoveries: u64,
+    /// Implicit Euler steps (and substeps) whose conjugate gradient stopped at its iteration
+    /// cap short of its tolerance (`integrators::implicit_euler::CG_MAX_ITERATIONS`).
+    pub implicit_capped_steps: u64,
     /// Fixed ticks in which a step had to be taken smaller or implicitly: the overlay says so.
     pub last_recovery_tick: Option<u64>,
     /// Wall seconds the last tick spent running its physics steps, and how many it ran: the
@@ -341,6 +344,7 @@ fn run_physics_steps(world: &mut World) {
     }
     let started = std::time::Instant::now();
     let steps_before = world.resource::<PhysicsClock>().steps;
+    let capped_before = world.resource::<Solver>().scratch.implicit.capped_steps;
     if world.resource::<Solver>().sleep.everything_asleep() {
         // Everything sleeps: no step has anything to do, so none is run; time goes on. (What
         // could wake an island, an ECS edit or a new body, arrives before this set.)
@@ -376,7 +380,9 @@ fn run_physics_steps(world: &mut World) {
         }
         BlowUpPolicy::Recover => run_recovering(world, schedule, steps, &settings),
     });
+    let capped = world.resource::<Solver>().scratch.implicit.capped_steps - capped_before;
     let mut clock = world.resource_mut::<PhysicsClock>();
+    clock.implicit_capped_steps += capped;
     clock.last_tick_step_seconds = started.elapsed().as_secs_f64();
     clock.last_tick_steps = clock.steps - steps_before;
 }
@@ -386,24 +392,16 @@ fn run_physics_steps(world: &mut World) {
 fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, settings: &PhysicsSettings) {
     let mut substeps = 1u32;
     let mut implicit = false;
-    let (mut good_position, mut good_velocity) = (Vec::new(), Vec::new());
+    let mut good = sleep::StepSnapshot::default();
     for _ in 0..steps {
-        {
-            let solver = world.resource::<Solver>();
-            good_position.clone_from(&solver.position);
-            good_velocity.clone_from(&solver.velocity);
-        }
+        good.save(world.resource::<Solver>());
         loop {
             let parts = substeps.max(substeps_for_speed(world.resource::<Solver>(), settings.dt));
             if step_in_parts(world, schedule, settings, parts, implicit) {
                 break;
             }
-            // Roll back to the state before this step and take it smaller.
-            {
-                let mut solver = world.resource_mut::<Solver>();
-                solver.position.clone_from(&good_position);
-                solver.velocity.clone_from(&good_velocity);
-            }
+            // Roll back to the state before this step, who sleeps included, and take it smaller.
+            good.restore(&mut world.resource_mut::<Solver>());
             {
                 let mut clock = world.resource_mut::<PhysicsClock>();
                 clock.recoveries += 1;

@@ -9,18 +9,28 @@
 //!
 //! An island wakes (its inverse masses back) when an awake ball touches it (checked in the
 //! contact pass before the contact is resolved, so the impact is a two-way one), when the ECS
-//! moves or pushes one of its bodies (an edit in the inspector), or when gravity changes. A
-//! layout rebuild starts every island awake.
+//! moves or pushes one of its bodies (an edit in the inspector), or when gravity changes; and
+//! whatever sleeps resting on a waking island (touching it, within [`SUPPORT_MARGIN`]) wakes
+//! with it, so that a ball asleep on the net or on another ball falls when its support moves
+//! away. A layout rebuild starts every island awake. A step rolled back by the blow-up recovery
+//! restores the sleep state with the positions (see [`StepSnapshot`]).
 
+use bevy::math::DVec3;
+
+use super::contacts::shapes::segment_closest_fraction;
 use super::solver::{MassSpringModel, Solver};
 
 /// An island slower than this everywhere (m/s) counts as still.
 pub const SLEEP_SPEED: f64 = 0.02;
 /// An island still for this long (s) falls asleep.
 pub const SLEEP_SECONDS: f64 = 0.5;
+/// A sleeping ball this close (m, surface to surface) to a waking island rests on it, and wakes
+/// with it. A resting contact is pushed out to touching exactly, so any margin above round-off
+/// would do; 5 mm also catches a ball that settled a hair apart.
+pub const SUPPORT_MARGIN: f64 = 0.005;
 
 /// Which islands sleep, and what they had awake.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct SleepState {
     /// Copied from `PhysicsSettings::sleeping` every tick.
     pub enabled: bool,
@@ -65,19 +75,85 @@ fn island_bodies(model: &MassSpringModel, island: usize) -> std::ops::Range<usiz
 }
 
 /// Wakes `island` of `model` if it sleeps (for the contact pass, which holds the solver's parts
-/// apart): its inverse masses come back.
-pub fn wake_island(model: &mut MassSpringModel, sleep: &mut SleepState, island: usize) {
+/// apart): its inverse masses come back, and so does every sleeping island that rests on it at
+/// positions `x` (touching it within [`SUPPORT_MARGIN`]), and what rests on those.
+pub fn wake_island(model: &mut MassSpringModel, sleep: &mut SleepState, x: &[DVec3], island: usize) {
     if !sleep.is_asleep(island) {
         return;
     }
-    for body in island_bodies(model, island) {
-        model.inverse_mass[body] = sleep.awake_inverse_mass[body];
+    let mut waking = vec![island];
+    while let Some(island) = waking.pop() {
+        if !sleep.is_asleep(island) {
+            continue;
+        }
+        for body in island_bodies(model, island) {
+            model.inverse_mass[body] = sleep.awake_inverse_mass[body];
+        }
+        sleep.asleep[island] = false;
+        sleep.still_for[island] = 0.0;
+        sleep.wakes += 1;
+        if island == 0 {
+            model.skip_springs = false;
+        }
+        waking.extend((0..sleep.islands()).filter(|&other| sleep.is_asleep(other) && islands_touch(model, x, island, other)));
     }
-    sleep.asleep[island] = false;
-    sleep.still_for[island] = 0.0;
-    sleep.wakes += 1;
-    if island == 0 {
-        model.skip_springs = false;
+}
+
+/// Whether islands `first` and `second` touch at positions `x`, within [`SUPPORT_MARGIN`]: two
+/// balls, or a ball and one of the net's cords. (The net is island 0; two nets do not exist.)
+fn islands_touch(model: &MassSpringModel, x: &[DVec3], first: usize, second: usize) -> bool {
+    let particles = model.particle_count;
+    let ball = |island: usize| (particles + island - 1, model.ball_radius[island - 1]);
+    match (first.min(second), first.max(second)) {
+        (0, other) => {
+            let (body, radius) = ball(other);
+            let centre = x[body];
+            let reach = radius + model.contacts.cord_radius + SUPPORT_MARGIN;
+            model.cords.iter().any(|&cord| {
+                let row = model.springs[cord as usize];
+                let (a, b) = (x[row.a as usize], x[row.b as usize]);
+                a.lerp(b, segment_closest_fraction(a, b, centre)).distance_squared(centre) < reach * reach
+            })
+        }
+        (one, other) => {
+            let ((a, ra), (b, rb)) = (ball(one), ball(other));
+            x[a].distance(x[b]) < ra + rb + SUPPORT_MARGIN
+        }
+    }
+}
+
+/// What a step changes that the blow-up recovery must put back when it rolls the step back:
+/// the state, and who sleeps (an island put to sleep by the failed attempt holds its bodies with
+/// zero inverse masses, and its springs skipped).
+#[derive(Debug, Clone, Default)]
+pub struct StepSnapshot {
+    position: Vec<DVec3>,
+    velocity: Vec<DVec3>,
+    inverse_mass: Vec<f64>,
+    skip_springs: bool,
+    sleep: SleepState,
+}
+
+impl StepSnapshot {
+    /// Records `solver`'s state, reusing this snapshot's buffers.
+    pub fn save(&mut self, solver: &Solver) {
+        self.position.clone_from(&solver.position);
+        self.velocity.clone_from(&solver.velocity);
+        self.inverse_mass.clone_from(&solver.model.inverse_mass);
+        self.skip_springs = solver.model.skip_springs;
+        self.sleep.clone_from(&solver.sleep);
+    }
+
+    /// Puts the recorded state back into `solver` (laid out as when it was saved). The count of
+    /// wakes stays as it is: it counts what happened, failed attempts included.
+    pub fn restore(&self, solver: &mut Solver) {
+        solver.position.clone_from(&self.position);
+        solver.velocity.clone_from(&self.velocity);
+        solver.model.inverse_mass.clone_from(&self.inverse_mass);
+        solver.model.skip_springs = self.skip_springs;
+        let wakes = solver.sleep.wakes;
+        solver.sleep.clone_from(&self.sleep);
+        solver.sleep.wakes = wakes;
     }
 }
 
@@ -96,9 +172,24 @@ fn fit(solver: &mut Solver) {
 }
 
 impl Solver {
-    /// Wakes `island` if it sleeps: its inverse masses come back.
+    /// Wakes `island` if it sleeps: its inverse masses come back (and what rests on it wakes).
     pub fn wake(&mut self, island: usize) {
-        wake_island(&mut self.model, &mut self.sleep, island);
+        wake_island(&mut self.model, &mut self.sleep, &self.position, island);
+    }
+
+    /// The model as it is awake: every sleeping body's inverse mass back and the net's springs
+    /// counted. What the system is, whatever sleeps now (the stability prediction's model).
+    pub fn awake_model(&self) -> MassSpringModel {
+        let mut model = self.model.clone();
+        for island in 0..self.sleep.islands() {
+            if self.sleep.is_asleep(island) {
+                for body in island_bodies(&model, island) {
+                    model.inverse_mass[body] = self.sleep.awake_inverse_mass[body];
+                }
+            }
+        }
+        model.skip_springs = false;
+        model
     }
 
     /// Wakes every island (sleeping switched off, gravity changed).

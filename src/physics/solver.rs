@@ -9,7 +9,7 @@
 use bevy::math::DVec3;
 use bevy::prelude::Resource;
 
-use super::forces::{gravity_force, spring_damper_coefficient_from, spring_potential_energy};
+use super::forces::{cord_or_spring_coefficient, gravity_force, spring_potential_energy};
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
 /// (The seed checked 1e6; a ball or a knot has no business near 1000 m/s.)
@@ -23,7 +23,8 @@ pub struct SpringRow {
     pub rest_length: f64,
     pub stiffness: f64,
     pub damping: f64,
-    /// A cord: it pulls when stretched and goes slack (no force at all) when shorter than its rest length.
+    /// A cord: it pulls when stretched and goes slack (no force at all) when shorter than its
+    /// rest length; its tension (spring plus damper) never goes below zero.
     pub tension_only: bool,
 }
 
@@ -32,6 +33,22 @@ impl SpringRow {
     #[inline(always)]
     pub fn is_slack(&self, d: DVec3) -> bool {
         is_slack(self.tension_only, d.length_squared(), self.rest_length)
+    }
+
+    /// A tension-only cord that exerts no force at separation `d` and relative velocity `w`
+    /// (`va - vb`): shorter than its rest length, or with a tension `ks (l - r) + kd (w . d) / l`
+    /// of zero or less (its ends close faster than it can follow). What implicit Euler and the
+    /// stability prediction leave out of their linearizations.
+    pub fn exerts_nothing(&self, d: DVec3, w: DVec3) -> bool {
+        self.tension_only
+            && cord_or_spring_coefficient(
+                true,
+                d.length_squared(),
+                w.dot(d),
+                self.rest_length,
+                self.stiffness,
+                self.damping,
+            ) == 0.0
     }
 }
 
@@ -150,9 +167,14 @@ fn add_spring_forces(springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [D
             tension_only[k] = spring.tension_only;
         }
         for k in 0..n {
-            let slack = is_slack(tension_only[k], length_sq[k], rest_length[k]);
-            let c = spring_damper_coefficient_from(length_sq[k], w_dot_d[k], rest_length[k], stiffness[k], damping[k]);
-            coefficient[k] = if slack { 0.0 } else { c };
+            coefficient[k] = cord_or_spring_coefficient(
+                tension_only[k],
+                length_sq[k],
+                w_dot_d[k],
+                rest_length[k],
+                stiffness[k],
+                damping[k],
+            );
         }
         for (k, spring) in chunk.iter().enumerate() {
             let (a, b) = (spring.a as usize, spring.b as usize);
@@ -224,17 +246,24 @@ impl MassSpringModel {
                 energy.spring += spring_potential_energy(x[a], x[b], spring.rest_length, spring.stiffness);
             }
         }
-        energy.total = energy.kinetic + energy.gravity + energy.spring;
+        if let crate::physics::contacts::CordContact::Penalty { stiffness, samples } = self.contacts.cord_contact {
+            crate::physics::contacts::penalty::for_each_cord_contact(self, x, samples, |touch| {
+                energy.contact += crate::physics::contacts::penalty::penalty_potential_energy(touch.depth, stiffness);
+            });
+        }
+        energy.total = energy.kinetic + energy.gravity + energy.spring + energy.contact;
         energy
     }
 }
 
-/// Kinetic, gravitational and spring energy in joules, and their sum.
+/// Kinetic, gravitational, spring and contact energy in joules, and their sum. The contact
+/// energy is the penalty cord contact's (`CordContact::Penalty`); the impulse contacts store none.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct Energy {
     pub kinetic: f64,
     pub gravity: f64,
     pub spring: f64,
+    pub contact: f64,
     pub total: f64,
 }
 
@@ -265,6 +294,9 @@ pub struct Solver {
     pub velocity: Vec<DVec3>,
     /// Force at the start of the current step (computed in `StepSystems::Forces`).
     pub force: Vec<DVec3>,
+    /// Positions at the start of the current step, kept (with `force`) where there are static
+    /// shapes to rest on: static friction takes back a resting body's slide of the step.
+    pub step_start_position: Vec<DVec3>,
     /// How many times the whole system's forces were evaluated, for the cost charts.
     pub force_evaluations: u64,
     /// Counts the layouts: one more every time the ECS sync lays the arrays out anew (a body or
@@ -365,6 +397,9 @@ impl Solver {
         self.model
             .accumulate_forces(&self.position, &self.velocity, &mut self.force);
         self.force_evaluations += 1;
+        if !self.model.obstacles.is_empty() {
+            self.step_start_position.clone_from(&self.position);
+        }
     }
 
     /// One whole physics step on the arrays alone: forces, the integrator, then the contacts.

@@ -49,9 +49,12 @@ impl StabilityPrediction {
     }
 }
 
-/// Predicts every method's dt_max for `model` linearized at positions `x`.
-pub fn predict(model: &MassSpringModel, x: &[DVec3]) -> StabilityPrediction {
-    let operator = ModalOperator::new(model, x);
+/// Predicts every method's dt_max for `model` linearized at positions `x` and velocities `v`
+/// (which say which cords are slack: see `SpringRow::exerts_nothing`). Bodies with a zero inverse
+/// mass are held still; a sleeping solver's model has its sleepers so, and
+/// `Solver::stability_prediction` predicts on the awake model instead.
+pub fn predict(model: &MassSpringModel, x: &[DVec3], v: &[DVec3]) -> StabilityPrediction {
+    let operator = ModalOperator::new(model, x, v);
     let stiffest_vector = operator.dominant_eigenvector(Matrix::Stiffness);
     let damped_vector = operator.dominant_eigenvector(Matrix::Damping);
     let mode_of = |v: &[DVec3]| Mode {
@@ -76,6 +79,14 @@ pub fn predict(model: &MassSpringModel, x: &[DVec3]) -> StabilityPrediction {
     }
 }
 
+impl super::solver::Solver {
+    /// Every method's dt_max for this system at its current state, on the model as it is awake
+    /// (whatever sleeps now: a sleeping island's bodies are held still only while it sleeps).
+    pub fn stability_prediction(&self) -> StabilityPrediction {
+        predict(&self.awake_model(), &self.position, &self.velocity)
+    }
+}
+
 #[derive(Clone, Copy)]
 enum Matrix {
     Stiffness,
@@ -91,13 +102,14 @@ struct ModalOperator<'a> {
 }
 
 impl<'a> ModalOperator<'a> {
-    fn new(model: &'a MassSpringModel, x: &[DVec3]) -> Self {
+    fn new(model: &'a MassSpringModel, x: &[DVec3], v: &[DVec3]) -> Self {
         let springs = model
             .springs
             .iter()
             .map(|s| {
-                let d = x[s.a as usize] - x[s.b as usize];
-                if s.is_slack(d) {
+                let (a, b) = (s.a as usize, s.b as usize);
+                let d = x[a] - x[b];
+                if s.exerts_nothing(d, v[a] - v[b]) {
                     return (DVec3::ZERO, 0.0, 0.0, 0.0); // a slack cord adds no stiffness
                 }
                 let j = hooke_jacobian(d, s.rest_length, s.stiffness, false);

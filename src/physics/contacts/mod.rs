@@ -237,11 +237,15 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         position,
         velocity,
         force,
+        step_start_position,
         ball_touches,
         scratch,
         sleep,
         ..
     } = solver;
+    // Where each body was when the step began (absent if the step did not go through
+    // `Solver::compute_forces`): static friction takes back a resting body's slide.
+    let step_start = Some(&step_start_position[..]).filter(|start| start.len() == position.len());
     let settings = model.contacts;
     // A contact approaching no faster than its forces alone could have pushed it during this
     // step (from rest on the surface) is resting, not an impact: it must not bounce, or a knot
@@ -301,6 +305,15 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
                 } else {
                     r.separation
                 };
+                // Static friction holds a resting body where it was: the integrator already
+                // moved it along the surface during the step (by what its velocity, stopped
+                // now, carried it), and only undoing that keeps it from creeping downhill.
+                if r.sticks && !impact {
+                    if let Some(start) = step_start {
+                        let slide = position[i] - start[i];
+                        position[i] -= slide - p.normal * slide.dot(p.normal);
+                    }
+                }
                 position[i] += p.normal * push + (change - p.normal * change.dot(p.normal)) * inside;
                 pushed = true;
                 knots_pushed |= !is_ball;
@@ -331,8 +344,8 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         // An awake ball wakes a sleeping one before they collide, so that both move.
         let (island_a, island_b) = (1 + a as usize, 1 + b as usize);
         if sleep.is_asleep(island_a) != sleep.is_asleep(island_b) {
-            super::sleep::wake_island(model, sleep, island_a);
-            super::sleep::wake_island(model, sleep, island_b);
+            super::sleep::wake_island(model, sleep, position, island_a);
+            super::sleep::wake_island(model, sleep, position, island_b);
         }
         let normal = offset / distance;
         let (wa, wb) = (model.inverse_mass[ia], model.inverse_mass[ib]);
@@ -372,8 +385,8 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         for &ball in touching.iter() {
             let ball = ball as usize;
             if sleep.is_asleep(0) != sleep.is_asleep(1 + ball) {
-                super::sleep::wake_island(model, sleep, 0);
-                super::sleep::wake_island(model, sleep, 1 + ball);
+                super::sleep::wake_island(model, sleep, position, 0);
+                super::sleep::wake_island(model, sleep, position, 1 + ball);
             }
             ball_touches[ball] |= Touches::NET;
         }
@@ -408,8 +421,8 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
             };
             // A moving ball wakes a sleeping net, and a moving net a ball asleep in it.
             if sleep.is_asleep(0) != sleep.is_asleep(1 + ball) {
-                super::sleep::wake_island(model, sleep, 0);
-                super::sleep::wake_island(model, sleep, 1 + ball);
+                super::sleep::wake_island(model, sleep, position, 0);
+                super::sleep::wake_island(model, sleep, position, 1 + ball);
             }
             let (wa, wb) = (model.inverse_mass[a], model.inverse_mass[b]);
             let w_cord = (1.0 - t) * (1.0 - t) * wa + t * t * wb;

@@ -39,6 +39,17 @@ pub fn penalty_stiffness(depth: f64, stiffness: f64) -> f64 {
     }
 }
 
+/// The energy stored in one contact point `depth` m in, J: `stiffness * depth^4 / 4`, whose
+/// derivative is [`penalty_force`].
+#[inline]
+pub fn penalty_potential_energy(depth: f64, stiffness: f64) -> f64 {
+    if depth > 0.0 {
+        0.25 * stiffness * depth.powi(4)
+    } else {
+        0.0
+    }
+}
+
 /// The place along a cord (0 at its first knot, 1 at its second) of contact point `k` of
 /// `samples`.
 #[inline]
@@ -124,6 +135,18 @@ pub fn add_cord_penalty_forces(model: &MassSpringModel, x: &[DVec3], f: &mut [DV
 mod tests {
     use super::*;
     use crate::physics::solver::{Solver, SpringParameters};
+
+    #[test]
+    fn the_stored_energy_is_the_integral_of_the_push() {
+        let (k, h) = (1e7, 1e-7);
+        for depth in [0.0005, 0.002, 0.01] {
+            let numeric =
+                (penalty_potential_energy(depth + h, k) - penalty_potential_energy(depth - h, k)) / (2.0 * h);
+            let push = penalty_force(depth, k);
+            assert!((numeric / push - 1.0).abs() < 1e-6, "at {depth} m: {numeric} vs {push}");
+        }
+        assert_eq!(penalty_potential_energy(-0.01, k), 0.0);
+    }
 
     #[test]
     fn the_push_is_cubic_in_depth_and_starts_at_zero() {

@@ -27,6 +27,9 @@ impl Material {
 pub struct Response {
     pub impulse: DVec3,
     pub separation: f64,
+    /// Static friction held: the bodies approached and friction stopped their sliding within
+    /// Coulomb's cone (the tangential impulse needed was at most `mu` times the normal one).
+    pub sticks: bool,
 }
 
 /// The response of bodies a and b (inverse masses `wa`, `wb`) touching along `normal` (from b
@@ -54,6 +57,7 @@ pub fn resolve(
         return Response {
             impulse: DVec3::ZERO,
             separation: 0.0,
+            sticks: false,
         };
     }
     if normal_speed >= 0.0 {
@@ -61,6 +65,7 @@ pub fn resolve(
         return Response {
             impulse: DVec3::ZERO,
             separation: depth,
+            sticks: false,
         };
     }
     let e = if -normal_speed > resting_speed {
@@ -71,16 +76,18 @@ pub fn resolve(
     let normal_impulse = -(1.0 + e) * normal_speed / inverse_mass;
     let tangential = relative_velocity - normal * normal_speed;
     let tangential_speed = tangential.length();
+    // Enough to stop the sliding, but no more than Coulomb allows.
+    let stop = tangential_speed / inverse_mass;
+    let limit = material.friction * normal_impulse;
     let friction_impulse = if tangential_speed > 0.0 {
-        // Enough to stop the sliding, but no more than Coulomb allows.
-        let stop = tangential_speed / inverse_mass;
-        -tangential * (stop.min(material.friction * normal_impulse) / tangential_speed)
+        -tangential * (stop.min(limit) / tangential_speed)
     } else {
         DVec3::ZERO
     };
     Response {
         impulse: normal * normal_impulse + friction_impulse,
         separation: (1.0 + e) * depth,
+        sticks: stop <= limit,
     }
 }
 
@@ -133,8 +140,10 @@ mod tests {
             ((v + r.impulse).x - 2.5).abs() < 1e-12,
             "friction impulse is mu times the normal one"
         );
+        assert!(!r.sticks, "it slides on");
         let slow = DVec3::new(0.1, -1.0, 0.0);
         let r = resolve(slow, DVec3::Y, 0.0, 1.0, 0.0, Material::new(0.0, 0.5), 0.0);
         assert_eq!((slow + r.impulse).x, 0.0, "friction stops the sliding, no more");
+        assert!(r.sticks, "and holds it");
     }
 }

@@ -1,4 +1,5 @@
-//! Explicit (forward) Euler, the seed's first method: both updates use the state at the start.
+//! Explicit (forward) Euler: both updates use the state at the start of the step. (The seed's own
+//! "Euler" set the velocity first and the position from it: that is symplectic Euler.)
 
 use crate::physics::solver::Solver;
 

@@ -1,8 +1,9 @@
 //! Implicit (backward) Euler, linearized once per step and solved with preconditioned conjugate
 //! gradient on the spring Jacobians (Baraff & Witkin, "Large steps in cloth simulation", 1998).
 //!
-//! Backward Euler asks for `v1 = v0 + dt M^-1 f(x0 + dt v1, v1)`. One Newton step from `(x0, v0)`
-//! gives the linear system for the velocity change `dv`:
+//! It is *linearly* implicit: one Newton step per step, not a converged backward Euler. Backward
+//! Euler asks for `v1 = v0 + dt M^-1 f(x0 + dt v1, v1)`. One Newton step from `(x0, v0)` gives
+//! the linear system for the velocity change `dv`:
 //!
 //! ```text
 //! (M - dt df/dv - dt^2 df/dx) dv = dt (f0 + dt df/dx v0),   then v1 = v0 + dv, x1 = x0 + dt v1.
@@ -10,13 +11,22 @@
 //!
 //! Per spring, `-df/dx` is `ks u u^T + ks max(0, 1 - r/l) (I - u u^T)` (the compressed geometric
 //! term clamped, as Baraff & Witkin do, so the matrix stays symmetric positive definite) and
-//! `-df/dv` is `kd u u^T`, plus each body's linear drag on the diagonal. The damper's dependence on position through `u` is left out, as is
-//! usual: any bounded Jacobian keeps the method first order and it stays stable at any dt. A
+//! `-df/dv` is `kd u u^T`, plus each body's linear drag on the diagonal. What the linearization
+//! leaves out: the damper's dependence on position (through `u` and `l`), as is usual, and every
+//! cord that exerts nothing at the start of the step (slack, or closing faster than it can
+//! follow: `SpringRow::exerts_nothing`), so a cord that pulls taut during a large step is felt
+//! only from the next one. Any bounded Jacobian keeps the method first order; unconditional
+//! stability is shown where it matters, on the game's tension-only net with a ball through it at
+//! 16 and 20 ms (`tests/stability.rs`). A
 //! penalty contact (`contacts::penalty`, the smooth hoop's) is linearized the same way: a spring
 //! of stiffness `3 k depth^2` along the push, between the ball and its point on the cord (shared
 //! by the cord's knots as `(1 - s, s)`), its transverse term left out as a compressed spring's is. The
 //! matrix is never assembled: CG applies it spring by spring. Pinned bodies are filtered out of
-//! the solve (their rows are held at zero), and a Jacobi preconditioner takes the diagonal.
+//! the solve (their rows are held at zero), and a Jacobi preconditioner takes the diagonal. CG
+//! starts from the last step's `dv` (consecutive steps change little) and stops at a residual
+//! [`CG_RELATIVE_TOLERANCE`] of the right-hand side's; a step that reaches
+//! [`CG_MAX_ITERATIONS`] instead is counted (`ImplicitScratch::capped_steps`, and
+//! `PhysicsClock::implicit_capped_steps`).
 
 use bevy::math::DVec3;
 
@@ -26,8 +36,10 @@ use crate::physics::contacts::penalty::{for_each_cord_contact, penalty_stiffness
 use crate::physics::forces::hooke_jacobian;
 use crate::physics::solver::Solver;
 
-/// CG stops when the residual is this small relative to the right-hand side.
-pub const CG_RELATIVE_TOLERANCE: f64 = 1e-12;
+/// CG stops when the residual is this small relative to the right-hand side. The step itself
+/// is first order, off by about `dt^2 |a'|` a step: a millionth of `dt |a|` is far below that at
+/// any dt the scenes use.
+pub const CG_RELATIVE_TOLERANCE: f64 = 1e-6;
 /// CG gives up after this many iterations (the result is still the best iterate so far).
 pub const CG_MAX_ITERATIONS: usize = 1000;
 
@@ -90,6 +102,15 @@ pub struct ImplicitScratch {
     inverse_diagonal: Vec<DVec3>,
     /// CG iterations the last step took.
     pub last_iterations: usize,
+    /// Steps whose CG stopped at [`CG_MAX_ITERATIONS`] short of the tolerance.
+    pub capped_steps: u64,
+}
+
+impl ImplicitScratch {
+    /// Drops the last step's `dv`, so that the next solve starts from zero.
+    pub fn forget_last_solution(&mut self) {
+        self.delta_velocity.clear();
+    }
 }
 
 pub fn step(solver: &mut Solver, dt: f64) {
@@ -104,9 +125,11 @@ pub fn step(solver: &mut Solver, dt: f64) {
     let s = &mut scratch.implicit;
     let n = position.len();
     fit(&mut s.springs, model.springs.len());
+    if s.delta_velocity.len() != n {
+        fit(&mut s.delta_velocity, n); // a new layout: no last step to start from
+    }
     for buffer in [
         &mut s.rhs,
-        &mut s.delta_velocity,
         &mut s.residual,
         &mut s.preconditioned,
         &mut s.direction,
@@ -124,7 +147,7 @@ pub fn step(solver: &mut Solver, dt: f64) {
     for (row, linear) in model.springs.iter().zip(s.springs.iter_mut()) {
         let (a, b) = (row.a as usize, row.b as usize);
         let d = position[a] - position[b];
-        if row.is_slack(d) {
+        if row.exerts_nothing(d, velocity[a] - velocity[b]) {
             *linear = LinearizedSpring::default(); // a slack cord couples nothing
             continue;
         }
@@ -171,6 +194,9 @@ pub fn step(solver: &mut Solver, dt: f64) {
     }
 
     s.last_iterations = conjugate_gradient(dt, model, s);
+    if s.last_iterations >= CG_MAX_ITERATIONS {
+        s.capped_steps += 1;
+    }
 
     for i in 0..n {
         velocity[i] += s.delta_velocity[i];
@@ -209,12 +235,18 @@ fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x.dot(*y)).sum()
 }
 
-/// Jacobi-preconditioned CG from a zero start; returns the iterations taken.
+/// Jacobi-preconditioned CG, starting from the `dv` it holds (the last step's; zero on the
+/// pinned rows, which stay zero); returns the iterations taken.
 fn conjugate_gradient(dt: f64, model: &crate::physics::solver::MassSpringModel, s: &mut ImplicitScratch) -> usize {
     let n = s.rhs.len();
     for i in 0..n {
-        s.delta_velocity[i] = DVec3::ZERO;
-        s.residual[i] = s.rhs[i];
+        if model.is_pinned(i) || !s.delta_velocity[i].is_finite() {
+            s.delta_velocity[i] = DVec3::ZERO;
+        }
+    }
+    apply_system(dt, model, (&s.springs, &s.touches), &s.delta_velocity, &mut s.product);
+    for i in 0..n {
+        s.residual[i] = s.rhs[i] - s.product[i];
         s.preconditioned[i] = s.residual[i] * s.inverse_diagonal[i];
         s.direction[i] = s.preconditioned[i];
     }
@@ -243,4 +275,76 @@ fn conjugate_gradient(dt: f64, model: &crate::physics::solver::MassSpringModel, 
         }
     }
     CG_MAX_ITERATIONS
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::Integrator;
+    use crate::physics::solver::SpringParameters;
+
+    /// A chain of `knots` 10 g knots 1 cm apart hanging from a pinned first one, its springs at
+    /// rest length with stiffness `stiffness` and no damping, under gravity.
+    fn hanging_chain(knots: usize, stiffness: f64) -> Solver {
+        let mut solver = Solver::new(DVec3::new(0.0, -9.8, 0.0));
+        solver.add_particle(DVec3::ZERO, DVec3::ZERO, 0.01, true);
+        for i in 1..knots {
+            solver.add_particle(DVec3::new(0.0, -0.01 * i as f64, 0.0), DVec3::ZERO, 0.01, false);
+            solver.add_spring(i - 1, i, SpringParameters::new(0.01, stiffness, 0.0));
+        }
+        solver
+    }
+
+    #[test]
+    fn a_step_whose_solve_stops_at_the_iteration_cap_is_counted() {
+        // 3000 knots at 1e9 N/m and 20 ms: the chain's slowest modes need thousands of iterations.
+        let mut stiff = hanging_chain(3000, 1e9);
+        for _ in 0..2 {
+            stiff.step(Integrator::ImplicitEuler, 0.02);
+        }
+        assert_eq!(stiff.scratch.implicit.last_iterations, CG_MAX_ITERATIONS);
+        assert_eq!(stiff.scratch.implicit.capped_steps, 2, "both steps hit the cap");
+        let mut easy = hanging_chain(10, 1e3);
+        for _ in 0..20 {
+            easy.step(Integrator::ImplicitEuler, 0.02);
+        }
+        assert_eq!(easy.scratch.implicit.capped_steps, 0, "a short soft chain converges");
+    }
+
+    /// Warm-started from the last step's `dv`, the solve takes fewer iterations than from zero,
+    /// to the same answer within the tolerance; and a body pinned since (asleep) is held still
+    /// although the last `dv` moved it.
+    #[test]
+    fn the_solve_starts_from_the_last_steps_answer() {
+        let mut warm = hanging_chain(200, 1e4);
+        for _ in 0..10 {
+            warm.step(Integrator::ImplicitEuler, 0.005);
+        }
+        let mut cold = warm.clone();
+        cold.scratch.implicit.forget_last_solution();
+        warm.step(Integrator::ImplicitEuler, 0.005);
+        cold.step(Integrator::ImplicitEuler, 0.005);
+        let (warm_iterations, cold_iterations) =
+            (warm.scratch.implicit.last_iterations, cold.scratch.implicit.last_iterations);
+        assert!(
+            warm_iterations < cold_iterations,
+            "warm start {warm_iterations} iterations, from zero {cold_iterations}"
+        );
+        let scale = cold.velocity.iter().map(|v| v.length()).fold(0.0, f64::max);
+        let apart = warm
+            .velocity
+            .iter()
+            .zip(&cold.velocity)
+            .map(|(a, b)| a.distance(*b))
+            .fold(0.0, f64::max);
+        assert!(apart < 1e-4 * scale, "the two solves agree: {apart} m/s apart, scale {scale}");
+
+        let held = 100;
+        assert!(warm.scratch.implicit.delta_velocity[held].length() > 0.0);
+        warm.model.inverse_mass[held] = 0.0;
+        warm.velocity[held] = DVec3::ZERO;
+        let before = warm.position[held];
+        warm.step(Integrator::ImplicitEuler, 0.005);
+        assert_eq!(warm.position[held], before, "a pinned body gets no warm-start dv");
+    }
 }

@@ -28,9 +28,10 @@ use super::solver::Solver;
 /// Which time integrator advances the system.
 #[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Integrator {
-    /// The seed's explicit Euler: position from the old velocity, velocity from the old force.
+    /// Forward Euler: position from the old velocity, velocity from the old force.
     ExplicitEuler,
-    /// Semi-implicit Euler: velocity first, then position from the new velocity.
+    /// Semi-implicit Euler: velocity first, then position from the new velocity (the seed's
+    /// "Euler": "I set velocity first, then set new position").
     SymplecticEuler,
     /// Velocity Verlet, second order; exactly symplectic when the forces do not depend on velocity.
     Verlet,
