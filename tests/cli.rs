@@ -37,12 +37,14 @@ fn simulate_prints_the_documented_json() {
         "steps",
         "time",
         "stable",
+        "implicit_capped_steps",
         "particles",
         "balls",
         "energy",
     ] {
         assert!(state.get(key).is_some(), "missing `{key}`");
     }
+    assert_eq!(state["implicit_capped_steps"], 0, "symplectic Euler solves nothing");
     assert_eq!(state["scene"], "goal-net");
     assert_eq!(state["integrator"], "symplectic-euler");
     assert_eq!(state["dt"], 0.0005);
@@ -54,7 +56,7 @@ fn simulate_prints_the_documented_json() {
     assert!(particles.iter().any(|p| p["pinned"] == true) && particles.iter().any(|p| p["pinned"] == false));
     assert_eq!(particles[0]["pos"].as_array().unwrap().len(), 3);
     assert_eq!(particles[0]["vel"].as_array().unwrap().len(), 3);
-    for key in ["kinetic", "gravity", "spring", "total"] {
+    for key in ["kinetic", "gravity", "spring", "contact", "total"] {
         assert!(state["energy"][key].is_f64(), "energy.{key}");
     }
 }
@@ -356,6 +358,7 @@ fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
             .unwrap_or_else(|| panic!("no slope for {method}"))
     };
     for (method, low, high) in [
+        ("explicit-euler", 0.8, 1.2),
         ("symplectic-euler", 0.8, 1.2),
         ("verlet", 1.8, 2.2),
         ("rk4", 3.5, 5.0),
@@ -364,14 +367,22 @@ fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
         let s = slope(method);
         assert!(s > low && s < high, "{method}: order {s}");
     }
-    // The stability map: where a method has a bound, the measured edge is within 10% of it.
-    for point in report["stability"]["points"].as_array().unwrap() {
-        let predicted = point["predicted"].as_f64().unwrap();
-        if predicted > 0.0 && point["damping"] == 50.0 {
+    // The stability map, with the seed's dampers and with none: where a method has a bound, the
+    // measured edge is within 10% of it; explicit Euler without damping has none at any ks.
+    let points = report["stability"]["points"].as_array().unwrap();
+    for damping in [50.0, 0.0] {
+        let at = |p: &&Value| p["damping"] == damping;
+        assert_eq!(points.iter().filter(at).count(), 3 * 4, "kd {damping}: 3 stiffnesses x 4 methods");
+        for point in points.iter().filter(at) {
+            let predicted = point["predicted"].as_f64().unwrap();
+            if point["integrator"] == "explicit-euler" && damping == 0.0 {
+                assert_eq!(predicted, 0.0, "explicit Euler is unstable at any dt without damping: {point}");
+                continue;
+            }
             let measured = point["measured"].as_f64().unwrap();
             assert!(
-                (measured / predicted - 1.0).abs() < 0.1,
-                "{} at ks {}: measured {measured}, predicted {predicted}",
+                predicted > 0.0 && (measured / predicted - 1.0).abs() < 0.1,
+                "{} at ks {}, kd {damping}: measured {measured}, predicted {predicted}",
                 point["integrator"],
                 point["stiffness"]
             );

@@ -281,16 +281,18 @@ fn knot_speeds(sim: &HeadlessSim) -> f64 {
         .fold(0.0, f64::max)
 }
 
-#[test]
-fn a_ball_dropped_through_the_rim_passes_the_net_slowed_and_the_net_settles() {
+/// Drops a ball from 1 m above the rim's centre through the net of `scene`; returns its downward
+/// speed as it comes out of the bottom of the net (its top 5 cm below the net's bottom), the
+/// largest distance any knot swung, and the app.
+fn drop_through(mut scene: SceneDescription) -> (f64, f64, HeadlessSim) {
     let rim = court::rim_center();
-    let start = rim + DVec3::new(0.0, 1.0, 0.0);
-    let mut sim = HeadlessSim::new(&hoop_with_ball(start, DVec3::ZERO));
+    scene.balls = vec![ball(rim + DVec3::new(0.0, 1.0, 0.0), DVec3::ZERO)];
+    let mut sim = HeadlessSim::new(&scene);
     let net_bottom = rim.y - 0.40;
     let rest: Vec<DVec3> = sim.solver().position[..sim.solver().model.particle_count].to_vec();
     let mut max_swing: f64 = 0.0;
     let mut exit_speed = None;
-    for _ in 0..1500 {
+    for _ in 0..(1.5 / scene.dt).round() as u64 {
         sim.run_steps(1);
         let (position, velocity) = ball_state(&sim, 0);
         let s = sim.solver();
@@ -304,14 +306,29 @@ fn a_ball_dropped_through_the_rim_passes_the_net_slowed_and_the_net_settles() {
         }
     }
     let exit_speed = exit_speed.expect("the ball came out of the bottom of the net");
-    let free_fall = (2.0 * 9.8 * (start.y - (net_bottom - 0.05 - court::BALL_RADIUS))).sqrt();
+    (exit_speed, max_swing, sim)
+}
+
+/// A swish: the ball dropped through the rim touches only the net, which slows it, swings, and
+/// settles once the ball is gone. There is no closed form for the speed it leaves at; the same
+/// net meshed 2.5 times finer (the game's `hoop-fine`) must agree on it to 2% (the resolution
+/// study's figure), and both must be well below free fall (the net takes at least 5%).
+///
+/// Fails without the ball-cord contact (the ball falls through at free-fall speed, touching
+/// nothing, and the net does not swing).
+#[test]
+fn a_ball_dropped_through_the_rim_passes_the_net_slowed_and_the_net_settles() {
+    let (exit_speed, max_swing, mut sim) = drop_through(builtin::hoop());
+    let (fine_exit_speed, _, _) = drop_through(builtin::hoop_fine());
+    // From 1 m above the rim to the ball's top 5 cm below the net's 0.40 m.
+    let free_fall = (2.0 * 9.8 * (1.0 + 0.45 + court::BALL_RADIUS)).sqrt();
     assert!(
-        exit_speed > 0.3 * free_fall,
-        "not stopped by the net: {exit_speed} m/s out, free fall {free_fall}"
+        (exit_speed / fine_exit_speed - 1.0).abs() < 0.02,
+        "the 12 x 8 net lets the ball out at {exit_speed} m/s, the 30 x 20 at {fine_exit_speed}"
     );
     assert!(
-        exit_speed < 0.99 * free_fall,
-        "slowed by the net: {exit_speed} m/s out, free fall {free_fall}"
+        exit_speed < 0.95 * free_fall && fine_exit_speed < 0.95 * free_fall,
+        "the net slows the ball: {exit_speed} and {fine_exit_speed} m/s out, free fall {free_fall}"
     );
     assert!(
         max_swing > 0.02,
@@ -342,6 +359,10 @@ fn a_ball_dropped_through_the_rim_passes_the_net_slowed_and_the_net_settles() {
     );
 }
 
+/// At 10 and 15 m/s at the side of the net, below the rim: the ball's centre never crosses a
+/// cord it touches (`common::CordSides`), and the net slows it.
+///
+/// Fails without the ball-cord contact (the centre crosses the first cord it meets).
 #[test]
 fn a_fast_ball_at_the_side_of_the_net_does_not_pass_through_it() {
     let rim = court::rim_center();
@@ -352,18 +373,27 @@ fn a_fast_ball_at_the_side_of_the_net_does_not_pass_through_it() {
         scene.gravity = DVec3::ZERO;
         let mut sim = HeadlessSim::new(&scene);
         let reach = court::BALL_RADIUS + scene.contacts.cord_radius;
-        let mut deepest: f64 = 0.0;
-        for _ in 0..300 {
+        let mut sides = common::CordSides::default();
+        for step in 0..300 {
             sim.run_steps(1);
-            deepest = deepest.max(common::deepest_cord_overlap(sim.solver(), reach));
+            let crossed = sides.crossed(sim.solver(), 0, reach);
+            assert_eq!(
+                crossed, None,
+                "at {speed} m/s, {height} m below the rim, the ball went through a cord at step {step}"
+            );
         }
+        let (_, velocity) = ball_state(&sim, 0);
         assert!(
-            deepest < 0.5 * court::BALL_RADIUS,
-            "at {speed} m/s, {height} m below the rim, a cord got {deepest} m into the ball"
+            velocity.length() < 0.95 * speed,
+            "at {speed} m/s, {height} m below the rim, the net did not slow the ball ({velocity})"
         );
     }
 }
 
+/// Straight at the front of the rod, gravity off: a head-on impact, so the ball comes straight
+/// back at the rim's restitution times its speed (0.6 x 6 = 3.6 m/s), to 1e-9.
+///
+/// Fails without the rim's contact (the ball goes on at -6 m/s).
 #[test]
 fn a_ball_thrown_at_the_rim_rod_bounces_off() {
     let rim = court::rim_center();
@@ -373,7 +403,11 @@ fn a_ball_thrown_at_the_rim_rod_bounces_off() {
     let mut sim = HeadlessSim::new(&scene);
     sim.run_steps(400);
     let (_, velocity) = ball_state(&sim, 0);
-    assert!(velocity.z > 1.0, "the ball comes back off the rim: {velocity}");
+    let expected = DVec3::new(0.0, 0.0, 6.0 * materials::BALL_RIM.restitution);
+    assert!(
+        (velocity - expected).length() < 1e-9,
+        "the ball comes back off the rim at {velocity}, the closed form gives {expected}"
+    );
     let touches = only_ball_touches(&mut sim);
     assert!(touches.has(Touches::RIM), "{touches:?}");
 }

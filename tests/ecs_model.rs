@@ -3,6 +3,7 @@
 
 mod common;
 
+use bevy::math::DVec3;
 use bevy::prelude::*;
 use common::goal_net;
 use swish::headless::HeadlessSim;
@@ -52,20 +53,39 @@ fn every_entity_is_named_and_its_components_are_registered() {
     }
 }
 
+/// After 0.2 s under gravity nine in ten free knots have dropped from where they started (by
+/// 0.1 mm or more; the one that dropped most by more than 1 cm), the pinned ones have not moved,
+/// and every knot's `Transform` is its `Position`.
+///
+/// Fails when the state is not written back to the components (`sync::copy_state_out` or
+/// `write_transforms` left out of the schedule): the knots' components stay where they began.
 #[test]
 fn the_net_sags_and_its_transforms_follow() {
     let mut sim = HeadlessSim::new(&goal_net(Integrator::Rk4, 0.001));
+    let world = sim.world_mut();
+    let start: std::collections::HashMap<Entity, DVec3> = world
+        .query::<(Entity, &Position)>()
+        .iter(world)
+        .map(|(entity, position)| (entity, position.0))
+        .collect();
     sim.run_steps(200);
     let world = sim.world_mut();
-    let mut sagged = 0;
-    for (particle, position, transform) in world.query::<(&Particle, &Position, &Transform)>().iter(world) {
+    let (mut free, mut sagged, mut deepest) = (0, 0, 0.0f64);
+    for (entity, particle, position, transform) in world.query::<(Entity, &Particle, &Position, &Transform)>().iter(world) {
         assert_eq!(transform.translation, position.as_vec3(), "Transform follows Position");
-        if !particle.pinned && position.y < 0.0 {
-            panic!("a knot fell through the floor level at {position:?} (no contacts yet, but not in 0.2 s)");
+        let drop = start[&entity].y - position.y;
+        if particle.pinned {
+            assert_eq!(position.0, start[&entity], "a pinned knot stays put");
+        } else {
+            free += 1;
+            sagged += usize::from(drop > 1e-4);
+            deepest = deepest.max(drop);
         }
-        sagged += usize::from(!particle.pinned && transform.translation != Vec3::ZERO);
     }
-    assert!(sagged > 1000);
+    assert!(
+        sagged > free * 9 / 10 && deepest > 0.01,
+        "{sagged} of {free} free knots dropped more than 0.1 mm in 0.2 s, the most {deepest} m"
+    );
     let moved = sim.solver().velocity.iter().filter(|v| v.length() > 1e-3).count();
     assert!(moved > 500, "the free knots fall under gravity ({moved} moving)");
 }

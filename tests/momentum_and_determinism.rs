@@ -1,4 +1,6 @@
-//! Conservation of linear momentum with nothing pinned, and bit-identical repeated runs.
+//! Conservation of linear momentum with nothing pinned; bit-identical repeated runs; the ECS
+//! pipeline around the solver changing nothing, edits through the ECS included; and the spring
+//! sum's two halves the same on one thread as on two.
 
 mod common;
 
@@ -49,22 +51,63 @@ fn identical_runs_are_bit_identical() {
     }
 }
 
+/// The plugin's fixed tick (copy the components into the solver, run the step schedule, copy
+/// back) gives, bit for bit, what `Solver::step` gives on the arrays alone: the ECS around the
+/// solver adds and loses nothing. Both run the same force, integrator and contact functions;
+/// what this shows is the pipeline: the copies in and out, the step schedule's order, the state
+/// kept between ticks. And an edit through the ECS (a knot moved and pushed by hand through
+/// its `Position` and `Velocity`) reaches the next step exactly as the same edit made to the
+/// arrays.
+///
+/// Fails when the copy in drops an edit (`sync::copy_state_in` skipping a changed component) or
+/// the stages run out of order.
 #[test]
-fn the_ecs_step_is_bit_identical_to_the_plain_array_kernel() {
+fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
+    use bevy::prelude::{Entity, With};
+    use swish::physics::{Particle, Position, Velocity};
     for integrator in Integrator::ALL {
         let scene = goal_net(integrator, 0.0005);
-        let mut plain = HeadlessSim::new(&scene).solver().clone();
-        for _ in 0..200 {
+        let mut ecs = HeadlessSim::new(&scene);
+        let mut plain = ecs.solver().clone();
+        for _ in 0..100 {
             plain.step(integrator, 0.0005);
         }
-        let ecs = run(&scene, 200);
+        ecs.run_steps(100);
         assert!(
             ecs.solver().position == plain.position && ecs.solver().velocity == plain.velocity,
             "{integrator}: the ECS path and the plain arrays differ"
         );
+        // The same edit on both sides: a free knot moved 3 cm and pushed at 2 m/s.
+        let world = ecs.world_mut();
+        let knot = world
+            .query_filtered::<Entity, With<Particle>>()
+            .iter(world)
+            .find(|e| !world.get::<Particle>(*e).unwrap().pinned)
+            .unwrap();
+        let index = world.resource::<swish::physics::sync::SolverLayout>().bodies.iter().position(|e| *e == knot).unwrap();
+        let (nudge, push) = (DVec3::new(0.03, 0.0, 0.0), DVec3::new(0.0, 2.0, 0.0));
+        world.get_mut::<Position>(knot).unwrap().0 += nudge;
+        world.get_mut::<Velocity>(knot).unwrap().0 += push;
+        plain.position[index] += nudge;
+        plain.velocity[index] += push;
+        for _ in 0..100 {
+            plain.step(integrator, 0.0005);
+        }
+        ecs.run_steps(100);
+        assert!(
+            ecs.solver().position == plain.position && ecs.solver().velocity == plain.velocity,
+            "{integrator}: an edit through the ECS did not reach the step as the same edit to the arrays"
+        );
     }
 }
 
+/// A system of `SPLIT_SPRINGS_AT` springs or more sums its spring forces in two fixed halves,
+/// so that the halves may run on two threads. The halves are the same whatever the thread
+/// count, so one thread and two give the same forces and the same runs, bit for bit. That the
+/// comparison would see a split that changed with the thread count: summing the springs in one
+/// pass instead differs in the last bits (and only there).
+///
+/// Fails when the split depends on the thread count (one thread summing in one pass).
 #[test]
 fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
     let scene = goal_net(Integrator::Rk4, 0.001);
@@ -91,6 +134,29 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
         one.position != start.solver().position,
         "the net moved, so the comparison means something"
     );
+    // The same forces summed spring by spring in one pass, in the test.
+    let (x, v, model) = (&one.position, &one.velocity, &one.model);
+    let mut unsplit: Vec<DVec3> = (0..x.len()).map(|i| model.gravity * model.mass[i] - v[i] * model.drag[i]).collect();
+    for s in &model.springs {
+        let (a, b) = (s.a as usize, s.b as usize);
+        let d = x[a] - x[b];
+        let c = swish::physics::forces::cord_or_spring_coefficient(
+            s.tension_only,
+            d.length_squared(),
+            (v[a] - v[b]).dot(d),
+            s.rest_length,
+            s.stiffness,
+            s.damping,
+        );
+        unsplit[a] += d * c;
+        unsplit[b] -= d * c;
+    }
+    let mut split = vec![DVec3::ZERO; x.len()];
+    model.accumulate_forces(x, v, &mut split);
+    let scale = unsplit.iter().map(|f| f.length()).fold(0.0, f64::max);
+    let apart = split.iter().zip(&unsplit).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
+    assert!(split != unsplit, "a one-pass sum differs in its last bits, so a changed split would show");
+    assert!(apart < 1e-12 * scale, "and only there: {apart} N apart, scale {scale} N");
 }
 
 #[test]

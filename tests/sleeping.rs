@@ -67,11 +67,17 @@ fn a_ball_at_rest_and_the_net_fall_asleep_and_the_step_does_no_work() {
     assert_eq!(solver.position[b], resting_at, "and do not move (or sink)");
 }
 
+/// Everything settles with both balls on the floor apart; then the second is sent at the first
+/// through the ECS. The edit wakes the second; the contact wakes the first before it is
+/// resolved, so momentum passes as between two free balls of equal mass: in the step of the
+/// hit, the struck ball leaves at `(1 + e) / 2` of the striker's speed and the striker keeps
+/// `(1 - e) / 2` of it (e = 0.8 between balls), to within what the floor's friction takes in a
+/// step.
+///
+/// Fails when the contact does not wake the sleeping ball (the ball-ball `wake_island` calls in
+/// `contacts::resolve_all` removed): it is hit as a static body, and the striker bounces back.
 #[test]
 fn a_ball_thrown_at_a_sleeping_ball_wakes_it_in_the_same_contact() {
-    // Everything settles with both balls on the floor apart; then the second is sent at the
-    // first through the ECS. The edit wakes the second; the contact wakes the first before
-    // it is resolved, so momentum is shared as between two free balls.
     let mut scene = ball_on_the_floor();
     scene
         .balls
@@ -84,18 +90,34 @@ fn a_ball_thrown_at_a_sleeping_ball_wakes_it_in_the_same_contact() {
     let striker_entity = layout.bodies[striker];
     sim.world_mut().get_mut::<Velocity>(striker_entity).unwrap().0 = DVec3::new(4.0, 0.0, 0.0);
     let wakes = sim.solver().sleep.wakes;
-    sim.run_steps(600);
+    // Up to the step of the hit.
+    let mut before = sim.solver().velocity[striker].x;
+    for _ in 0..1000 {
+        sim.run_steps(1);
+        if sim.solver().velocity[first].x != 0.0 {
+            break;
+        }
+        before = sim.solver().velocity[striker].x;
+    }
     let solver = sim.solver();
     assert!(
         solver.sleep.wakes >= wakes + 2,
         "the edit woke the striker, the contact the other"
     );
-    let (v1, v2) = (solver.velocity[first], solver.velocity[striker]);
-    let p1 = solver.position[first];
-    assert!(p1.x > 2.2, "the hit ball rolled away: x = {}", p1.x);
-    // Friction slows both on the floor, but right after the hit the first carries most of the
-    // momentum (e = 0.8 between balls): it is ahead and faster.
-    assert!(v1.x >= v2.x, "{v1} vs {v2}");
+    let e = swish::physics::contacts::materials::BALL_BALL.restitution;
+    let friction_per_step = 2.0 * swish::physics::contacts::materials::BALL_FLOOR.friction * 9.8 * 0.001;
+    let (v1, v2) = (solver.velocity[first].x, solver.velocity[striker].x);
+    assert!(before > 1.0, "the striker arrives sliding at {before} m/s");
+    assert!(
+        (v1 - 0.5 * (1.0 + e) * before).abs() < friction_per_step,
+        "the struck ball leaves at {v1} m/s; from {before} m/s, (1 + e) / 2 of it is {}",
+        0.5 * (1.0 + e) * before
+    );
+    assert!(
+        (v2 - 0.5 * (1.0 - e) * before).abs() < friction_per_step,
+        "the striker keeps {v2} m/s; (1 - e) / 2 of {before} is {}",
+        0.5 * (1.0 - e) * before
+    );
 }
 
 #[test]

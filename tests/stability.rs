@@ -9,6 +9,12 @@ use swish::physics::Integrator;
 
 const HORIZON: f64 = 10.0;
 
+/// Each explicit method on the seed's goal net stays bounded for 10 s at 0.97 times its
+/// predicted dt_max and blows up within 10 s at 1.03 times it: the prediction is the real edge
+/// to 3%.
+///
+/// Fails when the prediction leaves out the dampers (kd = 50 binds the goal net through its most
+/// damped mode) or the geometric stiffness: the bounds move by more than that.
 #[test]
 fn explicit_methods_hold_below_their_predicted_bound_and_blow_up_above_it() {
     let scene = goal_net(Integrator::Rk4, 0.001);
@@ -16,17 +22,13 @@ fn explicit_methods_hold_below_their_predicted_bound_and_blow_up_above_it() {
     for integrator in Integrator::EXPLICIT {
         let dt_max = prediction.dt_max(integrator);
         assert!(
-            dt_max > 1e-4 && dt_max < 1e-2,
-            "{integrator}: predicted dt_max {dt_max} s is implausible"
-        );
-        assert!(
-            lab::stays_bounded(&scene, integrator, 0.9 * dt_max, HORIZON),
-            "{integrator} blew up at 0.9 x its predicted dt_max ({} ms)",
+            lab::stays_bounded(&scene, integrator, 0.97 * dt_max, HORIZON),
+            "{integrator} blew up at 0.97 x its predicted dt_max ({} ms)",
             dt_max * 1e3
         );
         assert!(
-            !lab::stays_bounded(&scene, integrator, 1.2 * dt_max, HORIZON),
-            "{integrator} stayed bounded at 1.2 x its predicted dt_max ({} ms)",
+            !lab::stays_bounded(&scene, integrator, 1.03 * dt_max, HORIZON),
+            "{integrator} stayed bounded at 1.03 x its predicted dt_max ({} ms)",
             dt_max * 1e3
         );
     }

@@ -83,3 +83,37 @@ pub fn deepest_cord_overlap(solver: &swish::physics::Solver, reach: f64) -> f64 
         })
         .fold(f64::NEG_INFINITY, f64::max)
 }
+
+/// Which side of each of the net's cords a ball's centre is on, from step to step. A contact
+/// pushes the ball back out of a cord it overlaps; a ball that went *through* a cord (a cord that
+/// passed through its centre) is found on the other side of it the step after.
+#[derive(Default)]
+pub struct CordSides {
+    /// Per cord: from its nearest point to the ball's centre, while within reach.
+    previous: Vec<Option<DVec3>>,
+}
+
+impl CordSides {
+    /// Records the sides after a step; returns the first cord (index into `model.cords`) the
+    /// centre of ball `ball` crossed since the last call while within `reach` of it both times.
+    pub fn crossed(&mut self, solver: &swish::physics::Solver, ball: usize, reach: f64) -> Option<usize> {
+        let centre = solver.position[solver.model.particle_count + ball];
+        let cords = &solver.model.cords;
+        self.previous.resize(cords.len(), None);
+        let mut crossed = None;
+        for (c, &cord) in cords.iter().enumerate() {
+            let row = solver.model.springs[cord as usize];
+            let (a, b) = (solver.position[row.a as usize], solver.position[row.b as usize]);
+            let t = swish::physics::contacts::shapes::segment_closest_fraction(a, b, centre);
+            let offset = centre - a.lerp(b, t);
+            let now = (offset.length() < reach).then_some(offset);
+            if let (Some(before), Some(now)) = (self.previous[c], now) {
+                if before.dot(now) < 0.0 && crossed.is_none() {
+                    crossed = Some(c);
+                }
+            }
+            self.previous[c] = now;
+        }
+        crossed
+    }
+}

@@ -37,9 +37,11 @@ use crate::physics::forces::hooke_jacobian;
 use crate::physics::solver::Solver;
 
 /// CG stops when the residual is this small relative to the right-hand side. The step itself
-/// is first order, off by about `dt^2 |a'|` a step: a millionth of `dt |a|` is far below that at
-/// any dt the scenes use.
-pub const CG_RELATIVE_TOLERANCE: f64 = 1e-6;
+/// is first order, off by about `dt^2 |a'|` a step, far more than this; what binds is momentum:
+/// the spring blocks sum to zero, so the residual's sum is the step's momentum error. At 1e-6
+/// the goal net, free and shaken, drifted by 2.2e-9 of its momentum's scale in 400 steps, over
+/// the 1e-9 that `tests/momentum_and_determinism.rs` holds every method to; 1e-8 keeps within it.
+pub const CG_RELATIVE_TOLERANCE: f64 = 1e-8;
 /// CG gives up after this many iterations (the result is still the best iterate so far).
 pub const CG_MAX_ITERATIONS: usize = 1000;
 
