@@ -372,11 +372,18 @@ fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
     let points = report["stability"]["points"].as_array().unwrap();
     for damping in [50.0, 0.0] {
         let at = |p: &&Value| p["damping"] == damping;
-        assert_eq!(points.iter().filter(at).count(), 3 * 4, "kd {damping}: 3 stiffnesses x 4 methods");
+        assert_eq!(
+            points.iter().filter(at).count(),
+            3 * 4,
+            "kd {damping}: 3 stiffnesses x 4 methods"
+        );
         for point in points.iter().filter(at) {
             let predicted = point["predicted"].as_f64().unwrap();
             if point["integrator"] == "explicit-euler" && damping == 0.0 {
-                assert_eq!(predicted, 0.0, "explicit Euler is unstable at any dt without damping: {point}");
+                assert_eq!(
+                    predicted, 0.0,
+                    "explicit Euler is unstable at any dt without damping: {point}"
+                );
                 continue;
             }
             let measured = point["measured"].as_f64().unwrap();

@@ -52,14 +52,16 @@ fn each_method_converges_at_its_theoretical_order() {
 }
 
 /// Why no RK4 reference converges on the hoop: its tension-only cords switch between slack and
-/// taut, and a taut cord's damper force appears and vanishes at once, at instants the integrator
-/// steps over. Where the switches fall between steps then decides the end state: halving dt
-/// moves it by far more than 1e-12 m, and a 1e-12 m nudge that moves one switch into the next
-/// step grows by orders of magnitude. The same kicked net with two-way springs has no switches,
-/// and its reference converges as the goal net's does. (`cargo test --test convergence --
+/// taut, and a taut cord's damper force appears at once as it pulls taut, at instants the
+/// integrator steps over. Where the switches fall between steps then decides the end state:
+/// halving dt moves it by far more than 1e-12 m. It is not sensitivity to the state: a 1e-12 m
+/// nudge stays about that size. The same kicked net with two-way springs has no switches, and
+/// its reference converges as the goal net's does. (`cargo test --test convergence --
 /// --nocapture` prints the four figures.)
+///
+/// Fails when the cords are two-way (no switches: the first assertion on the tension-only net).
 #[test]
-fn a_net_of_slack_cords_magnifies_a_nudge_and_two_way_springs_do_not() {
+fn a_net_of_tension_only_cords_does_not_converge_as_dt_falls_and_two_way_springs_do() {
     use bevy::math::DVec3;
     use swish::lab::work_precision::{initial_solver, nudged, rms_difference, run_for};
     let mut scene = swish::scene::builtin::hoop();
@@ -95,8 +97,12 @@ fn a_net_of_slack_cords_magnifies_a_nudge_and_two_way_springs_do_not() {
         "two-way springs: a 1e-12 m nudge grew to {two_way_growth:.2e} m, halving dt moved the end by {two_way_change:.2e} m"
     );
     assert!(
-        slack_growth > 1e-9 && slack_change > 1e-9,
-        "tension-only cords: a 1e-12 m nudge grew to only {slack_growth:.2e} m, halving dt moved the end by {slack_change:.2e} m"
+        slack_change > 1e-9,
+        "tension-only cords: halving dt moved the end by only {slack_change:.2e} m"
+    );
+    assert!(
+        slack_growth < 1e-10,
+        "tension-only cords: a 1e-12 m nudge grew to {slack_growth:.2e} m"
     );
 }
 

@@ -71,7 +71,9 @@ fn the_net_sags_and_its_transforms_follow() {
     sim.run_steps(200);
     let world = sim.world_mut();
     let (mut free, mut sagged, mut deepest) = (0, 0, 0.0f64);
-    for (entity, particle, position, transform) in world.query::<(Entity, &Particle, &Position, &Transform)>().iter(world) {
+    for (entity, particle, position, transform) in
+        world.query::<(Entity, &Particle, &Position, &Transform)>().iter(world)
+    {
         assert_eq!(transform.translation, position.as_vec3(), "Transform follows Position");
         let drop = start[&entity].y - position.y;
         if particle.pinned {

@@ -177,7 +177,10 @@ fn the_smooth_hoops_total_energy_counts_its_contact() {
         drift = drift.max((energy.total - start).abs());
         most_stored = most_stored.max(energy.contact);
     }
-    assert!(most_stored > 1e-3, "the ball pressed into the cords ({most_stored} J stored)");
+    assert!(
+        most_stored > 1e-3,
+        "the ball pressed into the cords ({most_stored} J stored)"
+    );
     assert!(
         drift < 1e-4,
         "the total energy moved {drift} J (the contact held up to {most_stored} J)"

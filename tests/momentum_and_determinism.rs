@@ -84,7 +84,12 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
             .iter(world)
             .find(|e| !world.get::<Particle>(*e).unwrap().pinned)
             .unwrap();
-        let index = world.resource::<swish::physics::sync::SolverLayout>().bodies.iter().position(|e| *e == knot).unwrap();
+        let index = world
+            .resource::<swish::physics::sync::SolverLayout>()
+            .bodies
+            .iter()
+            .position(|e| *e == knot)
+            .unwrap();
         let (nudge, push) = (DVec3::new(0.03, 0.0, 0.0), DVec3::new(0.0, 2.0, 0.0));
         world.get_mut::<Position>(knot).unwrap().0 += nudge;
         world.get_mut::<Velocity>(knot).unwrap().0 += push;
@@ -136,7 +141,9 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
     );
     // The same forces summed spring by spring in one pass, in the test.
     let (x, v, model) = (&one.position, &one.velocity, &one.model);
-    let mut unsplit: Vec<DVec3> = (0..x.len()).map(|i| model.gravity * model.mass[i] - v[i] * model.drag[i]).collect();
+    let mut unsplit: Vec<DVec3> = (0..x.len())
+        .map(|i| model.gravity * model.mass[i] - v[i] * model.drag[i])
+        .collect();
     for s in &model.springs {
         let (a, b) = (s.a as usize, s.b as usize);
         let d = x[a] - x[b];
@@ -154,9 +161,19 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
     let mut split = vec![DVec3::ZERO; x.len()];
     model.accumulate_forces(x, v, &mut split);
     let scale = unsplit.iter().map(|f| f.length()).fold(0.0, f64::max);
-    let apart = split.iter().zip(&unsplit).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
-    assert!(split != unsplit, "a one-pass sum differs in its last bits, so a changed split would show");
-    assert!(apart < 1e-12 * scale, "and only there: {apart} N apart, scale {scale} N");
+    let apart = split
+        .iter()
+        .zip(&unsplit)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    assert!(
+        split != unsplit,
+        "a one-pass sum differs in its last bits, so a changed split would show"
+    );
+    assert!(
+        apart < 1e-12 * scale,
+        "and only there: {apart} N apart, scale {scale} N"
+    );
 }
 
 #[test]

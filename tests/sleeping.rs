@@ -9,7 +9,6 @@ use swish::physics::{PhysicsSettings, Position, Velocity};
 use swish::scene::builtin::{self, court};
 use swish::scene::{BallDescription, SceneDescription};
 
-
 fn ball(name: &str, position: DVec3, velocity: DVec3) -> BallDescription {
     BallDescription {
         name: name.into(),

@@ -115,7 +115,9 @@ fn implicit_euler_holds_the_games_net_with_a_ball_through_it_at_sixteen_and_twen
             }
             lowest = lowest.min(centre.y);
         }
-        println!("implicit Euler at {dt} s on hoop-fine: longest cord {longest:.2} x rest, a knot {strayed:.3} m from its place");
+        println!(
+            "implicit Euler at {dt} s on hoop-fine: longest cord {longest:.2} x rest, a knot {strayed:.3} m from its place"
+        );
         assert!(strayed < 0.5, "at {dt} s a knot went {strayed} m from where it hung");
         assert!(
             lowest < rim.y - 0.5 - court::BALL_RADIUS,

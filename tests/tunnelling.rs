@@ -77,7 +77,11 @@ fn first_touch(start: DVec3, velocity: DVec3, seconds: f64, distance: impl Fn(DV
     );
     for _ in 0..100 {
         let mid = 0.5 * (before + after);
-        if distance(start + velocity * mid) > 0.0 { before = mid } else { after = mid }
+        if distance(start + velocity * mid) > 0.0 {
+            before = mid
+        } else {
+            after = mid
+        }
     }
     (after, start + velocity * after)
 }
@@ -185,8 +189,18 @@ fn the_rim_holds_at_any_speed_and_angle() {
             let mut closest = f64::INFINITY;
             let end = follow(&scene, 0.15, |_, c| closest = closest.min(surface(c)));
             let what = format!("dt {dt}: {speed} m/s at {degrees} degrees onto the rim");
-            assert!(closest > -1e-9, "{what}: the centre came {closest} m inside the rod's reach");
-            assert_one_bounce(&what, (start, velocity, 0.15), end, surface, normal_at, materials::BALL_RIM);
+            assert!(
+                closest > -1e-9,
+                "{what}: the centre came {closest} m inside the rod's reach"
+            );
+            assert_one_bounce(
+                &what,
+                (start, velocity, 0.15),
+                end,
+                surface,
+                normal_at,
+                materials::BALL_RIM,
+            );
         }
     }
 }
@@ -214,7 +228,10 @@ fn the_net_holds_at_any_speed() {
                 }
             });
             let what = format!("dt {dt}: {speed} m/s, {height} m below the rim");
-            assert_eq!(crossed, None, "{what}: the ball's centre went through a cord (cord, time, centre)");
+            assert_eq!(
+                crossed, None,
+                "{what}: the ball's centre went through a cord (cord, time, centre)"
+            );
             assert!(
                 velocity.length() < 0.95 * speed,
                 "{what}: the net did not slow the ball (it leaves at {velocity})"

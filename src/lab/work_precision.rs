@@ -218,10 +218,13 @@ pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl F
         .iter()
         .filter_map(|&method| {
             // The order shows where the error is asymptotic: the finest three runs, leaving out
-            // errors near the reference's own (they say nothing about the method).
+            // errors near the reference's own (they say nothing about the method) and runs past
+            // the method's predicted dt_max (unstable, even where the short horizon ended before
+            // the growth became a blow-up: explicit Euler at 1 ms on the goal net).
+            let dt_max = prediction.dt_max(method);
             let mut points: Vec<(f64, f64)> = runs
                 .iter()
-                .filter(|r| r.integrator == method)
+                .filter(|r| r.integrator == method && r.dt <= dt_max)
                 .filter_map(|r| r.error.map(|e| (r.dt, e)))
                 .filter(|(_, e)| *e > 100.0 * reference_change.max(1e-15))
                 .collect();

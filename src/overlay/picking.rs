@@ -169,13 +169,7 @@ pub fn spring_readout(solver: &Solver, index: usize) -> Option<SpringReadout> {
     let tension = if slack || length == 0.0 {
         0.0
     } else {
-        let on_a = spring_damper_force(
-            d,
-            w,
-            spring.rest_length,
-            spring.stiffness,
-            spring.damping,
-        );
+        let on_a = spring_damper_force(d, w, spring.rest_length, spring.stiffness, spring.damping);
         -on_a.dot(d / length)
     };
     Some(SpringReadout {

@@ -258,13 +258,20 @@ mod tests {
             cord_or_spring_coefficient(tension_only, d.length_squared(), w.dot(d), rest, ks, kd)
         };
         // ks * 1e-4 m = 0.1 N of spring against kd * 1 m/s = 5 N of damper: a spring pushes.
-        assert!(c(false, d, closing) > 0.0, "a two-way spring pushes its closing ends apart");
+        assert!(
+            c(false, d, closing) > 0.0,
+            "a two-way spring pushes its closing ends apart"
+        );
         assert_eq!(c(true, d, closing), 0.0, "a cord's tension never goes below zero");
         let opening = -closing;
         let expected = spring_damper_coefficient_from(d.length_squared(), opening.dot(d), rest, ks, kd);
         assert_eq!(c(true, d, opening), expected, "a taut cord pulls as a spring");
         let short = DVec3::new(0.4, 0.0, 0.0);
-        assert_eq!(c(true, short, opening), 0.0, "a cord shorter than its rest length is slack");
+        assert_eq!(
+            c(true, short, opening),
+            0.0,
+            "a cord shorter than its rest length is slack"
+        );
         assert!(c(false, short, DVec3::ZERO) > 0.0, "a compressed spring pushes");
     }
 

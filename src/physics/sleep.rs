@@ -95,7 +95,9 @@ pub fn wake_island(model: &mut MassSpringModel, sleep: &mut SleepState, x: &[DVe
         if island == 0 {
             model.skip_springs = false;
         }
-        waking.extend((0..sleep.islands()).filter(|&other| sleep.is_asleep(other) && islands_touch(model, x, island, other)));
+        waking.extend(
+            (0..sleep.islands()).filter(|&other| sleep.is_asleep(other) && islands_touch(model, x, island, other)),
+        );
     }
 }
 
@@ -112,7 +114,9 @@ fn islands_touch(model: &MassSpringModel, x: &[DVec3], first: usize, second: usi
             model.cords.iter().any(|&cord| {
                 let row = model.springs[cord as usize];
                 let (a, b) = (x[row.a as usize], x[row.b as usize]);
-                a.lerp(b, segment_closest_fraction(a, b, centre)).distance_squared(centre) < reach * reach
+                a.lerp(b, segment_closest_fraction(a, b, centre))
+                    .distance_squared(centre)
+                    < reach * reach
             })
         }
         (one, other) => {

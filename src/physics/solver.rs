@@ -9,7 +9,9 @@
 use bevy::math::DVec3;
 use bevy::prelude::Resource;
 
-use super::forces::{cord_or_spring_coefficient, gravity_force, spring_potential_energy};
+use super::forces::{
+    cord_or_spring_coefficient, gravity_force, spring_damper_coefficient_from, spring_potential_energy,
+};
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
 /// (The seed checked 1e6; a ball or a knot has no business near 1000 m/s.)
@@ -37,18 +39,14 @@ impl SpringRow {
 
     /// A tension-only cord that exerts no force at separation `d` and relative velocity `w`
     /// (`va - vb`): shorter than its rest length, or with a tension `ks (l - r) + kd (w . d) / l`
-    /// of zero or less (its ends close faster than it can follow). What implicit Euler and the
-    /// stability prediction leave out of their linearizations.
+    /// below zero (its ends close faster than it can follow). What implicit Euler and the
+    /// stability prediction leave out of their linearizations. A cord at exactly its rest length
+    /// and still is taut: it pulls as soon as it is stretched.
     pub fn exerts_nothing(&self, d: DVec3, w: DVec3) -> bool {
-        self.tension_only
-            && cord_or_spring_coefficient(
-                true,
-                d.length_squared(),
-                w.dot(d),
-                self.rest_length,
-                self.stiffness,
-                self.damping,
-            ) == 0.0
+        let length_sq = d.length_squared();
+        let pushes =
+            spring_damper_coefficient_from(length_sq, w.dot(d), self.rest_length, self.stiffness, self.damping) > 0.0;
+        self.tension_only && (is_slack(true, length_sq, self.rest_length) || pushes)
     }
 }
 

@@ -107,10 +107,9 @@ impl CordSides {
             let t = swish::physics::contacts::shapes::segment_closest_fraction(a, b, centre);
             let offset = centre - a.lerp(b, t);
             let now = (offset.length() < reach).then_some(offset);
-            if let (Some(before), Some(now)) = (self.previous[c], now) {
-                if before.dot(now) < 0.0 && crossed.is_none() {
-                    crossed = Some(c);
-                }
+            let flipped = matches!((self.previous[c], now), (Some(before), Some(now)) if before.dot(now) < 0.0);
+            if flipped && crossed.is_none() {
+                crossed = Some(c);
             }
             self.previous[c] = now;
         }

@@ -308,11 +308,9 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
                 // Static friction holds a resting body where it was: the integrator already
                 // moved it along the surface during the step (by what its velocity, stopped
                 // now, carried it), and only undoing that keeps it from creeping downhill.
-                if r.sticks && !impact {
-                    if let Some(start) = step_start {
-                        let slide = position[i] - start[i];
-                        position[i] -= slide - p.normal * slide.dot(p.normal);
-                    }
+                if let Some(start) = step_start.filter(|_| r.sticks && !impact) {
+                    let slide = position[i] - start[i];
+                    position[i] -= slide - p.normal * slide.dot(p.normal);
                 }
                 position[i] += p.normal * push + (change - p.normal * change.dot(p.normal)) * inside;
                 pushed = true;

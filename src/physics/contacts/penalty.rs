@@ -140,8 +140,7 @@ mod tests {
     fn the_stored_energy_is_the_integral_of_the_push() {
         let (k, h) = (1e7, 1e-7);
         for depth in [0.0005, 0.002, 0.01] {
-            let numeric =
-                (penalty_potential_energy(depth + h, k) - penalty_potential_energy(depth - h, k)) / (2.0 * h);
+            let numeric = (penalty_potential_energy(depth + h, k) - penalty_potential_energy(depth - h, k)) / (2.0 * h);
             let push = penalty_force(depth, k);
             assert!((numeric / push - 1.0).abs() < 1e-6, "at {depth} m: {numeric} vs {push}");
         }

@@ -326,8 +326,10 @@ mod tests {
         cold.scratch.implicit.forget_last_solution();
         warm.step(Integrator::ImplicitEuler, 0.005);
         cold.step(Integrator::ImplicitEuler, 0.005);
-        let (warm_iterations, cold_iterations) =
-            (warm.scratch.implicit.last_iterations, cold.scratch.implicit.last_iterations);
+        let (warm_iterations, cold_iterations) = (
+            warm.scratch.implicit.last_iterations,
+            cold.scratch.implicit.last_iterations,
+        );
         assert!(
             warm_iterations < cold_iterations,
             "warm start {warm_iterations} iterations, from zero {cold_iterations}"
@@ -339,7 +341,10 @@ mod tests {
             .zip(&cold.velocity)
             .map(|(a, b)| a.distance(*b))
             .fold(0.0, f64::max);
-        assert!(apart < 1e-4 * scale, "the two solves agree: {apart} m/s apart, scale {scale}");
+        assert!(
+            apart < 1e-4 * scale,
+            "the two solves agree: {apart} m/s apart, scale {scale}"
+        );
 
         let held = 100;
         assert!(warm.scratch.implicit.delta_velocity[held].length() > 0.0);
