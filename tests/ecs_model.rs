@@ -57,8 +57,8 @@ fn every_entity_is_named_and_its_components_are_registered() {
 /// 0.1 mm or more; the one that dropped most by more than 1 cm), the pinned ones have not moved,
 /// and every knot's `Transform` is its `Position`.
 ///
-/// Fails when the state is not written back to the components (`sync::copy_state_out` or
-/// `write_transforms` left out of the schedule): the knots' components stay where they began.
+/// Fails when the positions are not written back to the components (`sync::copy_state_out`
+/// leaving `Position` alone): the next tick copies the old ones in again, and the net stays put.
 #[test]
 fn the_net_sags_and_its_transforms_follow() {
     let mut sim = HeadlessSim::new(&goal_net(Integrator::Rk4, 0.001));

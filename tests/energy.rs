@@ -116,8 +116,8 @@ fn dissipation_rate(solver: &Solver) -> f64 {
 /// ones are off by their own energy error: explicit Euler adds energy, so it loses less than the
 /// dampers take; implicit Euler at 5 ms damps on its own, so it loses more.)
 ///
-/// Fails when the dampers' force and their dissipation disagree (a damper left out of the force
-/// sum, or its coefficient doubled): the balance is off by the dampers' whole share.
+/// Fails when the dampers' force and their dissipation disagree (the damping doubled in the
+/// solver's spring loop): the net loses far more than the dampers' work.
 #[test]
 fn with_damping_the_energy_lost_is_the_work_of_the_dampers() {
     const SECONDS: f64 = 3.0;

@@ -59,8 +59,8 @@ fn identical_runs_are_bit_identical() {
 /// its `Position` and `Velocity`) reaches the next step exactly as the same edit made to the
 /// arrays.
 ///
-/// Fails when the copy in drops an edit (`sync::copy_state_in` skipping a changed component) or
-/// the stages run out of order.
+/// Fails when the copy in drops an edit (`sync::copy_state_in` skipping a body whose components
+/// changed).
 #[test]
 fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
     use bevy::prelude::{Entity, With};

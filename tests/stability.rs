@@ -13,8 +13,8 @@ const HORIZON: f64 = 10.0;
 /// predicted dt_max and blows up within 10 s at 1.03 times it: the prediction is the real edge
 /// to 3%.
 ///
-/// Fails when the prediction leaves out the dampers (kd = 50 binds the goal net through its most
-/// damped mode) or the geometric stiffness: the bounds move by more than that.
+/// Fails when the prediction gets the dampers wrong (`Matrix::Damping` at half the springs'
+/// damping: kd = 50 binds the goal net through its most damped mode), by far more than 3%.
 #[test]
 fn explicit_methods_hold_below_their_predicted_bound_and_blow_up_above_it() {
     let scene = goal_net(Integrator::Rk4, 0.001);

@@ -109,9 +109,10 @@ fn assert_one_bounce(
     );
 }
 
-/// Fails without the floor's contact (the ball goes on through the plane), and without the
-/// bounce placed at the moment of impact inside the step (`inside` in `contacts::resolve_all`
-/// set to zero: at 10 ms the ball ends centimetres off the closed-form path).
+/// Fails without the balls' contacts with the static shapes (the ball goes on through the
+/// plane), and without the bounce placed at the moment of impact inside the step (`inside` in
+/// `contacts::resolve_all` set to zero: the ball ends off the closed-form path; so do the board's
+/// and the rim's tests).
 #[test]
 fn the_floor_holds_at_any_speed_and_angle() {
     let r = court::BALL_RADIUS;

@@ -297,6 +297,7 @@ mod tests {
         solver
     }
 
+    /// Fails when a capped step is not counted.
     #[test]
     fn a_step_whose_solve_stops_at_the_iteration_cap_is_counted() {
         // 3000 knots at 1e9 N/m and 20 ms: the chain's slowest modes need thousands of iterations.
@@ -316,6 +317,8 @@ mod tests {
     /// Warm-started from the last step's `dv`, the solve takes fewer iterations than from zero,
     /// to the same answer within the tolerance; and a body pinned since (asleep) is held still
     /// although the last `dv` moved it.
+    ///
+    /// Fails when the warm start keeps the pinned rows of the last `dv` (the held knot moves).
     #[test]
     fn the_solve_starts_from_the_last_steps_answer() {
         let mut warm = hanging_chain(200, 1e4);
