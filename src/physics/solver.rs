@@ -40,13 +40,14 @@ impl SpringRow {
     /// A tension-only cord that exerts no force at separation `d` and relative velocity `w`
     /// (`va - vb`): shorter than its rest length, or with a tension `ks (l - r) + kd (w . d) / l`
     /// below zero (its ends close faster than it can follow). What implicit Euler and the
-    /// stability prediction leave out of their linearizations. A cord at exactly its rest length
-    /// and still is taut: it pulls as soon as it is stretched.
+    /// stability prediction leave out of their linearizations. A cord at its rest length or longer
+    /// whose ends do not close is taut, whatever the round-off in its length: it pulls as soon as
+    /// it is stretched.
     pub fn exerts_nothing(&self, d: DVec3, w: DVec3) -> bool {
-        let length_sq = d.length_squared();
-        let pushes =
-            spring_damper_coefficient_from(length_sq, w.dot(d), self.rest_length, self.stiffness, self.damping) > 0.0;
-        self.tension_only && (is_slack(true, length_sq, self.rest_length) || pushes)
+        let (length_sq, w_dot_d) = (d.length_squared(), w.dot(d));
+        let damper_wins = w_dot_d < 0.0
+            && spring_damper_coefficient_from(length_sq, w_dot_d, self.rest_length, self.stiffness, self.damping) > 0.0;
+        self.tension_only && (is_slack(true, length_sq, self.rest_length) || damper_wins)
     }
 }
 
