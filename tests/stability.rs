@@ -78,8 +78,8 @@ fn implicit_euler_holds_the_smooth_hoops_ball_in_the_net_at_sixteen_ms() {
 /// dt). At every step nothing blows up and no knot strays more than 0.5 m from where it hung;
 /// the ball goes down through the rim and out of the bottom of the net. Bounded is all it is: a
 /// cord slack at the start of a step is not in that step's linearization, so one that pulls
-/// taut during it overshoots: cords reach about 2.8 times their rest length for a step at 16 ms
-/// and 4 times at 20 ms (printed below; 1.05 at 1 ms).
+/// taut during it overshoots: cords reach about 2.6 times their rest length for a step at 16 ms
+/// and 2.5 times at 20 ms (printed below).
 ///
 /// Fails when the springs are left out of the linear system (`apply_system` with the mass
 /// alone: then the step is symplectic Euler, far past its bound): it blows up.
