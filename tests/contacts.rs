@@ -23,7 +23,7 @@ fn ball(position: DVec3, velocity: DVec3) -> BallDescription {
 /// One regulation ball over a hardwood floor.
 fn floor_scene(position: DVec3, velocity: DVec3) -> SceneDescription {
     let mut scene = SceneDescription::empty("floor");
-    scene.obstacles = vec![builtin::floor(materials::BALL_FLOOR, materials::SEED)];
+    scene.obstacles = vec![builtin::floor(materials::BALL_FLOOR, materials::GOAL_NET)];
     scene.balls = vec![ball(position, velocity)];
     scene
 }
@@ -470,7 +470,7 @@ fn the_goal_net_dropped_on_the_floor_rests_on_it() {
 fn a_floor_that_is_never_touched_changes_nothing() {
     let plain = common::goal_net(Integrator::Rk4, 0.001);
     let mut floored = plain.clone();
-    floored.obstacles = vec![builtin::floor(materials::BALL_FLOOR, materials::SEED)];
+    floored.obstacles = vec![builtin::floor(materials::BALL_FLOOR, materials::GOAL_NET)];
     if let swish::physics::contacts::Shape::Plane { point, .. } = &mut floored.obstacles[0].obstacle.shape {
         point.y = -10.0;
     }

@@ -8,7 +8,7 @@ mod common;
 use bevy::math::DVec3;
 use common::{goal_net, spring_mass_damper};
 use swish::headless::HeadlessSim;
-use swish::physics::{Integrator, SEED_DT, Solver};
+use swish::physics::{DEFAULT_DT, Integrator, Solver};
 
 const DURATION: f64 = 10.0;
 
@@ -37,7 +37,7 @@ fn energy_history(integrator: Integrator, dt: f64, damping: f64, every: u64) -> 
 #[test]
 fn without_damping_symplectic_methods_keep_energy() {
     for integrator in [Integrator::Verlet, Integrator::SymplecticEuler] {
-        let (totals, max_kinetic) = energy_history(integrator, SEED_DT, 0.0, 100);
+        let (totals, max_kinetic) = energy_history(integrator, DEFAULT_DT, 0.0, 100);
         assert_eq!(totals.len(), 101, "{integrator} must run the whole 10 s at dt = 1 ms");
         let start = totals[0];
         let drift = totals.iter().map(|e| (e - start).abs()).fold(0.0, f64::max);
@@ -121,7 +121,7 @@ fn dissipation_rate(solver: &Solver) -> f64 {
 #[test]
 fn with_damping_the_energy_lost_is_the_work_of_the_dampers() {
     const SECONDS: f64 = 3.0;
-    let prediction = swish::lab::predict(&goal_net(Integrator::Rk4, SEED_DT));
+    let prediction = swish::lab::predict(&goal_net(Integrator::Rk4, DEFAULT_DT));
     for integrator in Integrator::ALL {
         let dt = if integrator.is_explicit() {
             0.5 * prediction.dt_max(integrator)

@@ -75,7 +75,7 @@ fn a_rolled_back_step_takes_back_the_sleep_it_put_a_ball_into() {
     let mut scene = scene::SceneDescription::empty("sleep and blow up");
     scene.obstacles = vec![builtin::floor(
         swish::physics::contacts::materials::BALL_FLOOR,
-        swish::physics::contacts::materials::SEED,
+        swish::physics::contacts::materials::GOAL_NET,
     )];
     scene.balls = vec![scene::BallDescription {
         name: "resting".into(),

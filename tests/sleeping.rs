@@ -181,7 +181,7 @@ fn a_ball_asleep_on_a_ball_falls_when_its_support_is_sent_away() {
     let mut scene = SceneDescription::empty("stack");
     scene.obstacles = vec![builtin::floor(
         swish::physics::contacts::materials::BALL_FLOOR,
-        swish::physics::contacts::materials::SEED,
+        swish::physics::contacts::materials::GOAL_NET,
     )];
     let r = court::BALL_RADIUS;
     scene.balls = vec![

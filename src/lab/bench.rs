@@ -154,7 +154,7 @@ pub fn ball_field(n: usize) -> SceneDescription {
     let mut scene = SceneDescription::empty(format!("{n} balls"));
     scene.obstacles = vec![builtin::floor(
         crate::physics::contacts::materials::BALL_FLOOR,
-        crate::physics::contacts::materials::SEED,
+        crate::physics::contacts::materials::GOAL_NET,
     )];
     let side = (n as f64).sqrt().ceil() as usize;
     scene.balls = (0..n)

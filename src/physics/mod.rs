@@ -32,10 +32,10 @@ pub use components::{
 pub use integrators::Integrator;
 pub use solver::{Energy, Solver};
 
-/// Standard gravity as the seed used it, m/s^2.
-pub const SEED_GRAVITY: DVec3 = DVec3::new(0.0, -9.8, 0.0);
-/// The seed's physics step, s.
-pub const SEED_DT: f64 = 0.001;
+/// Gravity unless a scene says otherwise, m/s^2 (the homework the project began from used 9.8).
+pub const DEFAULT_GRAVITY: DVec3 = DVec3::new(0.0, -9.8, 0.0);
+/// The physics step unless a scene says otherwise, s (1 ms, as the homework's framework).
+pub const DEFAULT_DT: f64 = 0.001;
 
 /// How the simulation is integrated. Changes take effect on the next step.
 #[derive(Resource, Reflect, Debug, Clone, PartialEq)]
@@ -105,9 +105,9 @@ pub fn substeps_for_speed(solver: &Solver, dt: f64) -> u32 {
 impl Default for PhysicsSettings {
     fn default() -> Self {
         Self {
-            dt: SEED_DT,
+            dt: DEFAULT_DT,
             integrator: Integrator::default(),
-            gravity: SEED_GRAVITY,
+            gravity: DEFAULT_GRAVITY,
             max_steps_per_tick: 200,
             on_blow_up: BlowUpPolicy::Stop,
             sleeping: false,

@@ -129,7 +129,7 @@ fn hoop_scene(name: &str, loops: u32, rows: u32, tension_only: bool) -> SceneDes
     }
     let board = materials::BALL_BACKBOARD;
     scene.obstacles = vec![
-        floor(materials::BALL_FLOOR, materials::SEED),
+        floor(materials::BALL_FLOOR, materials::GOAL_NET),
         obstacle(
             "rim",
             Shape::Torus {
@@ -188,10 +188,10 @@ fn hoop_scene(name: &str, loops: u32, rows: u32, tension_only: bool) -> SceneDes
 pub fn goal_net_balls() -> SceneDescription {
     let mut scene = SceneDescription::empty("goal-net-balls");
     GoalNet::default().build(&mut scene);
-    scene.obstacles = vec![floor(materials::SEED, materials::SEED)];
+    scene.obstacles = vec![floor(materials::GOAL_NET, materials::GOAL_NET)];
     scene.contacts = ContactSettings {
-        ball_ball: materials::SEED,
-        ball_net: materials::SEED,
+        ball_ball: materials::GOAL_NET,
+        ball_net: materials::GOAL_NET,
         ..Default::default()
     };
     scene.balls = [(1.2, 2.0), (1.6, 4.0), (1.0, 6.0)]

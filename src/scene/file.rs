@@ -23,7 +23,7 @@ use super::locate::{FieldPath, locate};
 use super::nets::{GoalNet, HoopNet, Sheet};
 use super::{BallDescription, ParticleDescription, SceneDescription, SpringDescription};
 use crate::physics::contacts::{CordContact, Material, Shape, StaticObstacle, SurfacePart, materials};
-use crate::physics::{Integrator, SEED_DT, SpringKind};
+use crate::physics::{DEFAULT_DT, Integrator, SpringKind};
 
 type Vector = (f64, f64, f64);
 
@@ -32,7 +32,7 @@ type Vector = (f64, f64, f64);
 struct SceneFile {
     #[serde(default)]
     name: String,
-    #[serde(default = "seed_gravity")]
+    #[serde(default = "default_gravity")]
     gravity: Vector,
     #[serde(default = "seed_dt")]
     dt: f64,
@@ -128,12 +128,12 @@ struct ContactsFile {
 /// The most contact points a cord may have.
 const MAX_CORD_SAMPLES: u32 = 64;
 
-fn seed_gravity() -> Vector {
+fn default_gravity() -> Vector {
     (0.0, -9.8, 0.0)
 }
 
 fn seed_dt() -> f64 {
-    SEED_DT
+    DEFAULT_DT
 }
 
 #[derive(Debug, Deserialize)]
@@ -645,7 +645,7 @@ impl Checker<'_> {
             SurfacePart::Backboard | SurfacePart::Pole => materials::BALL_BACKBOARD,
         };
         let ball = self.material(&path.field("ball"), ball.unwrap_or(default_ball));
-        let net = self.material(&path.field("net"), net.unwrap_or(materials::SEED));
+        let net = self.material(&path.field("net"), net.unwrap_or(materials::GOAL_NET));
         scene.obstacles.push(ObstacleDescription {
             name,
             obstacle: StaticObstacle { shape, part, ball, net },

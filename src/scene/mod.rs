@@ -20,8 +20,8 @@ pub use file::{SceneError, SceneProblem};
 
 use crate::physics::contacts::{ContactSettings, StaticObstacle};
 use crate::physics::{
-    Ball, Integrator, LinearDrag, Mass, Particle, PhysicsSettings, Position, SEED_DT, SEED_GRAVITY, Spring, SpringKind,
-    Velocity,
+    Ball, DEFAULT_DT, DEFAULT_GRAVITY, Integrator, LinearDrag, Mass, Particle, PhysicsSettings, Position, Spring,
+    SpringKind, Velocity,
 };
 
 /// A validated scene, ready to spawn: every number finite, every mass and length positive, every
@@ -109,8 +109,8 @@ impl SceneDescription {
     pub fn empty(name: impl Into<String>) -> Self {
         Self {
             name: name.into(),
-            gravity: SEED_GRAVITY,
-            dt: SEED_DT,
+            gravity: DEFAULT_GRAVITY,
+            dt: DEFAULT_DT,
             integrator: Integrator::Rk4,
             particles: Vec::new(),
             springs: Vec::new(),

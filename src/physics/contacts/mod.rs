@@ -37,8 +37,9 @@ pub mod materials {
     pub const BALL_BALL: Material = Material::new(0.8, 0.2);
     /// A basketball on nylon cords: the cords' own springs give the give; the contact is soft.
     pub const BALL_NET: Material = Material::new(0.2, 0.4);
-    /// The seed's coefficients for its goal net (net-floor, ball-net, ball-floor, ball-ball).
-    pub const SEED: Material = Material::new(0.5, 0.3);
+    /// The goal net's coefficients for every pair (net-floor, ball-net, ball-floor, ball-ball),
+    /// and a knot's on the floor in the hoop scenes.
+    pub const GOAL_NET: Material = Material::new(0.5, 0.3);
 }
 
 /// Which part of the court a static shape is, so that the game can tell a swish from a rim hit.
