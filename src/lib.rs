@@ -8,6 +8,20 @@
 //! - [`render`], [`play`]: the window: drawing, and the game app with its screenshot mode.
 //! - [`overlay`]: the F1 debug overlay (egui): inspector, picking, live tuning, stats.
 //! - [`cli`]: the `swish` command line.
+//!
+//! # Words
+//! - **body**: anything with a position, a velocity and a mass in the solver: a particle or a
+//!   ball. Particles come first in the solver's arrays, then balls.
+//! - **particle**: a point mass of a net (`Particle`); a pinned one never moves.
+//! - **ball**: a sphere with a radius (`Ball`), which collides with the static shapes, the other
+//!   balls and the net's cords.
+//! - **spring**: a Hooke spring with a damper along it between two particles (`Spring`), of one
+//!   of three kinds: structural, shear, bending.
+//! - **knot**: a net's particle, where its cords meet.
+//! - **cord**: a net's structural spring, the string a ball collides with (`model.cords`). A
+//!   tension-only cord (the hoop nets') only pulls: slack when shorter than its rest length, and
+//!   its tension never below zero.
+//! - **island**: what falls asleep and wakes as one: the net, or one ball.
 
 // The solver's loops index several parallel arrays at once; an index reads clearer there than a
 // zip of five iterators.
