@@ -203,6 +203,14 @@ fn bad_flags_get_exit_code_2_and_a_message_that_names_them() {
             "{args:?}: {stderr}"
         );
     }
+    // A closed set is listed in `--help`, and a typo gets the nearest name.
+    let help = String::from_utf8_lossy(&swish(&["simulate", "--help"]).stdout).into_owned();
+    for listed in ["explicit-euler", "implicit-euler", "top-of-the-key", "corner-three"] {
+        assert!(help.contains(listed), "`simulate --help` lists {listed}: {help}");
+    }
+    let typo = swish(&["simulate", "--scene", "goal-net", "--steps", "1", "--integrator", "rk5"]);
+    let stderr = String::from_utf8_lossy(&typo.stderr);
+    assert!(stderr.contains("'rk4'"), "rk5 is answered with rk4: {stderr}");
 }
 
 #[test]
@@ -404,7 +412,11 @@ fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
     );
     let bad = swish(&["chart", "--quick", "--only", "everything"]);
     assert_eq!(bad.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&bad.stderr).contains("--only must be one of"));
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        stderr.contains("--only") && stderr.contains("work-precision, stability, resolution"),
+        "the closed set is listed: {stderr}"
+    );
     let bad = swish(&["chart", "--quick", "--only", "resolution", "--meshes", "12x8,6x4"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("`6x4` is not finer than 12x8"));

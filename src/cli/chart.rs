@@ -20,8 +20,8 @@ pub struct ChartArgs {
     /// Print the whole report as JSON at the end.
     #[arg(long)]
     pub json: bool,
-    /// Run one study only: work-precision, stability or resolution.
-    #[arg(long)]
+    /// Run one study only.
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(STUDIES))]
     pub only: Option<String>,
     /// The resolution study's meshes, loops x rows, coarse to fine, the last the reference:
     /// for example `12x8,24x16,48x32,64x42` (default: 6x4 up to 48x32).
@@ -69,12 +69,6 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
         ChartPlan::full()
     };
     if let Some(only) = &args.only {
-        if !STUDIES.contains(&only.as_str()) {
-            return Err(CliError::Input(format!(
-                "--only must be one of {}, got {only:?}",
-                STUDIES.join(", ")
-            )));
-        }
         plan.only = Some(only.clone());
     }
     if let Some(meshes) = &args.meshes {

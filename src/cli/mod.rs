@@ -84,11 +84,19 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// `--integrator`: one of [`Integrator::ALL`] by name, so that `--help` lists them and clap
+/// suggests the nearest to a typo.
+pub fn integrator_value() -> impl clap::builder::TypedValueParser<Value = Integrator> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(Integrator::ALL.map(Integrator::name))
+        .map(|name| name.parse::<Integrator>().expect("a listed integrator parses"))
+}
+
 /// Loads `--scene` and applies `--set` assignments and an optional integrator and dt.
 pub fn prepare_scene(
     name: &str,
     settings: &[String],
-    integrator: Option<&str>,
+    integrator: Option<Integrator>,
     dt: Option<f64>,
 ) -> Result<SceneDescription, CliError> {
     let mut scene = scene::load(name).map_err(|e| CliError::Input(e.to_string()))?;
@@ -96,10 +104,8 @@ pub fn prepare_scene(
         scene::apply_setting(&mut scene, assignment)
             .map_err(|e| CliError::Input(format!("--set {assignment}: {e}")))?;
     }
-    if let Some(name) = integrator {
-        scene.integrator = name
-            .parse::<Integrator>()
-            .map_err(|e| CliError::Input(format!("--integrator: {e}")))?;
+    if let Some(integrator) = integrator {
+        scene.integrator = integrator;
     }
     if let Some(dt) = dt {
         if !(dt.is_finite() && dt > 0.0) {

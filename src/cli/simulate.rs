@@ -16,9 +16,9 @@ pub struct SimulateArgs {
     /// A built-in scene (goal-net), a file name in assets/scenes, or a path to a RON file.
     #[arg(long)]
     pub scene: String,
-    /// explicit-euler, symplectic-euler, verlet, rk4 or implicit-euler (default: the scene's).
-    #[arg(long)]
-    pub integrator: Option<String>,
+    /// The time integrator (default: the scene's).
+    #[arg(long, value_parser = super::integrator_value())]
+    pub integrator: Option<crate::physics::Integrator>,
     /// The physics step in seconds (default: the scene's).
     #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
@@ -43,8 +43,9 @@ pub struct SimulateArgs {
     /// Seed of the shooter's scatter: the same seed gives the same shots.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Where the shots come from: free-throw, left-wing, right-wing, top-of-the-key, corner-three.
-    #[arg(long = "from", value_name = "SPOT", default_value = "free-throw")]
+    /// Where the shots come from.
+    #[arg(long = "from", value_name = "SPOT", default_value = "free-throw",
+          value_parser = clap::builder::PossibleValuesParser::new(SPOTS.map(|spot| spot.name)))]
     pub from: String,
     /// The shooter's scatter: DEGREES,PERCENT (aim and speed, one standard deviation).
     #[arg(long, value_name = "DEG,PCT", default_value = "0.5,1")]
@@ -52,7 +53,7 @@ pub struct SimulateArgs {
 }
 
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
-    let scene = prepare_scene(&args.scene, &args.settings, args.integrator.as_deref(), args.dt)?;
+    let scene = prepare_scene(&args.scene, &args.settings, args.integrator, args.dt)?;
     if let Some(shots) = args.shots {
         return run_shots(args, &scene, shots);
     }
