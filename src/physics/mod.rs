@@ -258,6 +258,7 @@ impl Plugin for PhysicsPlugin {
             .init_resource::<contacts::ContactSettings>()
             .init_resource::<PhysicsSettings>()
             .init_resource::<PhysicsClock>()
+            .init_resource::<CurrentStep>()
             .init_resource::<PipelineTimer>()
             .init_resource::<Solver>()
             .init_resource::<sync::SolverLayout>()
@@ -309,12 +310,30 @@ fn compute_forces(mut solver: ResMut<Solver>) {
     solver.compute_forces();
 }
 
-fn integrate(mut solver: ResMut<Solver>, settings: Res<PhysicsSettings>) {
-    integrators::integrate(settings.integrator, &mut solver, settings.dt);
+/// The (sub)step the [`PhysicsStep`] schedule takes next: its dt and integrator. Set by
+/// `run_physics_steps` before each run of the schedule, from `PhysicsSettings` or smaller (a fast
+/// ball's substeps, a recovery's retries), so that the player's settings are never touched.
+#[derive(Resource, Debug, Clone, Copy, PartialEq)]
+pub struct CurrentStep {
+    pub dt: f64,
+    pub integrator: Integrator,
 }
 
-fn resolve_contacts(mut solver: ResMut<Solver>, settings: Res<PhysicsSettings>) {
-    solver.resolve_contacts(settings.dt);
+impl Default for CurrentStep {
+    fn default() -> Self {
+        Self {
+            dt: DEFAULT_DT,
+            integrator: Integrator::default(),
+        }
+    }
+}
+
+fn integrate(mut solver: ResMut<Solver>, step: Res<CurrentStep>) {
+    integrators::integrate(step.integrator, &mut solver, step.dt);
+}
+
+fn resolve_contacts(mut solver: ResMut<Solver>, step: Res<CurrentStep>) {
+    solver.resolve_contacts(step.dt);
 }
 
 /// Runs this tick's physics steps, each cut into substeps when a ball is fast for its dt, stopping
@@ -359,12 +378,7 @@ fn run_physics_steps(world: &mut World) {
         BlowUpPolicy::Stop => {
             for _ in 0..steps {
                 let parts = substeps_for_speed(world.resource::<Solver>(), settings.dt);
-                if parts > 1 {
-                    step_in_parts(world, schedule, &settings, parts, false);
-                } else {
-                    schedule.run(world);
-                }
-                let blown_up = world.resource::<Solver>().is_blown_up();
+                let blown_up = !step_in_parts(world, schedule, &settings, parts, false);
                 let mut clock = world.resource_mut::<PhysicsClock>();
                 clock.steps += 1;
                 clock.time += settings.dt;
@@ -434,26 +448,19 @@ fn step_in_parts(
     parts: u32,
     implicit: bool,
 ) -> bool {
-    let adjusted = parts > 1 || implicit;
-    if adjusted {
-        let mut current = world.resource_mut::<PhysicsSettings>();
-        current.dt = settings.dt / parts as f64;
-        if implicit {
-            current.integrator = Integrator::ImplicitEuler;
-        }
-    }
-    let mut ok = true;
+    *world.resource_mut::<CurrentStep>() = CurrentStep {
+        dt: settings.dt / parts as f64,
+        integrator: if implicit {
+            Integrator::ImplicitEuler
+        } else {
+            settings.integrator
+        },
+    };
     for _ in 0..parts {
         schedule.run(world);
         if world.resource::<Solver>().is_blown_up() {
-            ok = false;
-            break;
+            return false;
         }
     }
-    if adjusted {
-        let mut current = world.resource_mut::<PhysicsSettings>();
-        current.dt = settings.dt;
-        current.integrator = settings.integrator;
-    }
-    ok
+    true
 }
