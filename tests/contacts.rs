@@ -372,11 +372,10 @@ fn a_fast_ball_at_the_side_of_the_net_does_not_pass_through_it() {
         let mut scene = hoop_with_ball(start, DVec3::new(-speed, 0.0, 0.0));
         scene.gravity = DVec3::ZERO;
         let mut sim = HeadlessSim::new(&scene);
-        let reach = court::BALL_RADIUS + scene.contacts.cord_radius;
         let mut sides = common::CordSides::default();
         for step in 0..300 {
             sim.run_steps(1);
-            let crossed = sides.crossed(sim.solver(), 0, reach);
+            let crossed = sides.crossed(sim.solver(), 0);
             assert_eq!(
                 crossed, None,
                 "at {speed} m/s, {height} m below the rim, the ball went through a cord at step {step}"

@@ -241,3 +241,46 @@ fn the_predicted_dt_max_is_the_nets_while_it_sleeps() {
         );
     }
 }
+
+/// A ball at rest on a net that is still moving elsewhere stays awake: it falls asleep only with
+/// what it rests on, or the net could move away from under it and leave it hovering. Here a
+/// sheet pinned all round holds a ball in its middle, and a knot near one corner is kept
+/// moving (pushed through the ECS every tick), so the net never sleeps; the ball, still, does
+/// not either.
+///
+/// Fails when a ball may fall asleep on an awake net (the `supported_by_something_awake` check
+/// in `Solver::update_sleep` removed): the ball sleeps after half a second of stillness.
+#[test]
+fn a_ball_at_rest_on_a_net_still_moving_stays_awake() {
+    // An 8 x 8 sheet of 1 m, pinned all round: a trampoline.
+    let mut scene = swish::lab::stability_map::test_sheet(8, 2500.0, 50.0);
+    for (index, knot) in scene.particles.iter_mut().enumerate() {
+        let (i, k) = (index / 8, index % 8);
+        knot.pinned = i == 0 || i == 7 || k == 0 || k == 7;
+    }
+    let r = court::BALL_RADIUS;
+    scene.balls = vec![ball("resting", DVec3::new(0.5, 2.0 + r + 0.01, 0.5), DVec3::ZERO)];
+    let mut sim = sleeping_sim(&scene);
+    let corner = sim.world().resource::<swish::physics::sync::SolverLayout>().bodies[9];
+    let b = ball_index(&sim, 0);
+    let mut slowest_for = 0.0;
+    for step in 0..3000 {
+        sim.world_mut().get_mut::<Velocity>(corner).unwrap().0 = DVec3::new(0.0, 0.05, 0.0);
+        sim.run_steps(1);
+        let solver = sim.solver();
+        assert!(!solver.sleep.is_asleep(0), "step {step}: the net is kept awake");
+        if solver.velocity[b].length() < swish::physics::sleep::SLEEP_SPEED {
+            slowest_for += 0.001;
+        } else {
+            slowest_for = 0.0;
+        }
+        assert!(
+            !solver.sleep.is_asleep(island_of(solver, b)),
+            "step {step}: the ball fell asleep on a net still moving"
+        );
+    }
+    assert!(
+        slowest_for > 1.0,
+        "the ball rests on the sheet (still for {slowest_for} s), so only its support keeps it awake"
+    );
+}

@@ -75,7 +75,8 @@ fn implicit_euler_holds_the_smooth_hoops_ball_in_the_net_at_sixteen_ms() {
 /// Implicit Euler's claim, "bounded at any dt", where it matters: the game's net (`hoop-fine`,
 /// tension-only cords whose slack and taut switches its one Newton step cannot see coming),
 /// with gravity and its ball dropped through it, at 16 and 20 ms (64 and 80 times the game's
-/// dt). At every step nothing blows up and no knot strays more than 0.5 m from where it hung;
+/// dt). At every step nothing blows up, no knot strays more than 0.5 m from where it hung and no
+/// cord is stretched past 3.5 times its rest length;
 /// the ball goes down through the rim and out of the bottom of the net. Bounded is all it is: a
 /// cord slack at the start of a step is not in that step's linearization, so one that pulls
 /// taut during it overshoots: cords reach about 2.6 times their rest length for a step at 16 ms
@@ -120,8 +121,57 @@ fn implicit_euler_holds_the_games_net_with_a_ball_through_it_at_sixteen_and_twen
         );
         assert!(strayed < 0.5, "at {dt} s a knot went {strayed} m from where it hung");
         assert!(
+            longest < 3.5,
+            "at {dt} s a cord overshot to {longest:.2} times its rest length (2.6 at 16 ms, 2.5 at 20)"
+        );
+        assert!(
             lowest < rim.y - 0.5 - court::BALL_RADIUS,
             "at {dt} s the ball never came out of the bottom of the net (lowest {lowest} m)"
         );
     }
+}
+
+/// A step whose conjugate gradient stops at its iteration cap is counted in `PhysicsClock` (and
+/// so in `swish simulate`'s JSON): a chain of 3000 knots at 1e9 N/m and 20 ms needs far more
+/// than the cap, every step; the same chain at 1e3 N/m converges, none counted.
+///
+/// Fails when the tick does not add the solver's capped steps to the clock.
+#[test]
+fn implicit_euler_steps_at_the_iteration_cap_are_counted_in_the_clock() {
+    use bevy::math::DVec3;
+    use swish::physics::SpringKind;
+    use swish::scene::{ParticleDescription, SceneDescription, SpringDescription};
+    let chain = |stiffness: f64| {
+        let mut scene = SceneDescription::empty("hanging chain");
+        scene.integrator = Integrator::ImplicitEuler;
+        scene.dt = 0.02;
+        scene.particles = (0..3000)
+            .map(|i| ParticleDescription {
+                name: format!("knot {i}"),
+                position: DVec3::new(0.0, -0.01 * i as f64, 0.0),
+                velocity: DVec3::ZERO,
+                mass: 0.01,
+                pinned: i == 0,
+                drag: 0.0,
+            })
+            .collect();
+        scene.springs = (1..3000)
+            .map(|i| SpringDescription {
+                a: i - 1,
+                b: i,
+                rest_length: 0.01,
+                stiffness,
+                damping: 0.0,
+                kind: SpringKind::Structural,
+                tension_only: false,
+            })
+            .collect();
+        scene
+    };
+    let mut stiff = swish::headless::HeadlessSim::new(&chain(1e9));
+    stiff.run_steps(3);
+    assert_eq!(stiff.clock().implicit_capped_steps, 3, "every stiff step hit the cap");
+    let mut soft = swish::headless::HeadlessSim::new(&chain(1e3));
+    soft.run_steps(3);
+    assert_eq!(soft.clock().implicit_capped_steps, 0, "the soft chain converges");
 }

@@ -1,7 +1,7 @@
 //! No tunnelling: a ball at 10, 20 and 30 m/s from several angles never passes through the
 //! floor, the backboard, the rim or the net's cords, at the game's dt of 1 ms and at 10 ms. At
 //! 1 ms even 30 m/s is 3 cm a step, far less than the ball's 12 cm radius; at 10 ms (30 cm a
-//! step) the physics cuts each step into substeps sized by the fastest ball's speed. (The net's
+//! step) the physics cuts each step into substeps sized by the fastest ball's and knot's speed. (The net's
 //! cords need implicit Euler at 10 ms: RK4's bound on the hoop is 1.6 ms.)
 //!
 //! A contact pushes a ball out of what it overlaps, so where the ball is after each step says
@@ -206,33 +206,65 @@ fn the_rim_holds_at_any_speed_and_angle() {
     }
 }
 
-/// From the side, below the rim, at the net's wall: at no step does the ball's centre cross a
-/// cord it is touching (see `common::CordSides`), and the net takes some of its momentum (at
-/// least 5% of its speed). The net is free below the rim: a fast ball low on it sweeps its skirt
-/// aside, which is no tunnelling.
+/// What the ball went through, checked after every substep (a system in the step schedule):
+/// the cord, and when.
+#[derive(bevy::prelude::Resource, Default)]
+struct SubstepWatch {
+    sides: common::CordSides,
+    substeps: u64,
+    crossed: Option<(usize, u64)>,
+}
+
+fn watch_every_substep(
+    solver: bevy::prelude::Res<swish::physics::Solver>,
+    mut watch: bevy::prelude::ResMut<SubstepWatch>,
+) {
+    watch.substeps += 1;
+    if let Some(cord) = watch.sides.crossed(&solver, 0) {
+        let substep = watch.substeps;
+        watch.crossed.get_or_insert((cord, substep));
+    }
+}
+
+/// From the side, below the rim, at the net's wall: after no substep has the ball's centre gone
+/// through a cord (seen from the cord, its path never passes within half its radius of it:
+/// `common::CordSides`, checked by a system after every substep's contacts, so that a large
+/// step's substeps are each seen), and the net takes some of its momentum (at least 5% of its
+/// speed). The net is free below the rim: a fast ball low on it sweeps its skirt aside, and cords
+/// slide round the ball, which is no tunnelling.
 ///
-/// Fails without the ball-cord contact (the ball's centre crosses the first cord it meets, and
-/// it flies on at full speed).
+/// Fails without the ball-cord contact (the ball's centre goes through the first cord it meets,
+/// and it flies on at full speed); and at 10 ms and 10 m/s, 0.15 m below the rim, when the
+/// substeps are sized by the balls' speed alone (`substeps_for_speed` without its knots: a knot
+/// of the net, stretched far by the ball, snaps back 24 cm in one 5 ms substep, through it).
 #[test]
 fn the_net_holds_at_any_speed() {
+    use bevy::prelude::IntoScheduleConfigs;
     let rim = court::rim_center();
     for (dt, speed) in DTS.iter().flat_map(|&dt| SPEEDS.map(|s| (dt, s))) {
         for height in [0.15, 0.3] {
             let target = rim - DVec3::new(0.0, height, 0.0);
             let scene = hoop_with(target + DVec3::new(0.6, 0.0, 0.0), DVec3::new(-speed, 0.0, 0.0), dt);
-            let reach = court::BALL_RADIUS + scene.contacts.cord_radius;
-            let mut sides = common::CordSides::default();
-            let mut crossed = None;
-            let (_, velocity) = follow(&scene, 0.15, |sim, c| {
-                if let Some(cord) = sides.crossed(sim.solver(), 0, reach) {
-                    crossed.get_or_insert((cord, sim.clock().time, c));
-                }
+            let mut sim = HeadlessSim::new_with(&scene, |app| {
+                app.init_resource::<SubstepWatch>().add_systems(
+                    swish::physics::PhysicsStep,
+                    watch_every_substep.after(swish::physics::StepSystems::Collide),
+                );
             });
+            sim.run_steps((0.15 / dt).round() as u64);
             let what = format!("dt {dt}: {speed} m/s, {height} m below the rim");
-            assert_eq!(
-                crossed, None,
-                "{what}: the ball's centre went through a cord (cord, time, centre)"
+            let watch = sim.world().resource::<SubstepWatch>();
+            assert!(
+                watch.substeps as f64 >= 0.15 / dt,
+                "{what}: the watch saw every substep ({})",
+                watch.substeps
             );
+            assert_eq!(
+                watch.crossed, None,
+                "{what}: the ball's centre went through a cord (cord, substep)"
+            );
+            let s = sim.solver();
+            let velocity = s.velocity[s.model.particle_count];
             assert!(
                 velocity.length() < 0.95 * speed,
                 "{what}: the net did not slow the ball (it leaves at {velocity})"

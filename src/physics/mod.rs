@@ -82,11 +82,15 @@ pub const MAX_BALL_TRAVEL_PER_STEP: f64 = 0.5;
 pub const MAX_SPEED_SUBSTEPS: u32 = 256;
 
 /// How many substeps a step of `dt` needs so that no ball moves more than
-/// [`MAX_BALL_TRAVEL_PER_STEP`] of its radius in one: 1 at 1 ms up to 60 m/s, 10 for a
-/// 30 m/s ball at 20 ms.
+/// [`MAX_BALL_TRAVEL_PER_STEP`] of its radius in one, and no knot more than that of the smallest
+/// ball's (a knot snapping back faster than that could pass through a ball between two contact
+/// checks): 1 at 1 ms up to 60 m/s, 10 for a 30 m/s ball at 20 ms. Without balls, 1.
 pub fn substeps_for_speed(solver: &Solver, dt: f64) -> u32 {
     let first_ball = solver.model.particle_count;
-    let worst = solver
+    let Some(smallest) = solver.model.ball_radius.iter().copied().reduce(f64::min) else {
+        return 1;
+    };
+    let balls = solver
         .model
         .ball_radius
         .iter()
@@ -95,6 +99,11 @@ pub fn substeps_for_speed(solver: &Solver, dt: f64) -> u32 {
             let travel = solver.velocity[first_ball + b].length() * dt;
             worst.max(travel / (MAX_BALL_TRAVEL_PER_STEP * radius))
         });
+    let fastest_knot_sq = solver.velocity[..first_ball]
+        .iter()
+        .fold(0.0f64, |fastest, v| fastest.max(v.length_squared()));
+    let knots = fastest_knot_sq.sqrt() * dt / (MAX_BALL_TRAVEL_PER_STEP * smallest);
+    let worst = balls.max(knots);
     if worst.is_finite() {
         (worst.ceil() as u32).clamp(1, MAX_SPEED_SUBSTEPS)
     } else {

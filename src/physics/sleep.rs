@@ -11,7 +11,8 @@
 //! contact pass before the contact is resolved, so the impact is a two-way one), when the ECS
 //! moves or pushes one of its bodies (an edit in the inspector), or when gravity changes; and
 //! whatever sleeps resting on a waking island (touching it, within [`SUPPORT_MARGIN`]) wakes
-//! with it, so that a ball asleep on the net or on another ball falls when its support moves
+//! with it; and a ball falls asleep only together with the net or the balls it touches, never on
+//! one still moving. So a ball asleep on the net or on another ball falls when its support moves
 //! away. A layout rebuild starts every island awake. A step rolled back by the blow-up recovery
 //! restores the sleep state with the positions (see [`StepSnapshot`]).
 
@@ -158,6 +159,8 @@ impl StepSnapshot {
         let wakes = solver.sleep.wakes;
         solver.sleep.clone_from(&self.sleep);
         solver.sleep.wakes = wakes;
+        // The failed attempt's solve is no start for the retry.
+        solver.scratch.implicit.forget_last_solution();
     }
 }
 
@@ -218,13 +221,26 @@ impl Solver {
             if self.sleep.asleep[island] {
                 continue;
             }
-            let bodies = island_bodies(&self.model, island);
-            let still = bodies
-                .clone()
+            let still = island_bodies(&self.model, island)
                 .all(|b| self.model.inverse_mass[b] == 0.0 || self.velocity[b].length_squared() < limit_sq);
             self.sleep.still_for[island] = if still { self.sleep.still_for[island] + dt } else { 0.0 };
-            if self.sleep.still_for[island] >= SLEEP_SECONDS {
-                for body in bodies {
+        }
+        let ready =
+            |sleep: &SleepState, island: usize| sleep.asleep[island] || sleep.still_for[island] >= SLEEP_SECONDS;
+        for island in 0..self.sleep.islands() {
+            if self.sleep.asleep[island] || !ready(&self.sleep, island) {
+                continue;
+            }
+            // A ball falls asleep only with what it rests on: on a net or a ball still moving, it
+            // stays awake, or that support could move away from under it and leave it hovering.
+            let supported_by_something_awake = island > 0
+                && (0..self.sleep.islands()).any(|other| {
+                    other != island
+                        && !ready(&self.sleep, other)
+                        && islands_touch(&self.model, &self.position, island, other)
+                });
+            if !supported_by_something_awake {
+                for body in island_bodies(&self.model, island) {
                     self.sleep.awake_inverse_mass[body] = self.model.inverse_mass[body];
                     self.model.inverse_mass[body] = 0.0;
                     self.velocity[body] = Default::default();

@@ -86,18 +86,34 @@ pub fn deepest_cord_overlap(solver: &swish::physics::Solver, reach: f64) -> f64 
 
 /// Which side of each of the net's cords a ball's centre is on, from step to step. A contact
 /// pushes the ball back out of a cord it overlaps; a ball that went *through* a cord (a cord that
-/// passed through its centre) is found on the other side of it the step after.
+/// passed through its centre) is found on the other side of it the step after. Seen from the
+/// cord, the centre moves from `before` to `now` (each from the cord's nearest point to the
+/// centre); it went through when the straight line between the two passes within half the
+/// ball's radius of the cord, however far it moved in the step (a large step's substeps are not
+/// seen one by one).
 #[derive(Default)]
 pub struct CordSides {
-    /// Per cord: from its nearest point to the ball's centre, while within reach.
+    /// Per cord: from its nearest point to the ball's centre, after the last step.
     previous: Vec<Option<DVec3>>,
+}
+
+/// The distance from the origin to the segment `a b`.
+fn distance_from_origin(a: DVec3, b: DVec3) -> f64 {
+    let ab = b - a;
+    let t = if ab.length_squared() > 0.0 {
+        (-a.dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + ab * t).length()
 }
 
 impl CordSides {
     /// Records the sides after a step; returns the first cord (index into `model.cords`) the
-    /// centre of ball `ball` crossed since the last call while within `reach` of it both times.
-    pub fn crossed(&mut self, solver: &swish::physics::Solver, ball: usize, reach: f64) -> Option<usize> {
+    /// centre of ball `ball` went through since the last call.
+    pub fn crossed(&mut self, solver: &swish::physics::Solver, ball: usize) -> Option<usize> {
         let centre = solver.position[solver.model.particle_count + ball];
+        let too_close = 0.5 * solver.model.ball_radius[ball];
         let cords = &solver.model.cords;
         self.previous.resize(cords.len(), None);
         let mut crossed = None;
@@ -105,13 +121,12 @@ impl CordSides {
             let row = solver.model.springs[cord as usize];
             let (a, b) = (solver.position[row.a as usize], solver.position[row.b as usize]);
             let t = swish::physics::contacts::shapes::segment_closest_fraction(a, b, centre);
-            let offset = centre - a.lerp(b, t);
-            let now = (offset.length() < reach).then_some(offset);
-            let flipped = matches!((self.previous[c], now), (Some(before), Some(now)) if before.dot(now) < 0.0);
-            if flipped && crossed.is_none() {
+            let now = centre - a.lerp(b, t);
+            let through = self.previous[c].is_some_and(|before| distance_from_origin(before, now) < too_close);
+            if through && crossed.is_none() {
                 crossed = Some(c);
             }
-            self.previous[c] = now;
+            self.previous[c] = Some(now);
         }
         crossed
     }

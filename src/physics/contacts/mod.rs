@@ -244,8 +244,9 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         sleep,
         ..
     } = solver;
-    // Where each body was when the step began (absent if the step did not go through
-    // `Solver::compute_forces`): static friction takes back a resting body's slide.
+    // Where each body was when the step began (`Solver::compute_forces` records it; a buffer of
+    // another length, from before a layout change, is not used): static friction takes back a
+    // resting body's slide.
     let step_start = Some(&step_start_position[..]).filter(|start| start.len() == position.len());
     let settings = model.contacts;
     // A contact approaching no faster than its forces alone could have pushed it during this
@@ -279,6 +280,10 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
             settings.cord_radius
         };
         let mut pushed = false;
+        // What the integrator moved the body this step, less what sticking contacts took back:
+        // each takes back only its share, so two shapes touched at once (the floor and the
+        // pole) do not undo each other's push out.
+        let mut unheld = step_start.map(|start| position[i] - start[i]);
         for (obstacle, &(shape_bounds, reaches_net)) in model.obstacles.iter().zip(bounds.iter()) {
             if !is_ball && !pushed && !reaches_net {
                 continue;
@@ -309,9 +314,10 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
                 // Static friction holds a resting body where it was: the integrator already
                 // moved it along the surface during the step (by what its velocity, stopped
                 // now, carried it), and only undoing that keeps it from creeping downhill.
-                if let Some(start) = step_start.filter(|_| r.sticks && !impact) {
-                    let slide = position[i] - start[i];
-                    position[i] -= slide - p.normal * slide.dot(p.normal);
+                if let Some(moved) = unheld.as_mut().filter(|_| r.sticks && !impact) {
+                    let slide = *moved - p.normal * moved.dot(p.normal);
+                    position[i] -= slide;
+                    *moved -= slide;
                 }
                 position[i] += p.normal * push + (change - p.normal * change.dot(p.normal)) * inside;
                 pushed = true;

@@ -15,9 +15,9 @@
 //! leaves out: the damper's dependence on position (through `u` and `l`), as is usual, and every
 //! cord that exerts nothing at the start of the step (slack, or closing faster than it can
 //! follow: `SpringRow::exerts_nothing`), so a cord that pulls taut during a large step is felt
-//! only from the next one. Any bounded Jacobian keeps the method first order; unconditional
-//! stability is shown where it matters, on the game's tension-only net with a ball through it at
-//! 16 and 20 ms (`tests/stability.rs`). A
+//! only from the next one. Any bounded Jacobian keeps the method first order; that it stays
+//! bounded is shown where it matters, on the game's tension-only net with a ball through it at 16
+//! and 20 ms (`tests/stability.rs`). A
 //! penalty contact (`contacts::penalty`, the smooth hoop's) is linearized the same way: a spring
 //! of stiffness `3 k depth^2` along the push, between the ball and its point on the cord (shared
 //! by the cord's knots as `(1 - s, s)`), its transverse term left out as a compressed spring's is. The
@@ -25,8 +25,9 @@
 //! the solve (their rows are held at zero), and a Jacobi preconditioner takes the diagonal. CG
 //! starts from the last step's `dv` (consecutive steps change little) and stops at a residual
 //! [`CG_RELATIVE_TOLERANCE`] of the right-hand side's; a step that reaches
-//! [`CG_MAX_ITERATIONS`] instead is counted (`ImplicitScratch::capped_steps`, and
-//! `PhysicsClock::implicit_capped_steps`).
+//! [`CG_MAX_ITERATIONS`] short of it is counted (`ImplicitScratch::capped_steps`, and
+//! `PhysicsClock::implicit_capped_steps`, which counts the attempts of steps the blow-up recovery
+//! rolled back too).
 
 use bevy::math::DVec3;
 
@@ -195,8 +196,9 @@ pub fn step(solver: &mut Solver, dt: f64) {
         s.inverse_diagonal[i] = s.inverse_diagonal[i].recip();
     }
 
-    s.last_iterations = conjugate_gradient(dt, model, s);
-    if s.last_iterations >= CG_MAX_ITERATIONS {
+    let converged;
+    (s.last_iterations, converged) = conjugate_gradient(dt, model, s);
+    if !converged {
         s.capped_steps += 1;
     }
 
@@ -238,13 +240,23 @@ fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
 }
 
 /// Jacobi-preconditioned CG, starting from the `dv` it holds (the last step's; zero on the
-/// pinned rows, which stay zero); returns the iterations taken.
-fn conjugate_gradient(dt: f64, model: &crate::physics::solver::MassSpringModel, s: &mut ImplicitScratch) -> usize {
+/// pinned rows, which stay zero); returns the iterations taken and whether it reached the
+/// tolerance.
+fn conjugate_gradient(
+    dt: f64,
+    model: &crate::physics::solver::MassSpringModel,
+    s: &mut ImplicitScratch,
+) -> (usize, bool) {
     let n = s.rhs.len();
+    let rhs_sq = dot(&s.rhs, &s.rhs);
     for i in 0..n {
-        if model.is_pinned(i) || !s.delta_velocity[i].is_finite() {
+        // Nothing drives the step (at rest, gravity off): dv = 0 exactly, whatever came before.
+        if model.is_pinned(i) || !s.delta_velocity[i].is_finite() || rhs_sq == 0.0 {
             s.delta_velocity[i] = DVec3::ZERO;
         }
+    }
+    if rhs_sq == 0.0 {
+        return (0, true);
     }
     apply_system(dt, model, (&s.springs, &s.touches), &s.delta_velocity, &mut s.product);
     for i in 0..n {
@@ -252,16 +264,16 @@ fn conjugate_gradient(dt: f64, model: &crate::physics::solver::MassSpringModel, 
         s.preconditioned[i] = s.residual[i] * s.inverse_diagonal[i];
         s.direction[i] = s.preconditioned[i];
     }
-    let target = CG_RELATIVE_TOLERANCE * CG_RELATIVE_TOLERANCE * dot(&s.rhs, &s.rhs);
+    let target = CG_RELATIVE_TOLERANCE * CG_RELATIVE_TOLERANCE * rhs_sq;
     let mut rz = dot(&s.residual, &s.preconditioned);
     for iteration in 0..CG_MAX_ITERATIONS {
         if dot(&s.residual, &s.residual) <= target {
-            return iteration;
+            return (iteration, true);
         }
         apply_system(dt, model, (&s.springs, &s.touches), &s.direction, &mut s.product);
         let curvature = dot(&s.direction, &s.product);
         if curvature.is_nan() || curvature <= 0.0 {
-            return iteration; // converged to round-off, or a non-finite state
+            return (iteration, true); // converged to round-off, or a non-finite state
         }
         let alpha = rz / curvature;
         for i in 0..n {
@@ -276,7 +288,7 @@ fn conjugate_gradient(dt: f64, model: &crate::physics::solver::MassSpringModel, 
             s.direction[i] = s.preconditioned[i] + s.direction[i] * beta;
         }
     }
-    CG_MAX_ITERATIONS
+    (CG_MAX_ITERATIONS, dot(&s.residual, &s.residual) <= target)
 }
 
 #[cfg(test)]
