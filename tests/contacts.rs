@@ -199,6 +199,47 @@ fn below_its_static_limit_a_body_slides_down_at_the_closed_form_rate() {
     }
 }
 
+/// A knot resting on the floor and pressed against a wall by gravity tilted towards it, started
+/// 1 mm inside the wall: the wall pushes it out within a few steps, though the floor's static
+/// friction holds it, and it stays out (with the shapes in this order the wall's push comes
+/// before the floor's friction).
+///
+/// Fails when a sticking contact takes back everything that moved the knot in the step (the
+/// wall's push out included) rather than the integrator's slide alone: the knot stays 1 mm in.
+#[test]
+fn static_friction_on_the_floor_keeps_a_walls_push_out() {
+    let mut scene = SceneDescription::empty("corner");
+    scene.gravity = DVec3::new(3.0, -9.8, 0.0);
+    let grip = Material::new(0.0, 0.5);
+    let mut wall = builtin::floor(grip, grip);
+    wall.obstacle.shape = swish::physics::contacts::Shape::Box {
+        center: DVec3::new(0.5, 1.0, 0.0),
+        half_extents: DVec3::new(0.5, 1.0, 1.0),
+    };
+    wall.obstacle.part = swish::physics::contacts::SurfacePart::Other;
+    scene.obstacles = vec![builtin::floor(grip, grip), wall];
+    let knot_radius = scene.contacts.cord_radius;
+    scene.particles = vec![scene::ParticleDescription {
+        name: "knot".into(),
+        position: DVec3::new(-knot_radius + 0.001, knot_radius, 0.0),
+        velocity: DVec3::ZERO,
+        mass: 0.2,
+        pinned: false,
+        drag: 0.0,
+    }];
+    let mut sim = HeadlessSim::new(&scene);
+    sim.run_steps(20);
+    let mut deepest: f64 = 0.0;
+    for _ in 0..500 {
+        sim.run_steps(1);
+        deepest = deepest.max(sim.solver().position[0].x + knot_radius);
+    }
+    assert!(
+        deepest < 1e-5,
+        "after 20 steps the knot stays out of the wall; it was {deepest:e} m in"
+    );
+}
+
 /// Two balls in empty space, gravity off: returns their masses and the app.
 fn two_balls(restitution: f64, a: (DVec3, DVec3), b: (DVec3, DVec3)) -> (HeadlessSim, [f64; 2]) {
     let mut scene = SceneDescription::empty("two balls");
