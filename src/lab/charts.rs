@@ -22,7 +22,7 @@ pub struct ChartReport {
     pub seconds: f64,
 }
 
-/// The studies' sizes: `full` fits about 10 minutes on this 2-core machine; `quick` is a smoke
+/// The studies' sizes: `full` takes about 2.5 minutes on a 2-core Intel Xeon; `quick` is a smoke
 /// test of the same code in seconds.
 #[derive(Debug, Clone)]
 pub struct ChartPlan {
