@@ -311,7 +311,8 @@ fn bench_shows_the_idle_scene_dropping_by_sleeping() {
     assert!(step >= 10.0, "the ECS step is only {step}x cheaper asleep: {idle}");
     // The whole app's tick is not compared here: asleep it still pays the schedule's fixed cost,
     // so it drops by only about 2x, and a 4-tick quick sample beside other tests is noise at that
-    // size (CI once measured it 0.46x). `swish bench` reports it; here it only has to be measured.
+    // size (a loaded machine can even read it below 1x). `swish bench` reports it; here it only has
+    // to be measured.
     for key in ["ecs_awake_step_us", "ecs_asleep_step_us"] {
         let us = idle[key].as_f64().unwrap();
         assert!(us.is_finite() && us > 0.0, "{key}: {idle}");

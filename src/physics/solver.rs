@@ -14,7 +14,7 @@ use super::forces::{
 };
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
-/// (The seed checked 1e6; a ball or a knot has no business near 1000 m/s.)
+/// (A ball or a knot has no business near 1000 m/s.)
 pub const BLOW_UP_SPEED: f64 = 1000.0;
 
 /// One spring between bodies `a` and `b` (indices into the body arrays).
@@ -139,9 +139,8 @@ const SPRING_CHUNK: usize = 32;
 /// 3. scatter: `d` times the scalar into both ends.
 ///
 /// The arithmetic is the same operation for operation as one spring at a time, so the forces
-/// are the same bit for bit; only the order of the work differs. (One pass per spring ran near
-/// the latency of its square root and division: `swish bench` measured about 18 ns per spring on
-/// the goal net then.)
+/// are the same bit for bit; only the order of the work differs. (One pass per spring runs near
+/// the latency of its square root and division.)
 #[inline]
 fn add_spring_forces(springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
     let mut separation = [DVec3::ZERO; SPRING_CHUNK];
