@@ -24,7 +24,7 @@ use crate::render::SceneRenderPlugin;
 use crate::render::net::DrawnCords;
 use crate::scene;
 
-#[derive(Debug, Args, Default)]
+#[derive(Debug, Args)]
 pub struct PlayArgs {
     /// The scene to play in: hoop-fine (default), hoop (its coarse 12 x 8 net), goal-net-balls,
     /// or any scene.

@@ -68,11 +68,11 @@ pub fn main() -> ExitCode {
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Chart(args)) => chart::run(&args),
         Some(Command::Play(args)) => crate::play::run(&args),
-        None => crate::play::run(&crate::play::PlayArgs {
-            scene: crate::scene::GAME_SCENE.into(),
-            frames: 240,
-            ..Default::default()
-        }),
+        // `swish` alone is `swish play`, with play's defaults as its flags declare them.
+        None => match Cli::parse_from(["swish", "play"]).command {
+            Some(Command::Play(args)) => crate::play::run(&args),
+            _ => unreachable!("`swish play` parses as the play command"),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
