@@ -121,11 +121,7 @@ fn an_edit_to_a_component_takes_effect_on_the_next_step() {
 
     // Moving a knot by hand is picked up too.
     let world = sim.world_mut();
-    let knot = world
-        .query_filtered::<Entity, With<Particle>>()
-        .iter(world)
-        .find(|e| !world.get::<Particle>(*e).unwrap().pinned)
-        .unwrap();
+    let knot = common::free_knot(world);
     world.get_mut::<Position>(knot).unwrap().0.x += 0.05;
     let x_before = world.get::<Position>(knot).unwrap().x;
     sim.run_steps(1);

@@ -63,27 +63,26 @@ fn identical_runs_are_bit_identical() {
 /// changed).
 #[test]
 fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
-    use bevy::prelude::{Entity, With};
-    use swish::physics::{Particle, Position, Velocity};
+    use swish::physics::{Position, Velocity};
     for integrator in Integrator::ALL {
         let scene = goal_net(integrator, 0.0005);
         let mut ecs = HeadlessSim::new(&scene);
         let mut plain = ecs.solver().clone();
-        for _ in 0..100 {
-            plain.step(integrator, 0.0005);
-        }
-        ecs.run_steps(100);
+        // 100 steps on both sides, then the same state bit for bit.
+        let step_both = |ecs: &mut HeadlessSim, plain: &mut swish::physics::Solver| {
+            for _ in 0..100 {
+                plain.step(integrator, 0.0005);
+            }
+            ecs.run_steps(100);
+            ecs.solver().position == plain.position && ecs.solver().velocity == plain.velocity
+        };
         assert!(
-            ecs.solver().position == plain.position && ecs.solver().velocity == plain.velocity,
+            step_both(&mut ecs, &mut plain),
             "{integrator}: the ECS path and the plain arrays differ"
         );
         // The same edit on both sides: a free knot moved 3 cm and pushed at 2 m/s.
         let world = ecs.world_mut();
-        let knot = world
-            .query_filtered::<Entity, With<Particle>>()
-            .iter(world)
-            .find(|e| !world.get::<Particle>(*e).unwrap().pinned)
-            .unwrap();
+        let knot = common::free_knot(world);
         let index = world
             .resource::<swish::physics::sync::SolverLayout>()
             .bodies
@@ -95,12 +94,8 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
         world.get_mut::<Velocity>(knot).unwrap().0 += push;
         plain.position[index] += nudge;
         plain.velocity[index] += push;
-        for _ in 0..100 {
-            plain.step(integrator, 0.0005);
-        }
-        ecs.run_steps(100);
         assert!(
-            ecs.solver().position == plain.position && ecs.solver().velocity == plain.velocity,
+            step_both(&mut ecs, &mut plain),
             "{integrator}: an edit through the ECS did not reach the step as the same edit to the arrays"
         );
     }

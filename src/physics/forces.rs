@@ -64,6 +64,14 @@ pub fn spring_damper_coefficient_from(
     }
 }
 
+/// The slack rule from `|d|^2` alone: a tension-only spring shorter than its rest length. Both
+/// operands are always evaluated (`&`, not `&&`), so that a loop of it has no branch and
+/// vectorizes.
+#[inline(always)]
+pub fn is_slack(tension_only: bool, length_sq: f64, rest_length: f64) -> bool {
+    tension_only & (length_sq < rest_length * rest_length)
+}
+
 /// The coefficient of [`spring_damper_coefficient_from`] for a spring that may be a tension-only
 /// cord: a cord pulls or does nothing. It is slack (no force) when shorter than its rest length,
 /// and its tension `ks (l - r) + kd (w . d) / l` is clamped at zero, so that a taut cord whose
@@ -79,14 +87,12 @@ pub fn cord_or_spring_coefficient(
     damping: f64,
 ) -> f64 {
     let coefficient = spring_damper_coefficient_from(length_sq, w_dot_d, rest_length, stiffness, damping);
-    let shorter = length_sq < rest_length * rest_length;
     // The force on end a is `d` times the coefficient, so a pull (positive tension) is a
     // coefficient of at most zero.
-    let pulling = coefficient.min(0.0);
-    match (tension_only, shorter) {
+    match (tension_only, is_slack(tension_only, length_sq, rest_length)) {
         (false, _) => coefficient,
         (true, true) => 0.0,
-        (true, false) => pulling,
+        (true, false) => coefficient.min(0.0),
     }
 }
 

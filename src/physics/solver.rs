@@ -9,8 +9,10 @@
 use bevy::math::DVec3;
 use bevy::prelude::Resource;
 
+use super::contacts::CordContact;
+use super::contacts::penalty::{for_each_cord_contact, penalty_potential_energy};
 use super::forces::{
-    cord_or_spring_coefficient, gravity_force, spring_damper_coefficient_from, spring_potential_energy,
+    cord_or_spring_coefficient, gravity_force, is_slack, spring_damper_coefficient_from, spring_potential_energy,
 };
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
@@ -49,14 +51,6 @@ impl SpringRow {
             && spring_damper_coefficient_from(length_sq, w_dot_d, self.rest_length, self.stiffness, self.damping) > 0.0;
         self.tension_only && (is_slack(true, length_sq, self.rest_length) || damper_wins)
     }
-}
-
-/// The slack rule from `|d|^2` alone: a tension-only spring shorter than its rest length. Both
-/// operands are always evaluated (`&`, not `&&`), so that a loop of it has no branch and
-/// vectorizes.
-#[inline(always)]
-pub fn is_slack(tension_only: bool, length_sq: f64, rest_length: f64) -> bool {
-    tension_only & (length_sq < rest_length * rest_length)
 }
 
 /// The parameters of a spring being added to a solver.
@@ -244,9 +238,9 @@ impl MassSpringModel {
                 energy.spring += spring_potential_energy(x[a], x[b], spring.rest_length, spring.stiffness);
             }
         }
-        if let crate::physics::contacts::CordContact::Penalty { stiffness, samples } = self.contacts.cord_contact {
-            crate::physics::contacts::penalty::for_each_cord_contact(self, x, samples, |touch| {
-                energy.contact += crate::physics::contacts::penalty::penalty_potential_energy(touch.depth, stiffness);
+        if let CordContact::Penalty { stiffness, samples } = self.contacts.cord_contact {
+            for_each_cord_contact(self, x, samples, |touch| {
+                energy.contact += penalty_potential_energy(touch.depth, stiffness);
             });
         }
         energy.total = energy.kinetic + energy.gravity + energy.spring + energy.contact;

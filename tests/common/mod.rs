@@ -67,21 +67,15 @@ pub fn rms_difference(a: &[DVec3], b: &[DVec3]) -> f64 {
     (a.iter().zip(b).map(|(x, y)| x.distance_squared(*y)).sum::<f64>() / a.len() as f64).sqrt()
 }
 
-/// How far the deepest cord is inside `reach` (ball radius plus cord radius) of the first ball's
-/// centre, m; negative when no cord is that close.
-pub fn deepest_cord_overlap(solver: &swish::physics::Solver, reach: f64) -> f64 {
-    let centre = solver.position[solver.model.particle_count];
-    solver
-        .model
-        .cords
-        .iter()
-        .map(|&cord| {
-            let row = solver.model.springs[cord as usize];
-            let (a, b) = (solver.position[row.a as usize], solver.position[row.b as usize]);
-            let t = swish::physics::contacts::shapes::segment_closest_fraction(a, b, centre);
-            reach - centre.distance(a.lerp(b, t))
-        })
-        .fold(f64::NEG_INFINITY, f64::max)
+/// The first free (unpinned) knot of a net, as an entity.
+pub fn free_knot(world: &mut bevy::prelude::World) -> bevy::prelude::Entity {
+    use swish::physics::Particle;
+    world
+        .query::<(bevy::prelude::Entity, &Particle)>()
+        .iter(world)
+        .find(|(_, particle)| !particle.pinned)
+        .map(|(entity, _)| entity)
+        .expect("a net with a free knot")
 }
 
 /// Which side of each of the net's cords a ball's centre is on, from step to step. A contact
