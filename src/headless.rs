@@ -117,11 +117,12 @@ impl HeadlessSim {
                 pinned: model.is_pinned(i),
             })
             .collect();
-        let balls = (model.particle_count..solver.body_count())
-            .map(|i| BallState {
+        let balls = (0..model.ball_radius.len())
+            .map(|b| (b, model.ball_body(b)))
+            .map(|(b, i)| BallState {
                 pos: solver.position[i].to_array(),
                 vel: solver.velocity[i].to_array(),
-                radius: model.ball_radius[i - model.particle_count],
+                radius: model.ball_radius[b],
                 mass: model.mass[i],
             })
             .collect();

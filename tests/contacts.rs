@@ -36,7 +36,7 @@ fn only_ball_touches(sim: &mut HeadlessSim) -> Touches {
 
 fn ball_state(sim: &HeadlessSim, ball: usize) -> (DVec3, DVec3) {
     let solver = sim.solver();
-    let i = solver.model.particle_count + ball;
+    let i = solver.model.ball_body(ball);
     (solver.position[i], solver.velocity[i])
 }
 

@@ -52,7 +52,7 @@ fn identical_runs_are_bit_identical() {
 }
 
 /// The plugin's fixed tick (copy the components into the solver, run the step schedule, copy
-/// back) gives, bit for bit, what `Solver::step` gives on the arrays alone: the ECS around the
+/// back) gives, bit for bit, what `Stepper::step` gives on the arrays alone: the ECS around the
 /// solver adds and loses nothing. Both run the same force, integrator and contact functions;
 /// what this shows is the pipeline: the copies in and out, the step schedule's order, the state
 /// kept between ticks. And an edit through the ECS (a knot moved and pushed by hand through
@@ -68,10 +68,11 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
         let scene = goal_net(integrator, 0.0005);
         let mut ecs = HeadlessSim::new(&scene);
         let mut plain = ecs.solver().clone();
+        let mut stepper = swish::physics::Stepper::default();
         // 100 steps on both sides, then the same state bit for bit.
-        let step_both = |ecs: &mut HeadlessSim, plain: &mut swish::physics::Solver| {
+        let mut step_both = |ecs: &mut HeadlessSim, plain: &mut swish::physics::Solver| {
             for _ in 0..100 {
-                plain.step(integrator, 0.0005);
+                stepper.step(plain, integrator, 0.0005);
             }
             ecs.run_steps(100);
             ecs.solver().position == plain.position && ecs.solver().velocity == plain.velocity

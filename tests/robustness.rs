@@ -5,6 +5,7 @@
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use swish::headless::HeadlessSim;
+use swish::physics::sleep::Island;
 use swish::physics::{BlowUpPolicy, Integrator, PhysicsSettings, Position};
 use swish::scene::{self, builtin};
 
@@ -95,7 +96,7 @@ fn a_rolled_back_step_takes_back_the_sleep_it_put_a_ball_into() {
     let falls_asleep_at = (1..=2000u64)
         .find(|_| {
             alone.run_steps(1);
-            alone.solver().sleep.is_asleep(1)
+            alone.solver().sleep.is_asleep(Island::Ball(0))
         })
         .expect("the resting ball falls asleep");
     // A knot high above, falling so that it passes 1000 m/s in that same step.
@@ -112,13 +113,13 @@ fn a_rolled_back_step_takes_back_the_sleep_it_put_a_ball_into() {
     let mut sim = sleeping_sim(&scene);
     sim.run_steps(falls_asleep_at - 1);
     let ball = sim.solver().model.particle_count;
-    assert!(!sim.solver().sleep.is_asleep(1), "awake before the step");
+    assert!(!sim.solver().sleep.is_asleep(Island::Ball(0)), "awake before the step");
     assert_eq!(sim.clock().recoveries, 0, "no step has failed yet");
     sim.run_steps(1);
     let solver = sim.solver();
     assert!(sim.clock().recoveries > 0, "the step blew up and was rolled back");
     assert!(
-        !solver.sleep.is_asleep(1),
+        !solver.sleep.is_asleep(Island::Ball(0)),
         "the ball's falling asleep in the failed step was rolled back too"
     );
     assert_eq!(

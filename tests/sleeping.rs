@@ -4,7 +4,7 @@
 
 use bevy::math::DVec3;
 use swish::headless::HeadlessSim;
-use swish::physics::sleep::{SLEEP_SECONDS, island_of};
+use swish::physics::sleep::{Island, SLEEP_SECONDS};
 use swish::physics::{PhysicsSettings, Position, Velocity};
 use swish::scene::builtin::{self, court};
 use swish::scene::{BallDescription, SceneDescription};
@@ -32,10 +32,6 @@ fn sleeping_sim(scene: &SceneDescription) -> HeadlessSim {
     sim
 }
 
-fn ball_index(sim: &HeadlessSim, ball: usize) -> usize {
-    sim.solver().model.particle_count + ball
-}
-
 #[test]
 fn a_ball_at_rest_and_the_net_fall_asleep_and_the_step_does_no_work() {
     let mut sim = sleeping_sim(&ball_on_the_floor());
@@ -43,13 +39,13 @@ fn a_ball_at_rest_and_the_net_fall_asleep_and_the_step_does_no_work() {
     // slower than 2 cm/s.
     let steps_to_sleep = ((5.0 + SLEEP_SECONDS) / 0.001) as u64;
     sim.run_steps(steps_to_sleep);
-    let b = ball_index(&sim, 0);
+    let b = sim.solver().model.ball_body(0);
     let solver = sim.solver();
     assert!(
-        solver.sleep.is_asleep(island_of(solver, b)),
+        solver.sleep.is_asleep(Island::of(&solver.model, b)),
         "the ball rests and sleeps"
     );
-    assert!(solver.sleep.is_asleep(0), "the settled net sleeps");
+    assert!(solver.sleep.is_asleep(Island::Net), "the settled net sleeps");
     assert!(solver.sleep.everything_asleep());
     let resting_at = solver.position[b];
     assert!(
@@ -84,7 +80,7 @@ fn a_ball_thrown_at_a_sleeping_ball_wakes_it_in_the_same_contact() {
     let mut sim = sleeping_sim(&scene);
     sim.run_steps(6000);
     assert!(sim.solver().sleep.everything_asleep());
-    let (first, striker) = (ball_index(&sim, 0), ball_index(&sim, 1));
+    let (first, striker) = (sim.solver().model.ball_body(0), sim.solver().model.ball_body(1));
     let layout = sim.world().resource::<swish::physics::sync::SolverLayout>().clone();
     let striker_entity = layout.bodies[striker];
     sim.world_mut().get_mut::<Velocity>(striker_entity).unwrap().0 = DVec3::new(4.0, 0.0, 0.0);
@@ -127,14 +123,14 @@ fn a_net_asleep_before_the_ball_arrives_is_woken_by_it() {
     sim.run_steps(6000);
     assert!(sim.solver().sleep.everything_asleep());
     let knots_before: Vec<DVec3> = sim.solver().position[..sim.solver().model.particle_count].to_vec();
-    let b = ball_index(&sim, 0);
+    let b = sim.solver().model.ball_body(0);
     let ball_entity = sim.world().resource::<swish::physics::sync::SolverLayout>().bodies[b];
     let mut entity = sim.world_mut().entity_mut(ball_entity);
     entity.get_mut::<Position>().unwrap().0 = court::rim_center() + DVec3::new(0.02, 0.5, 0.0);
     entity.get_mut::<Velocity>().unwrap().0 = DVec3::new(0.0, -2.0, 0.0);
     sim.run_steps(50);
     assert!(
-        sim.solver().sleep.is_asleep(0),
+        sim.solver().sleep.is_asleep(Island::Net),
         "the net still sleeps while the ball falls"
     );
     let wakes = sim.solver().sleep.wakes;
@@ -159,13 +155,13 @@ fn with_sleeping_off_nothing_sleeps_and_turning_it_off_wakes_everything() {
     let mut sim = HeadlessSim::new(&ball_on_the_floor());
     assert!(!sim.world().resource::<PhysicsSettings>().sleeping, "off by default");
     sim.run_steps(4000);
-    assert!(!sim.solver().sleep.is_asleep(0) && !sim.solver().sleep.is_asleep(1));
+    assert!(!sim.solver().sleep.is_asleep(Island::Net) && !sim.solver().sleep.is_asleep(Island::Ball(0)));
     sim.settings_mut().sleeping = true;
     sim.run_steps(2000);
     assert!(sim.solver().sleep.everything_asleep());
     sim.settings_mut().sleeping = false;
     sim.run_steps(1);
-    assert!(!sim.solver().sleep.is_asleep(0) && !sim.solver().sleep.is_asleep(1));
+    assert!(!sim.solver().sleep.is_asleep(Island::Net) && !sim.solver().sleep.is_asleep(Island::Ball(0)));
     let evaluations = sim.solver().force_evaluations;
     sim.run_steps(10);
     assert!(sim.solver().force_evaluations > evaluations);
@@ -190,7 +186,7 @@ fn a_ball_asleep_on_a_ball_falls_when_its_support_is_sent_away() {
     ];
     let mut sim = sleeping_sim(&scene);
     sim.run_steps(2000);
-    let (support, top) = (ball_index(&sim, 0), ball_index(&sim, 1));
+    let (support, top) = (sim.solver().model.ball_body(0), sim.solver().model.ball_body(1));
     let solver = sim.solver();
     assert!(solver.sleep.everything_asleep(), "the stack settles and sleeps");
     assert!(
@@ -203,7 +199,8 @@ fn a_ball_asleep_on_a_ball_falls_when_its_support_is_sent_away() {
     sim.run_steps(1);
     let solver = sim.solver();
     assert!(
-        !solver.sleep.is_asleep(island_of(solver, support)) && !solver.sleep.is_asleep(island_of(solver, top)),
+        !solver.sleep.is_asleep(Island::of(&solver.model, support))
+            && !solver.sleep.is_asleep(Island::of(&solver.model, top)),
         "the edit woke the support, and the support the ball resting on it"
     );
     let mut lowest = f64::INFINITY;
@@ -226,12 +223,12 @@ fn a_ball_asleep_on_a_ball_falls_when_its_support_is_sent_away() {
 fn the_predicted_dt_max_is_the_nets_while_it_sleeps() {
     let mut sim = sleeping_sim(&ball_on_the_floor());
     sim.run_steps(6000);
-    assert!(sim.solver().sleep.is_asleep(0), "the net sleeps");
+    assert!(sim.solver().sleep.is_asleep(Island::Net), "the net sleeps");
     let asleep = sim.solver().stability_prediction();
     // The same net one step after waking up (sleeping switched off).
     sim.settings_mut().sleeping = false;
     sim.run_steps(1);
-    assert!(!sim.solver().sleep.is_asleep(0));
+    assert!(!sim.solver().sleep.is_asleep(Island::Net));
     let awake = sim.solver().stability_prediction();
     for method in swish::physics::Integrator::EXPLICIT {
         let (now, woken) = (asleep.dt_max(method), awake.dt_max(method));
@@ -262,20 +259,23 @@ fn a_ball_at_rest_on_a_net_still_moving_stays_awake() {
     scene.balls = vec![ball("resting", DVec3::new(0.5, 2.0 + r + 0.01, 0.5), DVec3::ZERO)];
     let mut sim = sleeping_sim(&scene);
     let corner = sim.world().resource::<swish::physics::sync::SolverLayout>().bodies[9];
-    let b = ball_index(&sim, 0);
+    let b = sim.solver().model.ball_body(0);
     let mut slowest_for = 0.0;
     for step in 0..3000 {
         sim.world_mut().get_mut::<Velocity>(corner).unwrap().0 = DVec3::new(0.0, 0.05, 0.0);
         sim.run_steps(1);
         let solver = sim.solver();
-        assert!(!solver.sleep.is_asleep(0), "step {step}: the net is kept awake");
+        assert!(
+            !solver.sleep.is_asleep(Island::Net),
+            "step {step}: the net is kept awake"
+        );
         if solver.velocity[b].length() < swish::physics::sleep::SLEEP_SPEED {
             slowest_for += 0.001;
         } else {
             slowest_for = 0.0;
         }
         assert!(
-            !solver.sleep.is_asleep(island_of(solver, b)),
+            !solver.sleep.is_asleep(Island::of(&solver.model, b)),
             "step {step}: the ball fell asleep on a net still moving"
         );
     }

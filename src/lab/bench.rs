@@ -3,7 +3,7 @@
 //!
 //! Each figure is the median of several timed runs. The ECS path steps a minimal app in ticks of
 //! 16 steps (the game's 64 Hz at dt = 1 ms), so its sync in and out of the arrays is counted;
-//! the plain-array kernel is the same `Solver::step` called in a loop on a copy of the same
+//! the plain-array kernel is the same `Stepper::step` called in a loop on a copy of the same
 //! arrays, with no app around it. Everything runs on one thread.
 
 use std::time::Instant;
@@ -12,7 +12,7 @@ use bevy::math::DVec3;
 use serde::Serialize;
 
 use crate::headless::HeadlessSim;
-use crate::physics::Integrator;
+use crate::physics::{Integrator, Stepper};
 use crate::scene::nets::{Sheet, SheetPins};
 use crate::scene::{self, BallDescription, SceneDescription, builtin};
 
@@ -194,7 +194,7 @@ pub fn time_method(
         let mut sim = HeadlessSim::new(&run);
         sim.settings_mut().force_threads = threads;
         sim.run_steps(STEPS_PER_TICK); // warm: first tick lays out the arrays and fills the caches
-        let mut plain = sim.solver().clone();
+        let (mut plain, mut stepper) = (sim.solver().clone(), Stepper::default());
         let before = sim.solver().force_evaluations;
         let start = Instant::now();
         let mut in_pipeline = 0.0;
@@ -207,7 +207,7 @@ pub fn time_method(
         evaluations = (sim.solver().force_evaluations - before) as f64 / steps as f64;
         let start = Instant::now();
         for _ in 0..steps {
-            plain.step(integrator, dt);
+            stepper.step(&mut plain, integrator, dt);
         }
         plain_samples.push(start.elapsed().as_secs_f64() / steps as f64);
     }
@@ -253,6 +253,10 @@ pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
             sim.settings_mut().sleeping = sleeping;
             sim.run_steps(STEPS_PER_TICK);
             let mut arrays = sim.solver().clone();
+            let mut stepper = Stepper {
+                sleeping,
+                ..Default::default()
+            };
             let start = Instant::now();
             let mut in_step_set = 0.0;
             for _ in 0..ticks {
@@ -263,7 +267,7 @@ pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
             inside[slot].push(in_step_set / steps as f64);
             let start = Instant::now();
             for _ in 0..steps {
-                arrays.step(Integrator::Rk4, 0.001);
+                stepper.step(&mut arrays, Integrator::Rk4, 0.001);
             }
             plain[slot].push(start.elapsed().as_secs_f64() / steps as f64);
         }

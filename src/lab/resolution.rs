@@ -7,7 +7,7 @@ use bevy::math::DVec3;
 use serde::Serialize;
 
 use super::work_precision::initial_solver;
-use crate::physics::{Integrator, Solver};
+use crate::physics::{Integrator, Solver, Stepper};
 use crate::scene::builtin::{court, hoop_with_mesh};
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -128,14 +128,14 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
     let dt_max = super::predict(&scene_of(&finest_mesh)).dt_max(Integrator::Rk4);
     let dt = 0.001 * 2f64.powi(((dt_max * 0.5) / 0.001).log2().floor() as i32).min(1.0);
     let settled = |mesh: &(u32, u32)| {
-        let mut solver = initial_solver(&scene_of(mesh));
+        let (mut solver, mut stepper) = (initial_solver(&scene_of(mesh)), Stepper::default());
         let drag = solver.model.drag.clone();
         solver.model.drag.iter_mut().for_each(|d| *d *= SETTLE_DRAG_FACTOR);
         for _ in 0..(config.settle / dt).round() as usize {
-            solver.step(Integrator::Rk4, dt);
+            stepper.step(&mut solver, Integrator::Rk4, dt);
         }
         solver.model.drag = drag;
-        let ball = solver.model.particle_count;
+        let ball = solver.model.ball_body(0);
         (solver.position[ball], solver.velocity[ball]) = swish_start();
         solver
     };
@@ -154,6 +154,7 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         let mut ball_exit = None;
         let ball = knots;
         let timer = std::time::Instant::now();
+        let mut stepper = Stepper::default();
         for step in 0..=steps {
             if step % every == 0 {
                 let d = centre(&solver.position) - rest;
@@ -165,7 +166,7 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
                 }
             }
             if step < steps {
-                solver.step(Integrator::Rk4, dt);
+                stepper.step(&mut solver, Integrator::Rk4, dt);
             }
         }
         let run = MeshRun {

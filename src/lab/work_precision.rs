@@ -1,7 +1,7 @@
 //! Work against precision: every integrator swept over dt in factors of 2, from where it blows
 //! up down to where its error reaches a target (or its runs get too dear), each run's end state
 //! compared with an RK4 reference at a far smaller dt. The runs step the plain solver arrays
-//! (`Solver::step`, the same arithmetic the ECS step runs, bit for bit) so that the cost measured
+//! (`Stepper::step`, the same arithmetic the ECS step runs, bit for bit) so that the cost measured
 //! is the physics, not the app around it.
 
 use std::time::Instant;
@@ -10,7 +10,7 @@ use bevy::math::DVec3;
 use serde::Serialize;
 
 use crate::headless::HeadlessSim;
-use crate::physics::{Integrator, Solver};
+use crate::physics::{Integrator, Solver, Stepper};
 use crate::scene::SceneDescription;
 
 /// How a sweep runs.
@@ -87,10 +87,10 @@ pub fn initial_solver(scene: &SceneDescription) -> Solver {
 /// Steps `start` with `integrator` at `dt` for `horizon` seconds; the end state, and whether it
 /// blew up on the way (stepping stops there).
 pub fn run_for(start: &Solver, integrator: Integrator, dt: f64, horizon: f64) -> (Solver, bool) {
-    let mut solver = start.clone();
+    let (mut solver, mut stepper) = (start.clone(), Stepper::default());
     let steps = (horizon / dt).round() as u64;
     for step in 0..steps {
-        solver.step(integrator, dt);
+        stepper.step(&mut solver, integrator, dt);
         if step % 64 == 63 && solver.is_blown_up() {
             return (solver, true);
         }

@@ -113,11 +113,10 @@ pub(super) fn draw_model(
     // The selection, found by entity (solver indices move when the layout is rebuilt).
     if let Some(selected) = selection.0 {
         if let Some(i) = layout.bodies.iter().position(|e| *e == selected) {
-            let radius = if i >= solver.model.particle_count {
-                solver.model.ball_radius[i - solver.model.particle_count] as f32 * 1.15
-            } else {
-                0.03
-            };
+            let radius = solver
+                .model
+                .ball_of(i)
+                .map_or(0.03, |b| solver.model.ball_radius[b] as f32 * 1.15);
             gizmos.sphere(at(i), radius, SELECTION_COLOR).resolution(16);
         } else if let Some(s) = layout.springs.iter().position(|e| *e == selected) {
             let row = solver.model.springs[s];

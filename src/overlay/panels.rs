@@ -15,6 +15,7 @@ use super::picking::{self, Selection};
 use super::stats::{EnergyHistory, PredictedLimits, StepTiming};
 use super::{OverlayState, UiHasPointer, draw, orbit, tuning};
 use crate::physics::contacts::StaticObstacle;
+use crate::physics::sleep::Island;
 use crate::physics::sync::SolverLayout;
 use crate::physics::{
     Ball, BlowUpPolicy, Integrator, Particle, PhysicsClock, PhysicsSettings, Solver, Spring, SpringKind,
@@ -160,12 +161,12 @@ fn simulation_panel(world: &mut World, ui: &mut egui::Ui) {
     let clock = world.resource::<PhysicsClock>().clone();
     ui.label(format!("t = {:.3} s, {} steps", clock.time, clock.steps));
     let solver = world.resource::<Solver>();
-    if solver.sleep.enabled {
+    if world.resource::<PhysicsSettings>().sleeping {
         let balls = solver.model.ball_radius.len();
-        let sleeping_balls = (1..=balls).filter(|i| solver.sleep.is_asleep(*i)).count();
+        let sleeping_balls = (0..balls).filter(|&b| solver.sleep.is_asleep(Island::Ball(b))).count();
         let net = if solver.model.particle_count == 0 {
             "no net"
-        } else if solver.sleep.is_asleep(0) {
+        } else if solver.sleep.is_asleep(Island::Net) {
             "net asleep"
         } else {
             "net awake"

@@ -98,11 +98,12 @@ pub fn pick(solver: &Solver, origin: DVec3, direction: DVec3) -> Option<Hit> {
         }
     };
     for (i, &p) in x.iter().enumerate() {
-        let radius = if i >= model.particle_count {
-            model.ball_radius[i - model.particle_count]
-        } else {
-            let along = (p - origin).dot(direction).max(0.0);
-            (along * PICK_TOLERANCE_PER_METRE).max(MIN_KNOT_PICK_RADIUS)
+        let radius = match model.ball_of(i) {
+            Some(b) => model.ball_radius[b],
+            None => {
+                let along = (p - origin).dot(direction).max(0.0);
+                (along * PICK_TOLERANCE_PER_METRE).max(MIN_KNOT_PICK_RADIUS)
+            }
         };
         if let Some(distance) = ray_sphere(origin, direction, p, radius) {
             consider(Hit::Body { index: i, distance });

@@ -30,12 +30,49 @@ pub const SLEEP_SECONDS: f64 = 0.5;
 /// would do; 5 mm also catches a ball that settled a hair apart.
 pub const SUPPORT_MARGIN: f64 = 0.005;
 
+/// A group of bodies that sleeps and wakes as one: the net (every particle), or one ball.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Island {
+    Net,
+    /// Ball `b` (the solver's `b`-th ball, body `MassSpringModel::ball_body(b)`).
+    Ball(usize),
+}
+
+impl Island {
+    /// The island body `body` of `model` belongs to.
+    pub fn of(model: &MassSpringModel, body: usize) -> Self {
+        model.ball_of(body).map_or(Island::Net, Island::Ball)
+    }
+
+    /// Its place in the per-island arrays: the net first, then the balls in order.
+    fn index(self) -> usize {
+        match self {
+            Island::Net => 0,
+            Island::Ball(b) => 1 + b,
+        }
+    }
+
+    fn from_index(index: usize) -> Self {
+        if index == 0 {
+            Island::Net
+        } else {
+            Island::Ball(index - 1)
+        }
+    }
+
+    /// The bodies of this island in `model`'s arrays.
+    fn bodies(self, model: &MassSpringModel) -> std::ops::Range<usize> {
+        match self {
+            Island::Net => 0..model.particle_count,
+            Island::Ball(b) => model.ball_body(b)..model.ball_body(b) + 1,
+        }
+    }
+}
+
 /// Which islands sleep, and what they had awake.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SleepState {
-    /// Copied from `PhysicsSettings::sleeping` every tick.
-    pub enabled: bool,
-    /// Per island (0: the net; 1 + b: ball b): seconds it has been still.
+    /// Per island (in `Island::index` order): seconds it has been still.
     still_for: Vec<f64>,
     asleep: Vec<bool>,
     /// Per body: its inverse mass while awake (saved when its island falls asleep).
@@ -45,40 +82,25 @@ pub struct SleepState {
 }
 
 impl SleepState {
-    fn islands(&self) -> usize {
-        self.asleep.len()
+    /// Every island the state knows, the net first.
+    fn islands(&self) -> impl Iterator<Item = Island> + use<> {
+        (0..self.asleep.len()).map(Island::from_index)
     }
 
-    pub fn is_asleep(&self, island: usize) -> bool {
-        self.asleep.get(island).copied().unwrap_or(false)
+    pub fn is_asleep(&self, island: Island) -> bool {
+        self.asleep.get(island.index()).copied().unwrap_or(false)
     }
 
-    /// True when sleeping is on and every island with a body in it sleeps: the step can skip.
+    /// True when every island sleeps (which only happens with sleeping on): the step can skip.
     pub fn everything_asleep(&self) -> bool {
-        self.enabled && !self.asleep.is_empty() && self.asleep.iter().all(|a| *a)
-    }
-}
-
-/// The island body `body` belongs to.
-pub fn island_of(solver: &Solver, body: usize) -> usize {
-    let particles = solver.model.particle_count;
-    if body < particles { 0 } else { 1 + body - particles }
-}
-
-fn island_bodies(model: &MassSpringModel, island: usize) -> std::ops::Range<usize> {
-    let particles = model.particle_count;
-    if island == 0 {
-        0..particles
-    } else {
-        let body = particles + island - 1;
-        body..body + 1
+        !self.asleep.is_empty() && self.asleep.iter().all(|a| *a)
     }
 }
 
 /// Wakes `island` of `model` if it sleeps (for the contact pass, which holds the solver's parts
 /// apart): its inverse masses come back, and so does every sleeping island that rests on it at
 /// positions `x` (touching it within [`SUPPORT_MARGIN`]), and what rests on those.
-pub fn wake_island(model: &mut MassSpringModel, sleep: &mut SleepState, x: &[DVec3], island: usize) {
+pub fn wake_island(model: &mut MassSpringModel, sleep: &mut SleepState, x: &[DVec3], island: Island) {
     if !sleep.is_asleep(island) {
         return;
     }
@@ -87,29 +109,31 @@ pub fn wake_island(model: &mut MassSpringModel, sleep: &mut SleepState, x: &[DVe
         if !sleep.is_asleep(island) {
             continue;
         }
-        for body in island_bodies(model, island) {
+        for body in island.bodies(model) {
             model.inverse_mass[body] = sleep.awake_inverse_mass[body];
         }
-        sleep.asleep[island] = false;
-        sleep.still_for[island] = 0.0;
+        sleep.asleep[island.index()] = false;
+        sleep.still_for[island.index()] = 0.0;
         sleep.wakes += 1;
-        if island == 0 {
+        if island == Island::Net {
             model.skip_springs = false;
         }
         waking.extend(
-            (0..sleep.islands()).filter(|&other| sleep.is_asleep(other) && islands_touch(model, x, island, other)),
+            sleep
+                .islands()
+                .filter(|&other| sleep.is_asleep(other) && islands_touch(model, x, island, other)),
         );
     }
 }
 
 /// Whether islands `first` and `second` touch at positions `x`, within [`SUPPORT_MARGIN`]: two
-/// balls, or a ball and one of the net's cords. (The net is island 0; two nets do not exist.)
-fn islands_touch(model: &MassSpringModel, x: &[DVec3], first: usize, second: usize) -> bool {
-    let particles = model.particle_count;
-    let ball = |island: usize| (particles + island - 1, model.ball_radius[island - 1]);
-    match (first.min(second), first.max(second)) {
-        (0, other) => {
-            let (body, radius) = ball(other);
+/// balls, or a ball and one of the net's knot-to-knot segments.
+fn islands_touch(model: &MassSpringModel, x: &[DVec3], first: Island, second: Island) -> bool {
+    let ball = |b: usize| (model.ball_body(b), model.ball_radius[b]);
+    match (first, second) {
+        (Island::Net, Island::Net) => false,
+        (Island::Net, Island::Ball(b)) | (Island::Ball(b), Island::Net) => {
+            let (body, radius) = ball(b);
             let centre = x[body];
             let reach = radius + model.contacts.cord_radius + SUPPORT_MARGIN;
             model.cords.iter().any(|&cord| {
@@ -120,7 +144,7 @@ fn islands_touch(model: &MassSpringModel, x: &[DVec3], first: usize, second: usi
                     < reach * reach
             })
         }
-        (one, other) => {
+        (Island::Ball(one), Island::Ball(other)) => {
             let ((a, ra), (b, rb)) = (ball(one), ball(other));
             x[a].distance(x[b]) < ra + rb + SUPPORT_MARGIN
         }
@@ -159,8 +183,6 @@ impl StepSnapshot {
         let wakes = solver.sleep.wakes;
         solver.sleep.clone_from(&self.sleep);
         solver.sleep.wakes = wakes;
-        // The failed attempt's solve is no start for the retry.
-        solver.scratch.implicit.forget_last_solution();
     }
 }
 
@@ -180,7 +202,7 @@ fn fit(solver: &mut Solver) {
 
 impl Solver {
     /// Wakes `island` if it sleeps: its inverse masses come back (and what rests on it wakes).
-    pub fn wake(&mut self, island: usize) {
+    pub fn wake(&mut self, island: Island) {
         wake_island(&mut self.model, &mut self.sleep, &self.position, island);
     }
 
@@ -188,9 +210,9 @@ impl Solver {
     /// counted. What the system is, whatever sleeps now (the stability prediction's model).
     pub fn awake_model(&self) -> MassSpringModel {
         let mut model = self.model.clone();
-        for island in 0..self.sleep.islands() {
+        for island in self.sleep.islands() {
             if self.sleep.is_asleep(island) {
-                for body in island_bodies(&model, island) {
+                for body in island.bodies(&model) {
                     model.inverse_mass[body] = self.sleep.awake_inverse_mass[body];
                 }
             }
@@ -201,15 +223,15 @@ impl Solver {
 
     /// Wakes every island (sleeping switched off, gravity changed).
     pub fn wake_all(&mut self) {
-        for island in 0..self.sleep.islands() {
+        for island in self.sleep.islands() {
             self.wake(island);
         }
     }
 
-    /// After a step: counts how long each awake island has been still, and puts to sleep those
-    /// still for long enough.
-    pub fn update_sleep(&mut self, dt: f64) {
-        if !self.sleep.enabled {
+    /// After a step of `dt`: counts how long each awake island has been still, and puts to sleep
+    /// those still for long enough; with sleeping off (`enabled` false), wakes whatever sleeps.
+    pub fn update_sleep(&mut self, dt: f64, enabled: bool) {
+        if !enabled {
             if self.sleep.asleep.iter().any(|a| *a) {
                 self.wake_all();
             }
@@ -217,36 +239,39 @@ impl Solver {
         }
         fit(self);
         let limit_sq = SLEEP_SPEED * SLEEP_SPEED;
-        for island in 0..self.sleep.islands() {
-            if self.sleep.asleep[island] {
+        for island in self.sleep.islands() {
+            let i = island.index();
+            if self.sleep.asleep[i] {
                 continue;
             }
-            let still = island_bodies(&self.model, island)
+            let still = island
+                .bodies(&self.model)
                 .all(|b| self.model.inverse_mass[b] == 0.0 || self.velocity[b].length_squared() < limit_sq);
-            self.sleep.still_for[island] = if still { self.sleep.still_for[island] + dt } else { 0.0 };
+            self.sleep.still_for[i] = if still { self.sleep.still_for[i] + dt } else { 0.0 };
         }
-        let ready =
-            |sleep: &SleepState, island: usize| sleep.asleep[island] || sleep.still_for[island] >= SLEEP_SECONDS;
-        for island in 0..self.sleep.islands() {
-            if self.sleep.asleep[island] || !ready(&self.sleep, island) {
+        let ready = |sleep: &SleepState, island: Island| {
+            sleep.asleep[island.index()] || sleep.still_for[island.index()] >= SLEEP_SECONDS
+        };
+        for island in self.sleep.islands() {
+            if self.sleep.is_asleep(island) || !ready(&self.sleep, island) {
                 continue;
             }
             // A ball falls asleep only with what it rests on: on a net or a ball still moving, it
             // stays awake, or that support could move away from under it and leave it hovering.
-            let supported_by_something_awake = island > 0
-                && (0..self.sleep.islands()).any(|other| {
+            let supported_by_something_awake = island != Island::Net
+                && self.sleep.islands().any(|other| {
                     other != island
                         && !ready(&self.sleep, other)
                         && islands_touch(&self.model, &self.position, island, other)
                 });
             if !supported_by_something_awake {
-                for body in island_bodies(&self.model, island) {
+                for body in island.bodies(&self.model) {
                     self.sleep.awake_inverse_mass[body] = self.model.inverse_mass[body];
                     self.model.inverse_mass[body] = 0.0;
                     self.velocity[body] = Default::default();
                 }
-                self.sleep.asleep[island] = true;
-                if island == 0 {
+                self.sleep.asleep[island.index()] = true;
+                if island == Island::Net {
                     self.model.skip_springs = true;
                 }
             }

@@ -77,7 +77,11 @@ impl SpringParameters {
     }
 }
 
-/// Everything about the system that a step does not change: masses, springs, gravity.
+/// Everything about the system that a step does not change: masses, springs, gravity, the
+/// shapes and the contacts. In the app, `gravity`, `contacts` and `force_threads` come from the
+/// `PhysicsSettings` and `ContactSettings` resources, where they live (`sync::copy_settings_in`
+/// hands them over when they change); the model holds them so that it is a whole system on its
+/// own, which the lab steps without an app.
 #[derive(Debug, Clone, Default)]
 pub struct MassSpringModel {
     pub mass: Vec<f64>,
@@ -90,20 +94,18 @@ pub struct MassSpringModel {
     pub gravity: DVec3,
     /// Bodies `[0, particle_count)` are net particles, the rest are balls.
     pub particle_count: usize,
-    /// Radius of each ball, indexed from `particle_count`.
+    /// Radius of each ball: ball `b` is body `ball_body(b)`.
     pub ball_radius: Vec<f64>,
     /// The springs balls collide with (indices into `springs`): the structural ones, the net's
     /// real cords. Shear and bending springs are modelling devices, not string.
     pub cords: Vec<u32>,
     /// The static shapes (floor, rim, backboard, pole).
     pub obstacles: Vec<crate::physics::contacts::StaticObstacle>,
-    /// Copied from the `ContactSettings` resource every tick.
     pub contacts: crate::physics::contacts::ContactSettings,
     /// The net sleeps (see `sleep.rs`): its springs are skipped.
     pub skip_springs: bool,
     /// Threads for the spring loop of a large system (see [`SPLIT_SPRINGS_AT`]): 2 runs its two
     /// halves side by side, anything else one after the other. The result is the same bit for bit.
-    /// Copied from `PhysicsSettings::force_threads` every tick.
     pub force_threads: u32,
 }
 
@@ -180,6 +182,18 @@ fn add_spring_forces(springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [D
 impl MassSpringModel {
     pub fn body_count(&self) -> usize {
         self.mass.len()
+    }
+
+    /// The body index of ball `b` (balls come after the particles).
+    #[inline]
+    pub fn ball_body(&self, b: usize) -> usize {
+        self.particle_count + b
+    }
+
+    /// Which ball body `body` is, or `None` for a particle.
+    #[inline]
+    pub fn ball_of(&self, body: usize) -> Option<usize> {
+        body.checked_sub(self.particle_count)
     }
 
     pub fn is_pinned(&self, body: usize) -> bool {
@@ -259,24 +273,6 @@ pub struct Energy {
     pub total: f64,
 }
 
-/// Reusable buffers for the integrators' intermediate stages, so that a step allocates nothing.
-#[derive(Debug, Clone, Default)]
-pub struct Scratch {
-    pub stage_position: Vec<DVec3>,
-    pub stage_velocity: Vec<DVec3>,
-    pub stage_force: Vec<DVec3>,
-    pub sum_position: Vec<DVec3>,
-    pub sum_velocity: Vec<DVec3>,
-    pub implicit: super::integrators::implicit_euler::ImplicitScratch,
-    pub ball_grid: super::contacts::broadphase::BallGrid,
-    pub ball_pairs: Vec<(u32, u32)>,
-    /// Each static obstacle's bounding box, and whether it can reach the net's knots this step,
-    /// for the contact pass's early outs.
-    pub obstacle_bounds: Vec<(Option<super::contacts::shapes::Aabb>, bool)>,
-    /// The balls touching a cord, with the penalty cord contact.
-    pub touching_balls: Vec<u32>,
-}
-
 /// The whole simulated system as plain arrays: the model, the state, and the force at the start
 /// of the current step.
 #[derive(Resource, Debug, Clone, Default)]
@@ -299,7 +295,6 @@ pub struct Solver {
     pub ball_touches: Vec<u8>,
     /// Which islands of bodies sleep (see `sleep.rs`).
     pub sleep: super::sleep::SleepState,
-    pub scratch: Scratch,
 }
 
 impl Solver {
@@ -392,24 +387,6 @@ impl Solver {
         if !self.model.obstacles.is_empty() {
             self.step_start_position.clone_from(&self.position);
         }
-    }
-
-    /// One whole physics step on the arrays alone: forces, the integrator, then the contacts.
-    /// This is exactly what one run of the ECS step schedule does, minus the scheduling.
-    pub fn step(&mut self, integrator: super::Integrator, dt: f64) {
-        self.compute_forces();
-        super::integrators::integrate(integrator, self, dt);
-        self.resolve_contacts(dt);
-    }
-
-    /// Resolves the contacts of the current state (`StepSystems::Collide`), then lets the
-    /// islands at rest fall asleep.
-    pub fn resolve_contacts(&mut self, dt: f64) {
-        if self.sleep.everything_asleep() {
-            return;
-        }
-        super::contacts::resolve_all(self, dt);
-        self.update_sleep(dt);
     }
 
     pub fn energy(&self) -> Energy {

@@ -9,7 +9,8 @@ use super::components::SpringKind;
 use super::components::{
     AccumulatedForce, Ball, BodyOrder, LinearDrag, Mass, Particle, Position, SolverIndex, Spring, Velocity,
 };
-use super::contacts::{StaticObstacle, Touches};
+use super::contacts::{ContactSettings, StaticObstacle, Touches};
+use super::sleep::Island;
 use super::solver::{Solver, SpringParameters};
 
 /// Which entity each solver index stands for.
@@ -78,6 +79,7 @@ pub(super) fn rebuild_solver(
     mut solver: ResMut<Solver>,
     mut layout: ResMut<SolverLayout>,
     settings: Res<PhysicsSettings>,
+    contacts: Res<ContactSettings>,
     particles: Query<(BodyRow, &Particle, Option<&LinearDrag>)>,
     balls: Query<(BodyRow, &Ball), Without<Particle>>,
     springs: Query<(Entity, &Spring, Option<&Name>)>,
@@ -151,9 +153,9 @@ pub(super) fn rebuild_solver(
     let mut sorted_obstacles: Vec<_> = obstacles.iter().collect();
     sorted_obstacles.sort_by_key(|(entity, _)| *entity);
     rebuilt.model.obstacles = sorted_obstacles.into_iter().map(|(_, obstacle)| *obstacle).collect();
-    rebuilt.model.contacts = solver.model.contacts;
+    rebuilt.model.contacts = *contacts;
+    rebuilt.model.force_threads = settings.force_threads;
 
-    rebuilt.scratch = std::mem::take(&mut solver.scratch);
     *solver = rebuilt;
     for (i, entity) in bodies.iter().enumerate() {
         if let Ok(mut index) = indices.get_mut(*entity) {
@@ -176,6 +178,25 @@ fn usable_mass(entity: Entity, mass: f64, pinned: bool) -> (f64, bool) {
     }
 }
 
+/// Hands the settings the array code reads (gravity, the contacts, the force threads) to the
+/// solver's model when the resources that hold them change, and wakes every island when gravity
+/// changes or sleeping is switched off.
+pub(super) fn copy_settings_in(
+    settings: Res<PhysicsSettings>,
+    contacts: Res<ContactSettings>,
+    mut solver: ResMut<Solver>,
+) {
+    if !settings.is_changed() && !contacts.is_changed() {
+        return;
+    }
+    if solver.model.gravity != settings.gravity || !settings.sleeping {
+        solver.wake_all();
+    }
+    solver.model.gravity = settings.gravity;
+    solver.model.contacts = *contacts;
+    solver.model.force_threads = settings.force_threads;
+}
+
 /// Copies positions and velocities into the solver (pinned bodies keep zero velocity). A
 /// sleeping body whose state the ECS changed (an edit in the inspector) wakes its island first.
 pub(super) fn copy_state_in(
@@ -187,7 +208,7 @@ pub(super) fn copy_state_in(
         let Some(i) = laid_out(index, solver) else {
             continue;
         };
-        let island = super::sleep::island_of(solver, i);
+        let island = Island::of(&solver.model, i);
         let edited = solver.position[i] != position.0 || solver.velocity[i] != velocity.0;
         if edited && solver.sleep.is_asleep(island) {
             solver.wake(island);

@@ -106,7 +106,7 @@ impl CordSides {
     /// Records the sides after a step; returns the first cord (index into `model.cords`) the
     /// centre of ball `ball` went through since the last call.
     pub fn crossed(&mut self, solver: &swish::physics::Solver, ball: usize) -> Option<usize> {
-        let centre = solver.position[solver.model.particle_count + ball];
+        let centre = solver.position[solver.model.ball_body(ball)];
         let too_close = 0.5 * solver.model.ball_radius[ball];
         let cords = &solver.model.cords;
         self.previous.resize(cords.len(), None);

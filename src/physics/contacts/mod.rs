@@ -22,7 +22,21 @@ use shapes::Aabb;
 pub use response::Material;
 pub use shapes::{Penetration, Shape};
 
+use super::sleep::{Island, wake_island};
 use super::solver::Solver;
+
+/// Reusable buffers of the contact pass, so that it allocates nothing: owned by the contact
+/// stage of the step (a resource in the app, a field of `step::Stepper` on the arrays alone).
+#[derive(Resource, Debug, Clone, Default)]
+pub struct ContactScratch {
+    pub ball_grid: broadphase::BallGrid,
+    pub ball_pairs: Vec<(u32, u32)>,
+    /// Each static obstacle's bounding box, and whether it can reach the net's knots this step,
+    /// for the contact pass's early outs.
+    pub obstacle_bounds: Vec<(Option<shapes::Aabb>, bool)>,
+    /// The balls touching a cord, with the penalty cord contact.
+    pub touching_balls: Vec<u32>,
+}
 
 /// Real-data defaults for the contact pairs.
 pub mod materials {
@@ -161,11 +175,9 @@ pub fn current_contacts(solver: &Solver, margin: f64) -> Vec<ContactPoint> {
     let x = &solver.position;
     let particle_count = model.particle_count;
     let radius_of = |i: usize| {
-        if i >= particle_count {
-            model.ball_radius[i - particle_count]
-        } else {
-            model.contacts.cord_radius
-        }
+        model
+            .ball_of(i)
+            .map_or(model.contacts.cord_radius, |b| model.ball_radius[b])
     };
     let mut found = Vec::new();
     let mut add = |body: usize, center: DVec3, radius: f64, p: Penetration| {
@@ -198,7 +210,7 @@ pub fn current_contacts(solver: &Solver, margin: f64) -> Vec<ContactPoint> {
         &mut pairs,
     );
     for (a, b) in pairs {
-        let (a, b) = (particle_count + a as usize, particle_count + b as usize);
+        let (a, b) = (model.ball_body(a as usize), model.ball_body(b as usize));
         let (offset, reach) = (x[a] - x[b], radius_of(a) + radius_of(b) + margin);
         let distance = offset.length();
         if distance < reach && distance > 1e-12 {
@@ -228,9 +240,10 @@ pub fn current_contacts(solver: &Solver, margin: f64) -> Vec<ContactPoint> {
 }
 
 /// Resolves every contact of the current state in place: knots and balls against the static
-/// shapes, ball against ball, ball against cord. Records what each ball touched.
-pub fn resolve_all(solver: &mut Solver, dt: f64) {
-    if solver.model.obstacles.is_empty() && solver.model.ball_radius.is_empty() {
+/// shapes, ball against ball, ball against cord. Records what each ball touched. Nothing to do
+/// when everything sleeps.
+pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
+    if solver.model.obstacles.is_empty() && solver.model.ball_radius.is_empty() || solver.sleep.everything_asleep() {
         return;
     }
     let Solver {
@@ -240,7 +253,6 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         force,
         step_start_position,
         ball_touches,
-        scratch,
         sleep,
         ..
     } = solver;
@@ -273,12 +285,9 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         if w == 0.0 {
             continue;
         }
-        let is_ball = i >= particle_count;
-        let radius = if is_ball {
-            model.ball_radius[i - particle_count]
-        } else {
-            settings.cord_radius
-        };
+        let ball = model.ball_of(i);
+        let is_ball = ball.is_some();
+        let radius = ball.map_or(settings.cord_radius, |b| model.ball_radius[b]);
         let mut pushed = false;
         // What the integrator moved the body this step, less what sticking contacts took back:
         // each takes back only its share, so two shapes touched at once (the floor and the
@@ -322,8 +331,8 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
                 position[i] += p.normal * push + (change - p.normal * change.dot(p.normal)) * inside;
                 pushed = true;
                 knots_pushed |= !is_ball;
-                if is_ball {
-                    ball_touches[i - particle_count] |= obstacle.part.touch_flag();
+                if let Some(b) = ball {
+                    ball_touches[b] |= obstacle.part.touch_flag();
                 }
             }
         }
@@ -339,7 +348,7 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         &mut scratch.ball_pairs,
     );
     for &(a, b) in &scratch.ball_pairs {
-        let (ia, ib) = (particle_count + a as usize, particle_count + b as usize);
+        let (ia, ib) = (model.ball_body(a as usize), model.ball_body(b as usize));
         let reach = model.ball_radius[a as usize] + model.ball_radius[b as usize];
         let offset = position[ia] - position[ib];
         let distance = offset.length();
@@ -347,10 +356,10 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
             continue;
         }
         // An awake ball wakes a sleeping one before they collide, so that both move.
-        let (island_a, island_b) = (1 + a as usize, 1 + b as usize);
+        let (island_a, island_b) = (Island::Ball(a as usize), Island::Ball(b as usize));
         if sleep.is_asleep(island_a) != sleep.is_asleep(island_b) {
-            super::sleep::wake_island(model, sleep, position, island_a);
-            super::sleep::wake_island(model, sleep, position, island_b);
+            wake_island(model, sleep, position, island_a);
+            wake_island(model, sleep, position, island_b);
         }
         let normal = offset / distance;
         let (wa, wb) = (model.inverse_mass[ia], model.inverse_mass[ib]);
@@ -383,15 +392,13 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         // The forces did the work; here only what a ball touched, and who wakes.
         let touching = &mut scratch.touching_balls;
         touching.clear();
-        penalty::for_each_cord_contact(model, position, samples, |touch| {
-            touching.push((touch.ball - particle_count) as u32)
-        });
+        penalty::for_each_cord_contact(model, position, samples, |touch| touching.push(touch.ball as u32));
         touching.dedup();
         for &ball in touching.iter() {
             let ball = ball as usize;
-            if sleep.is_asleep(0) != sleep.is_asleep(1 + ball) {
-                super::sleep::wake_island(model, sleep, position, 0);
-                super::sleep::wake_island(model, sleep, position, 1 + ball);
+            if sleep.is_asleep(Island::Net) != sleep.is_asleep(Island::Ball(ball)) {
+                wake_island(model, sleep, position, Island::Net);
+                wake_island(model, sleep, position, Island::Ball(ball));
             }
             ball_touches[ball] |= Touches::NET;
         }
@@ -405,7 +412,7 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
         return;
     };
     for ball in 0..model.ball_radius.len() {
-        let i = particle_count + ball;
+        let i = model.ball_body(ball);
         let radius = model.ball_radius[ball];
         let reach = radius + settings.cord_radius;
         if !net_bounds.may_touch_sphere(position[i], reach) {
@@ -425,9 +432,9 @@ pub fn resolve_all(solver: &mut Solver, dt: f64) {
                 continue;
             };
             // A moving ball wakes a sleeping net, and a moving net a ball asleep in it.
-            if sleep.is_asleep(0) != sleep.is_asleep(1 + ball) {
-                super::sleep::wake_island(model, sleep, position, 0);
-                super::sleep::wake_island(model, sleep, position, 1 + ball);
+            if sleep.is_asleep(Island::Net) != sleep.is_asleep(Island::Ball(ball)) {
+                wake_island(model, sleep, position, Island::Net);
+                wake_island(model, sleep, position, Island::Ball(ball));
             }
             let (wa, wb) = (model.inverse_mass[a], model.inverse_mass[b]);
             let w_cord = (1.0 - t) * (1.0 - t) * wa + t * t * wb;

@@ -60,8 +60,9 @@ pub fn sample_place(k: u32, samples: u32) -> f64 {
 /// One contact point of a cord inside a ball.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CordTouch {
-    /// The ball's body index.
+    /// Which ball (`MassSpringModel::ball_radius` index), and its body index.
     pub ball: usize,
+    pub ball_body: usize,
     /// The cord's knots.
     pub a: usize,
     pub b: usize,
@@ -77,16 +78,15 @@ pub struct CordTouch {
 /// cannot touch; they change no result.
 #[inline]
 pub fn for_each_cord_contact(model: &MassSpringModel, x: &[DVec3], samples: u32, mut touch: impl FnMut(CordTouch)) {
-    let particles = model.particle_count;
     if model.cords.is_empty() || model.ball_radius.is_empty() {
         return;
     }
-    let Some(net) = Aabb::around(&x[..particles]) else {
+    let Some(net) = Aabb::around(&x[..model.particle_count]) else {
         return;
     };
     let cord_radius = model.contacts.cord_radius;
     for (ball, &radius) in model.ball_radius.iter().enumerate() {
-        let i = particles + ball;
+        let i = model.ball_body(ball);
         let reach = radius + cord_radius;
         if !net.may_touch_sphere(x[i], reach) {
             continue;
@@ -104,7 +104,8 @@ pub fn for_each_cord_contact(model: &MassSpringModel, x: &[DVec3], samples: u32,
                 let distance_sq = offset.length_squared();
                 if distance_sq < reach * reach && distance_sq > 0.0 {
                     touch(CordTouch {
-                        ball: i,
+                        ball,
+                        ball_body: i,
                         a,
                         b,
                         s,
@@ -125,7 +126,7 @@ pub fn add_cord_penalty_forces(model: &MassSpringModel, x: &[DVec3], f: &mut [DV
     };
     for_each_cord_contact(model, x, samples, |touch| {
         let push = touch.offset * (penalty_force(touch.depth, stiffness) / touch.offset.length());
-        f[touch.ball] += push;
+        f[touch.ball_body] += push;
         f[touch.a] -= push * (1.0 - touch.s);
         f[touch.b] -= push * touch.s;
     });

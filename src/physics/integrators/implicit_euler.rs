@@ -116,16 +116,14 @@ impl ImplicitScratch {
     }
 }
 
-pub fn step(solver: &mut Solver, dt: f64) {
+pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
     let Solver {
         model,
         position,
         velocity,
         force,
-        scratch,
         ..
     } = solver;
-    let s = &mut scratch.implicit;
     let n = position.len();
     fit(&mut s.springs, model.springs.len());
     if s.delta_velocity.len() != n {
@@ -172,7 +170,7 @@ pub fn step(solver: &mut Solver, dt: f64) {
     if let CordContact::Penalty { stiffness, samples } = model.contacts.cord_contact {
         for_each_cord_contact(model, position, samples, |touch| {
             s.touches.push(LinearizedTouch {
-                ball: touch.ball,
+                ball: touch.ball_body,
                 a: touch.a,
                 b: touch.b,
                 s: touch.s,
@@ -296,6 +294,7 @@ mod tests {
     use super::*;
     use crate::physics::Integrator;
     use crate::physics::solver::SpringParameters;
+    use crate::physics::step::Stepper;
 
     /// A chain of `knots` 10 g knots 1 cm apart hanging from a pinned first one, its springs at
     /// rest length with stiffness `stiffness` and no damping, under gravity.
@@ -313,17 +312,23 @@ mod tests {
     #[test]
     fn a_step_whose_solve_stops_at_the_iteration_cap_is_counted() {
         // 3000 knots at 1e9 N/m and 20 ms: the chain's slowest modes need thousands of iterations.
-        let mut stiff = hanging_chain(3000, 1e9);
+        let (mut stiff, mut stiff_stepper) = (hanging_chain(3000, 1e9), Stepper::default());
         for _ in 0..2 {
-            stiff.step(Integrator::ImplicitEuler, 0.02);
+            stiff_stepper.step(&mut stiff, Integrator::ImplicitEuler, 0.02);
         }
-        assert_eq!(stiff.scratch.implicit.last_iterations, CG_MAX_ITERATIONS);
-        assert_eq!(stiff.scratch.implicit.capped_steps, 2, "both steps hit the cap");
-        let mut easy = hanging_chain(10, 1e3);
+        assert_eq!(stiff_stepper.integrator.implicit.last_iterations, CG_MAX_ITERATIONS);
+        assert_eq!(
+            stiff_stepper.integrator.implicit.capped_steps, 2,
+            "both steps hit the cap"
+        );
+        let (mut easy, mut easy_stepper) = (hanging_chain(10, 1e3), Stepper::default());
         for _ in 0..20 {
-            easy.step(Integrator::ImplicitEuler, 0.02);
+            easy_stepper.step(&mut easy, Integrator::ImplicitEuler, 0.02);
         }
-        assert_eq!(easy.scratch.implicit.capped_steps, 0, "a short soft chain converges");
+        assert_eq!(
+            easy_stepper.integrator.implicit.capped_steps, 0,
+            "a short soft chain converges"
+        );
     }
 
     /// Warm-started from the last step's `dv`, the solve takes fewer iterations than from zero,
@@ -333,17 +338,17 @@ mod tests {
     /// Fails when the warm start keeps the pinned rows of the last `dv` (the held knot moves).
     #[test]
     fn the_solve_starts_from_the_last_steps_answer() {
-        let mut warm = hanging_chain(200, 1e4);
+        let (mut warm, mut warm_stepper) = (hanging_chain(200, 1e4), Stepper::default());
         for _ in 0..10 {
-            warm.step(Integrator::ImplicitEuler, 0.005);
+            warm_stepper.step(&mut warm, Integrator::ImplicitEuler, 0.005);
         }
-        let mut cold = warm.clone();
-        cold.scratch.implicit.forget_last_solution();
-        warm.step(Integrator::ImplicitEuler, 0.005);
-        cold.step(Integrator::ImplicitEuler, 0.005);
+        let (mut cold, mut cold_stepper) = (warm.clone(), warm_stepper.clone());
+        cold_stepper.integrator.implicit.forget_last_solution();
+        warm_stepper.step(&mut warm, Integrator::ImplicitEuler, 0.005);
+        cold_stepper.step(&mut cold, Integrator::ImplicitEuler, 0.005);
         let (warm_iterations, cold_iterations) = (
-            warm.scratch.implicit.last_iterations,
-            cold.scratch.implicit.last_iterations,
+            warm_stepper.integrator.implicit.last_iterations,
+            cold_stepper.integrator.implicit.last_iterations,
         );
         assert!(
             warm_iterations < cold_iterations,
@@ -362,11 +367,11 @@ mod tests {
         );
 
         let held = 100;
-        assert!(warm.scratch.implicit.delta_velocity[held].length() > 0.0);
+        assert!(warm_stepper.integrator.implicit.delta_velocity[held].length() > 0.0);
         warm.model.inverse_mass[held] = 0.0;
         warm.velocity[held] = DVec3::ZERO;
         let before = warm.position[held];
-        warm.step(Integrator::ImplicitEuler, 0.005);
+        warm_stepper.step(&mut warm, Integrator::ImplicitEuler, 0.005);
         assert_eq!(warm.position[held], before, "a pinned body gets no warm-start dv");
     }
 }

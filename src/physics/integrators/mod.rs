@@ -21,7 +21,8 @@ pub mod verlet;
 use std::fmt;
 use std::str::FromStr;
 
-use bevy::prelude::Reflect;
+use bevy::math::DVec3;
+use bevy::prelude::{Reflect, Resource};
 
 use super::solver::Solver;
 
@@ -126,18 +127,32 @@ impl FromStr for Integrator {
     }
 }
 
+/// Reusable buffers for the integrators' intermediate stages, so that a step allocates nothing:
+/// owned by the integrate stage of the step (a resource in the app, a field of `step::Stepper` on
+/// the arrays alone).
+#[derive(Resource, Debug, Clone, Default)]
+pub struct IntegratorScratch {
+    pub stage_position: Vec<DVec3>,
+    pub stage_velocity: Vec<DVec3>,
+    pub stage_force: Vec<DVec3>,
+    pub sum_position: Vec<DVec3>,
+    pub sum_velocity: Vec<DVec3>,
+    /// Implicit Euler's linear system, and its last solution (the next solve's start).
+    pub implicit: implicit_euler::ImplicitScratch,
+}
+
 /// Advances `solver` by one step of `dt` with `integrator`. `solver.force` must hold the force at
-/// the current state.
-pub fn integrate(integrator: Integrator, solver: &mut Solver, dt: f64) {
+/// the current state. Nothing to do when everything sleeps.
+pub fn integrate(integrator: Integrator, solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     if solver.sleep.everything_asleep() {
         return;
     }
     match integrator {
         Integrator::ExplicitEuler => explicit_euler::step(solver, dt),
         Integrator::SymplecticEuler => symplectic_euler::step(solver, dt),
-        Integrator::Verlet => verlet::step(solver, dt),
-        Integrator::Rk4 => rk4::step(solver, dt),
-        Integrator::ImplicitEuler => implicit_euler::step(solver, dt),
+        Integrator::Verlet => verlet::step(solver, scratch, dt),
+        Integrator::Rk4 => rk4::step(solver, scratch, dt),
+        Integrator::ImplicitEuler => implicit_euler::step(solver, &mut scratch.implicit, dt),
     }
 }
 

@@ -1,16 +1,15 @@
 //! The classic 4-stage Runge-Kutta over the whole coupled state (every position and velocity at
 //! once), each stage re-evaluating every spring and damper, as in the seed.
 
-use super::fit_to_overwrite;
+use super::{IntegratorScratch, fit_to_overwrite};
 use crate::physics::solver::Solver;
 
-pub fn step(solver: &mut Solver, dt: f64) {
+pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     let Solver {
         model,
         position,
         velocity,
         force,
-        scratch,
         force_evaluations,
         ..
     } = solver;

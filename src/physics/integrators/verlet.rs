@@ -6,17 +6,16 @@
 //! instead, which keeps second order with damping. With no damping the force ignores velocity and
 //! this is exactly the classic, symplectic velocity Verlet.
 
-use super::fit_to_overwrite;
+use super::{IntegratorScratch, fit_to_overwrite};
 use crate::physics::solver::Solver;
 
-pub fn step(solver: &mut Solver, dt: f64) {
+pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     let half = 0.5 * dt;
     let Solver {
         model,
         position,
         velocity,
         force,
-        scratch,
         force_evaluations,
         ..
     } = solver;

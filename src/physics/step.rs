@@ -1,0 +1,265 @@
+//! One physics step and the loops around it: the [`PhysicsStep`] schedule (forces, integrate,
+//! contacts, sleep, in that order, each stage with its own scratch), the substeps a fast body
+//! needs, and the roll-back-and-retry of a step that blew up. [`Stepper`] is the same step on
+//! the arrays alone, for the lab.
+
+use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
+use bevy::prelude::*;
+
+use super::contacts::{self, ContactScratch};
+use super::integrators::{self, Integrator, IntegratorScratch};
+use super::sleep::StepSnapshot;
+use super::{BlowUpPolicy, PhysicsClock, PhysicsSettings, Solver};
+
+/// The most substeps a recovering step is cut into before implicit Euler takes over.
+pub const MAX_RECOVERY_SUBSTEPS: u32 = 16;
+
+/// No ball moves more than this fraction of its radius in one (sub)step, so none can pass
+/// through a 5 cm board or a 3 mm cord between two contact checks.
+pub const MAX_BALL_TRAVEL_PER_STEP: f64 = 0.5;
+/// The most substeps a fast ball's step is cut into.
+pub const MAX_SPEED_SUBSTEPS: u32 = 256;
+
+/// One physics step of `dt`, run as many times per fixed tick as `PhysicsClock` says. It works
+/// on the solver arrays only (no queries), in the chained sets of [`StepSystems`].
+#[derive(ScheduleLabel, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PhysicsStep;
+
+/// The stages of one physics step, chained in this order:
+/// 1. `Forces`: gravity, springs and dampers at the start state, into `Solver::force`.
+/// 2. `Integrate`: the chosen integrator advances positions and velocities by `dt`, evaluating
+///    the forces again as often as its method needs.
+/// 3. `Collide`: contacts are resolved on the integrated state (after integration, whichever
+///    integrator ran).
+/// 4. `Sleep`: islands still for long enough fall asleep (with `PhysicsSettings::sleeping`).
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum StepSystems {
+    Forces,
+    Integrate,
+    Collide,
+    Sleep,
+}
+
+/// The (sub)step the [`PhysicsStep`] schedule takes next: its dt and integrator. Set by
+/// `run_physics_steps` before each run of the schedule, from `PhysicsSettings` or smaller (a fast
+/// ball's substeps, a recovery's retries), so that the player's settings are never touched.
+#[derive(Resource, Debug, Clone, Copy, PartialEq)]
+pub struct CurrentStep {
+    pub dt: f64,
+    pub integrator: Integrator,
+}
+
+impl Default for CurrentStep {
+    fn default() -> Self {
+        Self {
+            dt: super::DEFAULT_DT,
+            integrator: Integrator::default(),
+        }
+    }
+}
+
+pub(super) fn plugin(app: &mut App) {
+    app.init_resource::<CurrentStep>()
+        .init_resource::<IntegratorScratch>()
+        .init_resource::<ContactScratch>();
+    let mut step = Schedule::new(PhysicsStep);
+    // A handful of systems on one resource, a thousand times a simulated second: threads
+    // would only add overhead.
+    step.set_executor(SingleThreadedExecutor::new());
+    step.configure_sets(
+        (
+            StepSystems::Forces,
+            StepSystems::Integrate,
+            StepSystems::Collide,
+            StepSystems::Sleep,
+        )
+            .chain(),
+    );
+    step.add_systems((
+        compute_forces.in_set(StepSystems::Forces),
+        integrate.in_set(StepSystems::Integrate),
+        resolve_contacts.in_set(StepSystems::Collide),
+        update_sleep.in_set(StepSystems::Sleep),
+    ));
+    app.add_schedule(step);
+}
+
+fn compute_forces(mut solver: ResMut<Solver>) {
+    solver.compute_forces();
+}
+
+fn integrate(mut solver: ResMut<Solver>, mut scratch: ResMut<IntegratorScratch>, step: Res<CurrentStep>) {
+    integrators::integrate(step.integrator, &mut solver, &mut scratch, step.dt);
+}
+
+fn resolve_contacts(mut solver: ResMut<Solver>, mut scratch: ResMut<ContactScratch>, step: Res<CurrentStep>) {
+    contacts::resolve_all(&mut solver, &mut scratch, step.dt);
+}
+
+fn update_sleep(mut solver: ResMut<Solver>, settings: Res<PhysicsSettings>, step: Res<CurrentStep>) {
+    solver.update_sleep(step.dt, settings.sleeping);
+}
+
+/// The physics step on the solver arrays alone, with the scratch of its stages: exactly what one
+/// run of the [`PhysicsStep`] schedule does, minus the scheduling (the lab's studies and the
+/// benchmark's plain-array kernel run it).
+#[derive(Debug, Clone, Default)]
+pub struct Stepper {
+    pub integrator: IntegratorScratch,
+    pub contacts: ContactScratch,
+    /// Lets the islands at rest fall asleep (off: every step integrates everything).
+    pub sleeping: bool,
+}
+
+impl Stepper {
+    /// One whole step of `dt` with `integrator`: forces, integrate, contacts, sleep.
+    pub fn step(&mut self, solver: &mut Solver, integrator: Integrator, dt: f64) {
+        solver.compute_forces();
+        integrators::integrate(integrator, solver, &mut self.integrator, dt);
+        contacts::resolve_all(solver, &mut self.contacts, dt);
+        solver.update_sleep(dt, self.sleeping);
+    }
+}
+
+/// How many substeps a step of `dt` needs so that no ball moves more than
+/// [`MAX_BALL_TRAVEL_PER_STEP`] of its radius in one, and no knot more than that of the smallest
+/// ball's (a knot snapping back faster than that could pass through a ball between two contact
+/// checks): 1 at 1 ms up to 60 m/s, 10 for a 30 m/s ball at 20 ms. Without balls, 1.
+pub fn substeps_for_speed(solver: &Solver, dt: f64) -> u32 {
+    let model = &solver.model;
+    let Some(smallest) = model.ball_radius.iter().copied().reduce(f64::min) else {
+        return 1;
+    };
+    let balls = model.ball_radius.iter().enumerate().fold(0.0f64, |worst, (b, radius)| {
+        let travel = solver.velocity[model.ball_body(b)].length() * dt;
+        worst.max(travel / (MAX_BALL_TRAVEL_PER_STEP * radius))
+    });
+    let fastest_knot_sq = solver.velocity[..model.particle_count]
+        .iter()
+        .fold(0.0f64, |fastest, v| fastest.max(v.length_squared()));
+    let knots = fastest_knot_sq.sqrt() * dt / (MAX_BALL_TRAVEL_PER_STEP * smallest);
+    let worst = balls.max(knots);
+    if worst.is_finite() {
+        (worst.ceil() as u32).clamp(1, MAX_SPEED_SUBSTEPS)
+    } else {
+        1
+    }
+}
+
+/// Runs this tick's physics steps, each cut into substeps when a ball is fast for its dt, stopping
+/// at the first blown-up state.
+pub(super) fn run_physics_steps(world: &mut World) {
+    let tick_seconds = world.resource::<Time<Fixed>>().delta_secs_f64();
+    let settings = world.resource::<PhysicsSettings>().clone();
+    let steps = {
+        let mut clock = world.resource_mut::<PhysicsClock>();
+        clock.ticks += 1;
+        clock.last_tick_steps = 0;
+        clock.steps_for_tick(tick_seconds, settings.dt, settings.max_steps_per_tick)
+    };
+    if steps == 0 {
+        return;
+    }
+    let started = std::time::Instant::now();
+    let steps_before = world.resource::<PhysicsClock>().steps;
+    let capped_before = world.resource::<IntegratorScratch>().implicit.capped_steps;
+    if world.resource::<Solver>().sleep.everything_asleep() {
+        // Everything sleeps: no step has anything to do, so none is run; time goes on. (What
+        // could wake an island, an ECS edit or a new body, arrives before this set.)
+        let mut clock = world.resource_mut::<PhysicsClock>();
+        clock.steps += steps;
+        clock.time += steps as f64 * settings.dt;
+        clock.last_tick_step_seconds = started.elapsed().as_secs_f64();
+        clock.last_tick_steps = steps;
+        return;
+    }
+    world.schedule_scope(PhysicsStep, |world, schedule| match settings.on_blow_up {
+        BlowUpPolicy::Stop => {
+            for _ in 0..steps {
+                let parts = substeps_for_speed(world.resource::<Solver>(), settings.dt);
+                let blown_up = !step_in_parts(world, schedule, settings.dt, settings.integrator, parts);
+                let mut clock = world.resource_mut::<PhysicsClock>();
+                clock.steps += 1;
+                clock.time += settings.dt;
+                if blown_up {
+                    clock.blown_up_at_step = Some(clock.steps);
+                    warn!(
+                        "the simulation blew up at step {} (t = {:.4} s)",
+                        clock.steps, clock.time
+                    );
+                    break;
+                }
+            }
+        }
+        BlowUpPolicy::Recover => run_recovering(world, schedule, steps, settings.dt, settings.integrator),
+    });
+    let capped = world.resource::<IntegratorScratch>().implicit.capped_steps - capped_before;
+    let mut clock = world.resource_mut::<PhysicsClock>();
+    clock.implicit_capped_steps += capped;
+    clock.last_tick_step_seconds = started.elapsed().as_secs_f64();
+    clock.last_tick_steps = clock.steps - steps_before;
+}
+
+/// Runs `steps` steps of `dt` with `integrator`, rolling back any that blows up and retrying it
+/// in 2, 4, 8 and then 16 substeps (never fewer than a fast ball needs), and then with implicit
+/// Euler.
+fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, dt: f64, integrator: Integrator) {
+    let mut substeps = 1u32;
+    let mut implicit = false;
+    let mut good = StepSnapshot::default();
+    for _ in 0..steps {
+        good.save(world.resource::<Solver>());
+        loop {
+            let parts = substeps.max(substeps_for_speed(world.resource::<Solver>(), dt));
+            let method = if implicit {
+                Integrator::ImplicitEuler
+            } else {
+                integrator
+            };
+            if step_in_parts(world, schedule, dt, method, parts) {
+                break;
+            }
+            // Roll back to the state before this step, who sleeps included, and take it smaller;
+            // the failed attempt's solve is no start for the retry.
+            good.restore(&mut world.resource_mut::<Solver>());
+            world
+                .resource_mut::<IntegratorScratch>()
+                .implicit
+                .forget_last_solution();
+            {
+                let mut clock = world.resource_mut::<PhysicsClock>();
+                clock.recoveries += 1;
+                clock.last_recovery_tick = Some(clock.ticks);
+            }
+            if implicit {
+                // Even implicit Euler blew up: keep the last good state and stop this tick.
+                warn!("a step blew up even with implicit Euler; the state is held at the last good one");
+                return;
+            }
+            if substeps < MAX_RECOVERY_SUBSTEPS {
+                substeps *= 2;
+            } else {
+                implicit = true;
+                substeps = 1;
+            }
+        }
+        let mut clock = world.resource_mut::<PhysicsClock>();
+        clock.steps += 1;
+        clock.time += dt;
+    }
+}
+
+/// One step of `dt` with `integrator` as `parts` substeps; false if any substep blew up.
+fn step_in_parts(world: &mut World, schedule: &mut Schedule, dt: f64, integrator: Integrator, parts: u32) -> bool {
+    *world.resource_mut::<CurrentStep>() = CurrentStep {
+        dt: dt / parts as f64,
+        integrator,
+    };
+    for _ in 0..parts {
+        schedule.run(world);
+        if world.resource::<Solver>().is_blown_up() {
+            return false;
+        }
+    }
+    true
+}
