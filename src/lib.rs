@@ -4,10 +4,15 @@
 //! - [`physics`]: the `PhysicsPlugin` (forces, integrators, stability prediction), no rendering.
 //! - [`scene`]: scene files, their validation, and the built-in nets.
 //! - [`headless`]: a minimal app around the physics plugin, stepped deterministically.
-//! - [`game`]: the game's rules (spots, throws, scoring), without rendering.
-//! - [`render`], [`play`]: the window: drawing, and the game app with its screenshot mode.
+//! - [`game`]: the game's rules (spots, throws, scoring), without rendering or input.
+//! - [`render`]: drawing the court, the net and the balls.
+//! - [`play`]: the game in a window: its assembly (`PlayPlugin`), controls, HUD, screenshot mode.
 //! - [`overlay`]: the F1 debug overlay (egui): inspector, picking, live tuning, stats.
 //! - [`cli`]: the `swish` command line.
+//!
+//! Every feature is a plugin struct (`PhysicsPlugin`, `GamePlugin`, `PlayPlugin`, ...), and its
+//! parts are plugins of their own that it adds (`physics::step::StepPlugin`,
+//! `render::net::NetPlugin`, ...).
 //!
 //! # Words
 //! - **body**: anything with a position, a velocity and a mass in the solver: a particle or a

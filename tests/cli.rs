@@ -265,6 +265,28 @@ fn play_without_a_display_says_what_to_do_instead_and_exits_1() {
     assert_eq!(output.status.code(), Some(1));
 }
 
+/// A bad scene or flag is bad input (exit 2, named) on any machine, with a display or without.
+///
+/// Fails when `play::run` looks for the display before it checks its options (exit 1, "no
+/// display").
+#[test]
+fn play_with_a_bad_scene_or_too_few_frames_says_which_and_exits_2_even_without_a_display() {
+    for (args, named) in [
+        (&["play", "--scene", "no-such-court"][..], "no-such-court"),
+        (&["play", "--screenshot", "x.png", "--frames", "3"][..], "--frames"),
+    ] {
+        let output = Command::new(env!("CARGO_BIN_EXE_swish"))
+            .args(args)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(named), "{args:?}: {stderr}");
+    }
+}
+
 #[test]
 fn bench_reports_every_scene_and_the_scaling_as_json() {
     let report = json(&swish(&["bench", "--quick", "--json"]));

@@ -4,11 +4,11 @@
 use bevy::input::mouse::AccumulatedMouseMotion;
 use bevy::prelude::*;
 use bevy::window::CursorOptions;
-use swish::game::controls::{ControlsPlugin, Shooter};
 use swish::game::spots::SPOTS;
 use swish::game::{GamePlugin, Score, Shot};
 use swish::headless::HeadlessSim;
 use swish::physics::{Ball, PhysicsClock, PhysicsPace, Velocity};
+use swish::play::controls::{ControlsPlugin, Shooter};
 use swish::scene::builtin;
 
 fn game_with_controls() -> HeadlessSim {

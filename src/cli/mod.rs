@@ -6,6 +6,7 @@
 
 pub mod bench;
 pub mod chart;
+pub mod play;
 pub mod simulate;
 pub mod stability;
 
@@ -30,7 +31,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Play the game in a window (the default).
-    Play(crate::play::PlayArgs),
+    Play(play::PlayArgs),
     /// Run a scene headless and print its state as JSON.
     Simulate(simulate::SimulateArgs),
     /// Predict (and optionally measure) the largest stable dt of each explicit integrator.
@@ -67,10 +68,10 @@ pub fn main() -> ExitCode {
         Some(Command::Stability(args)) => stability::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Chart(args)) => chart::run(&args),
-        Some(Command::Play(args)) => crate::play::run(&args),
+        Some(Command::Play(args)) => play::run(&args),
         // `swish` alone is `swish play`, with play's defaults as its flags declare them.
         None => match Cli::parse_from(["swish", "play"]).command {
-            Some(Command::Play(args)) => crate::play::run(&args),
+            Some(Command::Play(args)) => play::run(&args),
             _ => unreachable!("`swish play` parses as the play command"),
         },
     };

@@ -1,15 +1,12 @@
-//! The basketball game's rules, without any rendering: shooting spots, throws, scoring, the ball
-//! cap. The windowed game (rendering, camera, input, HUD) builds on this plugin; the headless
-//! `swish simulate --shots` runs it as it is.
+//! The basketball game's rules, without any rendering or input: shooting spots, throws, scoring,
+//! the ball cap. The windowed game (`play`: camera, controls, HUD) builds on this plugin; the
+//! headless `swish simulate --shots` runs it as it is.
 //!
 //! - `spots`: the five shooting spots and the 2-or-3-points rule.
 //! - `shooting`: throw velocity from aim and power; the shot a good shooter solves for; noise.
 //! - `scoring`: the make rule, the score.
 //! - `shots`: many shots thrown headless through the same physics and scoring.
-//! - `controls`, `hud`: the window's controls and HUD (the `play` app adds them; headless runs do not).
 
-pub mod controls;
-pub mod hud;
 pub mod scoring;
 pub mod shooting;
 pub mod shots;

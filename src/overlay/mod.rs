@@ -28,9 +28,9 @@ use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 
-use crate::game::controls::{ControlsFocus, ShooterCamera};
 use crate::physics::sync::SolverLayout;
 use crate::physics::{PhysicsSystems, Solver};
+use crate::play::controls::{ControlsFocus, ShooterCamera};
 
 /// Opens and closes the overlay.
 pub const KEY_OVERLAY: KeyCode = KeyCode::F1;
@@ -95,7 +95,7 @@ pub fn set_overlay_open(world: &mut World, open: bool) {
     if !open {
         world.resource_mut::<OverlayState>().covered.clear();
         world.resource_mut::<UiHasPointer>().0 = false;
-        if let Some(mut margins) = world.get_resource_mut::<crate::game::hud::HudMargins>() {
+        if let Some(mut margins) = world.get_resource_mut::<crate::play::hud::HudMargins>() {
             *margins = default();
         }
     }

@@ -5,7 +5,7 @@
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll, MouseScrollUnit};
 use bevy::prelude::*;
 
-use crate::game::controls::{ControlsFocus, ShooterCamera};
+use crate::play::controls::{ControlsFocus, ShooterCamera};
 
 /// Radians of turn per pixel dragged.
 const TURN_PER_PIXEL: f32 = 0.005;

@@ -79,11 +79,11 @@ pub(super) fn overlay_ui(world: &mut World) {
     }
     // Keep the HUD's score and help line clear of the panel. (The challenge line at the top
     // right stays where it is: the Entities window opens below it.)
-    let margins = crate::game::hud::HudMargins {
+    let margins = crate::play::hud::HudMargins {
         left: panel.response.rect.right(),
         right: 0.0,
     };
-    if let Some(mut current) = world.get_resource_mut::<crate::game::hud::HudMargins>()
+    if let Some(mut current) = world.get_resource_mut::<crate::play::hud::HudMargins>()
         && *current != margins
     {
         *current = margins;

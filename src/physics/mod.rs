@@ -84,7 +84,7 @@ impl Plugin for PhysicsPlugin {
             .init_resource::<sync::NextBodyOrder>()
             .add_observer(sync::order_new_particle)
             .add_observer(sync::order_new_ball)
-            .add_plugins(step::plugin);
+            .add_plugins(step::StepPlugin);
 
         app.configure_sets(
             FixedUpdate,

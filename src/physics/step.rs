@@ -58,30 +58,35 @@ impl Default for CurrentStep {
     }
 }
 
-pub(super) fn plugin(app: &mut App) {
-    app.init_resource::<CurrentStep>()
-        .init_resource::<IntegratorScratch>()
-        .init_resource::<ContactScratch>();
-    let mut step = Schedule::new(PhysicsStep);
-    // A handful of systems on one resource, a thousand times a simulated second: threads
-    // would only add overhead.
-    step.set_executor(SingleThreadedExecutor::new());
-    step.configure_sets(
-        (
-            StepSystems::Forces,
-            StepSystems::Integrate,
-            StepSystems::Collide,
-            StepSystems::Sleep,
-        )
-            .chain(),
-    );
-    step.add_systems((
-        compute_forces.in_set(StepSystems::Forces),
-        integrate.in_set(StepSystems::Integrate),
-        resolve_contacts.in_set(StepSystems::Collide),
-        update_sleep.in_set(StepSystems::Sleep),
-    ));
-    app.add_schedule(step);
+/// The step schedule and its stages' scratch.
+pub struct StepPlugin;
+
+impl Plugin for StepPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<CurrentStep>()
+            .init_resource::<IntegratorScratch>()
+            .init_resource::<ContactScratch>();
+        let mut step = Schedule::new(PhysicsStep);
+        // A handful of systems on one resource, a thousand times a simulated second: threads
+        // would only add overhead.
+        step.set_executor(SingleThreadedExecutor::new());
+        step.configure_sets(
+            (
+                StepSystems::Forces,
+                StepSystems::Integrate,
+                StepSystems::Collide,
+                StepSystems::Sleep,
+            )
+                .chain(),
+        );
+        step.add_systems((
+            compute_forces.in_set(StepSystems::Forces),
+            integrate.in_set(StepSystems::Integrate),
+            resolve_contacts.in_set(StepSystems::Collide),
+            update_sleep.in_set(StepSystems::Sleep),
+        ));
+        app.add_schedule(step);
+    }
 }
 
 fn compute_forces(mut solver: ResMut<Solver>) {

@@ -15,8 +15,13 @@ pub struct BallAssets {
 /// The colour of a basketball's leather.
 pub const BALL_ORANGE: Color = Color::srgb(0.86, 0.38, 0.10);
 
-pub(super) fn plugin(app: &mut App) {
-    app.add_systems(PreStartup, create_ball_assets).add_observer(dress_ball);
+/// Basketball meshes on every `Ball`.
+pub struct BallsPlugin;
+
+impl Plugin for BallsPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_systems(PreStartup, create_ball_assets).add_observer(dress_ball);
+    }
 }
 
 fn create_ball_assets(

@@ -9,10 +9,15 @@ use crate::game::spots::THREE_POINT_DISTANCE;
 use crate::physics::contacts::{Shape, StaticObstacle, SurfacePart};
 use crate::scene::builtin::court;
 
-pub(super) fn plugin(app: &mut App) {
-    app.insert_resource(ClearColor(Color::srgb(0.10, 0.11, 0.14)))
-        .add_systems(Startup, spawn_lights)
-        .add_observer(draw_obstacle);
+/// The court and the static shapes, and the lights.
+pub struct CourtPlugin;
+
+impl Plugin for CourtPlugin {
+    fn build(&self, app: &mut App) {
+        app.insert_resource(ClearColor(Color::srgb(0.10, 0.11, 0.14)))
+            .add_systems(Startup, spawn_lights)
+            .add_observer(draw_obstacle);
+    }
 }
 
 fn spawn_lights(mut commands: Commands) {

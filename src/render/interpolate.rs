@@ -30,14 +30,19 @@ impl SolverTickPositions {
     }
 }
 
-pub(super) fn plugin(app: &mut App) {
-    app.register_type::<TickPositions>()
-        .init_resource::<SolverTickPositions>()
-        .add_observer(start_tracking)
-        // After the physics wrote its state back: record where every body ended this tick.
-        .add_systems(FixedUpdate, record_tick.after(PhysicsSystems::SyncOut))
-        // Before transforms propagate: move each ball's Transform to its interpolated position.
-        .add_systems(PostUpdate, draw_balls_between_ticks.before(TransformSystems::Propagate));
+/// Rendered positions between the last two physics ticks.
+pub struct InterpolationPlugin;
+
+impl Plugin for InterpolationPlugin {
+    fn build(&self, app: &mut App) {
+        app.register_type::<TickPositions>()
+            .init_resource::<SolverTickPositions>()
+            .add_observer(start_tracking)
+            // After the physics wrote its state back: record where every body ended this tick.
+            .add_systems(FixedUpdate, record_tick.after(PhysicsSystems::SyncOut))
+            // Before transforms propagate: move each ball's Transform to its interpolated position.
+            .add_systems(PostUpdate, draw_balls_between_ticks.before(TransformSystems::Propagate));
+    }
 }
 
 fn start_tracking(add: On<Add, Ball>, mut commands: Commands, positions: Query<&Position>) {

@@ -30,6 +30,11 @@ pub struct SceneRenderPlugin;
 
 impl Plugin for SceneRenderPlugin {
     fn build(&self, app: &mut App) {
-        app.add_plugins((interpolate::plugin, court::plugin, balls::plugin, net::plugin));
+        app.add_plugins((
+            interpolate::InterpolationPlugin,
+            court::CourtPlugin,
+            balls::BallsPlugin,
+            net::NetPlugin,
+        ));
     }
 }

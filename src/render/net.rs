@@ -29,15 +29,20 @@ pub struct NetMesh {
 #[derive(Resource, Debug, Default, Clone)]
 pub struct DrawnCords(pub Vec<[Vec3; 2]>);
 
-pub(super) fn plugin(app: &mut App) {
-    // After the fixed ticks of this frame, before rendering: lay the cords where the knots are,
-    // then redraw them.
-    app.register_type::<HoopNetKnots>()
-        .init_resource::<DrawnCords>()
-        .add_systems(
-            PostUpdate,
-            (lay_out_cords, redraw_net).chain().before(TransformSystems::Propagate),
-        );
+/// The net drawn as a mesh of cords, rebuilt from the knots every frame.
+pub struct NetPlugin;
+
+impl Plugin for NetPlugin {
+    fn build(&self, app: &mut App) {
+        // After the fixed ticks of this frame, before rendering: lay the cords where the knots are,
+        // then redraw them.
+        app.register_type::<HoopNetKnots>()
+            .init_resource::<DrawnCords>()
+            .add_systems(
+                PostUpdate,
+                (lay_out_cords, redraw_net).chain().before(TransformSystems::Propagate),
+            );
+    }
 }
 
 fn cord_mesh(cords: usize) -> Mesh {

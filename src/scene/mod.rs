@@ -1,15 +1,19 @@
 //! Scenes: what a simulation starts from. A scene is built in (`goal-net`) or read from a RON
 //! file (by name from `assets/scenes/`, or by path), validated, and spawned as ECS entities.
 //!
-//! - `file`: the RON format and its validation, with located errors.
+//! - `file`: reading a RON scene file, with located errors.
+//! - `schema`: the RON format as serde reads it.
+//! - `check`: the checks of each section (the nets' beside their builders, in `nets`).
 //! - `locate`: finds a field's line and column in a RON source.
 //! - `nets`: generated nets (the seed's goal net, a sheet, a basketball net).
 //! - `builtin`: the built-in scenes with contacts: the regulation hoop, the goal net with balls.
 
 pub mod builtin;
+mod check;
 pub mod file;
 pub mod locate;
 pub mod nets;
+mod schema;
 
 use std::path::{Path, PathBuf};
 

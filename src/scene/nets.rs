@@ -5,6 +5,8 @@ use bevy::math::DVec3;
 use bevy::platform::collections::{HashMap, HashSet};
 use serde::Deserialize;
 
+use super::check::Checker;
+use super::locate::FieldPath;
 use super::{ParticleDescription, SceneDescription, SpringDescription};
 use crate::physics::SpringKind;
 
@@ -129,6 +131,20 @@ fn add_face_springs(
 }
 
 impl GoalNet {
+    /// Notes what is wrong with this net at `path` of a scene file.
+    pub(super) fn check(&self, checker: &mut Checker, path: &FieldPath) {
+        checker.vector(&path.field("origin"), self.origin);
+        checker.vector(&path.field("size"), self.size);
+        checker.grid_net(
+            path,
+            [self.size.0, self.size.1, self.size.2],
+            &[self.counts.0, self.counts.1, self.counts.2],
+            self.mass,
+            self.stiffness,
+            self.damping,
+        );
+    }
+
     /// Appends the net's particles and springs to `scene`.
     pub fn build(&self, scene: &mut SceneDescription) {
         let (nx, ny, nz) = self.counts;
@@ -172,6 +188,19 @@ impl GoalNet {
 }
 
 impl Sheet {
+    /// Notes what is wrong with this sheet at `path` of a scene file.
+    pub(super) fn check(&self, checker: &mut Checker, path: &FieldPath) {
+        checker.vector(&path.field("origin"), self.origin);
+        checker.grid_net(
+            path,
+            [self.size.0, self.size.1],
+            &[self.counts.0, self.counts.1],
+            self.mass,
+            self.stiffness,
+            self.damping,
+        );
+    }
+
     /// Appends the sheet's particles and springs to `scene`.
     pub fn build(&self, scene: &mut SceneDescription) {
         let (nx, nz) = self.counts;
@@ -270,6 +299,24 @@ impl HoopNet {
     pub const LOOPS: std::ops::RangeInclusive<u32> = 3..=200;
     /// The rows below the rim a net may have.
     pub const ROWS: std::ops::RangeInclusive<u32> = 1..=200;
+
+    /// Notes what is wrong with this net at `path` of a scene file.
+    pub(super) fn check(&self, checker: &mut Checker, path: &FieldPath) {
+        checker.vector(&path.field("rim_center"), self.rim_center);
+        for (field, value) in [
+            ("rim_radius", self.rim_radius),
+            ("length", self.length),
+            ("bottom_radius", self.bottom_radius),
+            ("mass", self.mass),
+        ] {
+            checker.positive(&path.field(field), value);
+        }
+        checker.non_negative(&path.field("axial_stiffness"), self.axial_stiffness);
+        checker.non_negative(&path.field("axial_damping"), self.axial_damping);
+        checker.non_negative(&path.field("drag"), self.drag);
+        checker.within(&path.field("loops"), self.loops, Self::LOOPS);
+        checker.within(&path.field("rows"), self.rows, Self::ROWS);
+    }
 
     /// Appends the net's knots and cords to `scene`, and its layout to `scene.hoop_nets` (drawn
     /// with its own cords).

@@ -8,9 +8,9 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::window::{CursorGrabMode, CursorOptions};
 
-use super::shooting::{aim_direction, throw_velocity};
-use super::spots::{EYE_HEIGHT, SPOTS};
-use super::{Basket, Score, throw_ball};
+use crate::game::shooting::{aim_direction, throw_velocity};
+use crate::game::spots::{EYE_HEIGHT, SPOTS};
+use crate::game::{Basket, Score, throw_ball};
 use crate::physics::{Ball, PhysicsClock, PhysicsPace};
 
 /// Keys, named once.

@@ -1,7 +1,7 @@
-//! `swish play` (and `swish` alone): the game in a window, on the same physics plugin as the
-//! tests. With `--screenshot FILE` it plays a fixed number of frames at a fixed 60 Hz clock
-//! (so the picture does not depend on how fast the machine renders), optionally throws one
-//! scripted free throw, saves a PNG, checks it, and exits.
+//! The screenshot mode of `swish play --screenshot`: a fixed number of frames, optionally one
+//! scripted free throw, a PNG saved, and the picture checked (not blank, the ball orange and the
+//! cords light where they project, the overlay's panel drawn where egui put it); the app exits
+//! with the verdict.
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -9,111 +9,18 @@ use std::time::Duration;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
-use bevy::time::TimeUpdateStrategy;
-use clap::Args;
 
-use crate::cli::CliError;
-use crate::game::controls::{ControlsPlugin, Shooter, ShooterCamera};
-use crate::game::hud::HudPlugin;
+use super::ScreenshotOptions;
+use super::controls::{Shooter, ShooterCamera};
 use crate::game::shooting::solve_shot;
-use crate::game::{Basket, GamePlugin, throw_ball};
-use crate::overlay::tuning::LoadedScene;
-use crate::overlay::{OverlayPlugin, OverlayState, set_overlay_open};
-use crate::physics::{Ball, PhysicsPlugin, Position};
-use crate::render::SceneRenderPlugin;
+use crate::game::{Basket, throw_ball};
+use crate::overlay::OverlayState;
+use crate::physics::{Ball, Position};
 use crate::render::net::DrawnCords;
-use crate::scene;
-
-#[derive(Debug, Args)]
-pub struct PlayArgs {
-    /// The scene to play in: hoop-fine (default), hoop (its coarse 12 x 8 net), goal-net-balls,
-    /// or any scene.
-    #[arg(long, default_value = scene::GAME_SCENE)]
-    pub scene: String,
-    /// Play `--frames` frames, save a PNG here, check it and exit.
-    #[arg(long)]
-    pub screenshot: Option<PathBuf>,
-    /// Frames to play before the screenshot (at least 30).
-    #[arg(long, default_value_t = 240)]
-    pub frames: u32,
-    /// Throw one scripted free throw and take the picture as it drops into the net.
-    #[arg(long)]
-    pub auto_shoot: bool,
-    /// Start with the debug overlay open (F1 toggles it); the screenshot check then also checks
-    /// that the overlay is drawn.
-    #[arg(long)]
-    pub overlay: bool,
-}
-
-/// Runs the game; returns when the window closes.
-pub fn run(args: &PlayArgs) -> Result<(), CliError> {
-    if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
-        return Err(CliError::Runtime(
-            "no display to open a window on (DISPLAY is not set). The physics runs headless: \
-             try `swish simulate --scene hoop --shots 10`, or run the game under a virtual display \
-             (xvfb-run)"
-                .into(),
-        ));
-    }
-    if args.frames < 30 {
-        return Err(CliError::Input(format!(
-            "--frames must be at least 30, got {}",
-            args.frames
-        )));
-    }
-    let scene = scene::load(&args.scene).map_err(|e| CliError::Input(e.to_string()))?;
-
-    let mut app = App::new();
-    app.add_plugins(DefaultPlugins.set(WindowPlugin {
-        primary_window: Some(Window {
-            title: "swish".into(),
-            resolution: (1280, 720).into(),
-            ..default()
-        }),
-        ..default()
-    }))
-    .add_plugins((
-        PhysicsPlugin,
-        GamePlugin,
-        SceneRenderPlugin,
-        ControlsPlugin,
-        HudPlugin,
-        OverlayPlugin,
-    ))
-    .insert_resource(LoadedScene(scene.clone()))
-    .add_systems(Startup, move |world: &mut World| {
-        scene::spawn(world, &scene);
-        // A scene without a basket is looked at from outside, with the orbit camera.
-        crate::overlay::orbit::frame_scene(world, &scene);
-        // A player must never see a blow-up: roll back and retry smaller instead. What rests
-        // sleeps, and wakes when a ball comes.
-        let mut settings = world.resource_mut::<crate::physics::PhysicsSettings>();
-        settings.on_blow_up = crate::physics::BlowUpPolicy::Recover;
-        settings.sleeping = true;
-    });
-    if args.overlay {
-        app.add_systems(Startup, |world: &mut World| set_overlay_open(world, true));
-    }
-    if let Some(path) = &args.screenshot {
-        app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(1.0 / 60.0)))
-            .insert_resource(ScreenshotPlan {
-                path: path.clone(),
-                frames: args.frames,
-                auto_shoot: args.auto_shoot,
-                ..default()
-            })
-            // After transforms propagate: project exactly what this frame will draw.
-            .add_systems(PostUpdate, screenshot_mode.after(TransformSystems::Propagate));
-    }
-    match app.run() {
-        AppExit::Success => Ok(()),
-        AppExit::Error(code) => Err(CliError::Runtime(format!("the game exited with code {code}"))),
-    }
-}
 
 /// What the screenshot mode does, and where it stands.
 #[derive(Resource, Debug, Default)]
-struct ScreenshotPlan {
+pub(super) struct ScreenshotPlan {
     path: PathBuf,
     frames: u32,
     auto_shoot: bool,
@@ -122,6 +29,17 @@ struct ScreenshotPlan {
     /// Where the ball and the cords should appear, once the picture is asked for.
     expected: Option<Expected>,
     waited: u32,
+}
+
+impl ScreenshotPlan {
+    pub(super) fn new(options: &ScreenshotOptions) -> Self {
+        Self {
+            path: options.path.clone(),
+            frames: options.frames,
+            auto_shoot: options.auto_shoot,
+            ..default()
+        }
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -144,7 +62,7 @@ fn covered_by(rects: &[[f32; 4]], p: Vec2, margin: f32) -> bool {
 }
 
 #[allow(clippy::too_many_arguments)] // a Bevy system: each parameter is one query or resource
-fn screenshot_mode(
+pub(super) fn screenshot_mode(
     mut plan: ResMut<ScreenshotPlan>,
     mut commands: Commands,
     mut exit: MessageWriter<AppExit>,
@@ -455,20 +373,6 @@ mod tests {
             .save(&blank)
             .unwrap();
         assert!(check_picture(&blank, &expected()).unwrap_err().contains("blank"));
-    }
-
-    #[test]
-    fn the_game_plays_the_net_the_resolution_study_chose_drawn_as_the_regulation_net() {
-        use clap::Parser;
-        let Some(crate::cli::Command::Play(args)) = crate::cli::Cli::parse_from(["swish", "play"]).command else {
-            panic!("`swish play` is the play command");
-        };
-        assert_eq!(args.scene, scene::GAME_SCENE);
-        let played = scene::load(&args.scene).unwrap();
-        let net = played.hoop_nets[0];
-        assert_eq!(net.mesh, scene::builtin::FINE_NET);
-        let regulation = scene::nets::HoopNet::default();
-        assert_eq!(net.drawn_cords, (regulation.loops, regulation.rows));
     }
 
     #[test]

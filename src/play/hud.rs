@@ -4,7 +4,7 @@
 use bevy::prelude::*;
 
 use super::controls::{Challenge, Shooter};
-use super::{Score, ShotMade};
+use crate::game::{Score, ShotMade};
 use crate::physics::{PhysicsClock, PhysicsPace};
 
 /// The keys, as the help line shows them.

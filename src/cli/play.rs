@@ -1,0 +1,74 @@
+//! `swish play` (and `swish` alone): the flags, with the game's defaults, turned into
+//! `play::PlayOptions`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliError;
+use crate::play::{self, PlayOptions, ScreenshotOptions};
+use crate::scene;
+
+#[derive(Debug, Args)]
+pub struct PlayArgs {
+    /// The scene to play in: hoop-fine (default), hoop (its coarse 12 x 8 net), goal-net-balls,
+    /// or any scene.
+    #[arg(long, default_value = scene::GAME_SCENE)]
+    pub scene: String,
+    /// Play `--frames` frames, save a PNG here, check it and exit.
+    #[arg(long)]
+    pub screenshot: Option<PathBuf>,
+    /// Frames to play before the screenshot (at least 30).
+    #[arg(long, default_value_t = 240)]
+    pub frames: u32,
+    /// Throw one scripted free throw and take the picture as it drops into the net.
+    #[arg(long)]
+    pub auto_shoot: bool,
+    /// Start with the debug overlay open (F1 toggles it); the screenshot check then also checks
+    /// that the overlay is drawn.
+    #[arg(long)]
+    pub overlay: bool,
+}
+
+impl PlayArgs {
+    pub fn options(&self) -> PlayOptions {
+        PlayOptions {
+            scene: self.scene.clone(),
+            overlay: self.overlay,
+            screenshot: self.screenshot.as_ref().map(|path| ScreenshotOptions {
+                path: path.clone(),
+                frames: self.frames,
+                auto_shoot: self.auto_shoot,
+            }),
+        }
+    }
+}
+
+pub fn run(args: &PlayArgs) -> Result<(), CliError> {
+    play::run(&args.options()).map_err(|error| {
+        if error.is_bad_input() {
+            CliError::Input(error.to_string())
+        } else {
+            CliError::Runtime(error.to_string())
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_game_plays_the_net_the_resolution_study_chose_drawn_as_the_regulation_net() {
+        use clap::Parser;
+        let Some(super::super::Command::Play(args)) = super::super::Cli::parse_from(["swish", "play"]).command else {
+            panic!("`swish play` is the play command");
+        };
+        assert_eq!(args.scene, scene::GAME_SCENE);
+        let played = scene::load(&args.scene).unwrap();
+        let net = played.hoop_nets[0];
+        assert_eq!(net.mesh, scene::builtin::FINE_NET);
+        let regulation = scene::nets::HoopNet::default();
+        assert_eq!(net.drawn_cords, (regulation.loops, regulation.rows));
+    }
+}

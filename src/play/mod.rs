@@ -1,0 +1,165 @@
+//! The game in a window: the app's assembly ([`PlayPlugin`]: physics, rules, rendering, controls,
+//! HUD, overlay), and [`run`], which opens the window. With a screenshot asked for it plays a
+//! fixed number of frames at a fixed 60 Hz clock (so the picture does not depend on how fast the
+//! machine renders), saves a PNG, checks it, and exits.
+//!
+//! - `controls`: the mouse and keys: aim, charge and throw, spots, walking, the challenge.
+//! - `hud`: score, streak, the challenge's clock, announcements, the power meter, the keys.
+//! - `screenshot`: the screenshot mode and its picture check.
+
+pub mod controls;
+pub mod hud;
+mod screenshot;
+
+use std::fmt;
+use std::path::PathBuf;
+use std::time::Duration;
+
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+
+use crate::game::GamePlugin;
+use crate::overlay::tuning::LoadedScene;
+use crate::overlay::{OverlayPlugin, set_overlay_open};
+use crate::physics::{BlowUpPolicy, PhysicsPlugin, PhysicsSettings};
+use crate::render::SceneRenderPlugin;
+use crate::scene::{self, SceneDescription};
+use controls::ControlsPlugin;
+use hud::HudPlugin;
+use screenshot::ScreenshotPlan;
+
+/// What to play, and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlayOptions {
+    /// A built-in scene, a file in `assets/scenes`, or a path to a RON file.
+    pub scene: String,
+    /// Start with the debug overlay open.
+    pub overlay: bool,
+    /// Take a screenshot and exit.
+    pub screenshot: Option<ScreenshotOptions>,
+}
+
+/// The screenshot mode: play `frames` frames, save a PNG at `path`, check it and exit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScreenshotOptions {
+    pub path: PathBuf,
+    /// At least [`MIN_SCREENSHOT_FRAMES`].
+    pub frames: u32,
+    /// Throw one scripted free throw and take the picture as it drops into the net.
+    pub auto_shoot: bool,
+}
+
+/// The fewest frames before a screenshot: the scene must be spawned and drawn.
+pub const MIN_SCREENSHOT_FRAMES: u32 = 30;
+
+/// Why the game did not run, or did not end well.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlayError {
+    /// No display to open a window on.
+    NoDisplay,
+    /// A screenshot of fewer than [`MIN_SCREENSHOT_FRAMES`] frames.
+    TooFewFrames(u32),
+    /// The scene cannot be loaded (the loader's message, which names what is wrong).
+    Scene(String),
+    /// The app exited with an error code (the screenshot check failed).
+    Exited(u8),
+}
+
+impl PlayError {
+    /// Whether the player's input was at fault (a bad scene or flag), rather than the machine.
+    pub fn is_bad_input(&self) -> bool {
+        matches!(self, PlayError::TooFewFrames(_) | PlayError::Scene(_))
+    }
+}
+
+impl fmt::Display for PlayError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlayError::NoDisplay => write!(
+                f,
+                "no display to open a window on (DISPLAY is not set). The physics runs headless: \
+                 try `swish simulate --scene hoop --shots 10`, or run the game under a virtual display \
+                 (xvfb-run)"
+            ),
+            PlayError::TooFewFrames(frames) => {
+                write!(f, "--frames must be at least {MIN_SCREENSHOT_FRAMES}, got {frames}")
+            }
+            PlayError::Scene(message) => f.write_str(message),
+            PlayError::Exited(code) => write!(f, "the game exited with code {code}"),
+        }
+    }
+}
+
+impl std::error::Error for PlayError {}
+
+/// The whole game on top of `DefaultPlugins`: the physics plugin (as in the tests and the CLI),
+/// the rules, the rendering, the controls, the HUD and the overlay, in `scene`. A player never
+/// sees a blow-up (a step that blows up is rolled back and retried smaller), and what rests
+/// sleeps until a ball comes.
+pub struct PlayPlugin {
+    pub scene: SceneDescription,
+}
+
+impl Plugin for PlayPlugin {
+    fn build(&self, app: &mut App) {
+        let scene = self.scene.clone();
+        app.add_plugins((
+            PhysicsPlugin,
+            GamePlugin,
+            SceneRenderPlugin,
+            ControlsPlugin,
+            HudPlugin,
+            OverlayPlugin,
+        ))
+        .insert_resource(LoadedScene(scene.clone()))
+        .add_systems(Startup, move |world: &mut World| {
+            scene::spawn(world, &scene);
+            // A scene without a basket is looked at from outside, with the orbit camera.
+            crate::overlay::orbit::frame_scene(world, &scene);
+            let mut settings = world.resource_mut::<PhysicsSettings>();
+            settings.on_blow_up = BlowUpPolicy::Recover;
+            settings.sleeping = true;
+        });
+    }
+}
+
+/// Opens the window and plays; returns when the window closes.
+/// The options are checked first, so that a bad flag or scene is reported as such on any machine.
+pub fn run(options: &PlayOptions) -> Result<(), PlayError> {
+    if let Some(shot) = &options.screenshot
+        && shot.frames < MIN_SCREENSHOT_FRAMES
+    {
+        return Err(PlayError::TooFewFrames(shot.frames));
+    }
+    let scene = scene::load(&options.scene).map_err(|e| PlayError::Scene(e.to_string()))?;
+    if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
+        return Err(PlayError::NoDisplay);
+    }
+
+    let mut app = App::new();
+    app.add_plugins(DefaultPlugins.set(WindowPlugin {
+        primary_window: Some(Window {
+            title: "swish".into(),
+            resolution: (1280, 720).into(),
+            ..default()
+        }),
+        ..default()
+    }))
+    .add_plugins(PlayPlugin { scene });
+    if options.overlay {
+        app.add_systems(Startup, |world: &mut World| set_overlay_open(world, true));
+    }
+    if let Some(shot) = &options.screenshot {
+        app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(1.0 / 60.0)))
+            .insert_resource(ScreenshotPlan::new(shot))
+            // After transforms propagate: project exactly what this frame will draw.
+            .add_systems(
+                PostUpdate,
+                screenshot::screenshot_mode.after(TransformSystems::Propagate),
+            );
+    }
+    match app.run() {
+        AppExit::Success => Ok(()),
+        AppExit::Error(code) => Err(PlayError::Exited(code.get())),
+    }
+}
