@@ -17,6 +17,31 @@ fn json(output: &Output) -> Value {
     serde_json::from_slice(&output.stdout).expect("stdout is one JSON object")
 }
 
+/// A long job's JSON, and nothing on stderr: its progress is drawn only on a terminal, and the
+/// tests' stderr is a pipe.
+fn quiet_json(output: &Output) -> Value {
+    let report = json(output);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.is_empty(),
+        "stderr is a pipe, and a progress report went to it: {stderr}"
+    );
+    report
+}
+
+/// Fails when a long job writes its progress whatever stderr is (the chart's steps passed to
+/// `eprintln!` instead of the spinner).
+#[test]
+fn the_long_jobs_say_nothing_on_stderr_when_it_is_not_a_terminal() {
+    let shots = quiet_json(&swish(&["simulate", "--scene", "hoop", "--shots", "2"]));
+    assert_eq!(shots["shots"], 2);
+    let stability = quiet_json(&swish(&["stability", "--scene", "hoop", "--measure", "--json"]));
+    assert!(
+        stability["methods"][0]["measured_dt_max"].as_f64().is_some(),
+        "{stability}"
+    );
+}
+
 #[test]
 fn simulate_prints_the_documented_json() {
     let state = json(&swish(&[
@@ -289,7 +314,7 @@ fn play_with_a_bad_scene_or_too_few_frames_says_which_and_exits_2_even_without_a
 
 #[test]
 fn bench_reports_every_scene_and_the_scaling_as_json() {
-    let report = json(&swish(&["bench", "--quick", "--json"]));
+    let report = quiet_json(&swish(&["bench", "--quick", "--json"]));
     let methods = report["methods"].as_array().unwrap();
     for scene in [
         "hoop, 1 ball",
@@ -346,8 +371,7 @@ fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
     let out = std::env::temp_dir().join(format!("swish-charts-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let output = swish(&["chart", "--quick", "--json", "--out", out.to_str().unwrap()]);
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-    let report = json(&output);
+    let report = quiet_json(&output);
     for stem in [
         "work-precision-goal-net-cost",
         "work-precision-goal-net-evaluations",

@@ -17,7 +17,9 @@ pub struct BenchArgs {
 }
 
 pub fn run(args: &BenchArgs) -> Result<(), CliError> {
-    let report = bench::run(args.quick);
+    let progress = super::progress::spinner();
+    let report = bench::run(args.quick, |step| progress.set_message(step.to_owned()));
+    progress.finish_and_clear();
     if args.json {
         println!(
             "{}",

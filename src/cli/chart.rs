@@ -74,7 +74,13 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
     if let Some(meshes) = &args.meshes {
         plan.resolution.meshes = parse_meshes(meshes).map_err(CliError::Input)?;
     }
-    let report = make_charts(&plan, &args.out, |line| eprintln!("{line}")).map_err(CliError::Runtime)?;
+    let progress = super::progress::spinner();
+    let report = make_charts(&plan, &args.out, |step| {
+        progress.inc(1);
+        progress.set_message(step.to_owned());
+    });
+    progress.finish_and_clear();
+    let report = report.map_err(CliError::Runtime)?;
     if args.json {
         println!(
             "{}",

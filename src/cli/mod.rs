@@ -7,6 +7,7 @@
 pub mod bench;
 pub mod chart;
 pub mod play;
+mod progress;
 pub mod simulate;
 pub mod stability;
 

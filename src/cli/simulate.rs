@@ -124,7 +124,11 @@ fn run_shots(args: &SimulateArgs, scene: &crate::scene::SceneDescription, shots:
         ))
     })?;
     let noise = parse_noise(&args.noise).map_err(CliError::Input)?;
-    let report = crate::game::shots::run_shots(scene, spot, shots, args.seed, noise);
+    let progress = super::progress::bar(shots.into(), "shots");
+    let report = crate::game::shots::run_shots_with_progress(scene, spot, shots, args.seed, noise, |done| {
+        progress.set_position(done.into())
+    });
+    progress.finish_and_clear();
     let text = serde_json::to_string_pretty(&report).map_err(|e| CliError::Runtime(e.to_string()))?;
     match &args.out {
         Some(path) => std::fs::write(path, text + "\n")

@@ -61,13 +61,23 @@ pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
         .map(|&m| prediction.dt_max(m))
         .filter(|dt| *dt > 0.0)
         .fold(f64::INFINITY, f64::min);
+    let measuring = args.measure && fallback.is_finite();
+    let explicit = Integrator::ALL.iter().filter(|m| m.is_explicit()).count();
+    let progress = if measuring {
+        super::progress::bar(explicit as u64, "integrators")
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
     let methods = Integrator::ALL
         .into_iter()
         .map(|method| {
             let predicted = prediction.dt_max(method);
-            let measured = (args.measure && method.is_explicit() && fallback.is_finite()).then(|| {
+            let measured = (measuring && method.is_explicit()).then(|| {
+                progress.set_message(format!("measuring {method}"));
                 let guess = if predicted > 0.0 { predicted } else { fallback };
-                lab::measure_critical_dt(&scene, method, guess, args.horizon, 0.01)
+                let measured = lab::measure_critical_dt(&scene, method, guess, args.horizon, 0.01);
+                progress.inc(1);
+                measured
             });
             MethodReport {
                 integrator: method.name(),
@@ -76,6 +86,7 @@ pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
             }
         })
         .collect();
+    progress.finish_and_clear();
     let report = Report {
         scene: scene.name.clone(),
         stiffest_mode: prediction.stiffest,

@@ -90,6 +90,18 @@ impl SoakChecks {
 /// Throws `shots` shots from `spot` in `scene` (its own balls are taken out first), one after
 /// the other, and reports what happened.
 pub fn run_shots(scene: &SceneDescription, spot: Spot, shots: u32, seed: u64, noise: ShotNoise) -> ShotsReport {
+    run_shots_with_progress(scene, spot, shots, seed, noise, |_| {})
+}
+
+/// As [`run_shots`], telling `shot_done` how many shots are done after each.
+pub fn run_shots_with_progress(
+    scene: &SceneDescription,
+    spot: Spot,
+    shots: u32,
+    seed: u64,
+    noise: ShotNoise,
+    mut shot_done: impl FnMut(u32),
+) -> ShotsReport {
     let mut scene = scene.clone();
     scene.balls.clear();
     let mut sim = HeadlessSim::new_with(&scene, |app| {
@@ -110,7 +122,7 @@ pub fn run_shots(scene: &SceneDescription, spot: Spot, shots: u32, seed: u64, no
     };
     let release = spot.release_point();
     let aimed = solve_shot(release, target, ENTRY_ANGLE_DEGREES.to_radians(), gravity.max(1e-9));
-    for _ in 0..shots {
+    for done in 1..=shots {
         let velocity = aimed.map_or(bevy::math::DVec3::ZERO, |v| noise.perturb(v, &mut rng));
         let made_before = sim.world().resource::<super::Score>().made;
         let ball = throw_ball(sim.world_mut(), release, velocity);
@@ -138,6 +150,7 @@ pub fn run_shots(scene: &SceneDescription, spot: Spot, shots: u32, seed: u64, no
         report.rim_hits += u32::from(touches.has(Touches::RIM));
         report.backboard_hits += u32::from(touches.has(Touches::BACKBOARD));
         sim.world_mut().despawn(ball);
+        shot_done(done);
     }
     report.checks.conclude();
     report

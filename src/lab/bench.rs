@@ -290,8 +290,9 @@ pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
     }
 }
 
-/// Every measurement of the report. `quick` runs fewer, shorter repeats (for a smoke test).
-pub fn run(quick: bool) -> BenchReport {
+/// Every measurement of the report. `quick` runs fewer, shorter repeats (for a smoke test);
+/// `progress` hears what is being timed.
+pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
     let (repeats, scale) = if quick { (1, 0.1) } else { (5, 1.0) };
     let ticks = |base: f64| ((base * scale).ceil() as u64).max(1);
     let scenes: Vec<(SceneDescription, u64)> = vec![
@@ -314,6 +315,7 @@ pub fn run(quick: bool) -> BenchReport {
                 0.8 * bound
             };
             if dt > 0.0 {
+                progress(&format!("{}: {integrator} at {:.3} ms", scene.name, dt * 1e3));
                 methods.push(time_method(scene, integrator, dt, 1, *ticks, repeats));
             }
         }
@@ -321,6 +323,7 @@ pub fn run(quick: bool) -> BenchReport {
     let particle_scaling = [10, 32, 100]
         .iter()
         .map(|&n| {
+            progress(&format!("scaling: a {n} x {n} sheet"));
             let timing = time_method(
                 &sheet(n),
                 Integrator::Rk4,
@@ -340,6 +343,7 @@ pub fn run(quick: bool) -> BenchReport {
     let ball_scaling = [1, 10, 100, 1000]
         .iter()
         .map(|&n| {
+            progress(&format!("scaling: {n} balls"));
             let timing = time_method(
                 &ball_field(n),
                 Integrator::SymplecticEuler,
@@ -359,8 +363,12 @@ pub fn run(quick: bool) -> BenchReport {
     let two_threads = scenes
         .iter()
         .filter(|(scene, _)| scene.springs.len() >= crate::physics::solver::SPLIT_SPRINGS_AT)
-        .map(|(scene, ticks)| time_method(scene, Integrator::Rk4, 0.001, 2, *ticks, repeats))
+        .map(|(scene, ticks)| {
+            progress(&format!("{}: rk4 at 1 ms on two threads", scene.name));
+            time_method(scene, Integrator::Rk4, 0.001, 2, *ticks, repeats)
+        })
         .collect();
+    progress("the hoop at rest, awake and asleep");
     let idle = time_idle(ticks(40.0), repeats);
     BenchReport {
         build: if cfg!(debug_assertions) {
