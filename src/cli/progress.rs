@@ -18,10 +18,10 @@ pub fn bar(total: u64, what: &str) -> ProgressBar {
     bar
 }
 
-/// A spinner that shows the step in hand (its message) and how many came before.
+/// A spinner that shows the step in hand (its message, cut to the terminal's width).
 pub fn spinner() -> ProgressBar {
     let spinner = ProgressBar::new_spinner();
-    spinner.set_style(ProgressStyle::with_template("{elapsed:>4} {spinner} {msg}").expect("a valid template"));
+    spinner.set_style(ProgressStyle::with_template("{elapsed:>4} {spinner} {wide_msg}").expect("a valid template"));
     spinner.enable_steady_tick(Duration::from_millis(200));
     spinner
 }
