@@ -23,10 +23,14 @@
 //! - **spring**: a Hooke spring with a damper along it between two particles (`Spring`), of one
 //!   of three kinds: structural, shear, bending.
 //! - **knot**: a net's particle, where its cords meet.
-//! - **cord**: a net's structural spring, the string a ball collides with (`model.cords`). A
-//!   tension-only cord (the hoop nets') only pulls: slack when shorter than its rest length, and
-//!   its tension never below zero.
-//! - **island**: what falls asleep and wakes as one: the net, or one ball.
+//! - **cord**: a net's structural spring, the string a ball collides with (`model.cords`), whether
+//!   it is tension-only (the hoop nets') or two-way (the goal net's).
+//! - **island**: what falls asleep and wakes as one: the net, or one ball (`physics::sleep::Island`).
+//! - **tension-only**: a spring that only pulls (`Spring::tension_only`): slack when shorter than
+//!   its rest length, its tension never below zero. The hoop nets' cords are.
+//! - **the seed** (in comments): the computer-animation homework the project began from, with its
+//!   goal net, its parameters (dt 1 ms, ks 2500, kd 50, 0.2 kg knots, restitution 0.5, friction
+//!   0.3) and its Euler and RK4. Not the `--seed` of the shooter's scatter.
 
 // The solver's loops index several parallel arrays at once; an index reads clearer there than a
 // zip of five iterators.

@@ -143,7 +143,7 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
     for s in &model.springs {
         let (a, b) = (s.a as usize, s.b as usize);
         let d = x[a] - x[b];
-        let c = swish::physics::forces::cord_or_spring_coefficient(
+        let c = swish::physics::forces::tension_only_or_two_way_coefficient(
             s.tension_only,
             d.length_squared(),
             (v[a] - v[b]).dot(d),

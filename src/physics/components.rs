@@ -123,6 +123,7 @@ pub struct Spring {
     /// Damping kd in N s/m, acting on the relative velocity along the spring.
     pub damping: f64,
     pub kind: SpringKind,
-    /// A cord: pulls when stretched, goes slack (no force) when shorter than its rest length.
+    /// Tension-only (a hoop net's cords): pulls when stretched, goes slack (no force) when
+    /// shorter than its rest length.
     pub tension_only: bool,
 }

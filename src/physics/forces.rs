@@ -72,13 +72,14 @@ pub fn is_slack(tension_only: bool, length_sq: f64, rest_length: f64) -> bool {
     tension_only & (length_sq < rest_length * rest_length)
 }
 
-/// The coefficient of [`spring_damper_coefficient_from`] for a spring that may be a tension-only
-/// cord: a cord pulls or does nothing. It is slack (no force) when shorter than its rest length,
-/// and its tension `ks (l - r) + kd (w . d) / l` is clamped at zero, so that a taut cord whose
-/// ends close faster than its spring can follow goes slack instead of pushing them apart.
+/// The coefficient of [`spring_damper_coefficient_from`] for a spring that may be tension-only:
+/// a tension-only spring (a hoop net's cord) pulls or does nothing. It is slack (no force) when
+/// shorter than its rest length, and its tension `ks (l - r) + kd (w . d) / l` is clamped at
+/// zero, so that a taut one whose ends close faster than its spring can follow goes slack instead
+/// of pushing them apart.
 /// Branch-free like the coefficient itself (the solver's hot loop calls it on arrays).
 #[inline(always)]
-pub fn cord_or_spring_coefficient(
+pub fn tension_only_or_two_way_coefficient(
     tension_only: bool,
     length_sq: f64,
     w_dot_d: f64,
@@ -199,7 +200,7 @@ mod tests {
     }
 
     #[test]
-    fn combined_form_matches_the_two_seed_formulas() {
+    fn combined_form_matches_the_homeworks_two_formulas() {
         let (va, vb) = (DVec3::new(1.0, -2.0, 0.5), DVec3::new(0.2, 0.1, -0.7));
         let expected = spring_force(XA, XB, 0.8, 2500.0) + damper_force(XA, XB, va, vb, 50.0);
         let got = spring_damper_force(XA - XB, va - vb, 0.8, 2500.0, 50.0);
@@ -256,27 +257,31 @@ mod tests {
     }
 
     #[test]
-    fn a_cord_pulls_or_does_nothing() {
+    fn a_tension_only_spring_pulls_or_does_nothing() {
         let (rest, ks, kd) = (0.5, 1000.0, 5.0);
         let d = DVec3::new(0.5001, 0.0, 0.0);
         let closing = DVec3::new(-1.0, 0.0, 0.0); // the ends approach at 1 m/s
         let c = |tension_only, d: DVec3, w: DVec3| {
-            cord_or_spring_coefficient(tension_only, d.length_squared(), w.dot(d), rest, ks, kd)
+            tension_only_or_two_way_coefficient(tension_only, d.length_squared(), w.dot(d), rest, ks, kd)
         };
         // ks * 1e-4 m = 0.1 N of spring against kd * 1 m/s = 5 N of damper: a spring pushes.
         assert!(
             c(false, d, closing) > 0.0,
             "a two-way spring pushes its closing ends apart"
         );
-        assert_eq!(c(true, d, closing), 0.0, "a cord's tension never goes below zero");
+        assert_eq!(
+            c(true, d, closing),
+            0.0,
+            "a tension-only spring's tension never goes below zero"
+        );
         let opening = -closing;
         let expected = spring_damper_coefficient_from(d.length_squared(), opening.dot(d), rest, ks, kd);
-        assert_eq!(c(true, d, opening), expected, "a taut cord pulls as a spring");
+        assert_eq!(c(true, d, opening), expected, "taut, it pulls as a two-way spring");
         let short = DVec3::new(0.4, 0.0, 0.0);
         assert_eq!(
             c(true, short, opening),
             0.0,
-            "a cord shorter than its rest length is slack"
+            "shorter than its rest length, it is slack"
         );
         assert!(c(false, short, DVec3::ZERO) > 0.0, "a compressed spring pushes");
     }

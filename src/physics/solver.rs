@@ -12,7 +12,8 @@ use bevy::prelude::Resource;
 use super::contacts::CordContact;
 use super::contacts::penalty::{for_each_cord_contact, penalty_potential_energy};
 use super::forces::{
-    cord_or_spring_coefficient, gravity_force, is_slack, spring_damper_coefficient_from, spring_potential_energy,
+    gravity_force, is_slack, spring_damper_coefficient_from, spring_potential_energy,
+    tension_only_or_two_way_coefficient,
 };
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
@@ -27,22 +28,22 @@ pub struct SpringRow {
     pub rest_length: f64,
     pub stiffness: f64,
     pub damping: f64,
-    /// A cord: it pulls when stretched and goes slack (no force at all) when shorter than its
-    /// rest length; its tension (spring plus damper) never goes below zero.
+    /// Tension-only: it pulls when stretched and goes slack (no force at all) when shorter than
+    /// its rest length; its tension (spring plus damper) never goes below zero.
     pub tension_only: bool,
 }
 
 impl SpringRow {
-    /// A tension-only cord shorter than its rest length pushes nothing: it is slack.
+    /// A tension-only spring shorter than its rest length pushes nothing: it is slack.
     #[inline(always)]
     pub fn is_slack(&self, d: DVec3) -> bool {
         is_slack(self.tension_only, d.length_squared(), self.rest_length)
     }
 
-    /// A tension-only cord that exerts no force at separation `d` and relative velocity `w`
+    /// A tension-only spring that exerts no force at separation `d` and relative velocity `w`
     /// (`va - vb`): shorter than its rest length, or with a tension `ks (l - r) + kd (w . d) / l`
     /// below zero (its ends close faster than it can follow). What implicit Euler and the
-    /// stability prediction leave out of their linearizations. A cord at its rest length or longer
+    /// stability prediction leave out of their linearizations. One at its rest length or longer
     /// whose ends do not close is taut, whatever the round-off in its length: it pulls as soon as
     /// it is stretched.
     pub fn exerts_nothing(&self, d: DVec3, w: DVec3) -> bool {
@@ -60,7 +61,7 @@ pub struct SpringParameters {
     pub stiffness: f64,
     pub damping: f64,
     pub tension_only: bool,
-    /// Balls collide with it.
+    /// A cord of a net (a structural spring): balls collide with it.
     pub cord: bool,
 }
 
@@ -129,7 +130,7 @@ const SPRING_CHUNK: usize = 32;
 /// In chunks, three passes each:
 /// 1. gather: each spring's separation `d`, `|d|^2`, `w . d` and its parameters into small local
 ///    arrays;
-/// 2. the scalar of each spring ([`spring_damper_coefficient_from`], zero for a slack cord), a
+/// 2. the scalar of each spring ([`spring_damper_coefficient_from`], zero for a slack tension-only spring), a
 ///    loop over those arrays alone that the compiler turns into two-lane vector code, square roots
 ///    and divisions two at a time and many in flight;
 /// 3. scatter: `d` times the scalar into both ends.
@@ -161,7 +162,7 @@ fn add_spring_forces(springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [D
             tension_only[k] = spring.tension_only;
         }
         for k in 0..n {
-            coefficient[k] = cord_or_spring_coefficient(
+            coefficient[k] = tension_only_or_two_way_coefficient(
                 tension_only[k],
                 length_sq[k],
                 w_dot_d[k],

@@ -50,7 +50,7 @@ impl StabilityPrediction {
 }
 
 /// Predicts every method's dt_max for `model` linearized at positions `x` and velocities `v`
-/// (which say which cords are slack: see `SpringRow::exerts_nothing`). Bodies with a zero inverse
+/// (which say which tension-only springs are slack: see `SpringRow::exerts_nothing`). Bodies with a zero inverse
 /// mass are held still; a sleeping solver's model has its sleepers so, and
 /// `Solver::stability_prediction` predicts on the awake model instead.
 pub fn predict(model: &MassSpringModel, x: &[DVec3], v: &[DVec3]) -> StabilityPrediction {
@@ -110,7 +110,7 @@ impl<'a> ModalOperator<'a> {
                 let (a, b) = (s.a as usize, s.b as usize);
                 let d = x[a] - x[b];
                 if s.exerts_nothing(d, v[a] - v[b]) {
-                    return (DVec3::ZERO, 0.0, 0.0, 0.0); // a slack cord adds no stiffness
+                    return (DVec3::ZERO, 0.0, 0.0, 0.0); // a slack spring adds no stiffness
                 }
                 let j = hooke_jacobian(d, s.rest_length, s.stiffness, false);
                 (j.direction, j.axial, j.transverse, s.damping)

@@ -13,8 +13,8 @@
 //! term clamped, as Baraff & Witkin do, so the matrix stays symmetric positive definite) and
 //! `-df/dv` is `kd u u^T`, plus each body's linear drag on the diagonal. What the linearization
 //! leaves out: the damper's dependence on position (through `u` and `l`), as is usual, and every
-//! cord that exerts nothing at the start of the step (slack, or closing faster than it can
-//! follow: `SpringRow::exerts_nothing`), so a cord that pulls taut during a large step is felt
+//! tension-only spring that exerts nothing at the start of the step (slack, or closing faster than
+//! it can follow: `SpringRow::exerts_nothing`), so one that pulls taut during a large step is felt
 //! only from the next one. Any bounded Jacobian keeps the method first order; that it stays
 //! bounded is shown where it matters, on the game's tension-only net with a ball through it at 16
 //! and 20 ms (`tests/stability.rs`). A
@@ -149,7 +149,7 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
         let (a, b) = (row.a as usize, row.b as usize);
         let d = position[a] - position[b];
         if row.exerts_nothing(d, velocity[a] - velocity[b]) {
-            *linear = LinearizedSpring::default(); // a slack cord couples nothing
+            *linear = LinearizedSpring::default(); // a slack spring couples nothing
             continue;
         }
         let jacobian = hooke_jacobian(d, row.rest_length, row.stiffness, true);
