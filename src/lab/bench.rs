@@ -118,13 +118,11 @@ fn balls_through(mut scene: SceneDescription, balls: usize) -> SceneDescription 
             } else {
                 DVec3::new(angle.cos(), 0.0, angle.sin()) * (0.3 + 0.1 * i as f64)
             };
-            BallDescription {
-                name: format!("ball {i}"),
-                position: rim + offset + DVec3::new(0.0, 0.35 + 0.3 * i as f64, 0.0),
-                velocity: DVec3::new(0.0, -2.0, 0.0),
-                radius: builtin::court::BALL_RADIUS,
-                mass: builtin::court::BALL_MASS,
-            }
+            BallDescription::basketball(
+                format!("ball {i}"),
+                rim + offset + DVec3::new(0.0, 0.35 + 0.3 * i as f64, 0.0),
+                DVec3::new(0.0, -2.0, 0.0),
+            )
         })
         .collect();
     scene.name = format!("{}, {balls} ball{}", scene.name, if balls == 1 { "" } else { "s" });

@@ -173,13 +173,11 @@ fn hoop_scene(name: &str, loops: u32, rows: u32, tension_only: bool) -> SceneDes
             board,
         ),
     ];
-    scene.balls = vec![BallDescription {
-        name: "ball 0".into(),
-        position: rim + DVec3::new(0.0, 1.0, 0.0),
-        velocity: DVec3::ZERO,
-        radius: BALL_RADIUS,
-        mass: BALL_MASS,
-    }];
+    scene.balls = vec![BallDescription::basketball(
+        "ball 0",
+        rim + DVec3::new(0.0, 1.0, 0.0),
+        DVec3::ZERO,
+    )];
     scene
 }
 

@@ -108,6 +108,20 @@ pub struct BallDescription {
     pub mass: f64,
 }
 
+impl BallDescription {
+    /// A regulation basketball (`builtin::court::BALL_RADIUS`, `BALL_MASS`) at `position`,
+    /// moving at `velocity`.
+    pub fn basketball(name: impl Into<String>, position: DVec3, velocity: DVec3) -> Self {
+        Self {
+            name: name.into(),
+            position,
+            velocity,
+            radius: builtin::court::BALL_RADIUS,
+            mass: builtin::court::BALL_MASS,
+        }
+    }
+}
+
 impl SceneDescription {
     /// An empty scene with the seed's gravity, dt and RK4.
     pub fn empty(name: impl Into<String>) -> Self {

@@ -17,7 +17,7 @@
 //! it can follow: `SpringRow::exerts_nothing`), so one that pulls taut during a large step is felt
 //! only from the next one. Any bounded Jacobian keeps the method first order; that it stays
 //! bounded is shown where it matters, on the game's tension-only net with a ball through it at 16
-//! and 20 ms (`tests/stability.rs`). A
+//! and 20 ms (`tests/suite/stability.rs`). A
 //! penalty contact (`contacts::penalty`, the smooth hoop's) is linearized the same way: a spring
 //! of stiffness `3 k depth^2` along the push, between the ball and its point on the cord (shared
 //! by the cord's knots as `(1 - s, s)`), its transverse term left out as a compressed spring's is. The
@@ -41,7 +41,7 @@ use crate::physics::solver::Solver;
 /// is first order, off by about `dt^2 |a'|` a step, far more than this; what binds is momentum:
 /// the spring blocks sum to zero, so the residual's sum is the step's momentum error. At 1e-6
 /// the goal net, free and shaken, drifted by 2.2e-9 of its momentum's scale in 400 steps, over
-/// the 1e-9 that `tests/momentum_and_determinism.rs` holds every method to; 1e-8 keeps within it.
+/// the 1e-9 that `tests/suite/momentum_and_determinism.rs` holds every method to; 1e-8 keeps within it.
 pub const CG_RELATIVE_TOLERANCE: f64 = 1e-8;
 /// CG gives up after this many iterations (the result is still the best iterate so far).
 pub const CG_MAX_ITERATIONS: usize = 1000;

@@ -2,11 +2,9 @@
 //! every tuning function (clamped, taking effect on the next step), the dt_max prediction that
 //! follows a change, reset, and the energy history. The panels only call these.
 
-mod common;
-
+use crate::common::{goal_net, spring_mass_damper};
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use common::{goal_net, spring_mass_damper};
 use swish::game::{GamePlugin, Score};
 use swish::headless::HeadlessSim;
 use swish::overlay::picking::{self, Hit, body_readout, pick, ray_segment, ray_sphere, spring_readout};

@@ -1,8 +1,7 @@
 //! Contacts in a minimal app: a ball bouncing and coming to rest on the floor, sliding with
 //! friction, balls colliding, and the regulation hoop's rim and net.
 
-mod common;
-
+use crate::common;
 use bevy::math::DVec3;
 use swish::headless::HeadlessSim;
 use swish::physics::Integrator;
@@ -10,21 +9,11 @@ use swish::physics::contacts::{Material, Touches, materials};
 use swish::scene::builtin::{self, court};
 use swish::scene::{self, BallDescription, SceneDescription};
 
-fn ball(position: DVec3, velocity: DVec3) -> BallDescription {
-    BallDescription {
-        name: "ball".into(),
-        position,
-        velocity,
-        radius: court::BALL_RADIUS,
-        mass: court::BALL_MASS,
-    }
-}
-
 /// One regulation ball over a hardwood floor.
 fn floor_scene(position: DVec3, velocity: DVec3) -> SceneDescription {
     let mut scene = SceneDescription::empty("floor");
     scene.obstacles = vec![builtin::floor(materials::BALL_FLOOR, materials::GOAL_NET)];
-    scene.balls = vec![ball(position, velocity)];
+    scene.balls = vec![BallDescription::basketball("ball", position, velocity)];
     scene
 }
 
@@ -122,7 +111,11 @@ fn on_a_slope(degrees: f64, mu: f64, with_ball: bool, integrator: Integrator) ->
     };
     scene.obstacles = vec![plane];
     if with_ball {
-        scene.balls = vec![ball(normal * court::BALL_RADIUS, DVec3::ZERO)];
+        scene.balls = vec![BallDescription::basketball(
+            "ball",
+            normal * court::BALL_RADIUS,
+            DVec3::ZERO,
+        )];
     } else {
         scene.particles = vec![scene::ParticleDescription {
             name: "knot".into(),
@@ -246,10 +239,10 @@ fn two_balls(restitution: f64, a: (DVec3, DVec3), b: (DVec3, DVec3)) -> (Headles
     scene.gravity = DVec3::ZERO;
     scene.contacts.ball_ball = Material::new(restitution, 0.0);
     scene.balls = vec![
-        ball(a.0, a.1),
+        BallDescription::basketball("ball", a.0, a.1),
         BallDescription {
             mass: 1.0,
-            ..ball(b.0, b.1)
+            ..BallDescription::basketball("ball", b.0, b.1)
         },
     ];
     (HeadlessSim::new(&scene), [court::BALL_MASS, 1.0])
@@ -310,7 +303,7 @@ fn ball_ball_collisions_match_the_closed_form() {
 /// The hoop scene with its ball placed and thrown as given.
 fn hoop_with_ball(position: DVec3, velocity: DVec3) -> SceneDescription {
     let mut scene = builtin::hoop();
-    scene.balls = vec![ball(position, velocity)];
+    scene.balls = vec![BallDescription::basketball("ball", position, velocity)];
     scene
 }
 
@@ -327,7 +320,11 @@ fn knot_speeds(sim: &HeadlessSim) -> f64 {
 /// largest distance any knot swung, and the app.
 fn drop_through(mut scene: SceneDescription) -> (f64, f64, HeadlessSim) {
     let rim = court::rim_center();
-    scene.balls = vec![ball(rim + DVec3::new(0.0, 1.0, 0.0), DVec3::ZERO)];
+    scene.balls = vec![BallDescription::basketball(
+        "ball",
+        rim + DVec3::new(0.0, 1.0, 0.0),
+        DVec3::ZERO,
+    )];
     let mut sim = HeadlessSim::new(&scene);
     let net_bottom = rim.y - 0.40;
     let rest: Vec<DVec3> = sim.solver().position[..sim.solver().model.particle_count].to_vec();
@@ -579,7 +576,7 @@ fn the_contact_listing_finds_every_touching_pair_of_many_balls() {
     scene.gravity = DVec3::ZERO;
     let step = 2.0 * court::BALL_RADIUS - 0.01;
     scene.balls = (0..20)
-        .map(|i| ball(DVec3::new(i as f64 * step, 2.0, 0.0), DVec3::ZERO))
+        .map(|i| BallDescription::basketball("ball", DVec3::new(i as f64 * step, 2.0, 0.0), DVec3::ZERO))
         .collect();
     let sim = HeadlessSim::new(&scene);
     let contacts = swish::physics::contacts::current_contacts(sim.solver(), 0.0);

@@ -2,10 +2,9 @@
 //! pipeline around the solver changing nothing, edits through the ECS included; and the spring
 //! sum's two halves the same on one thread as on two.
 
-mod common;
-
+use crate::common;
+use crate::common::{goal_net, run};
 use bevy::math::DVec3;
-use common::{goal_net, run};
 use swish::headless::HeadlessSim;
 use swish::physics::Integrator;
 

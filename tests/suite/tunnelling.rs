@@ -10,8 +10,7 @@
 //! velocity after the bounce, and where the ball is at the end. The net is checked by which side
 //! of its wall the ball's centre is on, at every step.
 
-mod common;
-
+use crate::common;
 use bevy::math::DVec3;
 use swish::headless::HeadlessSim;
 use swish::physics::contacts::{Material, materials};
@@ -29,13 +28,7 @@ fn hoop_with(position: DVec3, velocity: DVec3, dt: f64) -> SceneDescription {
         scene.integrator = swish::physics::Integrator::ImplicitEuler;
     }
     scene.gravity = DVec3::ZERO;
-    scene.balls = vec![BallDescription {
-        name: "ball".into(),
-        position,
-        velocity,
-        radius: court::BALL_RADIUS,
-        mass: court::BALL_MASS,
-    }];
+    scene.balls = vec![BallDescription::basketball("ball", position, velocity)];
     scene
 }
 

@@ -9,20 +9,14 @@ use swish::physics::{PhysicsSettings, Position, Velocity};
 use swish::scene::builtin::{self, court};
 use swish::scene::{BallDescription, SceneDescription};
 
-fn ball(name: &str, position: DVec3, velocity: DVec3) -> BallDescription {
-    BallDescription {
-        name: name.into(),
-        position,
-        velocity,
-        radius: court::BALL_RADIUS,
-        mass: court::BALL_MASS,
-    }
-}
-
 /// The hoop with one ball dropped from 0.5 m onto the floor, away from the net.
 fn ball_on_the_floor() -> SceneDescription {
     let mut scene = builtin::hoop();
-    scene.balls = vec![ball("resting", DVec3::new(2.0, 0.5, 4.0), DVec3::ZERO)];
+    scene.balls = vec![BallDescription::basketball(
+        "resting",
+        DVec3::new(2.0, 0.5, 4.0),
+        DVec3::ZERO,
+    )];
     scene
 }
 
@@ -74,9 +68,11 @@ fn a_ball_at_rest_and_the_net_fall_asleep_and_the_step_does_no_work() {
 #[test]
 fn a_ball_thrown_at_a_sleeping_ball_wakes_it_in_the_same_contact() {
     let mut scene = ball_on_the_floor();
-    scene
-        .balls
-        .push(ball("striker", DVec3::new(0.5, 0.5, 4.0), DVec3::ZERO));
+    scene.balls.push(BallDescription::basketball(
+        "striker",
+        DVec3::new(0.5, 0.5, 4.0),
+        DVec3::ZERO,
+    ));
     let mut sim = sleeping_sim(&scene);
     sim.run_steps(6000);
     assert!(sim.solver().sleep.everything_asleep());
@@ -181,8 +177,8 @@ fn a_ball_asleep_on_a_ball_falls_when_its_support_is_sent_away() {
     )];
     let r = court::BALL_RADIUS;
     scene.balls = vec![
-        ball("support", DVec3::new(0.0, r, 0.0), DVec3::ZERO),
-        ball("on top", DVec3::new(0.0, 3.0 * r, 0.0), DVec3::ZERO),
+        BallDescription::basketball("support", DVec3::new(0.0, r, 0.0), DVec3::ZERO),
+        BallDescription::basketball("on top", DVec3::new(0.0, 3.0 * r, 0.0), DVec3::ZERO),
     ];
     let mut sim = sleeping_sim(&scene);
     sim.run_steps(2000);
@@ -256,7 +252,11 @@ fn a_ball_at_rest_on_a_net_still_moving_stays_awake() {
         knot.pinned = i == 0 || i == 7 || k == 0 || k == 7;
     }
     let r = court::BALL_RADIUS;
-    scene.balls = vec![ball("resting", DVec3::new(0.5, 2.0 + r + 0.01, 0.5), DVec3::ZERO)];
+    scene.balls = vec![BallDescription::basketball(
+        "resting",
+        DVec3::new(0.5, 2.0 + r + 0.01, 0.5),
+        DVec3::ZERO,
+    )];
     let mut sim = sleeping_sim(&scene);
     let corner = sim.world().resource::<swish::physics::sync::SolverLayout>().bodies[9];
     let b = sim.solver().model.ball_body(0);

@@ -1,10 +1,8 @@
 //! A single spring-mass-damper in a minimal app against its closed-form solution, and a single
 //! tension-only cord, which pulls or does nothing.
 
-mod common;
-
+use crate::common::{run, spring_mass_damper};
 use bevy::math::DVec3;
-use common::{run, spring_mass_damper};
 use swish::headless::HeadlessSim;
 use swish::physics::{Integrator, SpringKind};
 use swish::scene::{ParticleDescription, SceneDescription, SpringDescription};

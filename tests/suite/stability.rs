@@ -1,9 +1,7 @@
 //! Stability where the methods fail: the predicted dt_max against real runs on the goal net, and
 //! implicit Euler far past the explicit bounds on the goal net and on the smooth hoop.
 
-mod common;
-
-use common::goal_net;
+use crate::common::goal_net;
 use swish::lab;
 use swish::physics::Integrator;
 

@@ -3,9 +3,7 @@
 //! hoop's net of tension-only cords; that one does on the smooth hoop; and that the hoop net's
 //! swish converges as its mesh refines.
 
-mod common;
-
-use common::{goal_net, rms_difference, run};
+use crate::common::{goal_net, rms_difference, run};
 use swish::physics::Integrator;
 
 /// Simulated time of every run, s: long enough for the net to start falling under gravity and
@@ -56,7 +54,7 @@ fn each_method_converges_at_its_theoretical_order() {
 /// integrator steps over. Where the switches fall between steps then decides the end state:
 /// halving dt moves it by far more than 1e-12 m. It is not sensitivity to the state: a 1e-12 m
 /// nudge stays about that size. The same kicked net with two-way springs has no switches, and
-/// its reference converges as the goal net's does. (`cargo test --test convergence --
+/// its reference converges as the goal net's does. (`cargo test convergence:: --
 /// --nocapture` prints the four figures.)
 ///
 /// Fails when the cords are two-way (no switches: the first assertion on the tension-only net).

@@ -1,11 +1,10 @@
 //! The ECS model in a minimal app: named entities, reflected components, edits that take effect
 //! on the next step, and positions written to `Transform`.
 
-mod common;
-
+use crate::common;
+use crate::common::goal_net;
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use common::goal_net;
 use swish::headless::HeadlessSim;
 use swish::physics::{Integrator, Mass, Particle, PhysicsSettings, Position, Spring, SpringKind};
 

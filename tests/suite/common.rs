@@ -1,5 +1,4 @@
 //! Helpers shared by the system tests: small scenes and error measures.
-#![allow(dead_code)] // each test binary uses a different subset
 
 use bevy::math::DVec3;
 use swish::headless::HeadlessSim;

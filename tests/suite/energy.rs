@@ -3,10 +3,8 @@
 //! exactly the rate the dampers and the drag dissipate it. The smooth hoop's total counts its
 //! penalty contact's stored energy.
 
-mod common;
-
+use crate::common::{goal_net, spring_mass_damper};
 use bevy::math::DVec3;
-use common::{goal_net, spring_mass_damper};
 use swish::headless::HeadlessSim;
 use swish::physics::{DEFAULT_DT, Integrator, Solver};
 

@@ -1,0 +1,22 @@
+//! The system tests, one module per capability, in one test binary (one link of Bevy instead of
+//! one per file). Each runs the physics in a minimal app (`swish::headless`), or the `swish`
+//! binary itself (`cli`); `cargo test MODULE::` runs one capability, e.g. `cargo test stability::`.
+
+mod common;
+
+mod cli;
+mod contacts;
+mod controls;
+mod convergence;
+mod ecs_model;
+mod energy;
+mod fuzz_scenes;
+mod game_rules;
+mod momentum_and_determinism;
+mod overlay;
+mod robustness;
+mod scene_files;
+mod sleeping;
+mod spring_mass_damper;
+mod stability;
+mod tunnelling;
