@@ -352,7 +352,7 @@ fn bench_shows_the_idle_scene_dropping_by_sleeping() {
     let idle = &report["idle"];
     assert_eq!(idle["all_asleep"], true, "{idle}");
     let drop = idle["plain_drop"].as_f64().unwrap();
-    // The 10x the issue asks for, measured on the same state side by side in one run.
+    // At least 10x, measured on the same state side by side in one run.
     assert!(drop >= 10.0, "an idle step is only {drop}x cheaper asleep: {idle}");
     let step = idle["step_set_drop"].as_f64().unwrap();
     assert!(step >= 10.0, "the ECS step is only {step}x cheaper asleep: {idle}");
