@@ -22,6 +22,9 @@ pub struct SimulateArgs {
     /// The physics step in seconds (default: the scene's).
     #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
+    /// XPBD's substeps per step, 1 to 1000 (default: the scene's; with `--integrator xpbd`).
+    #[arg(long)]
+    pub substeps: Option<u32>,
     /// How many physics steps to run.
     #[arg(long)]
     pub steps: Option<u64>,
@@ -53,7 +56,17 @@ pub struct SimulateArgs {
 }
 
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
-    let scene = prepare_scene(&args.scene, &args.settings, args.integrator, args.dt)?;
+    let mut scene = prepare_scene(&args.scene, &args.settings, args.integrator, args.dt)?;
+    if let Some(substeps) = args.substeps {
+        let allowed = 1..=crate::physics::integrators::xpbd::MAX_SUBSTEPS;
+        if !allowed.contains(&substeps) {
+            return Err(CliError::Input(format!(
+                "--substeps must be from 1 to {}, got {substeps}",
+                allowed.end()
+            )));
+        }
+        scene.xpbd_substeps = substeps;
+    }
     if let Some(shots) = args.shots {
         return run_shots(args, &scene, shots);
     }

@@ -136,7 +136,7 @@ pub fn log_log_slope(points: &[(f64, f64)]) -> Option<f64> {
 
 /// Sweeps every integrator on `scene`. The first dt of each explicit method is the power of two
 /// (in ms) just above its predicted dt_max, so that the sweep starts where it blows up; implicit
-/// Euler starts at 16 ms. `progress` hears about each run.
+/// Euler and XPBD (its default substeps in each step) start at 16 ms. `progress` hears about each run.
 pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl FnMut(&str)) -> WorkPrecision {
     let start = initial_solver(scene);
     let prediction = start.stability_prediction();
@@ -165,7 +165,7 @@ pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl F
 
     let mut runs = Vec::new();
     for integrator in Integrator::ALL {
-        let mut dt = if integrator == Integrator::ImplicitEuler {
+        let mut dt = if !integrator.is_explicit() {
             0.016
         } else {
             power_of_two_above(prediction.dt_max(integrator) * 1.0001)

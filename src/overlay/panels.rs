@@ -109,6 +109,15 @@ fn simulation_panel(world: &mut World, ui: &mut egui::Ui) {
     if integrator != settings.integrator {
         tuning::set_integrator(world, integrator);
     }
+    if settings.integrator == Integrator::Xpbd {
+        let mut substeps = settings.xpbd_substeps;
+        if ui
+            .add(egui::Slider::new(&mut substeps, tuning::SUBSTEPS_RANGE).text("XPBD substeps"))
+            .changed()
+        {
+            tuning::set_xpbd_substeps(world, substeps);
+        }
+    }
     let dt_ms_range = *tuning::DT_RANGE.start() * 1e3..=*tuning::DT_RANGE.end() * 1e3;
     if let Some(dt_ms) = log_slider(ui, settings.dt * 1e3, dt_ms_range, "dt (ms)") {
         tuning::set_dt(world, dt_ms * 1e-3);
@@ -265,9 +274,11 @@ fn stats_panel(world: &mut World, ui: &mut egui::Ui) {
                     });
                     ui.end_row();
                 }
-                ui.label(Integrator::ImplicitEuler.name());
-                ui.label("any dt");
-                ui.end_row();
+                for method in [Integrator::ImplicitEuler, Integrator::Xpbd] {
+                    ui.label(method.name());
+                    ui.label("any dt");
+                    ui.end_row();
+                }
             });
             if limits.is_stale(solver) {
                 ui.label("(model changed: updating...)");

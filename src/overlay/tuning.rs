@@ -52,6 +52,16 @@ pub fn set_integrator(world: &mut World, integrator: Integrator) {
     world.resource_mut::<PhysicsSettings>().integrator = integrator;
 }
 
+/// XPBD's substeps per step the slider offers.
+pub const SUBSTEPS_RANGE: std::ops::RangeInclusive<u32> = 1..=64;
+
+/// Sets XPBD's substeps per step, clamped to [`SUBSTEPS_RANGE`].
+pub fn set_xpbd_substeps(world: &mut World, substeps: u32) -> u32 {
+    let mut settings = world.resource_mut::<PhysicsSettings>();
+    settings.xpbd_substeps = substeps.clamp(*SUBSTEPS_RANGE.start(), *SUBSTEPS_RANGE.end());
+    settings.xpbd_substeps
+}
+
 /// Sets every component of gravity, each clamped to [`GRAVITY_RANGE`].
 pub fn set_gravity(world: &mut World, gravity: DVec3) -> DVec3 {
     let mut settings = world.resource_mut::<PhysicsSettings>();

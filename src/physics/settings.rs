@@ -19,6 +19,8 @@ pub struct PhysicsSettings {
     /// The physics step in seconds, independent of the frame rate and of Bevy's fixed rate.
     pub dt: f64,
     pub integrator: Integrator,
+    /// Substeps of each step with XPBD (one constraint projection each).
+    pub xpbd_substeps: u32,
     /// Acceleration of gravity, m/s^2.
     pub gravity: DVec3,
     /// At most this many steps per fixed tick when following the clock, so that a slow frame
@@ -52,6 +54,7 @@ impl Default for PhysicsSettings {
         Self {
             dt: DEFAULT_DT,
             integrator: Integrator::default(),
+            xpbd_substeps: super::integrators::xpbd::DEFAULT_SUBSTEPS,
             gravity: DEFAULT_GRAVITY,
             max_steps_per_tick: 200,
             on_blow_up: BlowUpPolicy::Stop,

@@ -206,10 +206,7 @@ impl MassSpringModel {
     /// their zero inverse mass keeps them still.
     #[inline]
     pub fn accumulate_forces(&self, x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
-        for (((f, mass), v), drag) in f.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
-            *f = gravity_force(*mass, self.gravity) - *v * *drag;
-        }
-        super::contacts::penalty::add_cord_penalty_forces(self, x, f);
+        self.accumulate_forces_but_springs(x, v, f);
         if self.skip_springs {
             return;
         }
@@ -236,6 +233,15 @@ impl MassSpringModel {
                 *total += *part;
             }
         });
+    }
+
+    /// Every force at state `(x, v)` but the springs': gravity, drag and the penalty cord contact
+    /// (what XPBD applies as forces; its springs are constraints).
+    pub fn accumulate_forces_but_springs(&self, x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
+        for (((f, mass), v), drag) in f.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
+            *f = gravity_force(*mass, self.gravity) - *v * *drag;
+        }
+        super::contacts::penalty::add_cord_penalty_forces(self, x, f);
     }
 
     /// Energy of state `(x, v)`. Gravity's potential is `-m g . x` (zero at the origin).

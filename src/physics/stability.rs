@@ -237,6 +237,24 @@ pub fn scalar_step(method: Integrator, h: f64, mode: Mode, x: f64, v: f64) -> (f
             let v1 = (v - h * mode.omega_sq * x) / (1.0 + h * mode.damping + h * h * mode.omega_sq);
             (x + h * v1, v1)
         }
+        Integrator::Xpbd => {
+            // Its default substeps, each a drift and one projection of the mode's constraint
+            // `C = x` (compliance over inverse mass `1 / (w^2 s^2)`, damping `gamma = c / (w^2 s)`),
+            // the velocity from the positions. A mode with no stiffness has no constraint.
+            let substeps = super::integrators::xpbd::DEFAULT_SUBSTEPS;
+            let s = h / substeps as f64;
+            let (mut x, mut v) = (x, v);
+            for _ in 0..substeps {
+                let start = x;
+                x += s * v;
+                if mode.omega_sq > 0.0 {
+                    let gamma = mode.damping / (mode.omega_sq * s);
+                    x -= (x + gamma * (x - start)) / (1.0 + gamma + 1.0 / (mode.omega_sq * s * s));
+                }
+                v = (x - start) / s;
+            }
+            (x, v)
+        }
     }
 }
 

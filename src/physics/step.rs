@@ -47,6 +47,8 @@ pub enum StepSystems {
 pub struct CurrentStep {
     pub dt: f64,
     pub integrator: Integrator,
+    /// XPBD's substeps within this (sub)step.
+    pub xpbd_substeps: u32,
 }
 
 impl Default for CurrentStep {
@@ -54,6 +56,7 @@ impl Default for CurrentStep {
         Self {
             dt: super::DEFAULT_DT,
             integrator: Integrator::default(),
+            xpbd_substeps: integrators::xpbd::DEFAULT_SUBSTEPS,
         }
     }
 }
@@ -94,7 +97,7 @@ fn compute_forces(mut solver: ResMut<Solver>) {
 }
 
 fn integrate(mut solver: ResMut<Solver>, mut scratch: ResMut<IntegratorScratch>, step: Res<CurrentStep>) {
-    integrators::integrate(step.integrator, &mut solver, &mut scratch, step.dt);
+    integrators::integrate(step.integrator, &mut solver, &mut scratch, step.dt, step.xpbd_substeps);
 }
 
 fn resolve_contacts(mut solver: ResMut<Solver>, mut scratch: ResMut<ContactScratch>, step: Res<CurrentStep>) {
@@ -108,19 +111,32 @@ fn update_sleep(mut solver: ResMut<Solver>, settings: Res<PhysicsSettings>, step
 /// The physics step on the solver arrays alone, with the scratch of its stages: exactly what one
 /// run of the [`PhysicsStep`] schedule does, minus the scheduling (the lab's studies and the
 /// benchmark's plain-array kernel run it).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct Stepper {
     pub integrator: IntegratorScratch,
     pub contacts: ContactScratch,
     /// Lets the islands at rest fall asleep (off: every step integrates everything).
     pub sleeping: bool,
+    /// XPBD's substeps per step.
+    pub xpbd_substeps: u32,
+}
+
+impl Default for Stepper {
+    fn default() -> Self {
+        Self {
+            integrator: IntegratorScratch::default(),
+            contacts: ContactScratch::default(),
+            sleeping: false,
+            xpbd_substeps: integrators::xpbd::DEFAULT_SUBSTEPS,
+        }
+    }
 }
 
 impl Stepper {
     /// One whole step of `dt` with `integrator`: forces, integrate, contacts, sleep.
     pub fn step(&mut self, solver: &mut Solver, integrator: Integrator, dt: f64) {
         solver.compute_forces();
-        integrators::integrate(integrator, solver, &mut self.integrator, dt);
+        integrators::integrate(integrator, solver, &mut self.integrator, dt, self.xpbd_substeps);
         contacts::resolve_all(solver, &mut self.contacts, dt);
         solver.update_sleep(dt, self.sleeping);
     }
@@ -182,7 +198,7 @@ pub(super) fn run_physics_steps(world: &mut World) {
         BlowUpPolicy::Stop => {
             for _ in 0..steps {
                 let parts = substeps_for_speed(world.resource::<Solver>(), settings.dt);
-                let blown_up = !step_in_parts(world, schedule, settings.dt, settings.integrator, parts);
+                let blown_up = !step_in_parts(world, schedule, &settings, settings.integrator, parts);
                 let mut clock = world.resource_mut::<PhysicsClock>();
                 clock.steps += 1;
                 clock.time += settings.dt;
@@ -196,7 +212,7 @@ pub(super) fn run_physics_steps(world: &mut World) {
                 }
             }
         }
-        BlowUpPolicy::Recover => run_recovering(world, schedule, steps, settings.dt, settings.integrator),
+        BlowUpPolicy::Recover => run_recovering(world, schedule, steps, &settings),
     });
     let capped = world.resource::<IntegratorScratch>().implicit.capped_steps - capped_before;
     let mut clock = world.resource_mut::<PhysicsClock>();
@@ -205,10 +221,11 @@ pub(super) fn run_physics_steps(world: &mut World) {
     clock.last_tick_steps = clock.steps - steps_before;
 }
 
-/// Runs `steps` steps of `dt` with `integrator`, rolling back any that blows up and retrying it
-/// in 2, 4, 8 and then 16 substeps (never fewer than a fast ball needs), and then with implicit
-/// Euler.
-fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, dt: f64, integrator: Integrator) {
+/// Runs `steps` steps of `settings.dt` with `settings.integrator`, rolling back any that blows up
+/// and retrying it in 2, 4, 8 and then 16 substeps (never fewer than a fast ball needs), and then
+/// with implicit Euler.
+fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, settings: &PhysicsSettings) {
+    let (dt, integrator) = (settings.dt, settings.integrator);
     let mut substeps = 1u32;
     let mut implicit = false;
     let mut good = StepSnapshot::default();
@@ -221,7 +238,7 @@ fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, dt: f6
             } else {
                 integrator
             };
-            if step_in_parts(world, schedule, dt, method, parts) {
+            if step_in_parts(world, schedule, settings, method, parts) {
                 break;
             }
             // Roll back to the state before this step, who sleeps included, and take it smaller;
@@ -254,11 +271,18 @@ fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, dt: f6
     }
 }
 
-/// One step of `dt` with `integrator` as `parts` substeps; false if any substep blew up.
-fn step_in_parts(world: &mut World, schedule: &mut Schedule, dt: f64, integrator: Integrator, parts: u32) -> bool {
+/// One step of `settings.dt` with `integrator` as `parts` substeps; false if any substep blew up.
+fn step_in_parts(
+    world: &mut World,
+    schedule: &mut Schedule,
+    settings: &PhysicsSettings,
+    integrator: Integrator,
+    parts: u32,
+) -> bool {
     *world.resource_mut::<CurrentStep>() = CurrentStep {
-        dt: dt / parts as f64,
+        dt: settings.dt / parts as f64,
         integrator,
+        xpbd_substeps: settings.xpbd_substeps,
     };
     for _ in 0..parts {
         schedule.run(world);

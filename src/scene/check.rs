@@ -11,6 +11,7 @@ use super::{
 };
 use crate::physics::Integrator;
 use crate::physics::contacts::{CordContact, Material, Shape, StaticObstacle, SurfacePart, materials};
+use crate::physics::integrators::xpbd;
 
 /// The most contact points a cord may have.
 const MAX_CORD_SAMPLES: u32 = 64;
@@ -118,6 +119,10 @@ impl<'a> Checker<'a> {
                 Ok(integrator) => scene.integrator = integrator,
                 Err(e) => self.problem(&root.field("integrator"), e.to_string()),
             }
+        }
+        if let Some(substeps) = file.substeps {
+            self.within(&root.field("substeps"), substeps, 1..=xpbd::MAX_SUBSTEPS);
+            scene.xpbd_substeps = substeps;
         }
         self.nets(&mut scene, &root.field("nets"), &file.nets);
         let first_listed = scene.particles.len();

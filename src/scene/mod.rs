@@ -36,6 +36,8 @@ pub struct SceneDescription {
     pub gravity: DVec3,
     pub dt: f64,
     pub integrator: Integrator,
+    /// XPBD's substeps per step (with the `xpbd` integrator).
+    pub xpbd_substeps: u32,
     pub particles: Vec<ParticleDescription>,
     pub springs: Vec<SpringDescription>,
     pub balls: Vec<BallDescription>,
@@ -130,6 +132,7 @@ impl SceneDescription {
             gravity: DEFAULT_GRAVITY,
             dt: DEFAULT_DT,
             integrator: Integrator::Rk4,
+            xpbd_substeps: crate::physics::integrators::xpbd::DEFAULT_SUBSTEPS,
             particles: Vec::new(),
             springs: Vec::new(),
             balls: Vec::new(),
@@ -220,6 +223,7 @@ pub fn spawn(world: &mut World, scene: &SceneDescription) -> Entity {
         let mut settings = world.get_resource_or_insert_with(PhysicsSettings::default);
         settings.dt = scene.dt;
         settings.integrator = scene.integrator;
+        settings.xpbd_substeps = scene.xpbd_substeps;
         settings.gravity = scene.gravity;
     }
     world.insert_resource(scene.contacts);

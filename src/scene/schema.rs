@@ -20,6 +20,9 @@ pub(super) struct SceneFile {
     pub(super) dt: f64,
     #[serde(default)]
     pub(super) integrator: Option<String>,
+    /// XPBD's substeps per step.
+    #[serde(default)]
+    pub(super) substeps: Option<u32>,
     #[serde(default)]
     pub(super) nets: Vec<NetFile>,
     #[serde(default)]

@@ -4,6 +4,7 @@
 use std::process::{Command, Output};
 
 use serde_json::Value;
+use swish::physics::Integrator;
 
 fn swish(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_swish"))
@@ -174,11 +175,11 @@ fn a_blown_up_run_says_so() {
 fn stability_reports_every_method_in_json() {
     let report = json(&swish(&["stability", "--scene", "goal-net", "--json"]));
     let methods = report["methods"].as_array().unwrap();
-    assert_eq!(methods.len(), 5);
+    assert_eq!(methods.len(), Integrator::ALL.len());
     for m in methods {
         let dt = &m["predicted_dt_max"];
-        if m["integrator"] == "implicit-euler" {
-            assert!(dt.is_null(), "implicit Euler is unbounded");
+        if m["integrator"] == "implicit-euler" || m["integrator"] == "xpbd" {
+            assert!(dt.is_null(), "implicit Euler and XPBD are unbounded: {m}");
         } else {
             assert!(dt.as_f64().unwrap() > 1e-4, "{m}");
         }
@@ -187,7 +188,7 @@ fn stability_reports_every_method_in_json() {
 
 #[test]
 fn bad_flags_get_exit_code_2_and_a_message_that_names_them() {
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 8] = [
         (
             &[
                 "simulate",
@@ -215,6 +216,10 @@ fn bad_flags_get_exit_code_2_and_a_message_that_names_them() {
         (
             &["simulate", "--scene", "goal-net", "--steps", "1", "--every", "0"],
             "--every",
+        ),
+        (
+            &["simulate", "--scene", "goal-net", "--steps", "1", "--substeps", "0"],
+            "--substeps",
         ),
         (&["simulate", "--scene", "nowhere", "--steps", "1"], "nowhere"),
         (&["simulate", "--scene", "goal-net"], "--steps"),
@@ -324,7 +329,7 @@ fn bench_reports_every_scene_and_the_scaling_as_json() {
         "sheet 100x100",
     ] {
         let rows: Vec<_> = methods.iter().filter(|m| m["scene"] == scene).collect();
-        assert_eq!(rows.len(), 5, "{scene}: one row per integrator");
+        assert_eq!(rows.len(), Integrator::ALL.len(), "{scene}: one row per integrator");
         for m in rows {
             for key in ["ecs_step_us", "plain_step_us", "ecs_over_plain", "realtime_factor"] {
                 assert!(

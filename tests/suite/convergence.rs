@@ -33,6 +33,8 @@ fn each_method_converges_at_its_theoretical_order() {
         (Integrator::Verlet, 0.25e-3),
         (Integrator::Rk4, 0.25e-3),
         (Integrator::ImplicitEuler, 0.25e-3),
+        // Its default substeps in each step: the substep shrinks with dt.
+        (Integrator::Xpbd, 0.25e-3),
     ];
     let mut report = String::new();
     let mut failed = false;

@@ -112,7 +112,9 @@ fn dissipation_rate(solver: &Solver) -> f64 {
 /// falls by the work of the dampers integrated along the run (trapezoids, every step), to 1%,
 /// for the second and fourth order methods at half their predicted dt_max. (The first order
 /// ones are off by their own energy error: explicit Euler adds energy, so it loses less than the
-/// dampers take; implicit Euler at 5 ms damps on its own, so it loses more.)
+/// dampers take; implicit Euler at 5 ms damps on its own, so it loses more. XPBD's damping is
+/// implicit, its velocity the step's displacement over the substep: measured from its own
+/// velocities, the dampers' work is up to 10% more than it loses.)
 ///
 /// Fails when the dampers' force and their dissipation disagree (the damping doubled in the
 /// solver's spring loop): the net loses far more than the dampers' work.
@@ -146,6 +148,10 @@ fn with_damping_the_energy_lost_is_the_work_of_the_dampers() {
             ),
             Integrator::ExplicitEuler => assert!(balance < 0.0, "{integrator}: lost {lost} J of {work} J"),
             Integrator::ImplicitEuler => assert!(balance > 0.0, "{integrator}: lost {lost} J of {work} J"),
+            Integrator::Xpbd => assert!(
+                (-0.1..0.0).contains(&balance),
+                "{integrator}: lost {lost} J, the dampers took {work} J"
+            ),
             Integrator::SymplecticEuler => assert!(
                 balance.abs() < 0.05,
                 "{integrator}: lost {lost} J, the dampers took {work} J"

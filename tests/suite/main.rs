@@ -20,3 +20,4 @@ mod sleeping;
 mod spring_mass_damper;
 mod stability;
 mod tunnelling;
+mod xpbd;

@@ -108,6 +108,24 @@ fn a_step_that_is_not_positive_is_rejected() {
     }
 }
 
+/// XPBD's substeps: from 1 to 1000; the scene's count reaches the physics settings.
+#[test]
+fn xpbd_substeps_out_of_range_are_rejected_and_in_range_kept() {
+    for substeps in ["0", "1001"] {
+        let source = edited("dt: 0.001", &format!("dt: 0.001,\n    substeps: {substeps}"));
+        let (line, _, field, message) = first_problem(&source);
+        assert_eq!((line, field.as_str()), (3, "substeps"), "{message}");
+        assert!(message.contains("between 1 and 1000"), "{message}");
+    }
+    let scene = file::parse(&edited("dt: 0.001", "dt: 0.001,\n    substeps: 40"), "test").expect("valid");
+    assert_eq!(scene.xpbd_substeps, 40);
+    let sim = swish::headless::HeadlessSim::new(&scene);
+    assert_eq!(
+        sim.world().resource::<swish::physics::PhysicsSettings>().xpbd_substeps,
+        40
+    );
+}
+
 #[test]
 fn unknown_integrators_and_fields_are_rejected() {
     let (line, _, field, message) = first_problem(&edited("\"rk4\"", "\"rk5\""));

@@ -1,4 +1,4 @@
-//! The five time integrators, chosen at run time through [`Integrator`] in `PhysicsSettings`.
+//! The six time integrators, chosen at run time through [`Integrator`] in `PhysicsSettings`.
 //!
 //! Each advances the solver arrays by one step of `dt`, starting from the force the
 //! `StepSystems::Forces` stage left in `Solver::force` (the force at the start of the step), and
@@ -11,12 +11,14 @@
 //! | velocity Verlet | 2 | 2 | dt below about 2/omega_max |
 //! | RK4 | 4 | 4 | dt below about 2.8/omega_max |
 //! | implicit Euler | 1 + CG | 1 | any dt |
+//! | XPBD | `substeps` (forces but the springs, and one projection of each) | 1 | any dt |
 
 pub mod explicit_euler;
 pub mod implicit_euler;
 pub mod rk4;
 pub mod symplectic_euler;
 pub mod verlet;
+pub mod xpbd;
 
 use std::fmt;
 use std::str::FromStr;
@@ -41,18 +43,21 @@ pub enum Integrator {
     Rk4,
     /// Backward Euler linearized once per step and solved with conjugate gradient (Baraff & Witkin 1998).
     ImplicitEuler,
+    /// Extended position-based dynamics in small substeps (Macklin et al. 2016, 2019): what games use.
+    Xpbd,
 }
 
 impl Integrator {
-    pub const ALL: [Integrator; 5] = [
+    pub const ALL: [Integrator; 6] = [
         Integrator::ExplicitEuler,
         Integrator::SymplecticEuler,
         Integrator::Verlet,
         Integrator::Rk4,
         Integrator::ImplicitEuler,
+        Integrator::Xpbd,
     ];
 
-    /// The methods whose largest stable dt is bounded (all but implicit Euler).
+    /// The methods whose largest stable dt is bounded (all but implicit Euler and XPBD).
     pub const EXPLICIT: [Integrator; 4] = [
         Integrator::ExplicitEuler,
         Integrator::SymplecticEuler,
@@ -68,20 +73,23 @@ impl Integrator {
             Integrator::Verlet => "verlet",
             Integrator::Rk4 => "rk4",
             Integrator::ImplicitEuler => "implicit-euler",
+            Integrator::Xpbd => "xpbd",
         }
     }
 
     /// The global order of accuracy: the error falls as dt^order.
     pub fn order(self) -> u32 {
         match self {
-            Integrator::ExplicitEuler | Integrator::SymplecticEuler | Integrator::ImplicitEuler => 1,
+            Integrator::ExplicitEuler | Integrator::SymplecticEuler | Integrator::ImplicitEuler | Integrator::Xpbd => 1,
             Integrator::Verlet => 2,
             Integrator::Rk4 => 4,
         }
     }
 
+    /// One of [`Integrator::EXPLICIT`]: a method with a largest stable dt. (Implicit Euler and
+    /// XPBD have none: both treat the springs implicitly.)
     pub fn is_explicit(self) -> bool {
-        self != Integrator::ImplicitEuler
+        Integrator::EXPLICIT.contains(&self)
     }
 }
 
@@ -141,9 +149,15 @@ pub struct IntegratorScratch {
     pub implicit: implicit_euler::ImplicitScratch,
 }
 
-/// Advances `solver` by one step of `dt` with `integrator`. `solver.force` must hold the force at
-/// the current state. Nothing to do when everything sleeps.
-pub fn integrate(integrator: Integrator, solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
+/// Advances `solver` by one step of `dt` with `integrator` (XPBD in `xpbd_substeps` substeps).
+/// `solver.force` must hold the force at the current state. Nothing to do when everything sleeps.
+pub fn integrate(
+    integrator: Integrator,
+    solver: &mut Solver,
+    scratch: &mut IntegratorScratch,
+    dt: f64,
+    xpbd_substeps: u32,
+) {
     if solver.sleep.everything_asleep() {
         return;
     }
@@ -153,6 +167,7 @@ pub fn integrate(integrator: Integrator, solver: &mut Solver, scratch: &mut Inte
         Integrator::Verlet => verlet::step(solver, scratch, dt),
         Integrator::Rk4 => rk4::step(solver, scratch, dt),
         Integrator::ImplicitEuler => implicit_euler::step(solver, &mut scratch.implicit, dt),
+        Integrator::Xpbd => xpbd::step(solver, scratch, dt, xpbd_substeps),
     }
 }
 
