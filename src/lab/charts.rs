@@ -275,20 +275,22 @@ fn write_stability_map(map: &StabilityMap, out: &Path) -> Result<Vec<String>, St
                 format!("{}", p.damping),
                 format!("{:e}", p.predicted),
                 p.measured.map_or("none found".into(), |m| format!("{m:e}")),
+                String::new(),
             ]
         })
         .collect();
-    rows.extend(map.implicit.iter().map(|(ks, kd, bounded)| {
+    rows.extend(map.large_steps.iter().map(|r| {
         vec![
-            Integrator::ImplicitEuler.name().to_owned(),
-            format!("{ks}"),
-            format!("{kd}"),
+            r.integrator.name().to_owned(),
+            format!("{}", r.stiffness),
+            format!("{}", r.damping),
             "inf".into(),
-            if *bounded {
+            if r.bounded {
                 format!("bounded at {:e}", map.config.implicit_dt)
             } else {
                 format!("blew up at {:e}", map.config.implicit_dt)
             },
+            r.error.map_or(String::new(), |e| format!("{e:e}")),
         ]
     }));
     let mut files = vec![write_csv(
@@ -300,6 +302,7 @@ fn write_stability_map(map: &StabilityMap, out: &Path) -> Result<Vec<String>, St
             "kd_n_s_per_m",
             "predicted_dt_max_s",
             "measured_dt_max_s",
+            "rms_error_at_the_large_step_m",
         ],
         &rows,
     )?];
@@ -326,17 +329,22 @@ fn write_stability_map(map: &StabilityMap, out: &Path) -> Result<Vec<String>, St
                 style: Style::Dots,
             });
         }
-        series.push(Series {
-            name: format!("implicit Euler stays bounded at {} ms", map.config.implicit_dt * 1e3),
-            points: map
-                .implicit
-                .iter()
-                .filter(|(_, kd, bounded)| *kd == damping && *bounded)
-                .map(|(ks, _, _)| (*ks, map.config.implicit_dt))
-                .collect(),
-            color: method_color(Integrator::ImplicitEuler),
-            style: Style::Crosses,
-        });
+        for (method, style) in [
+            (Integrator::ImplicitEuler, Style::Crosses),
+            (Integrator::Xpbd, Style::Dots),
+        ] {
+            series.push(Series {
+                name: format!("{} stays bounded at {} ms", method.name(), map.config.implicit_dt * 1e3),
+                points: map
+                    .large_steps
+                    .iter()
+                    .filter(|r| r.integrator == method && r.damping == damping && r.bounded)
+                    .map(|r| (r.stiffness, map.config.implicit_dt))
+                    .collect(),
+                color: method_color(method),
+                style,
+            });
+        }
         let chart = Chart {
             title: format!("critical dt vs ks at kd = {damping}: {}", map.system),
             x_label: "spring stiffness ks (N/m)".into(),

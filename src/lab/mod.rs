@@ -27,6 +27,22 @@ pub fn stays_bounded(scene: &SceneDescription, integrator: Integrator, dt: f64, 
     sim.is_stable()
 }
 
+/// The solver of `scene` after `horizon` seconds with `integrator` at `dt`, or `None` if it blew
+/// up on the way.
+pub fn run_to_the_end(
+    scene: &SceneDescription,
+    integrator: Integrator,
+    dt: f64,
+    horizon: f64,
+) -> Option<crate::physics::Solver> {
+    let mut run = scene.clone();
+    run.integrator = integrator;
+    run.dt = dt;
+    let mut sim = HeadlessSim::new(&run);
+    sim.run_steps((horizon / dt).ceil() as u64);
+    sim.is_stable().then(|| sim.solver().clone())
+}
+
 /// The measured critical dt of `integrator` on `scene`: the largest dt (to `precision`, relative)
 /// at which a run of `horizon` seconds stays bounded, found by bracketing from `guess` and then
 /// bisecting. `None` if no dt between guess/1e3 and guess*1e3 blows up (or none stays bounded).

@@ -1,6 +1,7 @@
 //! The stability map: the measured critical dt of every explicit method against the spring
-//! stiffness, beside the predicted dt_max, at the seed's damping and at none; and implicit Euler
-//! run at the largest dt the overlay allows, to show it stays bounded everywhere.
+//! stiffness, beside the predicted dt_max, at the seed's damping and at none; and the methods with
+//! no bound (implicit Euler, XPBD) run at the largest dt the overlay allows, to show where they
+//! stay bounded and how far they are there from RK4 below its bound.
 
 use serde::Serialize;
 
@@ -23,7 +24,7 @@ pub struct MapConfig {
     pub precision: f64,
     /// Knots along each side of the test sheet.
     pub knots_per_side: u32,
-    /// The dt implicit Euler is run at, s.
+    /// The dt the methods with no bound (implicit Euler, XPBD) are run at, s.
     pub implicit_dt: f64,
 }
 
@@ -59,9 +60,25 @@ pub struct StabilityMap {
     pub config: MapConfig,
     pub system: String,
     pub points: Vec<MapPoint>,
-    /// `(stiffness, damping, bounded)` for implicit Euler at `config.implicit_dt`.
-    pub implicit: Vec<(f64, f64, bool)>,
+    /// Implicit Euler and XPBD at `config.implicit_dt` at every point of the map.
+    pub large_steps: Vec<LargeStep>,
 }
+
+/// A method with no stability bound at a large step: whether it stays bounded, and how wrong it
+/// is there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LargeStep {
+    pub integrator: Integrator,
+    pub stiffness: f64,
+    pub damping: f64,
+    pub bounded: bool,
+    /// RMS position error of the free knots at the end of the horizon, m, against RK4 at half
+    /// its predicted dt_max; `None` when it blew up.
+    pub error: Option<f64>,
+}
+
+/// The methods with no stability bound, run at the map's large step.
+pub const UNBOUNDED: [Integrator; 2] = [Integrator::ImplicitEuler, Integrator::Xpbd];
 
 /// The test system: a square sheet of the seed's three spring kinds, 1 m across, hung by its
 /// whole first edge, with the seed's knot mass of 0.2 kg, under gravity.
@@ -87,7 +104,7 @@ pub fn test_sheet(knots_per_side: u32, stiffness: f64, damping: f64) -> SceneDes
 
 pub fn measure(config: &MapConfig, mut progress: impl FnMut(&str)) -> StabilityMap {
     let mut points = Vec::new();
-    let mut implicit = Vec::new();
+    let mut large_steps = Vec::new();
     for &damping in &config.dampings {
         for &stiffness in &config.stiffnesses {
             let scene = test_sheet(config.knots_per_side, stiffness, damping);
@@ -131,10 +148,26 @@ pub fn measure(config: &MapConfig, mut progress: impl FnMut(&str)) -> StabilityM
                     .map(|h| h.join().expect("a map run panicked"))
                     .collect()
             });
-            let bounded = super::stays_bounded(&scene, Integrator::ImplicitEuler, config.implicit_dt, config.horizon);
-            implicit.push((stiffness, damping, bounded));
+            let reference_dt = 0.5 * prediction.dt_max(Integrator::Rk4);
+            let reference = super::run_to_the_end(&scene, Integrator::Rk4, reference_dt, config.horizon);
+            let here: Vec<LargeStep> = UNBOUNDED
+                .iter()
+                .map(|&integrator| {
+                    let end = super::run_to_the_end(&scene, integrator, config.implicit_dt, config.horizon);
+                    let error = end.as_ref().zip(reference.as_ref()).map(|(end, reference)| {
+                        super::work_precision::rms_difference(end, &end.position, &reference.position)
+                    });
+                    LargeStep {
+                        integrator,
+                        stiffness,
+                        damping,
+                        bounded: end.is_some(),
+                        error,
+                    }
+                })
+                .collect();
             progress(&format!(
-                "ks {stiffness:>9.0} kd {damping:>4}: {}; implicit Euler at {} ms {}",
+                "ks {stiffness:>9.0} kd {damping:>4}: {}; at {} ms {}",
                 measured
                     .iter()
                     .map(|p| format!(
@@ -146,9 +179,17 @@ pub fn measure(config: &MapConfig, mut progress: impl FnMut(&str)) -> StabilityM
                     .collect::<Vec<_>>()
                     .join(", "),
                 config.implicit_dt * 1e3,
-                if bounded { "bounded" } else { "BLEW UP" }
+                here.iter()
+                    .map(|r| format!(
+                        "{} {}",
+                        r.integrator.name(),
+                        r.error.map_or("BLEW UP".into(), |e| format!("bounded, {e:.2e} m off"))
+                    ))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ));
             points.extend(measured);
+            large_steps.extend(here);
         }
     }
     StabilityMap {
@@ -160,6 +201,6 @@ pub fn measure(config: &MapConfig, mut progress: impl FnMut(&str)) -> StabilityM
             s = config.min_steps
         ),
         points,
-        implicit,
+        large_steps,
     }
 }

@@ -455,13 +455,17 @@ fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
             );
         }
     }
-    assert!(
-        report["stability"]["implicit"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .all(|p| p[2] == true)
-    );
+    let large_steps = report["stability"]["large_steps"].as_array().unwrap();
+    for method in ["implicit-euler", "xpbd"] {
+        let runs: Vec<_> = large_steps.iter().filter(|r| r["integrator"] == method).collect();
+        assert!(!runs.is_empty(), "{method} is run at the large step");
+        for r in runs {
+            assert!(
+                r["bounded"] == true && r["error"].as_f64().is_some_and(f64::is_finite),
+                "{r}"
+            );
+        }
+    }
     let bad = swish(&["chart", "--quick", "--only", "everything"]);
     assert_eq!(bad.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&bad.stderr);
