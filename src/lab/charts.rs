@@ -178,6 +178,7 @@ fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result
                 format!("{:e}", r.cost_seconds),
                 format!("{}", r.force_evaluations),
                 format!("{}", r.timed_runs),
+                r.substeps.map_or(String::new(), |n| n.to_string()),
             ]
         })
         .collect();
@@ -191,6 +192,7 @@ fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result
             "cpu_s_per_simulated_s",
             "force_evaluations_per_simulated_s",
             "timed_runs",
+            "xpbd_substeps",
         ],
         &rows,
     )?];
@@ -206,7 +208,7 @@ fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result
             let points: Vec<(f64, f64)> = study
                 .runs
                 .iter()
-                .filter(|r| r.integrator == method)
+                .filter(|r| r.integrator == method && !r.substeps_swept)
                 .filter_map(|r| r.error.map(|e| (x_of(r), e)))
                 .collect();
             series.push(Series {
@@ -218,6 +220,24 @@ fn write_work_precision(study: &WorkPrecision, what: &str, out: &Path) -> Result
                 points,
                 color: method_color(method),
                 style: Style::LineAndDots,
+            });
+        }
+        let substep_sweep: Vec<(f64, f64)> = study
+            .runs
+            .iter()
+            .filter(|r| r.substeps_swept)
+            .filter_map(|r| r.error.map(|e| (x_of(r), e)))
+            .collect();
+        if !substep_sweep.is_empty() {
+            series.push(Series {
+                name: format!(
+                    "xpbd at {} ms, substeps from {} up",
+                    super::work_precision::LARGEST_UNBOUNDED_DT * 1e3,
+                    2 * crate::physics::integrators::xpbd::DEFAULT_SUBSTEPS
+                ),
+                points: substep_sweep,
+                color: PALETTE[7],
+                style: Style::Dots,
             });
         }
         let blown: Vec<(f64, f64)> = study

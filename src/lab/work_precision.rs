@@ -10,6 +10,7 @@ use bevy::math::DVec3;
 use serde::Serialize;
 
 use crate::headless::HeadlessSim;
+use crate::physics::integrators::xpbd;
 use crate::physics::{Integrator, Solver, Stepper};
 use crate::scene::SceneDescription;
 
@@ -35,6 +36,11 @@ pub struct SweepConfig {
 pub struct Run {
     pub integrator: Integrator,
     pub dt: f64,
+    /// XPBD's substeps per step (`None` for the other methods).
+    pub substeps: Option<u32>,
+    /// A run of the substep sweep (XPBD at its largest dt, ever more substeps), not of the dt
+    /// sweep: left out of the order's fit.
+    pub substeps_swept: bool,
     /// RMS position error of the free bodies at the end, m; `None` if the run blew up.
     pub error: Option<f64>,
     /// Wall (single-thread CPU) seconds per simulated second, the median of the timed runs.
@@ -60,6 +66,9 @@ pub struct WorkPrecision {
     /// The fitted slope of log error against log dt for each method: its observed order.
     pub slopes: Vec<(Integrator, f64)>,
 }
+
+/// The first dt of the methods with no bound (implicit Euler, XPBD), s.
+pub const LARGEST_UNBOUNDED_DT: f64 = 0.016;
 
 /// The start-state nudge of [`WorkPrecision::nudge_growth`], m.
 pub const NUDGE: f64 = 1e-12;
@@ -87,13 +96,34 @@ pub fn initial_solver(scene: &SceneDescription) -> Solver {
 /// Steps `start` with `integrator` at `dt` for `horizon` seconds; the end state, and whether it
 /// blew up on the way (stepping stops there).
 pub fn run_for(start: &Solver, integrator: Integrator, dt: f64, horizon: f64) -> (Solver, bool) {
-    let (mut solver, mut stepper) = (start.clone(), Stepper::default());
-    let steps = (horizon / dt).round() as u64;
+    run_for_with_substeps(start, integrator, dt, xpbd::DEFAULT_SUBSTEPS, horizon)
+}
+
+/// As [`run_for`], with XPBD in `substeps` substeps a step.
+pub fn run_for_with_substeps(
+    start: &Solver,
+    integrator: Integrator,
+    dt: f64,
+    substeps: u32,
+    horizon: f64,
+) -> (Solver, bool) {
+    let mut solver = start.clone();
+    let mut stepper = Stepper {
+        xpbd_substeps: substeps,
+        ..Default::default()
+    };
+    // Whole steps, then one shorter step of what is left, so that every run ends at the horizon
+    // exactly (1 s is 62.5 steps of 16 ms).
+    let steps = (horizon / dt * (1.0 + 1e-12)).floor() as u64;
     for step in 0..steps {
         stepper.step(&mut solver, integrator, dt);
         if step % 64 == 63 && solver.is_blown_up() {
             return (solver, true);
         }
+    }
+    let rest = horizon - steps as f64 * dt;
+    if rest > 1e-9 * dt {
+        stepper.step(&mut solver, integrator, rest);
     }
     let blown_up = solver.is_blown_up();
     (solver, blown_up)
@@ -136,7 +166,8 @@ pub fn log_log_slope(points: &[(f64, f64)]) -> Option<f64> {
 
 /// Sweeps every integrator on `scene`. The first dt of each explicit method is the power of two
 /// (in ms) just above its predicted dt_max, so that the sweep starts where it blows up; implicit
-/// Euler and XPBD (its default substeps in each step) start at 16 ms. `progress` hears about each run.
+/// Euler and XPBD (its default substeps in each step) start at 16 ms. XPBD is then swept over its
+/// substeps too, at 16 ms. `progress` hears about each run.
 pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl FnMut(&str)) -> WorkPrecision {
     let start = initial_solver(scene);
     let prediction = start.stability_prediction();
@@ -164,55 +195,79 @@ pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl F
     ));
 
     let mut runs = Vec::new();
+    // One timed run (or a few, when cheap) at `dt` with `substeps`, reported to `progress`.
+    let mut measure = |integrator: Integrator, dt: f64, substeps: u32, swept: bool| -> (Run, f64) {
+        let mut costs = Vec::new();
+        let evaluations_before = start.force_evaluations;
+        let (mut end, mut blown_up, mut evaluations) = (None, false, 0);
+        while costs.len() < config.repeats.max(1) {
+            let timer = Instant::now();
+            let (state, blew) = run_for_with_substeps(&start, integrator, dt, substeps, config.horizon);
+            costs.push(timer.elapsed().as_secs_f64());
+            evaluations = state.force_evaluations - evaluations_before;
+            blown_up = blew;
+            end = Some(state);
+            if costs[0] > 1.0 || blown_up {
+                break; // dear enough that one timing is steady; or it blew up
+            }
+        }
+        costs.sort_by(f64::total_cmp);
+        let run_seconds = costs[costs.len() / 2];
+        let end = end.expect("at least one run");
+        let error = (!blown_up).then(|| rms_difference(&start, &end.position, &reference.position));
+        let run = Run {
+            integrator,
+            dt,
+            substeps: (integrator == Integrator::Xpbd).then_some(substeps),
+            substeps_swept: swept,
+            error,
+            cost_seconds: run_seconds / config.horizon,
+            force_evaluations: evaluations as f64 / config.horizon,
+            timed_runs: costs.len(),
+        };
+        progress(&format!(
+            "  {:<16} dt {:>10.3e} s{}  error {:>10}  {:.3e} s per simulated s",
+            integrator.name(),
+            dt,
+            run.substeps.map_or(String::new(), |n| format!(" x {n}")),
+            error.map_or("blew up".into(), |e| format!("{e:.2e}")),
+            run.cost_seconds
+        ));
+        (run, run_seconds)
+    };
+    let finished = |run: &Run, run_seconds: f64, next_dt: f64| {
+        run.error.is_some_and(|e| e < config.target_error)
+            || next_dt < config.floor_dt * 0.999
+            || run_seconds * 2.0 > config.max_run_seconds
+    };
     for integrator in Integrator::ALL {
         let mut dt = if !integrator.is_explicit() {
-            0.016
+            LARGEST_UNBOUNDED_DT
         } else {
             power_of_two_above(prediction.dt_max(integrator) * 1.0001)
         };
         loop {
-            let mut costs = Vec::new();
-            let evaluations_before = start.force_evaluations;
-            let (mut end, mut blown_up, mut evaluations) = (None, false, 0);
-            while costs.len() < config.repeats.max(1) {
-                let timer = Instant::now();
-                let (state, blew) = run_for(&start, integrator, dt, config.horizon);
-                costs.push(timer.elapsed().as_secs_f64());
-                evaluations = state.force_evaluations - evaluations_before;
-                blown_up = blew;
-                end = Some(state);
-                if costs[0] > 1.0 || blown_up {
-                    break; // dear enough that one timing is steady; or it blew up
-                }
-            }
-            costs.sort_by(f64::total_cmp);
-            let run_seconds = costs[costs.len() / 2];
-            let end = end.expect("at least one run");
-            let error = (!blown_up).then(|| rms_difference(&start, &end.position, &reference.position));
-            let run = Run {
-                integrator,
-                dt,
-                error,
-                cost_seconds: run_seconds / config.horizon,
-                force_evaluations: evaluations as f64 / config.horizon,
-                timed_runs: costs.len(),
-            };
-            progress(&format!(
-                "  {:<16} dt {:>10.3e} s  error {:>10}  {:.3e} s per simulated s",
-                integrator.name(),
-                dt,
-                error.map_or("blew up".into(), |e| format!("{e:.2e}")),
-                run.cost_seconds
-            ));
+            let (run, run_seconds) = measure(integrator, dt, xpbd::DEFAULT_SUBSTEPS, false);
             runs.push(run);
-            let done = error.is_some_and(|e| e < config.target_error)
-                || dt / 2.0 < config.floor_dt * 0.999
-                || run_seconds * 2.0 > config.max_run_seconds;
-            if done {
+            if finished(&run, run_seconds, dt / 2.0) {
                 break;
             }
             dt /= 2.0;
         }
+    }
+    // XPBD's other knob: its largest dt, in ever more substeps (the same substep sizes as the dt
+    // sweep's, reached the other way).
+    let mut substeps = 2 * xpbd::DEFAULT_SUBSTEPS;
+    loop {
+        let (run, run_seconds) = measure(Integrator::Xpbd, LARGEST_UNBOUNDED_DT, substeps, true);
+        runs.push(run);
+        let next_substep = LARGEST_UNBOUNDED_DT / (2 * substeps) as f64;
+        if finished(&run, run_seconds, next_substep * xpbd::DEFAULT_SUBSTEPS as f64)
+            || 2 * substeps > xpbd::MAX_SUBSTEPS
+        {
+            break;
+        }
+        substeps *= 2;
     }
     let slopes = Integrator::ALL
         .iter()
@@ -224,7 +279,7 @@ pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl F
             let dt_max = prediction.dt_max(method);
             let mut points: Vec<(f64, f64)> = runs
                 .iter()
-                .filter(|r| r.integrator == method && r.dt <= dt_max)
+                .filter(|r| r.integrator == method && r.dt <= dt_max && !r.substeps_swept)
                 .filter_map(|r| r.error.map(|e| (r.dt, e)))
                 .filter(|(_, e)| *e > 100.0 * reference_change.max(1e-15))
                 .collect();
@@ -252,6 +307,23 @@ mod tests {
         let points: Vec<(f64, f64)> = [1e-3, 5e-4, 2.5e-4].iter().map(|&h| (h, 3.0 * h * h * h * h)).collect();
         assert!((log_log_slope(&points).unwrap() - 4.0).abs() < 1e-9);
         assert_eq!(log_log_slope(&points[..1]), None);
+    }
+
+    /// Fails when the steps are rounded to whole ones (63 steps of 16 ms: 1.008 s).
+    #[test]
+    fn a_run_ends_at_its_horizon_whatever_its_dt() {
+        let mut start = Solver::new(DVec3::ZERO);
+        start.add_particle(DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0), 0.2, false);
+        for integrator in [Integrator::SymplecticEuler, Integrator::Rk4, Integrator::Xpbd] {
+            for (dt, horizon) in [(0.016, 1.0), (0.008, 0.55), (0.001, 0.55)] {
+                let (end, _) = run_for(&start, integrator, dt, horizon);
+                assert!(
+                    (end.position[0].x - horizon).abs() < 1e-12,
+                    "{integrator} at {dt} s for {horizon} s ends at {}",
+                    end.position[0].x
+                );
+            }
+        }
     }
 
     #[test]
