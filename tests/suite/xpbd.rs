@@ -164,3 +164,39 @@ fn at_20_ms_it_stays_bounded_and_its_energy_never_grows() {
         );
     }
 }
+
+/// The default substeps are the fewest (a power of two) with which the goal net stepped at 20 ms
+/// never rises above its starting energy: with half as many, its dampers' term (`kd / (ks h)`, 8
+/// times the constraint's weight at 2.5 ms substeps) lifts it above for a moment.
+///
+/// Fails when the default is lowered to 8.
+#[test]
+fn the_default_substeps_keep_the_goal_net_s_energy_down_at_20_ms_and_half_as_many_do_not() {
+    let highest_above_start = |substeps: u32| {
+        let mut scene = goal_net(Integrator::Xpbd, 0.02);
+        scene.xpbd_substeps = substeps;
+        let mut sim = HeadlessSim::new(&scene);
+        let start = sim.solver().energy().total;
+        let mut highest = start;
+        for _ in 0..50 {
+            sim.run_steps(1);
+            highest = highest.max(sim.solver().energy().total);
+        }
+        highest - start
+    };
+    let default = swish::physics::integrators::xpbd::DEFAULT_SUBSTEPS;
+    let (with_default, with_half) = (highest_above_start(default), highest_above_start(default / 2));
+    println!(
+        "at most {with_default:.3} J above the start with {default} substeps, {with_half:.3} J with {}",
+        default / 2
+    );
+    assert!(
+        with_default <= 0.0,
+        "{default} substeps: {with_default} J above the start"
+    );
+    assert!(
+        with_half > 1.0,
+        "{} substeps: only {with_half} J above the start",
+        default / 2
+    );
+}

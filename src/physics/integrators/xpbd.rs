@@ -24,7 +24,7 @@ use crate::physics::solver::Solver;
 /// Substeps per step unless a scene or `--substeps` says otherwise: the fewest (a power of two)
 /// with which the goal net stepped at 20 ms never rises above its starting energy (with 8, its
 /// dampers' term, `kd / (ks h)` = 8 times the constraint's weight, lifts it 15 J, 0.3%, for a
-/// moment; `tests/suite/xpbd.rs`).
+/// moment: `tests/suite/xpbd.rs::the_default_substeps_keep_the_goal_net_s_energy_down_at_20_ms_and_half_as_many_do_not`).
 pub const DEFAULT_SUBSTEPS: u32 = 16;
 
 /// The most substeps a step may be cut into.
