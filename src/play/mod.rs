@@ -123,6 +123,15 @@ impl Plugin for PlayPlugin {
     }
 }
 
+/// Whether a machine running `os` with `display` as its `DISPLAY` variable has no display the
+/// game can open a window on. Only where windows go through X11 (Linux and the BSDs: the build
+/// has winit's X11 backend) does that depend on `DISPLAY`; Windows and macOS have no such variable
+/// and always have a display to try.
+pub fn lacks_a_display(os: &str, display: Option<&std::ffi::OsStr>) -> bool {
+    let through_x11 = matches!(os, "linux" | "freebsd" | "dragonfly" | "netbsd" | "openbsd");
+    through_x11 && display.is_none_or(|d| d.is_empty())
+}
+
 /// Opens the window and plays; returns when the window closes.
 /// The options are checked first, so that a bad flag or scene is reported as such on any machine.
 pub fn run(options: &PlayOptions) -> Result<(), PlayError> {
@@ -132,7 +141,7 @@ pub fn run(options: &PlayOptions) -> Result<(), PlayError> {
         return Err(PlayError::TooFewFrames(shot.frames));
     }
     let scene = scene::load(&options.scene).map_err(|e| PlayError::Scene(e.to_string()))?;
-    if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
+    if lacks_a_display(std::env::consts::OS, std::env::var_os("DISPLAY").as_deref()) {
         return Err(PlayError::NoDisplay);
     }
 
@@ -161,5 +170,23 @@ pub fn run(options: &PlayOptions) -> Result<(), PlayError> {
     match app.run() {
         AppExit::Success => Ok(()),
         AppExit::Error(code) => Err(PlayError::Exited(code.get())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fails when every system is asked for `DISPLAY` (no Windows or macOS machine has it).
+    #[test]
+    fn only_an_x11_system_needs_the_display_variable() {
+        let display = Some(std::ffi::OsStr::new(":0"));
+        for os in ["windows", "macos"] {
+            assert!(!lacks_a_display(os, None), "{os} has no DISPLAY and needs none");
+        }
+        assert!(lacks_a_display("linux", None));
+        assert!(lacks_a_display("linux", Some(std::ffi::OsStr::new(""))));
+        assert!(!lacks_a_display("linux", display));
+        assert!(lacks_a_display("freebsd", None));
     }
 }
