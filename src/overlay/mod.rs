@@ -93,6 +93,7 @@ pub fn set_overlay_open(world: &mut World, open: bool) {
     world.resource_mut::<OverlayState>().open = open;
     world.resource_mut::<ControlsFocus>().pointer_to_ui = open;
     if !open {
+        world.resource_mut::<ControlsFocus>().keyboard_to_ui = false;
         world.resource_mut::<OverlayState>().covered.clear();
         world.resource_mut::<UiHasPointer>().0 = false;
         if let Some(mut margins) = world.get_resource_mut::<crate::play::hud::HudMargins>() {

@@ -138,6 +138,14 @@ pub struct ControlsFocus {
     pub pointer_to_ui: bool,
     /// Something else moves the camera (the orbit camera): it does not follow the shooter.
     pub camera_free: bool,
+    /// A UI field has the keyboard (typing a number into the overlay): keys go to it, and move,
+    /// throw, toggle and quit nothing.
+    pub keyboard_to_ui: bool,
+}
+
+/// The keys are the player's: no UI field is being typed into.
+fn keyboard_is_the_players(focus: Res<ControlsFocus>) -> bool {
+    !focus.keyboard_to_ui
 }
 
 /// Marks the shooter's camera.
@@ -161,10 +169,10 @@ impl Plugin for ControlsPlugin {
                     (
                         grab_or_release_cursor,
                         aim_with_mouse,
-                        choose_spot,
-                        walk,
+                        choose_spot.run_if(keyboard_is_the_players),
+                        walk.run_if(keyboard_is_the_players),
                         charge_and_throw,
-                        toggles,
+                        toggles.run_if(keyboard_is_the_players),
                         run_challenge,
                     )
                         .chain(),
@@ -221,11 +229,13 @@ fn grab_or_release_cursor(
     mut exit: MessageWriter<AppExit>,
 ) {
     let grabbed = cursor.grab_mode != CursorGrabMode::None;
-    let release = keys.just_pressed(KEY_RELEASE_OR_QUIT) || (grabbed && focus.pointer_to_ui);
+    // Esc in a UI field leaves the field.
+    let escape = keys.just_pressed(KEY_RELEASE_OR_QUIT) && !focus.keyboard_to_ui;
+    let release = escape || (grabbed && focus.pointer_to_ui);
     if release && grabbed {
         cursor.grab_mode = CursorGrabMode::None;
         cursor.visible = true;
-    } else if keys.just_pressed(KEY_RELEASE_OR_QUIT) {
+    } else if escape {
         exit.write(AppExit::Success);
     } else if !grabbed && !focus.pointer_to_ui && mouse.just_pressed(MouseButton::Left) {
         cursor.grab_mode = CursorGrabMode::Locked;
@@ -279,14 +289,17 @@ fn charge_and_throw(
     keys: Res<ButtonInput<KeyCode>>,
     mouse: Res<ButtonInput<MouseButton>>,
     cursor: Single<&CursorOptions>,
+    focus: Res<ControlsFocus>,
     time: Res<Time>,
     mut shooter: ResMut<Shooter>,
     mut commands: Commands,
 ) {
     let playing = cursor.grab_mode != CursorGrabMode::None;
-    let held = keys.pressed(KeyCode::Space) || (playing && mouse.pressed(MouseButton::Left));
+    // Space is a space in a UI field.
+    let space = |pressed: bool| pressed && !focus.keyboard_to_ui;
+    let held = space(keys.pressed(KeyCode::Space)) || (playing && mouse.pressed(MouseButton::Left));
     match (shooter.charge, held) {
-        (None, true) if keys.just_pressed(KeyCode::Space) || mouse.just_pressed(MouseButton::Left) => {
+        (None, true) if space(keys.just_pressed(KeyCode::Space)) || mouse.just_pressed(MouseButton::Left) => {
             shooter.charge = Some(0.0)
         }
         (Some(seconds), true) => shooter.charge = Some(seconds + time.delta_secs_f64()),

@@ -111,3 +111,51 @@ fn p_pauses_r_clears_t_previews_and_esc_quits() {
     let exits = sim.world().resource::<Messages<AppExit>>();
     assert!(!exits.is_empty(), "Esc with the mouse already free quits");
 }
+
+/// While a UI field has the keyboard (a number typed into the overlay), the keys are the field's:
+/// "1e-3" and a space move the shooter to no spot and throw nothing, P pauses nothing, Esc quits
+/// nothing; once the field lets go, the same keys are the player's again.
+///
+/// Fails when the controls read the keys whatever has the keyboard (typing "1" jumps to spot 1).
+#[test]
+fn keys_typed_into_a_ui_field_move_throw_and_quit_nothing() {
+    use swish::play::controls::ControlsFocus;
+    let mut sim = game_with_controls();
+    tap(&mut sim, KeyCode::Digit4);
+    let at_the_top = sim.world().resource::<Shooter>().feet;
+    sim.world_mut().resource_mut::<ControlsFocus>().keyboard_to_ui = true;
+    for key in [
+        KeyCode::Digit1,
+        KeyCode::KeyE,
+        KeyCode::Minus,
+        KeyCode::Digit3,
+        KeyCode::KeyW,
+    ] {
+        tap(&mut sim, key);
+    }
+    tap(&mut sim, KeyCode::Space);
+    tap(&mut sim, KeyCode::KeyP);
+    tap(&mut sim, KeyCode::Escape);
+    assert_eq!(
+        sim.world().resource::<Shooter>().feet,
+        at_the_top,
+        "the shooter stays at the top of the key"
+    );
+    assert!(balls(&mut sim).is_empty(), "a typed space throws nothing");
+    assert_eq!(
+        sim.world().resource::<PhysicsClock>().pace,
+        PhysicsPace::FollowClock,
+        "P pauses nothing"
+    );
+    assert!(
+        sim.world().resource::<Messages<AppExit>>().is_empty(),
+        "Esc in a field quits nothing"
+    );
+    sim.world_mut().resource_mut::<ControlsFocus>().keyboard_to_ui = false;
+    tap(&mut sim, KeyCode::Digit1);
+    assert_eq!(
+        sim.world().resource::<Shooter>().feet,
+        SPOTS[0].floor_position(),
+        "1 is the free throw again"
+    );
+}
