@@ -48,6 +48,8 @@ pub struct Shooter {
     pub pitch: f64,
     /// Seconds the throw button has been held, while charging.
     pub charge: Option<f64>,
+    /// The power (0 to 1) of the last throw, which the power meter keeps marked.
+    pub last_power: Option<f64>,
     pub show_trajectory: bool,
 }
 
@@ -59,6 +61,7 @@ impl Shooter {
             yaw: 0.0,
             pitch: 0.0,
             charge: None,
+            last_power: None,
             show_trajectory: false,
         };
         shooter.look_at(basket);
@@ -257,6 +260,7 @@ fn choose_spot(keys: Res<ButtonInput<KeyCode>>, basket: Res<Basket>, mut shooter
             let charge = shooter.charge;
             *shooter = Shooter {
                 charge,
+                last_power: shooter.last_power,
                 show_trajectory: shooter.show_trajectory,
                 ..Shooter::at(spot.floor_position(), basket.center)
             };
@@ -304,8 +308,10 @@ fn charge_and_throw(
         }
         (Some(seconds), true) => shooter.charge = Some(seconds + time.delta_secs_f64()),
         (Some(seconds), false) => {
-            let (release, velocity) = (shooter.release_point(), shooter.throw_at(Shooter::power_after(seconds)));
+            let power = Shooter::power_after(seconds);
+            let (release, velocity) = (shooter.release_point(), shooter.throw_at(power));
             shooter.charge = None;
+            shooter.last_power = Some(power);
             commands.queue(move |world: &mut World| {
                 throw_ball(world, release, velocity);
             });

@@ -21,6 +21,9 @@ struct Announcement {
 }
 #[derive(Component)]
 struct PowerFill;
+/// The mark on the power meter where the last throw's power was.
+#[derive(Component)]
+struct LastPowerMark;
 
 /// How much of the window's left and right edges something drawn over the game covers (the
 /// debug overlay's panels), in logical pixels: the HUD's corner texts move inwards by that much.
@@ -164,15 +167,29 @@ fn spawn_hud(mut commands: Commands) {
             BorderColor::all(Color::WHITE),
             BackgroundColor(Color::srgba(0.0, 0.0, 0.0, 0.4)),
         ))
-        .with_child((
-            PowerFill,
-            Node {
-                width: percent(0),
-                height: percent(100),
-                ..default()
-            },
-            BackgroundColor(Color::srgb(1.0, 0.5, 0.1)),
-        ));
+        .with_children(|meter| {
+            meter.spawn((
+                PowerFill,
+                Node {
+                    width: percent(0),
+                    height: percent(100),
+                    ..default()
+                },
+                BackgroundColor(Color::srgb(1.0, 0.5, 0.1)),
+            ));
+            meter.spawn((
+                LastPowerMark,
+                Node {
+                    position_type: PositionType::Absolute,
+                    left: percent(0),
+                    width: px(3),
+                    height: percent(100),
+                    ..default()
+                },
+                BackgroundColor(Color::WHITE),
+                Visibility::Hidden,
+            ));
+        });
 }
 
 fn update_score(
@@ -229,6 +246,15 @@ fn announce_makes(
         .with_alpha((1.0 - shown.shown_for / ANNOUNCEMENT_SECONDS).clamp(0.0, 1.0));
 }
 
-fn update_power_meter(shooter: Res<Shooter>, mut fill: Single<&mut Node, With<PowerFill>>) {
+fn update_power_meter(
+    shooter: Res<Shooter>,
+    mut fill: Single<&mut Node, (With<PowerFill>, Without<LastPowerMark>)>,
+    mut mark: Single<(&mut Node, &mut Visibility), With<LastPowerMark>>,
+) {
     fill.width = percent(100.0 * shooter.charge.map_or(0.0, Shooter::power_after) as f32);
+    let (node, visibility) = &mut *mark;
+    if let Some(power) = shooter.last_power {
+        node.left = percent(100.0 * power as f32);
+        **visibility = Visibility::Inherited;
+    }
 }

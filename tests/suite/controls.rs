@@ -76,6 +76,18 @@ fn keys_pick_the_spot_and_space_charges_and_throws() {
     // The throw left at the shooter's aim with the power of the charge; a frame of flight has
     // passed since, under gravity alone.
     let expected = shooter.throw_at(Shooter::power_after(charge));
+    let kept = sim.world().resource::<Shooter>().last_power;
+    assert_eq!(
+        kept,
+        Some(Shooter::power_after(charge)),
+        "the meter keeps the throw's power"
+    );
+    tap(&mut sim, KeyCode::Digit1);
+    assert_eq!(
+        sim.world().resource::<Shooter>().last_power,
+        kept,
+        "and keeps it at another spot"
+    );
     let velocity = sim.world().get::<Velocity>(thrown[0]).unwrap().0;
     let horizontal = |v: bevy::math::DVec3| bevy::math::DVec3::new(v.x, 0.0, v.z);
     assert!(
