@@ -146,6 +146,11 @@ pub struct ControlsFocus {
     pub keyboard_to_ui: bool,
 }
 
+/// The game runs: while it is paused (P) nothing is aimed, charged or thrown into the frozen scene.
+fn not_paused(clock: Res<PhysicsClock>) -> bool {
+    clock.pace != PhysicsPace::Paused
+}
+
 /// The keys are the player's: no UI field is being typed into.
 fn keyboard_is_the_players(focus: Res<ControlsFocus>) -> bool {
     !focus.keyboard_to_ui
@@ -171,10 +176,10 @@ impl Plugin for ControlsPlugin {
                 (
                     (
                         grab_or_release_cursor,
-                        aim_with_mouse,
+                        aim_with_mouse.run_if(not_paused),
                         choose_spot.run_if(keyboard_is_the_players),
                         walk.run_if(keyboard_is_the_players),
-                        charge_and_throw,
+                        charge_and_throw.run_if(not_paused),
                         toggles.run_if(keyboard_is_the_players),
                         run_challenge,
                     )

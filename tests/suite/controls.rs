@@ -97,6 +97,7 @@ fn keys_pick_the_spot_and_space_charges_and_throws() {
     assert_eq!(sim.world().resource::<Score>().attempts, 1);
 }
 
+/// Fails when a paused game still charges and throws (`charge_and_throw` without `not_paused`).
 #[test]
 fn p_pauses_r_clears_t_previews_and_esc_quits() {
     let mut sim = game_with_controls();
@@ -109,6 +110,19 @@ fn p_pauses_r_clears_t_previews_and_esc_quits() {
     let steps = sim.clock().steps;
     frame(&mut sim);
     assert_eq!(sim.clock().steps, steps, "paused: no physics steps");
+    press(&mut sim, KeyCode::Space);
+    frame(&mut sim);
+    release(&mut sim, KeyCode::Space);
+    assert_eq!(
+        balls(&mut sim).len(),
+        1,
+        "paused: nothing is thrown into the frozen scene"
+    );
+    assert_eq!(
+        sim.world().resource::<Shooter>().charge,
+        None,
+        "paused: nothing charges"
+    );
     tap(&mut sim, KeyCode::KeyP);
     assert_eq!(sim.clock().pace, PhysicsPace::FollowClock);
 
