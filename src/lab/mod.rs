@@ -27,20 +27,18 @@ pub fn stays_bounded(scene: &SceneDescription, integrator: Integrator, dt: f64, 
     sim.is_stable()
 }
 
-/// The solver of `scene` after `horizon` seconds with `integrator` at `dt`, or `None` if it blew
-/// up on the way.
+/// The solver of `scene` after exactly `horizon` seconds with `integrator` at `dt` (the plain
+/// arrays, as the work-precision runs: see [`work_precision::run_for`]), or `None` if it blew up
+/// on the way.
 pub fn run_to_the_end(
     scene: &SceneDescription,
     integrator: Integrator,
     dt: f64,
     horizon: f64,
 ) -> Option<crate::physics::Solver> {
-    let mut run = scene.clone();
-    run.integrator = integrator;
-    run.dt = dt;
-    let mut sim = HeadlessSim::new(&run);
-    sim.run_steps((horizon / dt).ceil() as u64);
-    sim.is_stable().then(|| sim.solver().clone())
+    let start = work_precision::initial_solver(scene);
+    let (end, blown_up) = work_precision::run_for(&start, integrator, dt, horizon);
+    (!blown_up).then_some(end)
 }
 
 /// The measured critical dt of `integrator` on `scene`: the largest dt (to `precision`, relative)
