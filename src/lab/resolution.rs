@@ -152,7 +152,7 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         let every = ((config.sample_every / dt).round() as usize).max(1);
         let mut samples = Vec::new();
         let mut ball_exit = None;
-        let ball = knots;
+        let ball = solver.model.ball_body(0);
         let timer = std::time::Instant::now();
         let mut stepper = Stepper::default();
         for step in 0..=steps {

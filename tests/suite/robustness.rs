@@ -52,7 +52,7 @@ fn with_recovery_it_carries_on_with_finite_values() {
         "the player's settings are kept"
     );
     // The ball fell through the hoop as balls do.
-    let ball = solver.position[solver.model.particle_count];
+    let ball = solver.position[solver.model.ball_body(0)];
     assert!(
         ball.y < builtin::court::rim_center().y,
         "the ball carried on falling: {ball}"

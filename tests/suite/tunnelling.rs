@@ -39,10 +39,10 @@ fn follow(scene: &SceneDescription, seconds: f64, mut check: impl FnMut(&Headles
     for _ in 0..(seconds / scene.dt).round() as u32 {
         sim.run_steps(1);
         let s = sim.solver();
-        check(&sim, s.position[s.model.particle_count]);
+        check(&sim, s.position[s.model.ball_body(0)]);
     }
     let s = sim.solver();
-    let ball = s.model.particle_count;
+    let ball = s.model.ball_body(0);
     (s.position[ball], s.velocity[ball])
 }
 
@@ -257,7 +257,7 @@ fn the_net_holds_at_any_speed() {
                 "{what}: the ball's centre went through a cord (cord, substep)"
             );
             let s = sim.solver();
-            let velocity = s.velocity[s.model.particle_count];
+            let velocity = s.velocity[s.model.ball_body(0)];
             assert!(
                 velocity.length() < 0.95 * speed,
                 "{what}: the net did not slow the ball (it leaves at {velocity})"

@@ -121,6 +121,30 @@ fn a_compliant_chain_sags_as_the_force_model_says() {
     );
 }
 
+/// A run's total energy at its start, at its highest and at its end, J.
+struct Energies {
+    start: f64,
+    highest: f64,
+    end: f64,
+}
+
+/// Runs `scene` for `steps` steps, one at a time, asserting it never blows up.
+fn energies(scene: &swish::scene::SceneDescription, steps: usize) -> Energies {
+    let mut sim = HeadlessSim::new(scene);
+    let start = sim.solver().energy().total;
+    let mut highest = start;
+    for _ in 0..steps {
+        sim.run_steps(1);
+        assert!(sim.is_stable(), "{}: blew up at {} s steps", scene.name, scene.dt);
+        highest = highest.max(sim.solver().energy().total);
+    }
+    Energies {
+        start,
+        highest,
+        end: sim.solver().energy().total,
+    }
+}
+
 /// At 20 ms (one step a frame and then some) XPBD stays bounded on the goal net and on the
 /// game's hoop with a ball thrown through it, and its energy ends lower and never rises above
 /// where it began by more than 1e-4 of it. (The hoop's first step, its net let go at its rest
@@ -141,15 +165,7 @@ fn at_20_ms_it_stays_bounded_and_its_energy_never_grows() {
     for mut scene in [goal_net(Integrator::Xpbd, 0.02), hoop] {
         scene.integrator = Integrator::Xpbd;
         scene.dt = 0.02;
-        let mut sim = HeadlessSim::new(&scene);
-        let start = sim.solver().energy().total;
-        let mut highest = start;
-        for _ in 0..200 {
-            sim.run_steps(1);
-            assert!(sim.is_stable(), "{}: blew up at 20 ms", scene.name);
-            highest = highest.max(sim.solver().energy().total);
-        }
-        let end = sim.solver().energy().total;
+        let Energies { start, highest, end } = energies(&scene, 200);
         println!(
             "{}: energy {start:.3} J -> {end:.3} J in 4 s, at most {:.2e} J above the start",
             scene.name,
@@ -175,13 +191,7 @@ fn the_default_substeps_keep_the_goal_net_s_energy_down_at_20_ms_and_half_as_man
     let highest_above_start = |substeps: u32| {
         let mut scene = goal_net(Integrator::Xpbd, 0.02);
         scene.xpbd_substeps = substeps;
-        let mut sim = HeadlessSim::new(&scene);
-        let start = sim.solver().energy().total;
-        let mut highest = start;
-        for _ in 0..50 {
-            sim.run_steps(1);
-            highest = highest.max(sim.solver().energy().total);
-        }
+        let Energies { start, highest, .. } = energies(&scene, 50);
         highest - start
     };
     let default = swish::physics::integrators::xpbd::DEFAULT_SUBSTEPS;
