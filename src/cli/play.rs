@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use crate::play::{self, PlayOptions, ScreenshotOptions};
+use crate::play::{self, PlayOptions, SaveLocation, ScreenshotOptions, ScreenshotState};
 use crate::scene;
 
 #[derive(Debug, Args)]
@@ -24,6 +24,14 @@ pub struct PlayArgs {
     /// Throw one scripted free throw and take the picture as it drops into the net.
     #[arg(long)]
     pub auto_shoot: bool,
+    /// Which screen the screenshot shows: the title, free play, the pause menu or a frame of the
+    /// replay of the scripted throw (paused and replay throw it).
+    #[arg(long, value_enum, default_value_t = ScreenshotState::Playing)]
+    pub state: ScreenshotState,
+    /// Keep the best scores and the settings in this file (default: swish.ron in the user's
+    /// configuration directory; none for a screenshot).
+    #[arg(long)]
+    pub save_file: Option<PathBuf>,
     /// Start with the debug overlay open (F1 toggles it); the screenshot check then also checks
     /// that the overlay is drawn.
     #[arg(long)]
@@ -38,8 +46,10 @@ impl PlayArgs {
             screenshot: self.screenshot.as_ref().map(|path| ScreenshotOptions {
                 path: path.clone(),
                 frames: self.frames,
-                auto_shoot: self.auto_shoot,
+                auto_shoot: self.auto_shoot || matches!(self.state, ScreenshotState::Paused | ScreenshotState::Replay),
+                state: self.state,
             }),
+            save_file: self.save_file.clone().map_or(SaveLocation::Default, SaveLocation::At),
         }
     }
 }

@@ -20,7 +20,6 @@ use crate::physics::sync::SolverLayout;
 use crate::physics::{
     Ball, BlowUpPolicy, Integrator, Particle, PhysicsClock, PhysicsSettings, Solver, Spring, SpringKind,
 };
-use crate::play::controls::ControlsFocus;
 
 const WARNING: Color32 = Color32::from_rgb(255, 90, 80);
 const NOTE: Color32 = Color32::from_rgb(255, 190, 60);
@@ -95,10 +94,6 @@ pub(super) fn overlay_ui(world: &mut World) {
         .map(|r| [r.min.x * scale, r.min.y * scale, r.max.x * scale, r.max.y * scale])
         .collect();
     world.resource_mut::<UiHasPointer>().0 = ctx.is_pointer_over_egui() || ctx.egui_wants_pointer_input();
-    let typing = ctx.egui_wants_keyboard_input();
-    if world.resource::<ControlsFocus>().keyboard_to_ui != typing {
-        world.resource_mut::<ControlsFocus>().keyboard_to_ui = typing;
-    }
 }
 
 fn simulation_panel(world: &mut World, ui: &mut egui::Ui) {

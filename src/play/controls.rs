@@ -1,24 +1,23 @@
-//! The player's controls in the window: the mouse aims (the cursor is grabbed while playing),
-//! holding the left button or Space charges a throw and releasing throws it; 1-5 jump between
-//! spots, WASD walks, T shows the trajectory, P pauses, R clears the balls, G starts the
-//! 60-second challenge, Esc releases the mouse and Esc again quits.
+//! The player's controls in play (free play or the challenge, [`InPlay`]): the mouse aims (the
+//! cursor is grabbed while playing), holding the left button or Space charges a throw and
+//! releasing throws it; 1-5 jump between spots, WASD walks, T shows the trajectory, R clears the
+//! balls. The keys that change screens (pause, challenge, title) are `flow`'s.
 
 use bevy::input::mouse::AccumulatedMouseMotion;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::window::{CursorGrabMode, CursorOptions};
 
+use super::flow::{Challenge, GameState, InPlay};
+use super::save::PlayerSettings;
 use crate::game::shooting::{aim_direction, throw_velocity};
 use crate::game::spots::{EYE_HEIGHT, SPOTS};
-use crate::game::{Basket, Score, throw_ball};
-use crate::physics::{Ball, PhysicsClock, PhysicsPace};
+use crate::game::{Basket, throw_ball};
+use crate::physics::Ball;
 
 /// Keys, named once.
 pub const KEY_TRAJECTORY: KeyCode = KeyCode::KeyT;
-pub const KEY_PAUSE: KeyCode = KeyCode::KeyP;
 pub const KEY_CLEAR: KeyCode = KeyCode::KeyR;
-pub const KEY_CHALLENGE: KeyCode = KeyCode::KeyG;
-pub const KEY_RELEASE_OR_QUIT: KeyCode = KeyCode::Escape;
 pub const SPOT_KEYS: [KeyCode; 5] = [
     KeyCode::Digit1,
     KeyCode::Digit2,
@@ -33,8 +32,8 @@ pub const AIM_LOFT_DEGREES: f64 = 40.0;
 pub const FULL_CHARGE_SECONDS: f64 = 1.0;
 /// Walking speed, m/s.
 pub const WALK_SPEED: f64 = 3.0;
-/// Radians of turn per pixel of mouse motion.
-const MOUSE_SENSITIVITY: f64 = 0.0025;
+/// Radians of turn per pixel of mouse motion at a sensitivity of 1.
+pub const RADIANS_PER_PIXEL: f64 = 0.0025;
 
 /// Where the player stands and looks, and the throw being charged.
 #[derive(Resource, Reflect, Debug, Clone, PartialEq)]
@@ -94,44 +93,6 @@ impl Shooter {
     }
 }
 
-/// The 60-second challenge: points scored since it started, and the session's best.
-#[derive(Resource, Reflect, Debug, Clone, Default, PartialEq)]
-#[reflect(Resource)]
-pub struct Challenge {
-    /// Seconds left, while one runs.
-    pub remaining: Option<f64>,
-    /// The score's points when it started.
-    pub start_points: u32,
-    /// Points of the one running (or the last one).
-    pub points: u32,
-    pub best: u32,
-}
-
-pub const CHALLENGE_SECONDS: f64 = 60.0;
-
-impl Challenge {
-    pub fn start(&mut self, score: &Score) {
-        self.remaining = Some(CHALLENGE_SECONDS);
-        self.start_points = score.points;
-        self.points = 0;
-    }
-
-    /// Advances the clock by `dt` seconds; when time is up, the best is kept.
-    pub fn tick(&mut self, dt: f64, score: &Score) {
-        let Some(remaining) = self.remaining else {
-            return;
-        };
-        self.points = score.points - self.start_points;
-        let left = remaining - dt;
-        if left <= 0.0 {
-            self.remaining = None;
-            self.best = self.best.max(self.points);
-        } else {
-            self.remaining = Some(left);
-        }
-    }
-}
-
 /// Who the mouse and the camera answer to. A tool drawn over the game (the debug overlay) takes
 /// them while it is open; the game never needs to know what that tool is.
 #[derive(Resource, Reflect, Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -144,11 +105,23 @@ pub struct ControlsFocus {
     /// A UI field has the keyboard (typing a number into the overlay): keys go to it, and move,
     /// throw, toggle and quit nothing.
     pub keyboard_to_ui: bool,
+    /// The pointer is over a panel or a menu (egui wants it): a click there is the UI's.
+    pub pointer_over_ui: bool,
 }
 
-/// The game runs: while it is paused (P) nothing is aimed, charged or thrown into the frozen scene.
-fn not_paused(clock: Res<PhysicsClock>) -> bool {
-    clock.pace != PhysicsPace::Paused
+/// A throw may leave now: in free play always, in the challenge until the buzzer.
+fn throws_allowed(state: Res<State<GameState>>, challenge: Res<Challenge>) -> bool {
+    match state.get() {
+        GameState::Playing => true,
+        GameState::Challenge => challenge.accepts_throws(),
+        _ => false,
+    }
+}
+
+/// The camera is the shooter's eyes: in play, paused and on the results (the title and the
+/// replay have cameras of their own).
+fn camera_is_the_shooters(state: Res<State<GameState>>) -> bool {
+    !matches!(state.get(), GameState::Title | GameState::Replay)
 }
 
 /// The keys are the player's: no UI field is being typed into.
@@ -166,26 +139,31 @@ pub struct ControlsPlugin;
 impl Plugin for ControlsPlugin {
     fn build(&self, app: &mut App) {
         app.register_type::<Shooter>()
-            .register_type::<Challenge>()
             .register_type::<ControlsFocus>()
-            .init_resource::<Challenge>()
             .init_resource::<ControlsFocus>()
+            .init_resource::<PlayerSettings>()
             .add_systems(Startup, spawn_camera)
+            .add_systems(OnEnter(InPlay), grab_cursor)
+            .add_systems(OnExit(InPlay), drop_the_charge)
             .add_systems(
                 Update,
                 (
                     (
                         grab_or_release_cursor,
-                        aim_with_mouse.run_if(not_paused),
-                        choose_spot.run_if(keyboard_is_the_players),
-                        walk.run_if(keyboard_is_the_players),
-                        charge_and_throw.run_if(not_paused),
-                        toggles.run_if(keyboard_is_the_players),
-                        run_challenge,
+                        (
+                            aim_with_mouse,
+                            choose_spot.run_if(keyboard_is_the_players),
+                            walk.run_if(keyboard_is_the_players),
+                            charge_and_throw.run_if(throws_allowed),
+                            toggles.run_if(keyboard_is_the_players),
+                        )
+                            .chain()
+                            .run_if(in_state(InPlay)),
                     )
                         .chain(),
                     // The camera follows the shooter after every input is in.
-                    place_camera,
+                    place_camera.run_if(camera_is_the_shooters),
+                    apply_field_of_view.run_if(resource_changed::<PlayerSettings>),
                 )
                     .chain(),
             );
@@ -229,34 +207,69 @@ fn place_camera(
     }
 }
 
+/// The mouse is grabbed for aiming in play, unless the UI has the pointer; anywhere else it is
+/// free for the menus. In play a click grabs it again.
 fn grab_or_release_cursor(
-    keys: Res<ButtonInput<KeyCode>>,
     mouse: Res<ButtonInput<MouseButton>>,
     focus: Res<ControlsFocus>,
+    in_play: Option<Res<State<InPlay>>>,
     mut cursor: Single<&mut CursorOptions>,
-    mut exit: MessageWriter<AppExit>,
 ) {
     let grabbed = cursor.grab_mode != CursorGrabMode::None;
-    // Esc in a UI field leaves the field.
-    let escape = keys.just_pressed(KEY_RELEASE_OR_QUIT) && !focus.keyboard_to_ui;
-    let release = escape || (grabbed && focus.pointer_to_ui);
-    if release && grabbed {
-        cursor.grab_mode = CursorGrabMode::None;
-        cursor.visible = true;
-    } else if escape {
-        exit.write(AppExit::Success);
-    } else if !grabbed && !focus.pointer_to_ui && mouse.just_pressed(MouseButton::Left) {
-        cursor.grab_mode = CursorGrabMode::Locked;
-        cursor.visible = false;
+    if grabbed && (in_play.is_none() || focus.pointer_to_ui) {
+        set_grabbed(&mut cursor, false);
+    } else if !grabbed
+        && in_play.is_some()
+        && !focus.pointer_to_ui
+        && !focus.pointer_over_ui
+        && mouse.just_pressed(MouseButton::Left)
+    {
+        set_grabbed(&mut cursor, true);
     }
 }
 
-fn aim_with_mouse(motion: Res<AccumulatedMouseMotion>, cursor: Single<&CursorOptions>, mut shooter: ResMut<Shooter>) {
+fn set_grabbed(cursor: &mut CursorOptions, grabbed: bool) {
+    cursor.grab_mode = if grabbed {
+        CursorGrabMode::Locked
+    } else {
+        CursorGrabMode::None
+    };
+    cursor.visible = !grabbed;
+}
+
+/// Into play: the mouse aims at once (unless the overlay has it).
+fn grab_cursor(focus: Res<ControlsFocus>, mut cursor: Single<&mut CursorOptions>) {
+    if !focus.pointer_to_ui {
+        set_grabbed(&mut cursor, true);
+    }
+}
+
+/// Out of play (paused, the buzzer's results): a throw being charged is let go, not thrown.
+fn drop_the_charge(mut shooter: ResMut<Shooter>) {
+    shooter.charge = None;
+}
+
+fn apply_field_of_view(settings: Res<PlayerSettings>, mut cameras: Query<&mut Projection, With<ShooterCamera>>) {
+    for mut projection in &mut cameras {
+        if let Projection::Perspective(perspective) = &mut *projection {
+            perspective.fov = (settings.field_of_view_degrees as f32).to_radians();
+        }
+    }
+}
+
+fn aim_with_mouse(
+    motion: Res<AccumulatedMouseMotion>,
+    cursor: Single<&CursorOptions>,
+    settings: Res<PlayerSettings>,
+    mut shooter: ResMut<Shooter>,
+) {
     if cursor.grab_mode == CursorGrabMode::None || motion.delta == Vec2::ZERO {
         return;
     }
-    shooter.yaw -= motion.delta.x as f64 * MOUSE_SENSITIVITY;
-    shooter.pitch = (shooter.pitch - motion.delta.y as f64 * MOUSE_SENSITIVITY).clamp(-1.2, 1.4);
+    let per_pixel = RADIANS_PER_PIXEL * settings.mouse_sensitivity;
+    let up = if settings.invert_y { -1.0 } else { 1.0 };
+    shooter.yaw -= motion.delta.x as f64 * per_pixel;
+    shooter.pitch = (shooter.pitch - up * motion.delta.y as f64 * per_pixel).clamp(-1.2, 1.4);
 }
 
 fn choose_spot(keys: Res<ButtonInput<KeyCode>>, basket: Res<Basket>, mut shooter: ResMut<Shooter>) {
@@ -318,7 +331,8 @@ fn charge_and_throw(
             shooter.charge = None;
             shooter.last_power = Some(power);
             commands.queue(move |world: &mut World| {
-                throw_ball(world, release, velocity);
+                let ball = throw_ball(world, release, velocity);
+                super::replay::save_release(world, ball);
             });
         }
         _ => {}
@@ -328,35 +342,16 @@ fn charge_and_throw(
 fn toggles(
     keys: Res<ButtonInput<KeyCode>>,
     mut shooter: ResMut<Shooter>,
-    mut clock: ResMut<PhysicsClock>,
-    mut challenge: ResMut<Challenge>,
-    score: Res<Score>,
     balls: Query<Entity, With<Ball>>,
     mut commands: Commands,
 ) {
     if keys.just_pressed(KEY_TRAJECTORY) {
         shooter.show_trajectory = !shooter.show_trajectory;
     }
-    if keys.just_pressed(KEY_PAUSE) {
-        clock.pace = if clock.pace == PhysicsPace::Paused {
-            PhysicsPace::FollowClock
-        } else {
-            PhysicsPace::Paused
-        };
-    }
     if keys.just_pressed(KEY_CLEAR) {
         for ball in &balls {
             commands.entity(ball).despawn();
         }
-    }
-    if keys.just_pressed(KEY_CHALLENGE) {
-        challenge.start(&score);
-    }
-}
-
-fn run_challenge(time: Res<Time>, clock: Res<PhysicsClock>, score: Res<Score>, mut challenge: ResMut<Challenge>) {
-    if clock.pace != PhysicsPace::Paused {
-        challenge.tick(time.delta_secs_f64(), &score);
     }
 }
 
@@ -378,25 +373,6 @@ fn draw_trajectory(shooter: Res<Shooter>, settings: Res<crate::physics::PhysicsS
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_challenge_counts_sixty_seconds_of_points_and_keeps_the_best() {
-        let mut score = Score {
-            points: 10,
-            ..default()
-        };
-        let mut challenge = Challenge::default();
-        challenge.start(&score);
-        score.points = 16;
-        challenge.tick(30.0, &score);
-        assert_eq!((challenge.remaining, challenge.points), (Some(30.0), 6));
-        score.points = 19;
-        challenge.tick(30.5, &score);
-        assert_eq!((challenge.remaining, challenge.points, challenge.best), (None, 9, 9));
-        challenge.start(&score);
-        challenge.tick(61.0, &score);
-        assert_eq!((challenge.points, challenge.best), (0, 9), "a worse run keeps the best");
-    }
 
     #[test]
     fn the_shooter_faces_the_basket_and_throws_above_the_line_of_sight() {

@@ -1,15 +1,21 @@
-//! The HUD: score, made / attempted, percentage and streak; the 60-second challenge; a "SWISH!"
-//! or points announcement for every make; the power meter; the help line with the keys.
+//! The HUD in play: score, made / attempted, percentage and streak; the 60-second challenge's
+//! clock; a "SWISH!" or points announcement for every make; the power meter; the help line with
+//! the keys. The title and the replay show none of it.
 
 use bevy::prelude::*;
 
-use super::controls::{Challenge, Shooter};
+use super::controls::Shooter;
+use super::flow::{Challenge, GameState, PausedFrom};
+use super::save::BestScores;
 use crate::game::{Score, ShotMade};
-use crate::physics::{PhysicsClock, PhysicsPace};
 
 /// The keys, as the help line shows them.
 pub const HELP: &str = "mouse: aim   hold left button or Space: charge, release: throw   1-5: spots   WASD: walk   \
-T: trajectory   P: pause   R: clear   G: 60 s challenge   Esc: free the mouse, again: quit";
+T: trajectory   V: replay   R: clear   G: 60 s challenge   Esc or P: pause menu";
+
+/// Every part of the HUD: shown in play and paused, hidden on the title and in the replay.
+#[derive(Component)]
+struct HudPart;
 
 #[derive(Component)]
 struct ScoreText;
@@ -57,6 +63,7 @@ impl Plugin for HudPlugin {
                     announce_makes,
                     update_power_meter,
                     keep_clear_of_margins.run_if(resource_changed::<HudMargins>),
+                    show_in_play.run_if(state_changed::<GameState>),
                 ),
             );
     }
@@ -75,6 +82,17 @@ fn keep_clear_of_margins(
     }
 }
 
+fn show_in_play(state: Res<State<GameState>>, mut parts: Query<&mut Visibility, With<HudPart>>) {
+    let shown = !matches!(state.get(), GameState::Title | GameState::Replay);
+    for mut visibility in &mut parts {
+        *visibility = if shown {
+            Visibility::Inherited
+        } else {
+            Visibility::Hidden
+        };
+    }
+}
+
 fn spawn_hud(mut commands: Commands) {
     let text = |size: f32| {
         (
@@ -87,6 +105,7 @@ fn spawn_hud(mut commands: Commands) {
     };
     commands.spawn((
         Name::new("score"),
+        HudPart,
         ScoreText,
         LeftAligned,
         Text::new(""),
@@ -100,6 +119,7 @@ fn spawn_hud(mut commands: Commands) {
     ));
     commands.spawn((
         Name::new("challenge"),
+        HudPart,
         ChallengeText,
         RightAligned,
         Text::new(""),
@@ -113,6 +133,7 @@ fn spawn_hud(mut commands: Commands) {
     ));
     commands.spawn((
         Name::new("announcement"),
+        HudPart,
         Announcement {
             shown_for: ANNOUNCEMENT_SECONDS,
         },
@@ -135,6 +156,7 @@ fn spawn_hud(mut commands: Commands) {
     ));
     commands.spawn((
         Name::new("help"),
+        HudPart,
         LeftAligned,
         Text::new(HELP),
         (
@@ -155,6 +177,7 @@ fn spawn_hud(mut commands: Commands) {
     commands
         .spawn((
             Name::new("power meter"),
+            HudPart,
             Node {
                 position_type: PositionType::Absolute,
                 bottom: px(44),
@@ -195,17 +218,14 @@ fn spawn_hud(mut commands: Commands) {
 fn update_score(
     score: Res<Score>,
     challenge: Res<Challenge>,
-    clock: Res<PhysicsClock>,
+    best: Res<BestScores>,
+    state: Res<State<GameState>>,
+    paused_from: Option<Res<PausedFrom>>,
     mut score_text: Single<&mut Text, (With<ScoreText>, Without<ChallengeText>)>,
     mut challenge_text: Single<&mut Text, (With<ChallengeText>, Without<ScoreText>)>,
 ) {
-    let paused = if clock.pace == PhysicsPace::Paused {
-        "   PAUSED"
-    } else {
-        ""
-    };
     score_text.0 = format!(
-        "Score {}   Made {}/{} ({:.0}%)   Streak {}   Swishes {}{paused}",
+        "Score {}   Made {}/{} ({:.0}%)   Streak {}   Swishes {}",
         score.points,
         score.made,
         score.attempts,
@@ -213,16 +233,22 @@ fn update_score(
         score.streak,
         score.swishes
     );
-    challenge_text.0 = match challenge.remaining {
-        Some(left) => format!(
-            "60 s challenge: {left:.1} s   {} pts   best {}",
-            challenge.points, challenge.best
-        ),
-        None if challenge.best > 0 || challenge.points > 0 => format!(
-            "challenge: {} pts   best {} (G: again)",
-            challenge.points, challenge.best
-        ),
-        None => "G: 60 s challenge".to_owned(),
+    let in_challenge = match state.get() {
+        GameState::Challenge => true,
+        GameState::Paused => paused_from.is_some_and(|p| p.state == GameState::Challenge),
+        _ => false,
+    };
+    challenge_text.0 = if in_challenge {
+        if challenge.accepts_throws() {
+            format!(
+                "60 s challenge: {:.1} s   {} pts   best {}",
+                challenge.remaining, challenge.tally.points, best.challenge_points
+            )
+        } else {
+            format!("time! {} pts", challenge.tally.points)
+        }
+    } else {
+        format!("G: 60 s challenge (best {})", best.challenge_points)
     };
 }
 

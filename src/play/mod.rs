@@ -3,12 +3,21 @@
 //! fixed number of frames at a fixed 60 Hz clock (so the picture does not depend on how fast the
 //! machine renders), saves a PNG, checks it, and exits.
 //!
-//! - `controls`: the mouse and keys: aim, charge and throw, spots, walking, the challenge.
+//! - `flow`: the screens as states (title, free play, challenge, results, paused, replay) and
+//!   the keys and menu actions that move between them.
+//! - `controls`: the mouse and keys in play: aim, charge and throw, spots, walking.
 //! - `hud`: score, streak, the challenge's clock, announcements, the power meter, the keys.
+//! - `menus`: the title, the pause menu with the settings, the results (egui).
+//! - `replay`: the instant replay of the last shot.
+//! - `save`: the best scores and the settings, kept in a file between games.
 //! - `screenshot`: the screenshot mode and its picture check.
 
 pub mod controls;
+pub mod flow;
 pub mod hud;
+pub mod menus;
+pub mod replay;
+pub mod save;
 mod screenshot;
 
 use std::fmt;
@@ -25,7 +34,11 @@ use crate::physics::{BlowUpPolicy, PhysicsPlugin, PhysicsSettings};
 use crate::render::SceneRenderPlugin;
 use crate::scene::{self, SceneDescription};
 use controls::ControlsPlugin;
+use flow::FlowPlugin;
 use hud::HudPlugin;
+use menus::MenusPlugin;
+use replay::ReplayPlugin;
+use save::SavePlugin;
 use screenshot::ScreenshotPlan;
 
 /// What to play, and how.
@@ -37,6 +50,31 @@ pub struct PlayOptions {
     pub overlay: bool,
     /// Take a screenshot and exit.
     pub screenshot: Option<ScreenshotOptions>,
+    /// Where the best scores and the settings are kept.
+    pub save_file: SaveLocation,
+}
+
+/// Where the save file is.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum SaveLocation {
+    /// The user's configuration directory ([`save::default_path`]); in the screenshot mode none.
+    #[default]
+    Default,
+    At(PathBuf),
+}
+
+/// Which screen the screenshot shows (`swish play --state`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum ScreenshotState {
+    /// The title over its demo.
+    Title,
+    /// Free play (with `auto_shoot`, a free throw as it drops into the net).
+    #[default]
+    Playing,
+    /// The pause menu, over the game.
+    Paused,
+    /// A frame of the replay of a scripted free throw, from the side camera.
+    Replay,
 }
 
 /// The screenshot mode: play `frames` frames, save a PNG at `path`, check it and exit.
@@ -47,6 +85,7 @@ pub struct ScreenshotOptions {
     pub frames: u32,
     /// Throw one scripted free throw and take the picture as it drops into the net.
     pub auto_shoot: bool,
+    pub state: ScreenshotState,
 }
 
 /// The fewest frames before a screenshot: the scene must be spawned and drawn.
@@ -98,6 +137,8 @@ impl std::error::Error for PlayError {}
 /// sleeps until a ball comes.
 pub struct PlayPlugin {
     pub scene: SceneDescription,
+    /// The save file (None: nothing is read or written).
+    pub save_file: Option<PathBuf>,
 }
 
 impl Plugin for PlayPlugin {
@@ -107,8 +148,14 @@ impl Plugin for PlayPlugin {
             PhysicsPlugin,
             GamePlugin,
             SceneRenderPlugin,
+            SavePlugin {
+                path: self.save_file.clone(),
+            },
+            FlowPlugin,
             ControlsPlugin,
+            ReplayPlugin,
             HudPlugin,
+            MenusPlugin,
             OverlayPlugin,
         ))
         .insert_resource(LoadedScene(scene.clone()))
@@ -154,11 +201,22 @@ pub fn run(options: &PlayOptions) -> Result<(), PlayError> {
         }),
         ..default()
     }))
-    .add_plugins(PlayPlugin { scene });
+    .add_plugins(PlayPlugin {
+        scene,
+        save_file: match (&options.save_file, &options.screenshot) {
+            (SaveLocation::At(path), _) => Some(path.clone()),
+            // A screenshot leaves the player's file alone.
+            (SaveLocation::Default, Some(_)) => None,
+            (SaveLocation::Default, None) => save::default_path(),
+        },
+    });
     if options.overlay {
         app.add_systems(Startup, |world: &mut World| set_overlay_open(world, true));
     }
     if let Some(shot) = &options.screenshot {
+        if shot.state != ScreenshotState::Title {
+            app.insert_state(flow::GameState::Playing);
+        }
         app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(1.0 / 60.0)))
             .insert_resource(ScreenshotPlan::new(shot))
             // After transforms propagate: project exactly what this frame will draw.

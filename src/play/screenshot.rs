@@ -1,7 +1,10 @@
 //! The screenshot mode of `swish play --screenshot`: a fixed number of frames, optionally one
 //! scripted free throw, a PNG saved, and the picture checked (not blank, the ball orange and the
 //! cords light where they project, the overlay's panel drawn where egui put it); the app exits
-//! with the verdict.
+//! with the verdict. `--state` picks the screen: the title (its name orange, its menu's panel),
+//! free play, the pause menu (opened as the throw drops in: its panel) or the replay (started
+//! as the throw drops in, the picture taken as the replayed ball drops in again: the ball, the
+//! cords and the banner).
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -10,12 +13,15 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 
-use super::ScreenshotOptions;
 use super::controls::{Shooter, ShooterCamera};
+use super::flow::{GameState, MenuAction};
+use super::menus::DrawnScreens;
+use super::replay::ReplayBall;
+use super::{ScreenshotOptions, ScreenshotState};
 use crate::game::shooting::solve_shot;
 use crate::game::{Basket, throw_ball};
 use crate::overlay::OverlayState;
-use crate::physics::{Ball, Position};
+use crate::physics::{Ball, Position, Velocity};
 use crate::render::net::DrawnCords;
 
 /// What the screenshot mode does, and where it stands.
@@ -24,8 +30,11 @@ pub(super) struct ScreenshotPlan {
     path: PathBuf,
     frames: u32,
     auto_shoot: bool,
+    state: ScreenshotState,
     frame: u32,
     shot: Option<Entity>,
+    /// The pause or the replay has been asked for, this many frames ago.
+    acted: Option<u32>,
     /// Where the ball and the cords should appear, once the picture is asked for.
     expected: Option<Expected>,
     waited: u32,
@@ -37,6 +46,7 @@ impl ScreenshotPlan {
             path: options.path.clone(),
             frames: options.frames,
             auto_shoot: options.auto_shoot,
+            state: options.state,
             ..default()
         }
     }
@@ -53,6 +63,8 @@ struct Expected {
     /// Where the overlay's panel and windows are (min x, min y, max x, max y), if it is open:
     /// the first is its side panel.
     overlay: Vec<[f32; 4]>,
+    /// Where the screen's own parts are: the title's name, a menu's panel, the replay's banner.
+    screens: DrawnScreens,
 }
 
 fn covered_by(rects: &[[f32; 4]], p: Vec2, margin: f32) -> bool {
@@ -61,43 +73,98 @@ fn covered_by(rects: &[[f32; 4]], p: Vec2, margin: f32) -> bool {
         .any(|r| p.x >= r[0] - margin && p.x <= r[2] + margin && p.y >= r[1] - margin && p.y <= r[3] + margin)
 }
 
+/// Frames the pause menu is given to open and be drawn before the picture.
+const MENU_FRAMES: u32 = 30;
+/// The most frames a replay is waited for (it runs at a quarter of the speed).
+const REPLAY_FRAMES: u32 = 1200;
+
 #[allow(clippy::too_many_arguments)] // a Bevy system: each parameter is one query or resource
 pub(super) fn screenshot_mode(
     mut plan: ResMut<ScreenshotPlan>,
     mut commands: Commands,
     mut exit: MessageWriter<AppExit>,
+    mut actions: MessageWriter<MenuAction>,
     basket: Res<Basket>,
     shooter: Res<Shooter>,
     camera: Single<(&Camera, &GlobalTransform), With<ShooterCamera>>,
-    balls: Query<(&Position, &Ball, &GlobalTransform, Option<&crate::game::Shot>)>,
+    balls: Query<(
+        &Position,
+        &Velocity,
+        &Ball,
+        &GlobalTransform,
+        Option<&crate::game::Shot>,
+    )>,
+    replayed: Query<Entity, With<ReplayBall>>,
     drawn_cords: Res<DrawnCords>,
+    drawn_screens: Res<DrawnScreens>,
     overlay: Res<OverlayState>,
 ) {
     plan.frame += 1;
     let shoot_at = plan.frames.saturating_sub(90).max(10);
-    if plan.auto_shoot && plan.frame == shoot_at {
+    if plan.auto_shoot && plan.state != ScreenshotState::Title && plan.frame == shoot_at {
         let release = shooter.release_point();
         if let Some(velocity) = solve_shot(release, basket.center, 45f64.to_radians(), 9.8) {
             commands.queue(move |world: &mut World| {
                 let ball = throw_ball(world, release, velocity);
+                super::replay::save_release(world, ball);
                 world.resource_mut::<ScreenshotPlan>().shot = Some(ball);
             });
         }
     }
     if plan.expected.is_none() {
-        // The moment: the scripted ball just inside the net, or the last frame.
-        let ball_in_net = plan
+        // Just inside the net: below the rim, coming down, within the rim's circle.
+        let in_net = |ball: Option<Entity>| {
+            ball.and_then(|b| balls.get(b).ok()).is_some_and(|(p, v, ..)| {
+                let off_centre = DVec3::new(p.x - basket.center.x, 0.0, p.z - basket.center.z).length();
+                p.y < basket.center.y - 0.15 && v.y < 0.0 && off_centre < basket.inner_radius
+            })
+        };
+        let made = plan
             .shot
             .and_then(|b| balls.get(b).ok())
-            .is_some_and(|(p, _, _, shot)| shot.is_some_and(|s| s.made) && p.y < basket.center.y - 0.15);
-        if ball_in_net || plan.frame >= plan.frames {
+            .is_some_and(|(.., shot)| shot.is_some_and(|s| s.made));
+        let shot_in_net = made && in_net(plan.shot);
+        let out_of_frames = plan.frame >= plan.frames;
+        if let Some(frames) = &mut plan.acted {
+            *frames += 1;
+        }
+        let moment = match plan.state {
+            ScreenshotState::Title => out_of_frames,
+            ScreenshotState::Playing => shot_in_net || out_of_frames,
+            ScreenshotState::Paused | ScreenshotState::Replay if plan.acted.is_none() => {
+                if shot_in_net || out_of_frames {
+                    plan.acted = Some(0);
+                    if plan.state == ScreenshotState::Paused {
+                        actions.write(MenuAction::Pause);
+                    } else {
+                        commands.queue(|world: &mut World| super::replay::start_replay(world, GameState::Playing));
+                    }
+                }
+                false
+            }
+            ScreenshotState::Paused => plan.acted >= Some(MENU_FRAMES),
+            ScreenshotState::Replay => {
+                let ball = replayed.iter().next();
+                (plan.acted > Some(10) && in_net(ball)) || plan.acted >= Some(REPLAY_FRAMES)
+            }
+        };
+        if moment {
+            if plan.state == ScreenshotState::Replay {
+                plan.shot = replayed.iter().next();
+            }
             let (camera, at) = *camera;
             let project = |p: DVec3| camera.world_to_viewport(at, p.as_vec3()).ok();
-            let hidden = overlay.covered.clone();
+            let screens = drawn_screens.clone();
+            let mut hidden = overlay.covered.clone();
+            hidden.extend(
+                [screens.title_word, screens.panel, screens.banner]
+                    .into_iter()
+                    .flatten(),
+            );
             let ball_at = plan
                 .shot
                 .and_then(|b| balls.get(b).ok())
-                .map(|(_, ball, drawn_at, _)| (drawn_at.translation().as_dvec3(), ball.radius));
+                .map(|(_, _, ball, drawn_at, _)| (drawn_at.translation().as_dvec3(), ball.radius));
             let ball = ball_at
                 .and_then(|(at, radius)| {
                     let centre = project(at)?;
@@ -136,7 +203,8 @@ pub(super) fn screenshot_mode(
                 ball,
                 cords_over_ball,
                 cords,
-                overlay: hidden,
+                overlay: overlay.covered.clone(),
+                screens,
             });
             // An old picture at the same path must not pass for the new one.
             let _ = std::fs::remove_file(&plan.path);
@@ -272,7 +340,62 @@ fn check_picture(path: &std::path::Path, expected: &Expected) -> Result<String, 
     if let Some(panel) = expected.overlay.first() {
         report += &check_overlay_panel(&image, *panel)?;
     }
+    let screens = &expected.screens;
+    if let Some(word) = screens.title_word {
+        report += &check_title_word(&image, word)?;
+    }
+    for (what, rect) in [("menu", screens.panel), ("replay banner", screens.banner)] {
+        if let Some(rect) = rect {
+            report += &check_menu_panel(&image, what, rect)?;
+        }
+    }
     Ok(report)
+}
+
+/// The pixels of `rect` on `image`, clipped to it; None when little of it is on the picture.
+fn pixels_in(image: &image::RgbImage, rect: [f32; 4]) -> Option<Vec<[u8; 3]>> {
+    let (w, h) = image.dimensions();
+    let (x0, y0) = (rect[0].max(0.0) as u32, rect[1].max(0.0) as u32);
+    let (x1, y1) = ((rect[2].max(0.0) as u32).min(w), (rect[3].max(0.0) as u32).min(h));
+    (x1 > x0 + 10 && y1 > y0 + 10).then(|| {
+        (y0..y1)
+            .flat_map(|y| (x0..x1).map(move |x| image.get_pixel(x, y).0))
+            .collect()
+    })
+}
+
+/// The title's name is drawn where egui put it: in its orange, on a good share of its box.
+fn check_title_word(image: &image::RgbImage, rect: [f32; 4]) -> Result<String, String> {
+    let pixels = pixels_in(image, rect).ok_or(format!("the title's name is not on the picture ({rect:?})"))?;
+    let orange = |c: &&[u8; 3]| c[0] > 200 && (90..=190).contains(&c[1]) && c[2] < 100;
+    let share = pixels.iter().filter(orange).count() as f64 / pixels.len() as f64;
+    if share < 0.08 {
+        return Err(format!(
+            "the title's name at {rect:?} is not drawn: {:.1}% of its box is its orange",
+            share * 100.0
+        ));
+    }
+    Ok(format!(", title {:.0}% orange", share * 100.0))
+}
+
+/// A menu's panel (or the replay's banner) is drawn where egui put it: mostly its dark fill,
+/// with light or gold text on it.
+fn check_menu_panel(image: &image::RgbImage, what: &str, rect: [f32; 4]) -> Result<String, String> {
+    let pixels = pixels_in(image, rect).ok_or(format!("the {what} is not on the picture ({rect:?})"))?;
+    let dark = pixels.iter().filter(|c| c.iter().all(|&v| v < 70)).count() as f64 / pixels.len() as f64;
+    let text = pixels.iter().filter(|c| c[0] > 180 && c[1] > 150).count() as f64 / pixels.len() as f64;
+    if dark < 0.4 || text < 0.005 {
+        return Err(format!(
+            "the {what} at {rect:?} is not drawn: {:.0}% dark panel, {:.2}% light text pixels",
+            dark * 100.0,
+            text * 100.0
+        ));
+    }
+    Ok(format!(
+        ", {what} {:.0}% panel, {:.1}% text",
+        dark * 100.0,
+        text * 100.0
+    ))
 }
 
 /// How far `p` is from the segment `a`-`b`.
@@ -354,6 +477,7 @@ mod tests {
                 .map(|i| (Vec2::new(10.0 + 12.0 * i as f32, 80.0), Vec2::X))
                 .collect(),
             overlay: Vec::new(),
+            screens: DrawnScreens::default(),
         }
     }
 

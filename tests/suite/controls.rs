@@ -1,58 +1,17 @@
 //! The window's controls in a minimal app: a window entity stands in for the real one and key
-//! presses are fed to `ButtonInput` directly, one frame at a time.
+//! presses are fed to `ButtonInput` directly, one frame at a time (`crate::play_app`).
 
-use bevy::input::mouse::AccumulatedMouseMotion;
 use bevy::prelude::*;
-use bevy::window::CursorOptions;
 use swish::game::spots::SPOTS;
-use swish::game::{GamePlugin, Score, Shot};
-use swish::headless::HeadlessSim;
-use swish::physics::{Ball, PhysicsClock, PhysicsPace, Velocity};
-use swish::play::controls::{ControlsPlugin, Shooter};
-use swish::scene::builtin;
+use swish::game::{Score, Shot};
+use swish::physics::{PhysicsClock, PhysicsPace, Velocity};
+use swish::play::controls::Shooter;
+use swish::play::flow::GameState;
 
-fn game_with_controls() -> HeadlessSim {
-    let mut scene = builtin::hoop();
-    scene.balls.clear();
-    let mut sim = HeadlessSim::new_with(&scene, |app| {
-        app.add_plugins((GamePlugin, ControlsPlugin))
-            .init_resource::<ButtonInput<KeyCode>>()
-            .init_resource::<ButtonInput<MouseButton>>()
-            .init_resource::<AccumulatedMouseMotion>()
-            .add_message::<AppExit>();
-        app.world_mut().spawn((Window::default(), CursorOptions::default()));
-    });
-    // The clock follows the frames, as in the game.
-    sim.world_mut().resource_mut::<PhysicsClock>().pace = PhysicsPace::FollowClock;
-    sim
-}
+use crate::play_app::{balls, frame, game_in, press, release, state, tap};
 
-/// One frame with `key` newly pressed (and still held after).
-fn press(sim: &mut HeadlessSim, key: KeyCode) {
-    sim.world_mut().resource_mut::<ButtonInput<KeyCode>>().press(key);
-    frame(sim);
-}
-
-/// A key pressed for one frame and let go in the next.
-fn tap(sim: &mut HeadlessSim, key: KeyCode) {
-    press(sim, key);
-    release(sim, key);
-}
-
-fn release(sim: &mut HeadlessSim, key: KeyCode) {
-    sim.world_mut().resource_mut::<ButtonInput<KeyCode>>().release(key);
-    frame(sim);
-}
-
-fn frame(sim: &mut HeadlessSim) {
-    sim.app.update();
-    // What the input plugin does at the start of each frame.
-    sim.world_mut().resource_mut::<ButtonInput<KeyCode>>().clear();
-}
-
-fn balls(sim: &mut HeadlessSim) -> Vec<Entity> {
-    let world = sim.world_mut();
-    world.query_filtered::<Entity, With<Ball>>().iter(world).collect()
+fn game_with_controls() -> swish::headless::HeadlessSim {
+    game_in(GameState::Playing)
 }
 
 #[test]
@@ -97,15 +56,17 @@ fn keys_pick_the_spot_and_space_charges_and_throws() {
     assert_eq!(sim.world().resource::<Score>().attempts, 1);
 }
 
-/// Fails when a paused game still charges and throws (`charge_and_throw` without `not_paused`).
+/// Fails when a paused game still charges and throws (the throw not kept to `InPlay`), or when
+/// Esc in play quits instead of opening the pause menu.
 #[test]
-fn p_pauses_r_clears_t_previews_and_esc_quits() {
+fn p_pauses_r_clears_t_previews_and_esc_opens_the_menu_instead_of_quitting() {
     let mut sim = game_with_controls();
     press(&mut sim, KeyCode::Space);
     release(&mut sim, KeyCode::Space);
     assert_eq!(balls(&mut sim).len(), 1);
 
     tap(&mut sim, KeyCode::KeyP);
+    assert_eq!(state(&sim), GameState::Paused);
     assert_eq!(sim.clock().pace, PhysicsPace::Paused);
     let steps = sim.clock().steps;
     frame(&mut sim);
@@ -123,7 +84,19 @@ fn p_pauses_r_clears_t_previews_and_esc_quits() {
         None,
         "paused: nothing charges"
     );
+    let standing = sim.world().resource::<Shooter>().clone();
+    tap(&mut sim, KeyCode::Digit4);
+    tap(&mut sim, KeyCode::KeyT);
+    press(&mut sim, KeyCode::KeyW);
+    frame(&mut sim);
+    release(&mut sim, KeyCode::KeyW);
+    assert_eq!(
+        *sim.world().resource::<Shooter>(),
+        standing,
+        "paused: no spot, no walking, no preview"
+    );
     tap(&mut sim, KeyCode::KeyP);
+    assert_eq!(state(&sim), GameState::Playing);
     assert_eq!(sim.clock().pace, PhysicsPace::FollowClock);
 
     tap(&mut sim, KeyCode::KeyR);
@@ -133,9 +106,17 @@ fn p_pauses_r_clears_t_previews_and_esc_quits() {
     tap(&mut sim, KeyCode::KeyT);
     assert!(sim.world().resource::<Shooter>().show_trajectory);
 
-    press(&mut sim, KeyCode::Escape);
-    let exits = sim.world().resource::<Messages<AppExit>>();
-    assert!(!exits.is_empty(), "Esc with the mouse already free quits");
+    tap(&mut sim, KeyCode::Escape);
+    assert!(
+        sim.world().resource::<Messages<AppExit>>().is_empty(),
+        "Esc in play quits nothing"
+    );
+    assert_eq!(state(&sim), GameState::Paused, "Esc opens the pause menu");
+    tap(&mut sim, KeyCode::KeyQ);
+    assert!(
+        !sim.world().resource::<Messages<AppExit>>().is_empty(),
+        "Q in the pause menu quits"
+    );
 }
 
 /// While a UI field has the keyboard (a number typed into the overlay), the keys are the field's:
@@ -173,10 +154,7 @@ fn keys_typed_into_a_ui_field_move_throw_and_quit_nothing() {
         PhysicsPace::FollowClock,
         "P pauses nothing"
     );
-    assert!(
-        sim.world().resource::<Messages<AppExit>>().is_empty(),
-        "Esc in a field quits nothing"
-    );
+    assert_eq!(state(&sim), GameState::Playing, "P and Esc in a field open no menu");
     sim.world_mut().resource_mut::<ControlsFocus>().keyboard_to_ui = false;
     tap(&mut sim, KeyCode::Digit1);
     assert_eq!(

@@ -1,0 +1,469 @@
+//! The game's screens as Bevy states, and how the player goes from one to the next:
+//!
+//! ```text
+//! Title --Space, click--> Playing --G--> Challenge --60 s--> Results --Space--> Challenge
+//!   ^                      ^   |            |                   |
+//!   |                      |   Esc, P       Esc, P              Esc
+//!   |                      |   v            v                   v
+//!   +----- M, Title <---- Paused (resume, restart, settings, quit)  Title
+//! ```
+//!
+//! Aiming, charging, throwing, spots and walking run in [`InPlay`] (free play or the challenge)
+//! and nowhere else, so nothing is thrown from the title, the pause menu or the results. Every
+//! change of screen goes through one [`MenuAction`]: the keys here and the buttons of the menus
+//! (`menus`) send the same messages, and [`apply_menu_actions`] alone moves the state.
+
+use bevy::math::DVec3;
+use bevy::prelude::*;
+use bevy::state::app::StatesPlugin;
+
+use super::controls::{ControlsFocus, Shooter};
+use super::save::BestScores;
+use crate::game::shooting::solve_shot;
+use crate::game::spots::SPOTS;
+use crate::game::{Basket, Score, Shot};
+use crate::physics::{Ball, PhysicsClock, PhysicsPace, PhysicsSettings, Position, Velocity};
+use crate::scene::builtin::court;
+
+/// Where the player is.
+#[derive(States, Reflect, Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum GameState {
+    /// The name, a demo ball through the net behind it, the controls and the best scores.
+    #[default]
+    Title,
+    /// Free play: throw from anywhere, no clock.
+    Playing,
+    /// The 60-second challenge.
+    Challenge,
+    /// The challenge's score, makes, percentage, swishes and the best.
+    Results,
+    /// The pause menu: the physics stands still, nothing is aimed or thrown.
+    Paused,
+    /// The last shot again, slowly, from the side (see `replay`).
+    Replay,
+}
+
+/// Free play or the challenge: the player aims, charges, throws and moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct InPlay;
+
+impl ComputedStates for InPlay {
+    type SourceStates = GameState;
+    // Free play to the challenge is no change of being in play.
+    const ALLOW_SAME_STATE_TRANSITIONS: bool = false;
+
+    fn compute(state: GameState) -> Option<Self> {
+        matches!(state, GameState::Playing | GameState::Challenge).then_some(InPlay)
+    }
+}
+
+/// One change of screen, from a key or a menu's button.
+#[derive(Message, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MenuAction {
+    /// Free play, from a fresh score.
+    Play,
+    /// A new 60-second challenge.
+    StartChallenge,
+    Pause,
+    Resume,
+    /// The same mode again from its start (a fresh score, or a fresh challenge).
+    Restart,
+    /// Back to the title.
+    Title,
+    Quit,
+}
+
+/// What the pause menu goes back to.
+#[derive(Resource, Debug, Clone, Copy, PartialEq)]
+pub struct PausedFrom {
+    pub state: GameState,
+    /// The physics' pace before the pause (the overlay may have paused it on its own).
+    pub pace: PhysicsPace,
+}
+
+/// Keys of the screens, named once (the menus show them on their buttons).
+pub const KEY_PAUSE: [KeyCode; 2] = [KeyCode::Escape, KeyCode::KeyP];
+pub const KEY_CHALLENGE: KeyCode = KeyCode::KeyG;
+pub const KEY_RESTART: KeyCode = KeyCode::KeyR;
+pub const KEY_TITLE: KeyCode = KeyCode::KeyM;
+pub const KEY_QUIT: KeyCode = KeyCode::KeyQ;
+pub const KEYS_START: [KeyCode; 2] = [KeyCode::Space, KeyCode::Enter];
+
+/// The 60-second challenge: its clock, and the score it started from. Shots in the air at the
+/// buzzer still count: the results wait until each has come down (or for [`BUZZER_GRACE`]).
+/// The default is a full minute from a zero score.
+#[derive(Resource, Reflect, Debug, Clone, PartialEq)]
+#[reflect(Resource)]
+pub struct Challenge {
+    /// Seconds left on the clock (0 from the buzzer on).
+    pub remaining: f64,
+    /// Seconds since the buzzer.
+    pub after_buzzer: f64,
+    /// The score when it started.
+    pub at_start: Score,
+    /// What the run scored (so far, or in the end).
+    pub tally: ChallengeTally,
+    /// The run beat the best there was before it.
+    pub new_best: bool,
+}
+
+/// What one challenge scored.
+#[derive(Reflect, Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ChallengeTally {
+    pub points: u32,
+    pub made: u32,
+    pub attempts: u32,
+    pub swishes: u32,
+}
+
+impl ChallengeTally {
+    /// Made over attempted, in percent (0 before the first attempt).
+    pub fn percentage(&self) -> f64 {
+        if self.attempts == 0 {
+            0.0
+        } else {
+            100.0 * self.made as f64 / self.attempts as f64
+        }
+    }
+}
+
+pub const CHALLENGE_SECONDS: f64 = 60.0;
+/// After the buzzer, the longest the results wait for the balls still in the air, s.
+pub const BUZZER_GRACE: f64 = 4.0;
+
+impl Default for Challenge {
+    fn default() -> Self {
+        Self::starting(&Score::default())
+    }
+}
+
+impl Challenge {
+    /// A challenge starting now, from `score`.
+    pub fn starting(score: &Score) -> Self {
+        Self {
+            remaining: CHALLENGE_SECONDS,
+            after_buzzer: 0.0,
+            at_start: score.clone(),
+            tally: ChallengeTally::default(),
+            new_best: false,
+        }
+    }
+
+    /// Whether the clock still runs: throws are taken.
+    pub fn accepts_throws(&self) -> bool {
+        self.remaining > 0.0
+    }
+
+    /// Advances the clock by `dt` seconds and counts what `score` gained since the start. True
+    /// when it is over: past the buzzer with no shot left in the air (`shots_in_the_air`), or
+    /// past the grace.
+    pub fn tick(&mut self, dt: f64, score: &Score, shots_in_the_air: bool) -> bool {
+        self.tally = ChallengeTally {
+            points: score.points - self.at_start.points,
+            made: score.made - self.at_start.made,
+            attempts: score.attempts - self.at_start.attempts,
+            swishes: score.swishes - self.at_start.swishes,
+        };
+        if self.remaining > 0.0 {
+            self.remaining = (self.remaining - dt).max(0.0);
+            return false;
+        }
+        self.after_buzzer += dt;
+        !shots_in_the_air || self.after_buzzer >= BUZZER_GRACE
+    }
+}
+
+/// Marks a ball the title's demo threw: it counts for nothing and goes after a while.
+#[derive(Component, Debug, Default)]
+pub struct DemoBall {
+    pub age: f64,
+}
+
+/// The title's demo: seconds to its next throw.
+#[derive(Resource, Debug)]
+struct DemoThrower {
+    next_throw_in: f64,
+}
+
+/// Seconds between the demo's throws, and how long a demo ball stays.
+const DEMO_EVERY: f64 = 3.0;
+const DEMO_BALL_LIFE: f64 = 5.0;
+
+/// The states, the keys that change them and what each change does.
+pub struct FlowPlugin;
+
+impl Plugin for FlowPlugin {
+    fn build(&self, app: &mut App) {
+        if !app.is_plugin_added::<StatesPlugin>() {
+            app.add_plugins(StatesPlugin);
+        }
+        app.register_type::<GameState>()
+            .register_type::<Challenge>()
+            .init_state::<GameState>()
+            .add_computed_state::<InPlay>()
+            .add_message::<MenuAction>()
+            .init_resource::<Challenge>()
+            .insert_resource(DemoThrower { next_throw_in: 0.5 })
+            .add_systems(
+                Update,
+                (
+                    screen_keys,
+                    (demo_throws, age_demo_balls).run_if(in_state(GameState::Title)),
+                    run_challenge.run_if(in_state(GameState::Challenge)),
+                    apply_menu_actions,
+                )
+                    .chain(),
+            )
+            .add_systems(OnEnter(GameState::Paused), freeze_physics)
+            .add_systems(OnExit(GameState::Paused), thaw_physics)
+            .add_systems(OnEnter(GameState::Results), settle_best)
+            .add_systems(OnExit(GameState::Title), clear_demo_balls);
+    }
+}
+
+/// The keys of each screen, as [`MenuAction`]s. None while a UI field has the keyboard.
+fn screen_keys(
+    keys: Res<ButtonInput<KeyCode>>,
+    mouse: Res<ButtonInput<MouseButton>>,
+    focus: Res<ControlsFocus>,
+    state: Res<State<GameState>>,
+    mut actions: MessageWriter<MenuAction>,
+) {
+    if focus.keyboard_to_ui {
+        return;
+    }
+    let pressed = |candidates: &[KeyCode]| candidates.iter().any(|k| keys.just_pressed(*k));
+    let action = match state.get() {
+        GameState::Title if pressed(&KEYS_START) => Some(MenuAction::Play),
+        GameState::Title if mouse.just_pressed(MouseButton::Left) && !focus.pointer_to_ui => Some(MenuAction::Play),
+        GameState::Title if pressed(&[KEY_CHALLENGE]) => Some(MenuAction::StartChallenge),
+        GameState::Title if pressed(&[KeyCode::Escape]) => Some(MenuAction::Quit),
+        GameState::Playing if pressed(&[KEY_CHALLENGE]) => Some(MenuAction::StartChallenge),
+        GameState::Playing | GameState::Challenge if pressed(&KEY_PAUSE) => Some(MenuAction::Pause),
+        GameState::Paused if pressed(&KEY_PAUSE) => Some(MenuAction::Resume),
+        GameState::Paused if pressed(&[KEY_RESTART]) => Some(MenuAction::Restart),
+        GameState::Paused if pressed(&[KEY_TITLE]) => Some(MenuAction::Title),
+        GameState::Paused if pressed(&[KEY_QUIT]) => Some(MenuAction::Quit),
+        GameState::Results if pressed(&KEYS_START) => Some(MenuAction::StartChallenge),
+        GameState::Results if pressed(&[KeyCode::Escape, KEY_TITLE]) => Some(MenuAction::Title),
+        _ => None,
+    };
+    if let Some(action) = action {
+        actions.write(action);
+    }
+}
+
+/// Carries out each [`MenuAction`] that makes sense where the player is; the others are ignored.
+fn apply_menu_actions(
+    mut actions: MessageReader<MenuAction>,
+    state: Res<State<GameState>>,
+    paused_from: Option<Res<PausedFrom>>,
+    clock: Res<PhysicsClock>,
+    mut next: ResMut<NextState<GameState>>,
+    mut commands: Commands,
+    mut exit: MessageWriter<AppExit>,
+) {
+    let now = *state.get();
+    // Only the first action of a frame counts: the state changes once.
+    let Some(action) = actions.read().next().copied() else {
+        return;
+    };
+    actions.clear();
+    let resume_to = paused_from.map_or(GameState::Playing, |p| p.state);
+    match (action, now) {
+        (MenuAction::Play, GameState::Title | GameState::Results | GameState::Paused) => {
+            commands.queue(start_free_play);
+            next.set(GameState::Playing);
+        }
+        (MenuAction::StartChallenge, GameState::Title | GameState::Playing | GameState::Results) => {
+            commands.queue(start_challenge);
+            next.set(GameState::Challenge);
+        }
+        (MenuAction::Pause, GameState::Playing | GameState::Challenge) => {
+            commands.insert_resource(PausedFrom {
+                state: now,
+                pace: clock.pace,
+            });
+            next.set(GameState::Paused);
+        }
+        (MenuAction::Resume, GameState::Paused) => next.set(resume_to),
+        (MenuAction::Restart, GameState::Paused) => {
+            if resume_to == GameState::Challenge {
+                commands.queue(start_challenge);
+            } else {
+                commands.queue(start_free_play);
+            }
+            next.set(resume_to);
+        }
+        (MenuAction::Title, GameState::Paused | GameState::Results) => {
+            commands.queue(clear_balls);
+            next.set(GameState::Title);
+        }
+        (MenuAction::Quit, _) => {
+            exit.write(AppExit::Success);
+        }
+        _ => {}
+    }
+}
+
+/// Takes every ball off the court.
+pub fn clear_balls(world: &mut World) {
+    let balls: Vec<Entity> = world.query_filtered::<Entity, With<Ball>>().iter(world).collect();
+    for ball in balls {
+        world.despawn(ball);
+    }
+}
+
+/// A fresh score at the free-throw line, the court cleared.
+fn start_free_play(world: &mut World) {
+    clear_balls(world);
+    world.insert_resource(Score::default());
+    back_to_the_line(world);
+}
+
+/// A fresh challenge from the free-throw line, the court cleared; the score goes on.
+fn start_challenge(world: &mut World) {
+    clear_balls(world);
+    let challenge = Challenge::starting(world.resource::<Score>());
+    world.insert_resource(challenge);
+    back_to_the_line(world);
+}
+
+fn back_to_the_line(world: &mut World) {
+    let basket = world.resource::<Basket>().center;
+    if let Some(mut shooter) = world.get_resource_mut::<Shooter>() {
+        let kept = shooter.clone();
+        *shooter = Shooter {
+            last_power: kept.last_power,
+            show_trajectory: kept.show_trajectory,
+            ..Shooter::at(SPOTS[0].floor_position(), basket)
+        };
+    }
+}
+
+fn freeze_physics(mut clock: ResMut<PhysicsClock>) {
+    clock.pace = PhysicsPace::Paused;
+}
+
+fn thaw_physics(mut clock: ResMut<PhysicsClock>, paused_from: Option<Res<PausedFrom>>) {
+    clock.pace = paused_from.map_or(PhysicsPace::FollowClock, |p| p.pace);
+}
+
+/// The challenge's clock; at its end, the results.
+fn run_challenge(
+    time: Res<Time>,
+    score: Res<Score>,
+    shots: Query<&Shot>,
+    mut challenge: ResMut<Challenge>,
+    mut next: ResMut<NextState<GameState>>,
+) {
+    let in_the_air = shots.iter().any(|shot| !shot.resolved);
+    if challenge.tick(time.delta_secs_f64(), &score, in_the_air) {
+        next.set(GameState::Results);
+    }
+}
+
+/// The results' best: a run that beats it is the new best.
+fn settle_best(mut challenge: ResMut<Challenge>, best: Option<ResMut<BestScores>>) {
+    if let Some(mut best) = best {
+        challenge.new_best = challenge.tally.points > best.challenge_points;
+        if challenge.new_best {
+            best.challenge_points = challenge.tally.points;
+        }
+    }
+}
+
+/// The title's demo: a free throw every few seconds, solved to drop through the net.
+fn demo_throws(
+    time: Res<Time>,
+    basket: Res<Basket>,
+    settings: Res<PhysicsSettings>,
+    mut thrower: ResMut<DemoThrower>,
+    mut commands: Commands,
+) {
+    thrower.next_throw_in -= time.delta_secs_f64();
+    if thrower.next_throw_in > 0.0 {
+        return;
+    }
+    thrower.next_throw_in = DEMO_EVERY;
+    let release = SPOTS[0].release_point();
+    let gravity = (-settings.gravity.y).max(1e-9);
+    let Some(velocity) = solve_shot(release, basket.center, 45f64.to_radians(), gravity) else {
+        return;
+    };
+    commands.spawn(demo_ball(release, velocity));
+}
+
+fn demo_ball(release: DVec3, velocity: DVec3) -> impl Bundle {
+    (
+        Name::new("demo ball"),
+        DemoBall::default(),
+        Ball {
+            radius: court::BALL_RADIUS,
+        },
+        Position(release),
+        Velocity(velocity),
+        crate::physics::Mass(court::BALL_MASS),
+        Transform::from_translation(release.as_vec3()),
+    )
+}
+
+fn age_demo_balls(time: Res<Time>, mut balls: Query<(Entity, &mut DemoBall)>, mut commands: Commands) {
+    for (entity, mut ball) in &mut balls {
+        ball.age += time.delta_secs_f64();
+        if ball.age > DEMO_BALL_LIFE {
+            commands.entity(entity).despawn();
+        }
+    }
+}
+
+fn clear_demo_balls(balls: Query<Entity, With<DemoBall>>, mut commands: Commands) {
+    for ball in &balls {
+        commands.entity(ball).despawn();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_challenge_counts_sixty_seconds_and_waits_for_the_balls_in_the_air() {
+        let mut score = Score {
+            points: 10,
+            made: 4,
+            attempts: 9,
+            swishes: 1,
+            streak: 0,
+        };
+        let mut challenge = Challenge::starting(&score);
+        score.points += 6;
+        score.made += 3;
+        score.attempts += 5;
+        assert!(!challenge.tick(30.0, &score, true));
+        assert_eq!(challenge.remaining, 30.0);
+        assert_eq!(
+            challenge.tally,
+            ChallengeTally {
+                points: 6,
+                made: 3,
+                attempts: 5,
+                swishes: 0
+            }
+        );
+        assert!(challenge.accepts_throws());
+        assert!(!challenge.tick(30.0, &score, true), "the buzzer: a ball is still up");
+        assert!(!challenge.accepts_throws(), "no throws after the buzzer");
+        score.points += 2;
+        assert!(challenge.tick(0.5, &score, false), "it came down: over");
+        assert_eq!(challenge.tally.points, 8, "the buzzer-beater counts");
+        let mut stuck = Challenge::starting(&score);
+        stuck.tick(CHALLENGE_SECONDS, &score, true);
+        assert!(!stuck.tick(BUZZER_GRACE / 2.0, &score, true));
+        assert!(
+            stuck.tick(BUZZER_GRACE, &score, true),
+            "a ball stuck on the rim waits no longer"
+        );
+        assert_eq!(challenge.tally.percentage(), 60.0);
+    }
+}

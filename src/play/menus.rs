@@ -1,0 +1,297 @@
+//! The screens drawn over the game with egui: the title (over the demo ball and its camera),
+//! the pause menu with the settings, and the challenge's results. Their buttons send the same
+//! [`MenuAction`]s as the keys; the settings edit [`PlayerSettings`], which `save` writes.
+//! While egui wants the keyboard or the pointer, the game's keys and clicks are ignored
+//! ([`ControlsFocus`], kept from bevy_egui's answer each frame).
+
+use bevy::prelude::*;
+use bevy_egui::input::EguiWantsInput;
+use bevy_egui::{EguiContexts, EguiPlugin, EguiPrimaryContextPass, egui};
+use egui::{Align2, Color32, RichText};
+
+use super::controls::{ControlsFocus, ShooterCamera};
+use super::flow::{Challenge, GameState, MenuAction};
+use super::save::{BestScores, FIELD_OF_VIEW_RANGE, PlayerSettings, SENSITIVITY_RANGE};
+use crate::game::Basket;
+
+const GOLD: Color32 = Color32::from_rgb(255, 200, 60);
+const TITLE_ORANGE: Color32 = Color32::from_rgb(255, 140, 40);
+const PANEL: Color32 = Color32::from_rgba_premultiplied(10, 12, 20, 215);
+
+/// Where the screens were drawn in the last frame, in physical pixels (min x, min y, max x,
+/// max y): the screenshot check looks there.
+#[derive(Resource, Debug, Clone, Default, PartialEq)]
+pub struct DrawnScreens {
+    /// The title's name.
+    pub title_word: Option<[f32; 4]>,
+    /// The panel of the menu shown (the title's, the pause menu, the results).
+    pub panel: Option<[f32; 4]>,
+    /// The replay's banner.
+    pub banner: Option<[f32; 4]>,
+}
+
+fn physical(rect: egui::Rect, scale: f32) -> [f32; 4] {
+    [
+        rect.min.x * scale,
+        rect.min.y * scale,
+        rect.max.x * scale,
+        rect.max.y * scale,
+    ]
+}
+
+/// The title's, the pause menu's and the results' screens, and the replay's banner.
+pub struct MenusPlugin;
+
+impl Plugin for MenusPlugin {
+    fn build(&self, app: &mut App) {
+        if !app.is_plugin_added::<EguiPlugin>() {
+            app.add_plugins(EguiPlugin::default());
+        }
+        app.init_resource::<DrawnScreens>()
+            .add_systems(PreUpdate, follow_egui_focus)
+            .add_systems(OnExit(GameState::Title), forget_drawn)
+            .add_systems(OnExit(GameState::Paused), forget_drawn)
+            .add_systems(OnExit(GameState::Results), forget_drawn)
+            .add_systems(OnExit(GameState::Replay), forget_drawn)
+            .add_systems(Update, title_camera.run_if(in_state(GameState::Title)))
+            .add_systems(
+                EguiPrimaryContextPass,
+                (
+                    title_screen.run_if(in_state(GameState::Title)),
+                    pause_menu.run_if(in_state(GameState::Paused)),
+                    results_screen.run_if(in_state(GameState::Results)),
+                    replay_banner.run_if(in_state(GameState::Replay)),
+                ),
+            );
+    }
+}
+
+fn forget_drawn(mut drawn: ResMut<DrawnScreens>) {
+    *drawn = default();
+}
+
+/// The game's keys and clicks yield to egui while it wants them (last frame's answer).
+fn follow_egui_focus(wants: Res<EguiWantsInput>, mut focus: ResMut<ControlsFocus>) {
+    let keyboard = wants.wants_any_keyboard_input();
+    let pointer = wants.wants_any_pointer_input();
+    if focus.keyboard_to_ui != keyboard || focus.pointer_over_ui != pointer {
+        focus.keyboard_to_ui = keyboard;
+        focus.pointer_over_ui = pointer;
+    }
+}
+
+/// The title's camera: a slow sway in front of the basket, the net in the middle.
+fn title_camera(time: Res<Time>, basket: Res<Basket>, mut cameras: Query<&mut Transform, With<ShooterCamera>>) {
+    let angle = 0.45 * (0.15 * time.elapsed_secs_wrapped()).sin();
+    let rim = basket.center.as_vec3();
+    let eye = rim + Vec3::new(4.2 * angle.sin(), -0.6, 4.2 * angle.cos());
+    for mut transform in &mut cameras {
+        *transform = Transform::from_translation(eye).looking_at(rim - Vec3::new(0.0, 0.45, 0.0), Vec3::Y);
+    }
+}
+
+fn big_button(ui: &mut egui::Ui, label: &str) -> bool {
+    ui.add_sized([300.0, 40.0], egui::Button::new(RichText::new(label).size(22.0)))
+        .clicked()
+}
+
+fn panel_frame() -> egui::Frame {
+    egui::Frame::new()
+        .fill(PANEL)
+        .corner_radius(10.0)
+        .inner_margin(egui::Margin::same(22))
+}
+
+fn title_screen(
+    mut contexts: EguiContexts,
+    best: Res<BestScores>,
+    mut actions: MessageWriter<MenuAction>,
+    mut drawn: ResMut<DrawnScreens>,
+) -> Result {
+    let ctx = contexts.ctx_mut()?;
+    let scale = ctx.pixels_per_point();
+    egui::Area::new(egui::Id::new("swish title"))
+        .anchor(Align2::CENTER_TOP, [0.0, 40.0])
+        .show(ctx, |ui| {
+            ui.vertical_centered(|ui| {
+                let word = ui.label(RichText::new("swish").size(110.0).strong().color(TITLE_ORANGE));
+                drawn.title_word = Some(physical(word.rect, scale));
+                ui.label(
+                    RichText::new("basketball with a net that is a real mass-spring simulation")
+                        .size(20.0)
+                        .color(Color32::WHITE),
+                );
+            });
+        });
+    let menu = egui::Area::new(egui::Id::new("swish title menu"))
+        .anchor(Align2::CENTER_BOTTOM, [0.0, -30.0])
+        .show(ctx, |ui| {
+            panel_frame().show(ui, |ui| {
+                ui.vertical_centered(|ui| {
+                    ui.label(RichText::new("click or press Space to play").size(26.0).color(GOLD));
+                    ui.add_space(10.0);
+                    if big_button(ui, "Free play  (Space)") {
+                        actions.write(MenuAction::Play);
+                    }
+                    if big_button(ui, "60-second challenge  (G)") {
+                        actions.write(MenuAction::StartChallenge);
+                    }
+                    if big_button(ui, "Quit  (Esc)") {
+                        actions.write(MenuAction::Quit);
+                    }
+                    ui.add_space(10.0);
+                    ui.label(
+                        RichText::new(format!(
+                            "best challenge: {} points     best streak: {}",
+                            best.challenge_points, best.free_play_streak
+                        ))
+                        .size(18.0)
+                        .color(Color32::WHITE),
+                    );
+                    ui.add_space(6.0);
+                    ui.label(
+                        RichText::new(
+                            "mouse: aim    hold the button or Space: charge, let go: throw    1-5: spots    \
+                             WASD: walk\nT: trajectory    V: replay the last shot    Esc or P: pause    \
+                             F1: debug overlay",
+                        )
+                        .size(14.0)
+                        .color(Color32::from_gray(210)),
+                    );
+                });
+            });
+        });
+    drawn.panel = Some(physical(menu.response.rect, scale));
+    Ok(())
+}
+
+fn pause_menu(
+    mut contexts: EguiContexts,
+    mut settings: ResMut<PlayerSettings>,
+    mut actions: MessageWriter<MenuAction>,
+    mut show_settings: Local<bool>,
+    mut drawn: ResMut<DrawnScreens>,
+) -> Result {
+    let ctx = contexts.ctx_mut()?;
+    let mut edited = settings.clone();
+    // At the left: the frozen shot stays in sight.
+    let menu = egui::Area::new(egui::Id::new("swish pause"))
+        .anchor(Align2::LEFT_CENTER, [60.0, 0.0])
+        .show(ctx, |ui| {
+            panel_frame().show(ui, |ui| {
+                ui.vertical_centered(|ui| {
+                    ui.label(RichText::new("Paused").size(48.0).strong().color(GOLD));
+                    ui.add_space(8.0);
+                    if big_button(ui, "Resume  (Esc)") {
+                        actions.write(MenuAction::Resume);
+                    }
+                    if big_button(ui, "Restart  (R)") {
+                        actions.write(MenuAction::Restart);
+                    }
+                    if big_button(ui, if *show_settings { "Settings  -" } else { "Settings  +" }) {
+                        *show_settings = !*show_settings;
+                    }
+                    if *show_settings {
+                        settings_fields(ui, &mut edited);
+                    }
+                    if big_button(ui, "Title  (M)") {
+                        actions.write(MenuAction::Title);
+                    }
+                    if big_button(ui, "Quit  (Q)") {
+                        actions.write(MenuAction::Quit);
+                    }
+                });
+            });
+        });
+    drawn.panel = Some(physical(menu.response.rect, ctx.pixels_per_point()));
+    settings.set_if_neq(edited);
+    Ok(())
+}
+
+fn settings_fields(ui: &mut egui::Ui, settings: &mut PlayerSettings) {
+    egui::Grid::new("swish settings")
+        .num_columns(2)
+        .spacing([16.0, 8.0])
+        .show(ui, |ui| {
+            ui.label("mouse sensitivity");
+            ui.add(egui::Slider::new(&mut settings.mouse_sensitivity, SENSITIVITY_RANGE).logarithmic(true));
+            ui.end_row();
+            ui.label("invert Y");
+            ui.checkbox(&mut settings.invert_y, "");
+            ui.end_row();
+            ui.label("field of view");
+            ui.add(egui::Slider::new(&mut settings.field_of_view_degrees, FIELD_OF_VIEW_RANGE).suffix(" deg"));
+            ui.end_row();
+            ui.label("aiming assist");
+            ui.checkbox(&mut settings.aiming_assist, "show the powers that make it");
+            ui.end_row();
+            ui.label("replay makes");
+            ui.checkbox(&mut settings.replay_makes, "in free play");
+            ui.end_row();
+        });
+}
+
+fn results_screen(
+    mut contexts: EguiContexts,
+    challenge: Res<Challenge>,
+    best: Res<BestScores>,
+    mut actions: MessageWriter<MenuAction>,
+    mut drawn: ResMut<DrawnScreens>,
+) -> Result {
+    let ctx = contexts.ctx_mut()?;
+    let tally = challenge.tally;
+    let menu = egui::Area::new(egui::Id::new("swish results"))
+        .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
+        .show(ctx, |ui| {
+            panel_frame().show(ui, |ui| {
+                ui.vertical_centered(|ui| {
+                    ui.label(RichText::new("Time!").size(40.0).strong().color(GOLD));
+                    ui.label(
+                        RichText::new(format!("{} points", tally.points))
+                            .size(64.0)
+                            .strong()
+                            .color(Color32::WHITE),
+                    );
+                    if challenge.new_best {
+                        ui.label(RichText::new("NEW BEST!").size(32.0).strong().color(GOLD));
+                    }
+                    let line = |ui: &mut egui::Ui, text: String| {
+                        ui.label(RichText::new(text).size(22.0).color(Color32::WHITE));
+                    };
+                    line(
+                        ui,
+                        format!("made {} of {} ({:.0}%)", tally.made, tally.attempts, tally.percentage()),
+                    );
+                    line(ui, format!("swishes {}", tally.swishes));
+                    line(ui, format!("best {}", best.challenge_points));
+                    ui.add_space(10.0);
+                    if big_button(ui, "Play again  (Space)") {
+                        actions.write(MenuAction::StartChallenge);
+                    }
+                    if big_button(ui, "Title  (Esc)") {
+                        actions.write(MenuAction::Title);
+                    }
+                });
+            });
+        });
+    drawn.panel = Some(physical(menu.response.rect, ctx.pixels_per_point()));
+    Ok(())
+}
+
+fn replay_banner(mut contexts: EguiContexts, mut drawn: ResMut<DrawnScreens>) -> Result {
+    let ctx = contexts.ctx_mut()?;
+    let banner = egui::Area::new(egui::Id::new("swish replay"))
+        .anchor(Align2::CENTER_TOP, [0.0, 24.0])
+        .show(ctx, |ui| {
+            panel_frame().show(ui, |ui| {
+                ui.label(
+                    RichText::new(format!("REPLAY  {}x      any key: skip", super::replay::REPLAY_SPEED))
+                        .size(26.0)
+                        .strong()
+                        .color(GOLD),
+                );
+            });
+        });
+    drawn.banner = Some(physical(banner.response.rect, ctx.pixels_per_point()));
+    Ok(())
+}
