@@ -17,7 +17,7 @@ use bevy::prelude::*;
 
 use crate::physics::{Ball, BodyOrder, Mass, PhysicsSystems, Position, Velocity};
 use crate::scene::builtin::court;
-pub use scoring::{Basket, Score, Shot, ShotMade};
+pub use scoring::{Basket, Score, Shot, ShotCall, ShotCalled, ShotMade};
 
 /// At most this many balls are in play; throwing another removes the oldest.
 #[derive(Resource, Reflect, Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,6 +44,7 @@ impl Plugin for GamePlugin {
             .init_resource::<Basket>()
             .init_resource::<BallCap>()
             .add_message::<ShotMade>()
+            .add_message::<ShotCalled>()
             .add_systems(FixedUpdate, scoring::score_shots.after(PhysicsSystems::SyncOut));
     }
 }

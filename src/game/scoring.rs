@@ -1,5 +1,7 @@
 //! Scoring: a make counts once, when the ball's centre crosses the rim's plane downward inside the
 //! rim; never for a ball that came up through the net from below. 3 points from beyond the arc.
+//! Every shot is called once its outcome is known ([`call_shot`]): a swish, a bank or off the rim
+//! and in; a miss short, long, left or right of the rim, an airball when it touched nothing.
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
@@ -31,8 +33,13 @@ impl Default for Basket {
 #[reflect(Component)]
 pub struct Shot {
     pub points: u32,
+    /// Where it left the hands.
+    pub release: DVec3,
     /// The ball's centre at the last check.
     pub previous: DVec3,
+    /// Where the ball's centre was when it first reached the basket: its first touch of the rim,
+    /// the backboard or the net, or its first fall through the rim's plane.
+    pub arrival: Option<DVec3>,
     /// It crossed the rim's plane upward inside the rim: it can no longer score.
     pub entered_from_below: bool,
     pub made: bool,
@@ -44,7 +51,9 @@ impl Shot {
     pub fn new(points: u32, release: DVec3) -> Self {
         Self {
             points,
+            release,
             previous: release,
+            arrival: None,
             entered_from_below: false,
             made: false,
             resolved: false,
@@ -84,6 +93,93 @@ pub struct ShotMade {
     pub swish: bool,
 }
 
+/// What a shot did, as the call-out says it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Reflect)]
+pub enum ShotCall {
+    /// In without touching the rim or the backboard.
+    Swish,
+    /// In off the backboard.
+    Bank,
+    /// In off the rim.
+    OffTheRimAndIn,
+    /// Missed, short of the rim (towards the shooter).
+    Short,
+    /// Missed, past the rim.
+    Long,
+    /// Missed to the shooter's left.
+    Left,
+    /// Missed to the shooter's right.
+    Right,
+}
+
+impl ShotCall {
+    pub fn made(self) -> bool {
+        matches!(self, ShotCall::Swish | ShotCall::Bank | ShotCall::OffTheRimAndIn)
+    }
+
+    pub fn words(self) -> &'static str {
+        match self {
+            ShotCall::Swish => "swish",
+            ShotCall::Bank => "bank",
+            ShotCall::OffTheRimAndIn => "off the rim and in",
+            ShotCall::Short => "short",
+            ShotCall::Long => "long",
+            ShotCall::Left => "left",
+            ShotCall::Right => "right",
+        }
+    }
+}
+
+/// Sent once for every shot, when its outcome is known (made, or down on the floor unmade).
+#[derive(Message, Debug, Clone, Copy, PartialEq)]
+pub struct ShotCalled {
+    pub ball: Entity,
+    pub call: ShotCall,
+    /// A miss that touched neither the rim, the backboard nor the net.
+    pub airball: bool,
+    /// Points scored (0 for a miss).
+    pub points: u32,
+}
+
+/// Calls a shot whose outcome is known: made off the board, off the rim or clean; missed in
+/// the direction it arrived at the basket from the rim's centre, as the shooter sees it (along
+/// the line from the release to the basket: short or long; across it: left or right, whichever
+/// is farther), or short when it never reached the basket.
+pub fn call_shot(shot: &Shot, touches: Touches, basket: &Basket) -> (ShotCall, bool) {
+    let (rim, board, net) = (
+        touches.has(Touches::RIM),
+        touches.has(Touches::BACKBOARD),
+        touches.has(Touches::NET),
+    );
+    if shot.made {
+        let call = if board {
+            ShotCall::Bank
+        } else if rim {
+            ShotCall::OffTheRimAndIn
+        } else {
+            ShotCall::Swish
+        };
+        return (call, false);
+    }
+    let airball = !(rim || board || net);
+    let Some(arrival) = shot.arrival else {
+        return (ShotCall::Short, airball);
+    };
+    let flat = |v: DVec3| DVec3::new(v.x, 0.0, v.z);
+    let forward = flat(basket.center - shot.release).normalize_or_zero();
+    let right = DVec3::new(-forward.z, 0.0, forward.x);
+    let off = flat(arrival - basket.center);
+    let (along, across) = (off.dot(forward), off.dot(right));
+    let call = if along.abs() >= across.abs() {
+        if along > 0.0 { ShotCall::Long } else { ShotCall::Short }
+    } else if across > 0.0 {
+        ShotCall::Right
+    } else {
+        ShotCall::Left
+    };
+    (call, airball)
+}
+
 /// How the ball's centre moved through the rim's plane between two checks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RimCrossing {
@@ -116,10 +212,18 @@ pub fn score_shots(
     basket: Res<Basket>,
     mut score: ResMut<Score>,
     mut made: MessageWriter<ShotMade>,
+    mut called: MessageWriter<ShotCalled>,
     mut balls: Query<(Entity, &Position, &Touches, &mut Shot)>,
 ) {
     for (entity, position, touches, mut shot) in &mut balls {
-        match rim_crossing(shot.previous, position.0, &basket) {
+        let crossing = rim_crossing(shot.previous, position.0, &basket);
+        let reached = touches.has(Touches::RIM) || touches.has(Touches::BACKBOARD) || touches.has(Touches::NET);
+        let fell_through_the_plane = shot.previous.y > basket.center.y && position.y <= basket.center.y;
+        if shot.arrival.is_none() && (reached || fell_through_the_plane) {
+            shot.arrival = Some(if reached { position.0 } else { shot.previous });
+        }
+        let was_resolved = shot.resolved;
+        match crossing {
             RimCrossing::UpwardInside => shot.entered_from_below = true,
             RimCrossing::DownwardInside if !shot.entered_from_below && !shot.made => {
                 shot.made = true;
@@ -140,6 +244,15 @@ pub fn score_shots(
         if !shot.resolved && touches.has(Touches::FLOOR) {
             shot.resolved = true;
             score.streak = 0;
+        }
+        if shot.resolved && !was_resolved {
+            let (call, airball) = call_shot(&shot, *touches, &basket);
+            called.write(ShotCalled {
+                ball: entity,
+                call,
+                airball,
+                points: if shot.made { shot.points } else { 0 },
+            });
         }
         shot.previous = position.0;
     }

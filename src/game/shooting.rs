@@ -1,4 +1,5 @@
-//! Throwing: the velocity from the player's aim and power, and the shot a good shooter solves for.
+//! Throwing: the velocity from the player's aim and power, the shot a good shooter solves for,
+//! and the band of powers that drop in clean at a given aim (the aiming assist).
 
 use bevy::math::DVec3;
 
@@ -17,6 +18,109 @@ pub fn throw_velocity(yaw: f64, pitch: f64, power: f64) -> DVec3 {
 /// The unit direction of `yaw` and `pitch` (see [`throw_velocity`]).
 pub fn aim_direction(yaw: f64, pitch: f64) -> DVec3 {
     DVec3::new(-yaw.sin() * pitch.cos(), pitch.sin(), -yaw.cos() * pitch.cos())
+}
+
+/// Whether a ball of `ball_radius` thrown from `release` at `velocity` under `gravity` alone
+/// (as the headless shooter solves its arcs) drops through the rim clean: its centre falls
+/// through the rim's plane inside the rim, and the ball never comes within reach of the rim's
+/// rod, before or after, until it is below the rim (a torus of centre-line radius `rim_radius` and tube radius `rod_radius` about
+/// `rim_center`). Traced in 2 ms steps for at most 4 s.
+pub fn drops_in_clean(
+    release: DVec3,
+    velocity: DVec3,
+    gravity: f64,
+    rim_center: DVec3,
+    rim_radius: f64,
+    rod_radius: f64,
+    ball_radius: f64,
+) -> bool {
+    const STEP: f64 = 0.002;
+    let reach = ball_radius + rod_radius;
+    let mut previous = release;
+    let mut through_inside = None;
+    for i in 1..=2000 {
+        let t = i as f64 * STEP;
+        let at = release + velocity * t + DVec3::new(0.0, -0.5 * gravity * t * t, 0.0);
+        let off = at - rim_center;
+        let across = DVec3::new(off.x, 0.0, off.z).length();
+        if (across - rim_radius).hypot(off.y) < reach {
+            return false; // it touches the rim
+        }
+        if previous.y > rim_center.y && at.y <= rim_center.y {
+            through_inside = Some(across < rim_radius); // through the plane: inside or outside
+        }
+        if at.y < rim_center.y - reach && velocity.y - gravity * t < 0.0 {
+            // Below the rim's reach, falling: in clean if it came through inside.
+            return through_inside == Some(true);
+        }
+        previous = at;
+    }
+    false
+}
+
+/// The band of powers (0 to 1) whose throws, `launch(power)` from `release`, drop in clean
+/// ([`drops_in_clean`]): the widest run among 1001 powers, its edges then found to 1e-6 by
+/// bisection. None when no power does.
+pub fn clean_powers(
+    release: DVec3,
+    launch: impl Fn(f64) -> DVec3,
+    gravity: f64,
+    rim_center: DVec3,
+    rim_radius: f64,
+    rod_radius: f64,
+    ball_radius: f64,
+) -> Option<(f64, f64)> {
+    const SAMPLES: usize = 1000;
+    let makes = |power: f64| {
+        drops_in_clean(
+            release,
+            launch(power),
+            gravity,
+            rim_center,
+            rim_radius,
+            rod_radius,
+            ball_radius,
+        )
+    };
+    let power = |i: usize| i as f64 / SAMPLES as f64;
+    let mut best: Option<(usize, usize)> = None;
+    let mut run: Option<usize> = None;
+    for i in 0..=SAMPLES + 1 {
+        match (i <= SAMPLES && makes(power(i)), run) {
+            (true, None) => run = Some(i),
+            (false, Some(start)) => {
+                if best.is_none_or(|(a, b)| i - 1 - start > b - a) {
+                    best = Some((start, i - 1));
+                }
+                run = None;
+            }
+            _ => {}
+        }
+    }
+    let (first, last) = best?;
+    // Between a power that makes it and one that does not, to 1e-6.
+    let edge = |mut inside: f64, mut outside: f64| {
+        while (inside - outside).abs() > 1e-6 {
+            let middle = 0.5 * (inside + outside);
+            if makes(middle) {
+                inside = middle;
+            } else {
+                outside = middle;
+            }
+        }
+        inside
+    };
+    let low = if first == 0 {
+        0.0
+    } else {
+        edge(power(first), power(first - 1))
+    };
+    let high = if last == SAMPLES {
+        1.0
+    } else {
+        edge(power(last), power(last + 1))
+    };
+    Some((low, high))
 }
 
 /// The launch velocity that carries a ball from `release` through `target` arriving at

@@ -1,17 +1,22 @@
 //! The HUD in play: score, made / attempted, percentage and streak; the 60-second challenge's
-//! clock; a "SWISH!" or points announcement for every make; the power meter; the help line with
+//! clock; the call-out of every shot (a swish, a bank, short, an airball...); the power meter; the help line with
 //! the keys. The title and the replay show none of it.
 
 use bevy::prelude::*;
 
 use super::controls::Shooter;
 use super::flow::{Challenge, GameState, PausedFrom};
-use super::save::BestScores;
-use crate::game::{Score, ShotMade};
+use super::save::{BestScores, PlayerSettings};
+use crate::game::Basket;
+use crate::game::shooting::clean_powers;
+use crate::game::{Score, ShotCalled};
+use crate::physics::PhysicsSettings;
+use crate::scene::builtin::court;
+use bevy::math::DVec3;
 
 /// The keys, as the help line shows them.
-pub const HELP: &str = "mouse: aim   hold left button or Space: charge, release: throw   1-5: spots   WASD: walk   \
-T: trajectory   V: replay   R: clear   G: 60 s challenge   Esc or P: pause menu";
+pub const HELP: &str = "mouse: aim   hold button or Space: charge, let go: throw   1-5: spots   WASD: walk   \
+T: trajectory   V: replay   R: clear   G: challenge   Esc: menu";
 
 /// Every part of the HUD: shown in play and paused, hidden on the title and in the replay.
 #[derive(Component)]
@@ -30,6 +35,12 @@ struct PowerFill;
 /// The mark on the power meter where the last throw's power was.
 #[derive(Component)]
 struct LastPowerMark;
+/// The aiming assist's band on the power meter: the powers that drop in clean at this aim.
+#[derive(Component)]
+struct AssistBand;
+/// The crosshair at the middle of the view: the aim the throw leaves above.
+#[derive(Component)]
+struct Crosshair;
 
 /// How much of the window's left and right edges something drawn over the game covers (the
 /// debug overlay's panels), in logical pixels: the HUD's corner texts move inwards by that much.
@@ -55,13 +66,14 @@ pub struct HudPlugin;
 impl Plugin for HudPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<HudMargins>()
-            .add_systems(Startup, spawn_hud)
+            .add_systems(Startup, (spawn_hud, spawn_crosshair))
             .add_systems(
                 Update,
                 (
                     update_score,
-                    announce_makes,
+                    announce_shots,
                     update_power_meter,
+                    update_assist_band,
                     keep_clear_of_margins.run_if(resource_changed::<HudMargins>),
                     show_in_play.run_if(state_changed::<GameState>),
                 ),
@@ -143,7 +155,7 @@ fn spawn_hud(mut commands: Commands) {
                 font_size: 56.0.into(),
                 ..default()
             },
-            TextColor(Color::srgb(1.0, 0.8, 0.2)),
+            TextColor(MAKE_COLOR),
         ),
         Node {
             position_type: PositionType::Absolute,
@@ -201,6 +213,18 @@ fn spawn_hud(mut commands: Commands) {
                 BackgroundColor(Color::srgb(1.0, 0.5, 0.1)),
             ));
             meter.spawn((
+                AssistBand,
+                Node {
+                    position_type: PositionType::Absolute,
+                    left: percent(0),
+                    width: percent(0),
+                    height: percent(100),
+                    ..default()
+                },
+                BackgroundColor(ASSIST_GREEN),
+                Visibility::Hidden,
+            ));
+            meter.spawn((
                 LastPowerMark,
                 Node {
                     position_type: PositionType::Absolute,
@@ -213,6 +237,32 @@ fn spawn_hud(mut commands: Commands) {
                 Visibility::Hidden,
             ));
         });
+}
+
+/// The assist band's colour: a translucent green under the fill.
+const ASSIST_GREEN: Color = Color::srgba(0.2, 0.9, 0.35, 0.55);
+
+fn spawn_crosshair(mut commands: Commands) {
+    let bar = |width: f32, height: f32| {
+        (
+            Node {
+                position_type: PositionType::Absolute,
+                left: percent(50),
+                top: percent(50),
+                width: px(width),
+                height: px(height),
+                margin: UiRect {
+                    left: px(-width / 2.0),
+                    top: px(-height / 2.0),
+                    ..default()
+                },
+                ..default()
+            },
+            BackgroundColor(Color::srgba(1.0, 1.0, 1.0, 0.75)),
+        )
+    };
+    commands.spawn((Name::new("crosshair"), HudPart, Crosshair, bar(18.0, 2.0)));
+    commands.spawn((Name::new("crosshair"), HudPart, Crosshair, bar(2.0, 18.0)));
 }
 
 fn update_score(
@@ -252,18 +302,31 @@ fn update_score(
     };
 }
 
-fn announce_makes(
+/// The call-out of a shot, as the HUD announces it: "SWISH!  3 POINTS", "BANK!  +2",
+/// "AIRBALL, SHORT", "LEFT".
+pub fn call_out(called: &ShotCalled) -> String {
+    let words = called.call.words().to_uppercase();
+    match (called.call.made(), called.points, called.airball) {
+        (true, 3, _) => format!("{words}!  3 POINTS"),
+        (true, points, _) => format!("{words}!  +{points}"),
+        (false, _, true) => format!("AIRBALL, {words}"),
+        (false, _, false) => words,
+    }
+}
+
+/// The gold of a make's call-out, and the pale blue of a miss's.
+const MAKE_COLOR: Color = Color::srgb(1.0, 0.8, 0.2);
+const MISS_COLOR: Color = Color::srgb(0.7, 0.82, 1.0);
+
+fn announce_shots(
     time: Res<Time>,
-    mut made: MessageReader<ShotMade>,
+    mut called: MessageReader<ShotCalled>,
     announcement: Single<(&mut Text, &mut TextColor, &mut Announcement)>,
 ) {
     let (mut text, mut color, mut shown) = announcement.into_inner();
-    if let Some(make) = made.read().last() {
-        text.0 = if make.swish {
-            format!("SWISH!  +{}", make.points)
-        } else {
-            format!("+{}", make.points)
-        };
+    if let Some(shot) = called.read().last() {
+        text.0 = call_out(shot);
+        color.0 = if shot.call.made() { MAKE_COLOR } else { MISS_COLOR };
         shown.shown_for = 0.0;
     }
     shown.shown_for += time.delta_secs();
@@ -282,5 +345,42 @@ fn update_power_meter(
     if let Some(power) = shooter.last_power {
         node.left = percent(100.0 * power as f32);
         **visibility = Visibility::Inherited;
+    }
+}
+
+/// Where the aiming assist's band was last solved: the shooter's feet, yaw and pitch, and the
+/// band found there.
+type SolvedBand = Option<(DVec3, f64, f64, Option<(f64, f64)>)>;
+
+/// The assist band: solved again only when the shooter moves or turns; shown with the setting on.
+fn update_assist_band(
+    shooter: Res<Shooter>,
+    settings: Res<PlayerSettings>,
+    basket: Res<Basket>,
+    physics: Res<PhysicsSettings>,
+    mut solved: Local<SolvedBand>,
+    band: Single<(&mut Node, &mut Visibility), With<AssistBand>>,
+) {
+    let aim = (shooter.feet, shooter.yaw, shooter.pitch);
+    if solved.is_none_or(|(feet, yaw, pitch, _)| (feet, yaw, pitch) != aim) {
+        let powers = clean_powers(
+            shooter.release_point(),
+            |power| shooter.throw_at(power),
+            -physics.gravity.y,
+            basket.center,
+            basket.inner_radius + court::ROD_RADIUS,
+            court::ROD_RADIUS,
+            court::BALL_RADIUS,
+        );
+        *solved = Some((aim.0, aim.1, aim.2, powers));
+    }
+    let (mut node, mut visibility) = band.into_inner();
+    match solved.and_then(|(.., powers)| powers) {
+        Some((low, high)) if settings.aiming_assist => {
+            node.left = percent(100.0 * low as f32);
+            node.width = percent((100.0 * (high - low) as f32).max(0.6));
+            *visibility = Visibility::Inherited;
+        }
+        _ => *visibility = Visibility::Hidden,
     }
 }

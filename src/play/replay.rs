@@ -22,6 +22,8 @@ pub const KEY_REPLAY: KeyCode = KeyCode::KeyV;
 pub const REPLAY_SPEED: f64 = 0.25;
 /// The longest stretch of simulated time a replay shows, s.
 pub const REPLAY_LONGEST: f64 = 4.0;
+/// A replay runs this much longer than the shot had flown when it started, s.
+pub const REPLAY_BEYOND: f64 = 0.5;
 /// After a make, the replay starts this long later (the ball drops through first), s.
 pub const REPLAY_AFTER_MAKE: f64 = 0.8;
 
@@ -181,8 +183,10 @@ pub fn start_replay(world: &mut World, resume: GameState) {
     };
     world.resource_mut::<ReplayDue>().0 = None;
     let present = SavedState::of(world, None);
-    let flown = present.steps.saturating_sub(release.steps);
     let dt = world.resource::<crate::physics::PhysicsSettings>().dt;
+    // The shot so far and a little more, so that a shot replayed the moment it drops in is seen
+    // through the net.
+    let flown = present.steps.saturating_sub(release.steps) + (REPLAY_BEYOND / dt).ceil() as u64;
     let longest = (REPLAY_LONGEST / dt).ceil() as u64;
     release.restore(world, false);
     let now = world.resource::<PhysicsClock>().steps;

@@ -6,7 +6,7 @@ use bevy::prelude::*;
 use swish::game::scoring::{RimCrossing, rim_crossing};
 use swish::game::shooting::{ShotNoise, solve_shot};
 use swish::game::spots::{SPOTS, Spot, THREE_POINT_DISTANCE};
-use swish::game::{self, Basket, GamePlugin, Score, shots};
+use swish::game::{self, Basket, GamePlugin, Score, ShotCall, ShotCalled, shots};
 use swish::headless::HeadlessSim;
 use swish::physics::Ball;
 use swish::physics::contacts::Touches;
@@ -226,4 +226,136 @@ fn the_fine_hoop_plays_the_same_game() {
         c.max_cord_stretch
     );
     assert!(report.made > 0 && report.rim_hits > 0, "{report:?}");
+}
+
+/// The calls of the shots, as the scoring sends them.
+#[derive(Resource, Default)]
+struct Calls(Vec<ShotCalled>);
+
+fn collect_calls(mut called: MessageReader<ShotCalled>, mut calls: ResMut<Calls>) {
+    calls.0.extend(called.read().copied());
+}
+
+/// Every shot is called once, from its contacts and its path: clean in is a swish, a throw that
+/// falls short and touches nothing an airball short, one wide of the rim left or right, one past
+/// it off the board long.
+///
+/// Fails when the direction is taken from the wrong axis (left for short), when the airball
+/// ignores the contacts, or when a shot is called twice or never.
+#[test]
+fn every_shot_is_called_once_from_its_contacts_and_its_path() {
+    let mut scene = builtin::hoop();
+    scene.balls.clear();
+    let mut sim = HeadlessSim::new_with(&scene, |app| {
+        app.add_plugins(GamePlugin)
+            .init_resource::<Calls>()
+            .add_systems(FixedUpdate, collect_calls.after(swish::game::scoring::score_shots));
+    });
+    let release = SPOTS[0].release_point();
+    let rim = court::rim_center();
+    let cases = [
+        (DVec3::ZERO, 1.0, ShotCall::Swish, false),
+        (DVec3::ZERO, 0.8, ShotCall::Short, true),
+        (DVec3::new(-0.7, 0.0, 0.0), 1.0, ShotCall::Left, true),
+        (DVec3::new(0.7, 0.0, 0.0), 1.0, ShotCall::Right, true),
+        (DVec3::new(0.0, 0.0, -0.9), 1.0, ShotCall::Long, false),
+    ];
+    for (i, (offset, scale, call, airball)) in cases.into_iter().enumerate() {
+        let velocity = solve_shot(release, rim + offset, 45f64.to_radians(), 9.8).unwrap() * scale;
+        let ball = throw_and_wait(&mut sim, release, velocity, 4.0);
+        let calls = &sim.world().resource::<Calls>().0;
+        assert_eq!(calls.len(), i + 1, "shot {i} is called once: {calls:?}");
+        let called = calls[i];
+        assert_eq!(called.ball, ball);
+        assert_eq!(
+            (called.call, called.airball),
+            (call, airball),
+            "shot {i} at {offset} x {scale}"
+        );
+        assert_eq!(called.points, if call.made() { 2 } else { 0 });
+        sim.world_mut().despawn(ball);
+    }
+}
+
+#[test]
+fn a_make_off_the_board_is_a_bank_and_off_the_rim_is_off_the_rim() {
+    let basket = Basket::default();
+    let mut shot = swish::game::Shot::new(3, SPOTS[4].release_point());
+    shot.made = true;
+    let call = |touches: u8| swish::game::scoring::call_shot(&shot, Touches(touches), &basket);
+    assert_eq!(call(0), (ShotCall::Swish, false));
+    assert_eq!(call(Touches::RIM | Touches::NET), (ShotCall::OffTheRimAndIn, false));
+    assert_eq!(call(Touches::BACKBOARD | Touches::RIM), (ShotCall::Bank, false));
+    let three = ShotCalled {
+        ball: Entity::PLACEHOLDER,
+        call: ShotCall::Swish,
+        airball: false,
+        points: 3,
+    };
+    assert_eq!(swish::play::hud::call_out(&three), "SWISH!  3 POINTS");
+    let airball = ShotCalled {
+        call: ShotCall::Left,
+        airball: true,
+        points: 0,
+        ..three
+    };
+    assert_eq!(swish::play::hud::call_out(&airball), "AIRBALL, LEFT");
+}
+
+/// The aiming assist's band, from every spot with the shooter looking at the rim: the powers in
+/// its middle and near its edges, thrown through the physics (rim, board and net), are swishes;
+/// a little below and a little above it the ball touches the rim or misses.
+///
+/// Fails when the band's trace leaves out the ball's radius or the rim's rod (a band too wide),
+/// or traces another arc than the throw's.
+#[test]
+fn the_assist_band_holds_the_powers_that_swish_through_the_physics() {
+    use swish::game::shooting::clean_powers;
+    use swish::play::controls::Shooter;
+    let mut scene = builtin::hoop();
+    scene.balls.clear();
+    let mut sim = HeadlessSim::new_with(&scene, |app| {
+        app.add_plugins(GamePlugin)
+            .init_resource::<Calls>()
+            .add_systems(FixedUpdate, collect_calls.after(swish::game::scoring::score_shots));
+    });
+    let rim = court::rim_center();
+    for spot in SPOTS {
+        let shooter = Shooter::at(spot.floor_position(), rim);
+        let (low, high) = clean_powers(
+            shooter.release_point(),
+            |power| shooter.throw_at(power),
+            9.81,
+            rim,
+            court::RIM_INNER_RADIUS + court::ROD_RADIUS,
+            court::ROD_RADIUS,
+            court::BALL_RADIUS,
+        )
+        .unwrap_or_else(|| panic!("some power drops in from the {}", spot.name));
+        assert!(
+            high > low && high - low < 0.05,
+            "{}: a narrow band {low}..{high}",
+            spot.name
+        );
+        let inside = 0.15 * (high - low);
+        for (power, clean) in [
+            ((low + high) / 2.0, true),
+            (low + inside, true),
+            (high - inside, true),
+            (low - 0.01, false),
+            (high + 0.01, false),
+        ] {
+            let ball = throw_and_wait(&mut sim, shooter.release_point(), shooter.throw_at(power), 4.0);
+            let called = *sim.world().resource::<Calls>().0.last().unwrap();
+            assert_eq!(called.ball, ball);
+            assert_eq!(
+                called.call == ShotCall::Swish,
+                clean,
+                "{} at power {power:.4} (band {low:.4}..{high:.4}): {:?}",
+                spot.name,
+                called
+            );
+            sim.world_mut().despawn(ball);
+        }
+    }
 }

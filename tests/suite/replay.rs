@@ -84,7 +84,8 @@ fn the_replay_is_the_shot_itself_bit_for_bit_and_the_present_comes_back() {
     replay::start_replay(sim.world_mut(), GameState::Playing);
     let mut replayed = Vec::new();
     let mut came_back = None;
-    for _ in 0..400 {
+    // At a quarter of the speed a fixed tick comes every fourth frame.
+    for _ in 0..1000 {
         frame(&mut sim);
         if let Some(run) = sim.world().get_resource::<ReplayRun>().cloned() {
             let world = sim.world_mut();
