@@ -24,6 +24,7 @@ pub mod picking;
 pub mod stats;
 pub mod tuning;
 
+use bevy::diagnostic::FrameTimeDiagnosticsPlugin;
 use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
@@ -57,6 +58,9 @@ impl Plugin for OverlayPlugin {
     fn build(&self, app: &mut App) {
         if !app.is_plugin_added::<EguiPlugin>() {
             app.add_plugins(EguiPlugin::default());
+        }
+        if !app.is_plugin_added::<FrameTimeDiagnosticsPlugin>() {
+            app.add_plugins(FrameTimeDiagnosticsPlugin::default());
         }
         app.add_plugins(bevy_inspector_egui::DefaultInspectorConfigPlugin)
             .register_type::<orbit::OrbitCamera>()

@@ -198,8 +198,14 @@ fn simulation_panel(world: &mut World, ui: &mut egui::Ui) {
 fn stats_panel(world: &mut World, ui: &mut egui::Ui) {
     let timing = world.resource::<StepTiming>();
     let (step, rate) = (timing.step_seconds.0, timing.sim_rate.0);
+    // Bevy's frame-time diagnostics, smoothed.
+    let fps = world
+        .get_resource::<bevy::diagnostic::DiagnosticsStore>()
+        .and_then(|store| store.get(&bevy::diagnostic::FrameTimeDiagnosticsPlugin::FPS))
+        .and_then(|fps| fps.smoothed());
     ui.label(format!(
-        "step {}   simulated {} s per s",
+        "{} frames per s   step {}   simulated {} s per s",
+        fps.map_or("-".into(), |f| format!("{f:.0}")),
         step.map_or("-".into(), |s| format!("{:.1} us", s * 1e6)),
         rate.map_or("-".into(), |r| format!("{r:.2}")),
     ));

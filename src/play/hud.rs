@@ -298,7 +298,7 @@ fn update_score(
             format!("time! {} pts", challenge.tally.points)
         }
     } else {
-        format!("G: 60 s challenge (best {})", best.challenge_points)
+        format!("G: challenge (best {})", best.challenge_points)
     };
 }
 

@@ -6,19 +6,23 @@
 //! - `flow`: the screens as states (title, free play, challenge, results, paused, replay) and
 //!   the keys and menu actions that move between them.
 //! - `controls`: the mouse and keys in play: aim, charge and throw, spots, walking.
+//! - `hands`: the ball in the shooter's hands before the throw.
 //! - `hud`: score, streak, the challenge's clock, announcements, the power meter, the keys.
 //! - `menus`: the title, the pause menu with the settings, the results (egui).
 //! - `replay`: the instant replay of the last shot.
 //! - `save`: the best scores and the settings, kept in a file between games.
 //! - `screenshot`: the screenshot mode and its picture check.
+//! - `window`: the window's icon, drawn in code, and F11 for fullscreen.
 
 pub mod controls;
 pub mod flow;
+pub mod hands;
 pub mod hud;
 pub mod menus;
 pub mod replay;
 pub mod save;
 mod screenshot;
+pub mod window;
 
 use std::fmt;
 use std::path::PathBuf;
@@ -155,6 +159,8 @@ impl Plugin for PlayPlugin {
             ControlsPlugin,
             ReplayPlugin,
             HudPlugin,
+            hands::HandsPlugin,
+            window::WindowPlugin,
             MenusPlugin,
             OverlayPlugin,
         ))
@@ -195,8 +201,9 @@ pub fn run(options: &PlayOptions) -> Result<(), PlayError> {
     let mut app = App::new();
     app.add_plugins(DefaultPlugins.set(WindowPlugin {
         primary_window: Some(Window {
-            title: "swish".into(),
+            title: "swish: basketball with a simulated net".into(),
             resolution: (1280, 720).into(),
+            resizable: true,
             ..default()
         }),
         ..default()

@@ -1,4 +1,4 @@
-//! The court: a wood floor with the key, the free-throw line and the 3-point arc; the backboard
+//! The court: a wood floor (maple boards drawn by `arena`) with the key, the free-throw line and the 3-point arc; the backboard
 //! with its shooter's square; the orange rim; the pole; the lights. Static shapes come from the
 //! scene's `StaticObstacle`s, so what is drawn is what the balls hit.
 
@@ -49,6 +49,7 @@ fn draw_obstacle(
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
+    mut images: ResMut<Assets<Image>>,
 ) {
     let Ok(obstacle) = obstacles.get(add.entity) else {
         return;
@@ -56,19 +57,25 @@ fn draw_obstacle(
     let mut entity = commands.entity(add.entity);
     match (obstacle.shape, obstacle.part) {
         (Shape::Plane { point, normal }, part) => {
-            let wood = Color::srgb(0.78, 0.56, 0.33);
-            let color = if part == SurfacePart::Floor {
-                wood
+            const SIZE: f32 = 30.0;
+            let material = if part == SurfacePart::Floor {
+                // Maple boards, the texture repeated every few metres.
+                StandardMaterial {
+                    base_color_texture: Some(images.add(super::arena::wood_texture(1024))),
+                    uv_transform: bevy::math::Affine2::from_scale(Vec2::splat(SIZE / super::arena::WOOD_TILE_METRES)),
+                    perceptual_roughness: 0.45,
+                    ..default()
+                }
             } else {
-                Color::srgb(0.5, 0.5, 0.5)
-            };
-            entity.insert((
-                Mesh3d(meshes.add(Plane3d::new(Vec3::Y, Vec2::splat(15.0)).mesh())),
-                MeshMaterial3d(materials.add(StandardMaterial {
-                    base_color: color,
+                StandardMaterial {
+                    base_color: Color::srgb(0.5, 0.5, 0.5),
                     perceptual_roughness: 0.6,
                     ..default()
-                })),
+                }
+            };
+            entity.insert((
+                Mesh3d(meshes.add(Plane3d::new(Vec3::Y, Vec2::splat(SIZE / 2.0)).mesh())),
+                MeshMaterial3d(materials.add(material)),
                 Transform::from_translation(point.as_vec3())
                     .with_rotation(Quat::from_rotation_arc(Vec3::Y, normal.as_vec3())),
                 Visibility::default(),

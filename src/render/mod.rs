@@ -2,11 +2,13 @@
 //! from the knots every frame, the balls, and the interpolation between physics steps that keeps
 //! motion smooth at any frame rate. Nothing here changes the physics.
 //!
+//! - `arena`: the gym around the court: walls, ceiling lights, bleachers, banners, the floor's wood.
 //! - `court`: floor, markings, backboard with its shooter's square, rim, pole; lights.
 //! - `net`: the cord mesh.
 //! - `balls`: basketball meshes on every `Ball`.
 //! - `interpolate`: rendered positions between the last two physics ticks.
 
+pub mod arena;
 pub mod balls;
 pub mod court;
 pub mod interpolate;
@@ -33,6 +35,7 @@ impl Plugin for SceneRenderPlugin {
         app.add_plugins((
             interpolate::InterpolationPlugin,
             court::CourtPlugin,
+            arena::ArenaPlugin,
             balls::BallsPlugin,
             net::NetPlugin,
         ));
