@@ -3,9 +3,11 @@
 
 use bevy::math::DVec3;
 
-/// The slowest and fastest throws the power meter spans, m/s.
-pub const MIN_THROW_SPEED: f64 = 3.0;
-pub const MAX_THROW_SPEED: f64 = 14.0;
+/// The slowest and fastest throws the power meter spans, m/s: from a soft lob at the rim to
+/// past the half-court line at the game's loft, and no wider, so that a finger's timing moves the
+/// throw little (a free throw leaves at about 7 m/s, a corner three at about 8.6).
+pub const MIN_THROW_SPEED: f64 = 5.0;
+pub const MAX_THROW_SPEED: f64 = 12.0;
 
 /// The launch velocity for a throw aimed at `yaw` (radians about +y, 0 = towards -z, the basket
 /// from the free-throw line) and `pitch` (radians above the horizon), with `power` in [0, 1] of

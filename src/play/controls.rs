@@ -29,7 +29,7 @@ pub const SPOT_KEYS: [KeyCode; 5] = [
 /// The throw leaves this much above the line of sight: look at the rim, and the ball arcs.
 pub const AIM_LOFT_DEGREES: f64 = 40.0;
 /// Seconds of holding for a full power meter.
-pub const FULL_CHARGE_SECONDS: f64 = 1.0;
+pub const FULL_CHARGE_SECONDS: f64 = 1.5;
 /// Walking speed, m/s.
 pub const WALK_SPEED: f64 = 3.0;
 /// Radians of turn per pixel of mouse motion at a sensitivity of 1.

@@ -278,14 +278,18 @@ fn results_screen(
     Ok(())
 }
 
-fn replay_banner(mut contexts: EguiContexts, mut drawn: ResMut<DrawnScreens>) -> Result {
+fn replay_banner(
+    mut contexts: EguiContexts,
+    speed: Res<super::replay::ReplaySpeed>,
+    mut drawn: ResMut<DrawnScreens>,
+) -> Result {
     let ctx = contexts.ctx_mut()?;
     let banner = egui::Area::new(egui::Id::new("swish replay"))
         .anchor(Align2::CENTER_TOP, [0.0, 24.0])
         .show(ctx, |ui| {
             panel_frame().show(ui, |ui| {
                 ui.label(
-                    RichText::new(format!("REPLAY  {}x      any key: skip", super::replay::REPLAY_SPEED))
+                    RichText::new(format!("REPLAY  {}x      any key: skip", speed.0))
                         .size(26.0)
                         .strong()
                         .color(GOLD),

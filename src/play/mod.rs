@@ -226,6 +226,8 @@ pub fn run(options: &PlayOptions) -> Result<(), PlayError> {
         }
         app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(1.0 / 60.0)))
             .insert_resource(ScreenshotPlan::new(shot))
+            // One frame of the replay is the picture: it need not be slow to get there.
+            .insert_resource(replay::ReplaySpeed(1.0))
             // After transforms propagate: project exactly what this frame will draw.
             .add_systems(
                 PostUpdate,

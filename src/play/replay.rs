@@ -20,6 +20,17 @@ use crate::physics::{Ball, BodyOrder, Mass, Particle, PhysicsClock, Position, Ve
 pub const KEY_REPLAY: KeyCode = KeyCode::KeyV;
 /// How fast a replay runs against real time.
 pub const REPLAY_SPEED: f64 = 0.25;
+
+/// How fast replays run: [`REPLAY_SPEED`], but for the screenshot mode, which plays its replay
+/// at full speed to keep its check short on a software renderer.
+#[derive(Resource, Debug, Clone, Copy, PartialEq)]
+pub struct ReplaySpeed(pub f64);
+
+impl Default for ReplaySpeed {
+    fn default() -> Self {
+        Self(REPLAY_SPEED)
+    }
+}
 /// The longest stretch of simulated time a replay shows, s.
 pub const REPLAY_LONGEST: f64 = 4.0;
 /// A replay runs this much longer than the shot had flown when it started, s.
@@ -196,9 +207,8 @@ pub fn start_replay(world: &mut World, resume: GameState) {
         ends_at_step: now + flown.min(longest),
         resume,
     });
-    world
-        .resource_mut::<Time<Virtual>>()
-        .set_relative_speed_f64(REPLAY_SPEED);
+    let speed = world.get_resource::<ReplaySpeed>().copied().unwrap_or_default().0;
+    world.resource_mut::<Time<Virtual>>().set_relative_speed_f64(speed);
     world.resource_mut::<NextState<GameState>>().set(GameState::Replay);
 }
 
@@ -218,6 +228,7 @@ pub struct ReplayPlugin;
 impl Plugin for ReplayPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<LastRelease>()
+            .init_resource::<ReplaySpeed>()
             .init_resource::<ReplayDue>()
             .add_systems(
                 Update,

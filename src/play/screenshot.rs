@@ -3,8 +3,8 @@
 //! cords light where they project, the overlay's panel drawn where egui put it); the app exits
 //! with the verdict. `--state` picks the screen: the title (its name orange, its menu's panel),
 //! free play, the pause menu (opened as the throw drops in: its panel) or the replay (started
-//! as the throw drops in, the picture taken as the replayed ball drops in again: the ball, the
-//! cords and the banner).
+//! as the throw drops in and played at full speed, the picture taken as the replayed ball drops
+//! in again: the ball, the cords and the banner).
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -75,8 +75,8 @@ fn covered_by(rects: &[[f32; 4]], p: Vec2, margin: f32) -> bool {
 
 /// Frames the pause menu is given to open and be drawn before the picture.
 const MENU_FRAMES: u32 = 30;
-/// The most frames a replay is waited for (it runs at a quarter of the speed).
-const REPLAY_FRAMES: u32 = 1200;
+/// The most frames a replay is waited for.
+const REPLAY_FRAMES: u32 = 600;
 
 #[allow(clippy::too_many_arguments)] // a Bevy system: each parameter is one query or resource
 pub(super) fn screenshot_mode(

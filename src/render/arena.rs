@@ -1,6 +1,6 @@
 //! The gym around the court, built from Bevy's own meshes and a texture drawn in code (no
-//! downloaded assets): walls in a dark paint (so the white cords stand out against them), a
-//! ceiling with rows of light panels and lamps under them, bleachers along both sides, banners on
+//! downloaded assets): unlit walls in a dark paint (so the white cords stand out against them), a
+//! ceiling with rows of light panels, bleachers along both sides, banners on
 //! the wall behind the basket, and the maple floor's boards and grain ([`wood_texture`], which
 //! `court` lays on the floor). The walls and the ceiling are one-sided, facing in, so a camera
 //! outside (the overlay's orbit camera far out) looks through them, and they cast no shadows.
@@ -118,8 +118,17 @@ fn spawn_arena(
             ..default()
         })
     };
-    let wall = paint(&mut materials, Color::srgb(0.11, 0.13, 0.19));
-    let ceiling = paint(&mut materials, Color::srgb(0.10, 0.11, 0.13));
+    // The walls and the ceiling fill most of the picture: unlit, in the shade the hall's light
+    // gives them, they cost a frame (on a software renderer above all) next to nothing.
+    let flat = |materials: &mut Assets<StandardMaterial>, color: Color| {
+        materials.add(StandardMaterial {
+            base_color: color,
+            unlit: true,
+            ..default()
+        })
+    };
+    let wall = flat(&mut materials, Color::srgb(0.21, 0.23, 0.29));
+    let ceiling = flat(&mut materials, Color::srgb(0.12, 0.13, 0.15));
     let (width, depth) = (2.0 * HALF_WIDTH, FRONT - BACK);
     let middle_z = 0.5 * (BACK + FRONT);
     // Each surface a plane facing into the hall: (its normal, its centre, its size).
@@ -166,7 +175,8 @@ fn spawn_arena(
         NotShadowCaster,
     ));
 
-    // Rows of light panels in the ceiling, and lamps under some of them.
+    // Rows of light panels in the ceiling. (They light nothing: the court's sun and ambient light
+    // do, and lamps under them would be more lights for every pixel of the hall.)
     let panel = materials.add(StandardMaterial {
         base_color: Color::WHITE,
         emissive: LinearRgba::rgb(6.0, 6.0, 5.5),
@@ -185,19 +195,6 @@ fn spawn_arena(
             ));
         }
     }
-    for (x, z) in [(-5.0, 2.0), (5.0, 2.0), (0.0, 10.0)] {
-        commands.spawn((
-            Name::new("hall lamp"),
-            PointLight {
-                intensity: 300_000.0,
-                range: 30.0,
-                shadow_maps_enabled: false,
-                ..default()
-            },
-            Transform::from_xyz(x, HEIGHT - 0.6, z),
-        ));
-    }
-
     // Bleachers along both sides: five steps of benches, the seats a lighter shade.
     let step = paint(&mut materials, Color::srgb(0.20, 0.22, 0.28));
     let seat = paint(&mut materials, Color::srgb(0.55, 0.14, 0.12));
@@ -241,7 +238,7 @@ fn spawn_arena(
         commands.spawn((
             Name::new("banner"),
             Mesh3d(meshes.add(Plane3d::new(Vec3::Z, Vec2::new(0.6, 1.1)).mesh())),
-            MeshMaterial3d(paint(&mut materials, color)),
+            MeshMaterial3d(flat(&mut materials, color)),
             Transform::from_xyz(x, HEIGHT - 2.5, BACK + 0.02),
             NotShadowCaster,
         ));

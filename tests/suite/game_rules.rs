@@ -337,6 +337,13 @@ fn the_assist_band_holds_the_powers_that_swish_through_the_physics() {
             "{}: a narrow band {low}..{high}",
             spot.name
         );
+        // `cargo test game_rules::the_assist -- --nocapture` prints each band (docs/game.md).
+        eprintln!(
+            "{}: powers {low:.4} to {high:.4}, {:.1}% of the meter, {:.0} ms of charge",
+            spot.name,
+            100.0 * (high - low),
+            1000.0 * (high - low) * swish::play::controls::FULL_CHARGE_SECONDS
+        );
         let inside = 0.15 * (high - low);
         for (power, clean) in [
             ((low + high) / 2.0, true),
