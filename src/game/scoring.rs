@@ -76,11 +76,16 @@ pub struct Score {
 impl Score {
     /// Made over attempted, in percent (0 before the first attempt).
     pub fn percentage(&self) -> f64 {
-        if self.attempts == 0 {
-            0.0
-        } else {
-            100.0 * self.made as f64 / self.attempts as f64
-        }
+        percentage(self.made, self.attempts)
+    }
+}
+
+/// `made` over `attempts`, in percent (0 before the first attempt).
+pub fn percentage(made: u32, attempts: u32) -> f64 {
+    if attempts == 0 {
+        0.0
+    } else {
+        100.0 * made as f64 / attempts as f64
     }
 }
 

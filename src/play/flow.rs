@@ -119,11 +119,7 @@ pub struct ChallengeTally {
 impl ChallengeTally {
     /// Made over attempted, in percent (0 before the first attempt).
     pub fn percentage(&self) -> f64 {
-        if self.attempts == 0 {
-            0.0
-        } else {
-            100.0 * self.made as f64 / self.attempts as f64
-        }
+        crate::game::scoring::percentage(self.made, self.attempts)
     }
 }
 

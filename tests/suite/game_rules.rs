@@ -236,6 +236,17 @@ fn collect_calls(mut called: MessageReader<ShotCalled>, mut calls: ResMut<Calls>
     calls.0.extend(called.read().copied());
 }
 
+/// The hoop with no ball and the game's rules, keeping every shot's call in `Calls`.
+fn game_calling_shots() -> HeadlessSim {
+    let mut scene = builtin::hoop();
+    scene.balls.clear();
+    HeadlessSim::new_with(&scene, |app| {
+        app.add_plugins(GamePlugin)
+            .init_resource::<Calls>()
+            .add_systems(FixedUpdate, collect_calls.after(swish::game::scoring::score_shots));
+    })
+}
+
 /// Every shot is called once, from its contacts and its path: clean in is a swish, a throw that
 /// falls short and touches nothing an airball short, one wide of the rim left or right, one past
 /// it off the board long.
@@ -244,13 +255,7 @@ fn collect_calls(mut called: MessageReader<ShotCalled>, mut calls: ResMut<Calls>
 /// ignores the contacts, or when a shot is called twice or never.
 #[test]
 fn every_shot_is_called_once_from_its_contacts_and_its_path() {
-    let mut scene = builtin::hoop();
-    scene.balls.clear();
-    let mut sim = HeadlessSim::new_with(&scene, |app| {
-        app.add_plugins(GamePlugin)
-            .init_resource::<Calls>()
-            .add_systems(FixedUpdate, collect_calls.after(swish::game::scoring::score_shots));
-    });
+    let mut sim = game_calling_shots();
     let release = SPOTS[0].release_point();
     let rim = court::rim_center();
     let cases = [
@@ -312,13 +317,7 @@ fn a_make_off_the_board_is_a_bank_and_off_the_rim_is_off_the_rim() {
 fn the_assist_band_holds_the_powers_that_swish_through_the_physics() {
     use swish::game::shooting::clean_powers;
     use swish::play::controls::Shooter;
-    let mut scene = builtin::hoop();
-    scene.balls.clear();
-    let mut sim = HeadlessSim::new_with(&scene, |app| {
-        app.add_plugins(GamePlugin)
-            .init_resource::<Calls>()
-            .add_systems(FixedUpdate, collect_calls.after(swish::game::scoring::score_shots));
-    });
+    let mut sim = game_calling_shots();
     let rim = court::rim_center();
     for spot in SPOTS {
         let shooter = Shooter::at(spot.floor_position(), rim);
