@@ -8,12 +8,11 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::window::{CursorGrabMode, CursorOptions};
 
-use super::flow::{Challenge, GameState, InPlay};
+use super::flow::{Challenge, GameState, InPlay, clear_balls};
 use super::save::PlayerSettings;
 use crate::game::shooting::{aim_direction, throw_velocity};
 use crate::game::spots::{EYE_HEIGHT, SPOTS};
 use crate::game::{Basket, throw_ball};
-use crate::physics::Ball;
 
 /// Keys, named once.
 pub const KEY_TRAJECTORY: KeyCode = KeyCode::KeyT;
@@ -339,19 +338,12 @@ fn charge_and_throw(
     }
 }
 
-fn toggles(
-    keys: Res<ButtonInput<KeyCode>>,
-    mut shooter: ResMut<Shooter>,
-    balls: Query<Entity, With<Ball>>,
-    mut commands: Commands,
-) {
+fn toggles(keys: Res<ButtonInput<KeyCode>>, mut shooter: ResMut<Shooter>, mut commands: Commands) {
     if keys.just_pressed(KEY_TRAJECTORY) {
         shooter.show_trajectory = !shooter.show_trajectory;
     }
     if keys.just_pressed(KEY_CLEAR) {
-        for ball in &balls {
-            commands.entity(ball).despawn();
-        }
+        commands.queue(clear_balls);
     }
 }
 

@@ -352,23 +352,30 @@ fn check_picture(path: &std::path::Path, expected: &Expected) -> Result<String, 
     Ok(report)
 }
 
-/// The pixels of `rect` on `image`, clipped to it; None when little of it is on the picture.
-fn pixels_in(image: &image::RgbImage, rect: [f32; 4]) -> Option<Vec<[u8; 3]>> {
+/// The pixels of `rect` on `image`, clipped to it, and the clipped width and height; None
+/// unless more than `min_side` pixels of each side are on the picture.
+fn pixels_in(image: &image::RgbImage, rect: [f32; 4], min_side: u32) -> Option<(u32, u32, Vec<[u8; 3]>)> {
     let (w, h) = image.dimensions();
     let (x0, y0) = (rect[0].max(0.0) as u32, rect[1].max(0.0) as u32);
     let (x1, y1) = ((rect[2].max(0.0) as u32).min(w), (rect[3].max(0.0) as u32).min(h));
-    (x1 > x0 + 10 && y1 > y0 + 10).then(|| {
-        (y0..y1)
+    (x1 > x0 + min_side && y1 > y0 + min_side).then(|| {
+        let pixels = (y0..y1)
             .flat_map(|y| (x0..x1).map(move |x| image.get_pixel(x, y).0))
-            .collect()
+            .collect();
+        (x1 - x0, y1 - y0, pixels)
     })
+}
+
+/// The share of `pixels` for which `is` holds.
+fn share(pixels: &[[u8; 3]], is: impl Fn(&[u8; 3]) -> bool) -> f64 {
+    pixels.iter().filter(|p| is(p)).count() as f64 / pixels.len() as f64
 }
 
 /// The title's name is drawn where egui put it: in its orange, on a good share of its box.
 fn check_title_word(image: &image::RgbImage, rect: [f32; 4]) -> Result<String, String> {
-    let pixels = pixels_in(image, rect).ok_or(format!("the title's name is not on the picture ({rect:?})"))?;
-    let orange = |c: &&[u8; 3]| c[0] > 200 && (90..=190).contains(&c[1]) && c[2] < 100;
-    let share = pixels.iter().filter(orange).count() as f64 / pixels.len() as f64;
+    let (.., pixels) =
+        pixels_in(image, rect, 10).ok_or(format!("the title's name is not on the picture ({rect:?})"))?;
+    let share = share(&pixels, |c| c[0] > 200 && (90..=190).contains(&c[1]) && c[2] < 100);
     if share < 0.08 {
         return Err(format!(
             "the title's name at {rect:?} is not drawn: {:.1}% of its box is its orange",
@@ -381,9 +388,9 @@ fn check_title_word(image: &image::RgbImage, rect: [f32; 4]) -> Result<String, S
 /// A menu's panel (or the replay's banner) is drawn where egui put it: mostly its dark fill,
 /// with light or gold text on it.
 fn check_menu_panel(image: &image::RgbImage, what: &str, rect: [f32; 4]) -> Result<String, String> {
-    let pixels = pixels_in(image, rect).ok_or(format!("the {what} is not on the picture ({rect:?})"))?;
-    let dark = pixels.iter().filter(|c| c.iter().all(|&v| v < 70)).count() as f64 / pixels.len() as f64;
-    let text = pixels.iter().filter(|c| c[0] > 180 && c[1] > 150).count() as f64 / pixels.len() as f64;
+    let (.., pixels) = pixels_in(image, rect, 10).ok_or(format!("the {what} is not on the picture ({rect:?})"))?;
+    let dark = share(&pixels, |c| c.iter().all(|&v| v < 70));
+    let text = share(&pixels, |c| c[0] > 180 && c[1] > 150);
     if dark < 0.4 || text < 0.005 {
         return Err(format!(
             "the {what} at {rect:?} is not drawn: {:.0}% dark panel, {:.2}% light text pixels",
@@ -408,27 +415,11 @@ fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
 /// The overlay's side panel is drawn where egui says it is: mostly egui's dark panel fill, with
 /// light text on it.
 fn check_overlay_panel(image: &image::RgbImage, panel: [f32; 4]) -> Result<String, String> {
-    let (w, h) = image.dimensions();
-    let (x0, y0) = (panel[0].max(0.0) as u32, panel[1].max(0.0) as u32);
-    let (x1, y1) = ((panel[2] as u32).min(w), (panel[3] as u32).min(h));
-    if x1 <= x0 + 20 || y1 <= y0 + 20 {
-        return Err(format!("the overlay's panel is not on the picture ({panel:?})"));
-    }
-    let (mut fill, mut text, mut all) = (0usize, 0usize, 0usize);
-    for y in y0..y1 {
-        for x in x0..x1 {
-            let p = image.get_pixel(x, y).0;
-            all += 1;
-            // egui's dark panel fill is grey 27.
-            if p.iter().all(|&c| (20..=36).contains(&c)) {
-                fill += 1;
-            }
-            if p.iter().all(|&c| c > 140) {
-                text += 1;
-            }
-        }
-    }
-    let (fill_share, text_share) = (fill as f64 / all as f64, text as f64 / all as f64);
+    let (width, height, pixels) =
+        pixels_in(image, panel, 20).ok_or(format!("the overlay's panel is not on the picture ({panel:?})"))?;
+    // egui's dark panel fill is grey 27.
+    let fill_share = share(&pixels, |p| p.iter().all(|&c| (20..=36).contains(&c)));
+    let text_share = share(&pixels, |p| p.iter().all(|&c| c > 140));
     if fill_share < 0.4 || text_share < 0.003 {
         return Err(format!(
             "the overlay's panel at {panel:?} is not drawn: {:.0}% panel fill, {:.2}% light text pixels",
@@ -437,9 +428,7 @@ fn check_overlay_panel(image: &image::RgbImage, panel: [f32; 4]) -> Result<Strin
         ));
     }
     Ok(format!(
-        ", overlay panel {}x{} px: {:.0}% panel fill, {:.1}% text",
-        x1 - x0,
-        y1 - y0,
+        ", overlay panel {width}x{height} px: {:.0}% panel fill, {:.1}% text",
         fill_share * 100.0,
         text_share * 100.0
     ))
