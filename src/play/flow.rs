@@ -231,7 +231,10 @@ fn screen_keys(
     let pressed = |candidates: &[KeyCode]| candidates.iter().any(|k| keys.just_pressed(*k));
     let action = match state.get() {
         GameState::Title if pressed(&KEYS_START) => Some(MenuAction::Play),
-        GameState::Title if mouse.just_pressed(MouseButton::Left) && !focus.pointer_to_ui => Some(MenuAction::Play),
+        // A click on one of the title's buttons is the button's.
+        GameState::Title if mouse.just_pressed(MouseButton::Left) && !focus.pointer_to_ui && !focus.pointer_over_ui => {
+            Some(MenuAction::Play)
+        }
         GameState::Title if pressed(&[KEY_CHALLENGE]) => Some(MenuAction::StartChallenge),
         GameState::Title if pressed(&[KeyCode::Escape]) => Some(MenuAction::Quit),
         GameState::Playing if pressed(&[KEY_CHALLENGE]) => Some(MenuAction::StartChallenge),

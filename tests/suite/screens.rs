@@ -7,6 +7,7 @@ use swish::game::shooting::solve_shot;
 use swish::game::spots::SPOTS;
 use swish::game::{self, Basket, Score, Shot};
 use swish::headless::HeadlessSim;
+use swish::play::controls::ControlsFocus;
 use swish::play::flow::{Challenge, ChallengeTally, DemoBall, GameState};
 use swish::play::save::BestScores;
 
@@ -64,13 +65,26 @@ fn the_title_plays_a_demo_that_scores_nothing_and_space_starts_free_play() {
         "the Space that started play charges nothing"
     );
 
+    let mut on_a_button = game_in(GameState::Title);
+    on_a_button.world_mut().resource_mut::<ControlsFocus>().pointer_over_ui = true;
+    on_a_button
+        .world_mut()
+        .resource_mut::<ButtonInput<MouseButton>>()
+        .press(MouseButton::Left);
+    frames(&mut on_a_button, 2);
+    assert_eq!(
+        state(&on_a_button),
+        GameState::Title,
+        "a click on one of the title's buttons (Quit) is the button's"
+    );
+
     let mut clicked = game_in(GameState::Title);
     clicked
         .world_mut()
         .resource_mut::<ButtonInput<MouseButton>>()
         .press(MouseButton::Left);
     frames(&mut clicked, 2);
-    assert_eq!(state(&clicked), GameState::Playing, "a click plays");
+    assert_eq!(state(&clicked), GameState::Playing, "a click elsewhere plays");
 
     let mut challenged = game_in(GameState::Title);
     tap(&mut challenged, KeyCode::KeyG);
