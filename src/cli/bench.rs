@@ -34,32 +34,39 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         if args.quick { 1 } else { 5 }
     );
     println!();
+    let kernels: Vec<_> = report.spring_kernels.iter().map(|k| k.name()).collect();
+    println!("spring kernels this CPU has: {}", kernels.join(", "));
+    println!();
     println!(
-        "{:<18} {:<17} {:>8} {:>9} {:>11} {:>9} {:>8} {:>10} {:>10} {:>9} {:>9}",
+        "{:<18} {:<17} {:<9} {:>8} {:>9} {:>11} {:>9} {:>8} {:>10} {:>9} {:>10} {:>9} {:>9}",
         "scene",
         "integrator",
+        "kernel",
         "dt (ms)",
         "ECS (us)",
         "plain (us)",
         "ECS/plain",
         "forces",
         "ns/spring",
+        "portable",
         "x realtime",
         "app (us)",
         "app x rt"
     );
+    let ns = |ns: Option<f64>| ns.map_or("-".to_owned(), |ns| format!("{ns:.1}"));
     for m in &report.methods {
         println!(
-            "{:<18} {:<17} {:>8.3} {:>9.1} {:>11.1} {:>9.3} {:>8.1} {:>10} {:>10.1} {:>9.1} {:>9.1}",
+            "{:<18} {:<17} {:<9} {:>8.3} {:>9.1} {:>11.1} {:>9.3} {:>8.1} {:>10} {:>9} {:>10.1} {:>9.1} {:>9.1}",
             m.scene,
             m.integrator,
+            m.kernel.name(),
             m.dt * 1e3,
             m.ecs_step_us,
             m.plain_step_us,
             m.ecs_over_plain,
             m.force_evaluations_per_step,
-            m.ns_per_spring_evaluation
-                .map_or("-".to_owned(), |ns| format!("{ns:.1}")),
+            ns(m.ns_per_spring_evaluation),
+            ns(m.portable_ns_per_spring_evaluation),
             m.realtime_factor,
             m.app_step_us,
             m.app_realtime_factor
@@ -67,8 +74,27 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     }
     println!(
         "(ECS: the physics pipeline of each fixed tick, components in, 16 steps, components and \
-         transforms out; app: the whole app update around it)"
+         transforms out; app: the whole app update around it; ns/spring: the plain step over its \
+         springs and force evaluations, with the row's kernel and, beside it, the portable one)"
     );
+    println!();
+    println!("RK4 on the plain arrays, every spring kernel side by side:");
+    println!(
+        "{:<18} {:>8} {:<9} {:>8} {:>11} {:>10} {:>9}",
+        "scene", "dt (ms)", "kernel", "springs", "plain (us)", "ns/spring", "speed-up"
+    );
+    for k in &report.kernels {
+        println!(
+            "{:<18} {:>8.3} {:<9} {:>8} {:>11.1} {:>10.2} {:>9.2}",
+            k.scene,
+            k.dt * 1e3,
+            k.kernel.name(),
+            k.springs,
+            k.step_us,
+            k.ns_per_spring_evaluation,
+            k.speedup_over_portable
+        );
+    }
     println!();
     println!("RK4 at 1 ms, the spring loop on one thread and on two (the same result bit for bit):");
     println!(
@@ -91,6 +117,24 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             one.ecs_step_us / two.ecs_step_us,
             one.realtime_factor,
             two.realtime_factor
+        );
+    }
+    println!();
+    println!("implicit Euler, each preconditioner, error after 1 s against RK4:");
+    println!(
+        "{:<18} {:>8} {:<13} {:>10} {:>11} {:>10} {:>14}",
+        "scene", "dt (ms)", "preconditioner", "step (us)", "CG / step", "error (m)", "reference (ms)"
+    );
+    for i in &report.implicit {
+        println!(
+            "{:<18} {:>8.3} {:<13} {:>10.1} {:>11.1} {:>10.3e} {:>14.3}",
+            i.scene,
+            i.dt * 1e3,
+            i.preconditioner,
+            i.step_us,
+            i.iterations_per_step,
+            i.error,
+            i.reference_dt * 1e3
         );
     }
     for (title, points) in [

@@ -41,6 +41,14 @@ pub struct SimulateArgs {
     /// Write JSON Lines: the state at step 0, every K steps, and at the end.
     #[arg(long, value_name = "K")]
     pub every: Option<u64>,
+    /// The spring loop's kernel: portable, avx2 or avx512 (the fastest this CPU has unless
+    /// given; every kernel gives the same result bit for bit).
+    #[arg(long, value_name = "KERNEL", value_parser = clap::builder::ValueParser::new(|name: &str| name.parse::<crate::physics::spring_kernel::SpringKernel>()))]
+    pub spring_kernel: Option<crate::physics::spring_kernel::SpringKernel>,
+    /// Threads for the spring loop of a net of 2048 springs or more: 1 or 2 (the default; the
+    /// same result bit for bit).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=2))]
+    pub threads: Option<u32>,
     /// Throw this many shots (one after another) and print what happened, instead of a state.
     #[arg(long)]
     pub shots: Option<u32>,
@@ -85,6 +93,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         scene.xpbd_substeps = substeps;
     }
     if let Some(shots) = args.shots {
+        if args.spring_kernel.is_some() || args.threads.is_some() {
+            return Err(CliError::Input(
+                "--spring-kernel and --threads set how a state run sums its springs; --shots runs \
+                 the hoop's net with the defaults"
+                    .into(),
+            ));
+        }
         return run_shots(args, &scene, shots);
     }
     if args.spin.is_some() || args.angle.is_some() || args.aim_offset.is_some() {
@@ -126,6 +141,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     };
 
     let mut sim = HeadlessSim::new(&scene);
+    if let Some(kernel) = args.spring_kernel {
+        sim.settings_mut().spring_kernel = kernel;
+    }
+    if let Some(threads) = args.threads {
+        sim.settings_mut().force_threads = threads;
+    }
     match args.every {
         None => {
             sim.run_steps(steps);

@@ -12,6 +12,7 @@ use bevy::math::DVec3;
 use serde::Serialize;
 
 use crate::headless::HeadlessSim;
+use crate::physics::spring_kernel::SpringKernel;
 use crate::physics::{Integrator, Stepper};
 use crate::scene::nets::{Sheet, SheetPins};
 use crate::scene::{self, BallDescription, SceneDescription, builtin};
@@ -27,6 +28,9 @@ pub struct MethodTiming {
     /// Threads of the spring loop (`PhysicsSettings::force_threads`; only systems of
     /// `SPLIT_SPRINGS_AT` springs or more use a second one).
     pub threads: u32,
+    /// The spring kernel the row ran (`PhysicsSettings::spring_kernel`: the fastest this CPU
+    /// has); the portable one's plain-array times are beside it.
+    pub kernel: SpringKernel,
     pub particles: usize,
     pub springs: usize,
     pub balls: usize,
@@ -40,11 +44,18 @@ pub struct MethodTiming {
     pub app_step_us: f64,
     /// Median wall time of one step of the plain-array kernel, microseconds.
     pub plain_step_us: f64,
+    /// The same with the portable spring kernel, microseconds.
+    pub portable_plain_step_us: f64,
+    /// portable / plain: what the row's kernel saves.
+    pub kernel_speedup: f64,
     /// ecs / plain.
     pub ecs_over_plain: f64,
     pub force_evaluations_per_step: f64,
-    /// Plain-kernel time per spring per force evaluation, nanoseconds.
+    /// Plain-kernel time per spring per force evaluation (the whole step's time over its springs
+    /// and evaluations, the rest of the step included), nanoseconds.
     pub ns_per_spring_evaluation: Option<f64>,
+    /// The same with the portable spring kernel.
+    pub portable_ns_per_spring_evaluation: Option<f64>,
     /// Simulated seconds per wall second on the ECS path at this dt.
     pub realtime_factor: f64,
     /// The same for the whole app update.
@@ -58,6 +69,42 @@ pub struct ScalingPoint {
     /// step time per body, nanoseconds: flat means linear scaling.
     pub ns_per_body: f64,
 }
+
+/// One spring kernel's plain-array step on one scene.
+#[derive(Debug, Clone, Serialize)]
+pub struct KernelTiming {
+    pub scene: String,
+    pub integrator: &'static str,
+    pub dt: f64,
+    pub kernel: SpringKernel,
+    pub springs: usize,
+    /// Median step of the plain arrays, microseconds.
+    pub step_us: f64,
+    /// The step's time over its springs and force evaluations, nanoseconds.
+    pub ns_per_spring_evaluation: f64,
+    /// The portable kernel's step over this one's.
+    pub speedup_over_portable: f64,
+}
+
+/// Implicit Euler at a large dt with one preconditioner: its cost and its error.
+#[derive(Debug, Clone, Serialize)]
+pub struct ImplicitTiming {
+    pub scene: String,
+    pub dt: f64,
+    pub preconditioner: &'static str,
+    /// Median step on the plain arrays over the run, microseconds.
+    pub step_us: f64,
+    /// CG iterations per step, the mean over the run.
+    pub iterations_per_step: f64,
+    /// RMS position error of the free bodies after [`IMPLICIT_HORIZON`] against RK4 at the
+    /// reference dt, m.
+    pub error: f64,
+    /// RK4's dt for the reference, s.
+    pub reference_dt: f64,
+}
+
+/// Simulated seconds of each implicit Euler run.
+pub const IMPLICIT_HORIZON: f64 = 1.0;
 
 /// An idle scene (everything at rest) stepped with sleeping off and on.
 #[derive(Debug, Clone, Serialize)]
@@ -89,6 +136,14 @@ pub struct BenchReport {
     /// RK4 at 1 ms on the scenes with `SPLIT_SPRINGS_AT` springs or more, the spring loop on
     /// two threads (the same rows with one thread are in `methods`).
     pub two_threads: Vec<MethodTiming>,
+    /// The spring kernels this CPU has, the portable one first; the main table's rows ran the
+    /// last of them that [`SpringKernel::fastest`] picks.
+    pub spring_kernels: Vec<SpringKernel>,
+    /// RK4 on the scenes with the most springs, every kernel side by side on the plain arrays.
+    pub kernels: Vec<KernelTiming>,
+    /// Implicit Euler at 16 ms on the goal net and the game's hoop, block-Jacobi against
+    /// Jacobi.
+    pub implicit: Vec<ImplicitTiming>,
     /// RK4 on sheets of growing size.
     pub particle_scaling: Vec<ScalingPoint>,
     /// Symplectic Euler on balls falling onto a floor, from 1 to 1000.
@@ -108,7 +163,7 @@ pub fn hoop_with_balls(balls: usize) -> SceneDescription {
 }
 
 /// `hoop` (the regulation or the fine one) with `balls` balls dropping through and around its rim.
-fn balls_through(mut scene: SceneDescription, balls: usize) -> SceneDescription {
+pub fn balls_through(mut scene: SceneDescription, balls: usize) -> SceneDescription {
     let rim = builtin::court::rim_center();
     scene.balls = (0..balls)
         .map(|i| {
@@ -188,13 +243,17 @@ pub fn time_method(
     run.dt = dt;
     let steps = ticks * STEPS_PER_TICK;
     let (mut ecs_samples, mut app_samples) = (Vec::new(), Vec::new());
-    let mut plain_samples = Vec::new();
+    let (mut plain_samples, mut portable_samples) = (Vec::new(), Vec::new());
     let mut evaluations = 0.0;
+    let mut kernel = SpringKernel::Portable;
     for _ in 0..repeats {
         let mut sim = HeadlessSim::new(&run);
         sim.settings_mut().force_threads = threads;
         sim.run_steps(STEPS_PER_TICK); // warm: first tick lays out the arrays and fills the caches
+        kernel = sim.solver().model.spring_kernel;
         let (mut plain, mut stepper) = (sim.solver().clone(), Stepper::default());
+        let (mut portable, mut portable_stepper) = (sim.solver().clone(), Stepper::default());
+        portable.model.spring_kernel = SpringKernel::Portable;
         let before = sim.solver().force_evaluations;
         let start = Instant::now();
         let mut in_pipeline = 0.0;
@@ -210,27 +269,128 @@ pub fn time_method(
             stepper.step(&mut plain, integrator, dt);
         }
         plain_samples.push(start.elapsed().as_secs_f64() / steps as f64);
+        let start = Instant::now();
+        for _ in 0..steps {
+            portable_stepper.step(&mut portable, integrator, dt);
+        }
+        portable_samples.push(start.elapsed().as_secs_f64() / steps as f64);
     }
     let (ecs, app, plain) = (median(ecs_samples), median(app_samples), median(plain_samples));
+    let portable = median(portable_samples);
     let springs = scene.springs.len();
+    let per_spring =
+        |seconds: f64| (springs > 0 && evaluations > 0.0).then(|| seconds * 1e9 / (evaluations * springs as f64));
     MethodTiming {
         scene: scene.name.clone(),
         integrator: integrator.name(),
         dt,
         threads,
+        kernel,
         particles: scene.particles.len(),
         springs,
         balls: scene.balls.len(),
         ecs_step_us: ecs * 1e6,
         app_step_us: app * 1e6,
         plain_step_us: plain * 1e6,
+        portable_plain_step_us: portable * 1e6,
+        kernel_speedup: portable / plain,
         ecs_over_plain: ecs / plain,
         force_evaluations_per_step: evaluations,
-        ns_per_spring_evaluation: (springs > 0 && evaluations > 0.0)
-            .then(|| plain * 1e9 / (evaluations * springs as f64)),
+        ns_per_spring_evaluation: per_spring(plain),
+        portable_ns_per_spring_evaluation: per_spring(portable),
         realtime_factor: dt / ecs,
         app_realtime_factor: dt / app,
     }
+}
+
+/// `integrator` on `scene` at `dt` on the plain arrays with every spring kernel this CPU has, one
+/// after another in each of `repeats` rounds of `ticks` ticks of 16 steps.
+pub fn time_kernels(
+    scene: &SceneDescription,
+    integrator: Integrator,
+    dt: f64,
+    ticks: u64,
+    repeats: usize,
+) -> Vec<KernelTiming> {
+    let mut run = scene.clone();
+    run.integrator = integrator;
+    run.dt = dt;
+    let steps = ticks * STEPS_PER_TICK;
+    let kernels = SpringKernel::available();
+    let mut samples = vec![Vec::new(); kernels.len()];
+    let mut evaluations = 0.0;
+    for _ in 0..repeats {
+        let mut sim = HeadlessSim::new(&run);
+        sim.settings_mut().force_threads = 1;
+        sim.run_steps(STEPS_PER_TICK);
+        for (kernel, samples) in kernels.iter().zip(&mut samples) {
+            let (mut plain, mut stepper) = (sim.solver().clone(), Stepper::default());
+            plain.model.spring_kernel = *kernel;
+            let before = plain.force_evaluations;
+            let start = Instant::now();
+            for _ in 0..steps {
+                stepper.step(&mut plain, integrator, dt);
+            }
+            samples.push(start.elapsed().as_secs_f64() / steps as f64);
+            evaluations = (plain.force_evaluations - before) as f64 / steps as f64;
+        }
+    }
+    let steps: Vec<f64> = samples.into_iter().map(median).collect();
+    let springs = scene.springs.len();
+    kernels
+        .iter()
+        .zip(&steps)
+        .map(|(kernel, step)| KernelTiming {
+            scene: scene.name.clone(),
+            integrator: integrator.name(),
+            dt,
+            kernel: *kernel,
+            springs,
+            step_us: step * 1e6,
+            ns_per_spring_evaluation: step * 1e9 / (evaluations * springs as f64),
+            speedup_over_portable: steps[0] / step,
+        })
+        .collect()
+}
+
+/// Implicit Euler on `scene` at `dt` for [`IMPLICIT_HORIZON`] with each preconditioner, `repeats`
+/// runs each, the end state against RK4 at `reference_dt`.
+pub fn time_implicit(scene: &SceneDescription, dt: f64, reference_dt: f64, repeats: usize) -> Vec<ImplicitTiming> {
+    use super::work_precision::{initial_solver, rms_difference, run_for};
+    use crate::physics::integrators::implicit_euler::Preconditioner;
+    let start = initial_solver(scene);
+    let reference = run_for(&start, Integrator::Rk4, reference_dt, IMPLICIT_HORIZON).0;
+    let steps = (IMPLICIT_HORIZON / dt).round() as u64;
+    [
+        (Preconditioner::BlockJacobi, "block-jacobi"),
+        (Preconditioner::Jacobi, "jacobi"),
+    ]
+    .into_iter()
+    .map(|(preconditioner, name)| {
+        let (mut samples, mut iterations, mut end) = (Vec::new(), 0, start.clone());
+        for _ in 0..repeats.max(1) {
+            let (mut solver, mut stepper) = (start.clone(), Stepper::default());
+            stepper.integrator.implicit.preconditioner = preconditioner;
+            iterations = 0;
+            let timer = Instant::now();
+            for _ in 0..steps {
+                stepper.step(&mut solver, Integrator::ImplicitEuler, dt);
+                iterations += stepper.integrator.implicit.last_iterations;
+            }
+            samples.push(timer.elapsed().as_secs_f64() / steps as f64);
+            end = solver;
+        }
+        ImplicitTiming {
+            scene: scene.name.clone(),
+            dt,
+            preconditioner: name,
+            step_us: median(samples) * 1e6,
+            iterations_per_step: iterations as f64 / steps as f64,
+            error: rms_difference(&start, &end.position, &reference.position),
+            reference_dt,
+        }
+    })
+    .collect()
 }
 
 /// The hoop at rest, a ball lying on the floor: RK4 at 1 ms, timed awake (sleeping off) and
@@ -368,6 +528,21 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
             time_method(scene, Integrator::Rk4, 0.001, 2, *ticks, repeats)
         })
         .collect();
+    let kernels = scenes[2..]
+        .iter()
+        .flat_map(|(scene, ticks)| {
+            let dt = if scene.dt < 0.001 { scene.dt } else { 0.001 };
+            progress(&format!("{}: rk4 with every spring kernel", scene.name));
+            time_kernels(scene, Integrator::Rk4, dt, *ticks, repeats)
+        })
+        .collect();
+    let implicit = [(2, 0.00025), (3, 0.001)]
+        .into_iter()
+        .flat_map(|(index, reference_dt)| {
+            progress(&format!("{}: implicit euler at 16 ms", scenes[index].0.name));
+            time_implicit(&scenes[index].0, 0.016, reference_dt, repeats.min(3))
+        })
+        .collect();
     progress("the hoop at rest, awake and asleep");
     let idle = time_idle(ticks(40.0), repeats);
     BenchReport {
@@ -378,6 +553,9 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
         },
         threads: 1,
         methods,
+        spring_kernels: SpringKernel::available(),
+        kernels,
+        implicit,
         two_threads,
         particle_scaling,
         ball_scaling,

@@ -93,7 +93,14 @@ pub fn tension_only_or_two_way_coefficient(
     match (tension_only, is_slack(tension_only, length_sq, rest_length)) {
         (false, _) => coefficient,
         (true, true) => 0.0,
-        (true, false) => coefficient.min(0.0),
+        // A select, not `min`: a zero or NaN coefficient gives +0.0 on every kernel.
+        (true, false) => {
+            if coefficient < 0.0 {
+                coefficient
+            } else {
+                0.0
+            }
+        }
     }
 }
 

@@ -10,6 +10,8 @@
 //! | `forces` | the force formulas and Jacobians, as pure functions |
 //! | `air` | drag and Magnus lift on a ball, where a scene has air |
 //! | `solver` | the compact arrays the hot loop runs on, and the force sum |
+//! | `spring_kernel` | the spring loop's kernels (portable, AVX2, AVX-512), chosen at run time |
+//! | `spring_worker` | the spring loop's persistent second thread |
 //! | `sync` | ECS to solver and back, once per fixed tick |
 //! | `step` | one step (forces, integrate, contacts, sleep), its substeps and its recovery |
 //! | `integrators/` | explicit and symplectic Euler, Verlet, RK4, implicit Euler |
@@ -26,6 +28,8 @@ pub mod integrators;
 pub mod settings;
 pub mod sleep;
 pub mod solver;
+pub mod spring_kernel;
+pub mod spring_worker;
 pub mod stability;
 pub mod step;
 pub mod sync;

@@ -35,6 +35,9 @@ pub struct PhysicsSettings {
     /// Threads for the spring loop of a system of [`super::solver::SPLIT_SPRINGS_AT`] springs or more:
     /// 2 (the default) or 1. The results are the same either way, bit for bit.
     pub force_threads: u32,
+    /// Which kernel sums the springs: the fastest this CPU has unless set
+    /// (`spring_kernel::SpringKernel`). The results are the same with every kernel, bit for bit.
+    pub spring_kernel: super::spring_kernel::SpringKernel,
     /// Drag and lift on the balls (`air.rs`); none unless the scene has air.
     pub air: Option<super::air::Air>,
 }
@@ -62,6 +65,7 @@ impl Default for PhysicsSettings {
             on_blow_up: BlowUpPolicy::Stop,
             sleeping: false,
             force_threads: 2,
+            spring_kernel: super::spring_kernel::SpringKernel::fastest(),
             air: None,
         }
     }

@@ -11,10 +11,8 @@ use bevy::prelude::Resource;
 
 use super::contacts::CordContact;
 use super::contacts::penalty::{for_each_cord_contact, penalty_potential_energy};
-use super::forces::{
-    gravity_force, is_slack, spring_damper_coefficient_from, spring_potential_energy,
-    tension_only_or_two_way_coefficient,
-};
+use super::forces::{gravity_force, is_slack, spring_damper_coefficient_from, spring_potential_energy};
+use super::spring_kernel::{Padded, SpringKernel};
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
 /// (A ball or a knot has no business near 1000 m/s.)
@@ -110,6 +108,9 @@ pub struct MassSpringModel {
     /// Threads for the spring loop of a large system (see [`SPLIT_SPRINGS_AT`]): 2 runs its two
     /// halves side by side, anything else one after the other. The result is the same bit for bit.
     pub force_threads: u32,
+    /// Which kernel sums the springs (`PhysicsSettings::spring_kernel`); every kernel gives the
+    /// same forces bit for bit.
+    pub spring_kernel: super::spring_kernel::SpringKernel,
     /// Drag and lift on the balls, where the scene has air (`PhysicsSettings::air`).
     pub air: Option<super::air::Air>,
 }
@@ -124,64 +125,9 @@ pub const SPLIT_SPRINGS_AT: usize = 2048;
 std::thread_local! {
     /// The second half's force buffer, kept between evaluations so that none allocates.
     static SECOND_HALF_FORCE: std::cell::RefCell<Vec<DVec3>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-
-/// Springs per pass of [`add_spring_forces`].
-const SPRING_CHUNK: usize = 32;
-
-/// Adds every spring and damper of `springs`, equal and opposite on the two ends, into `f`.
-///
-/// In chunks, three passes each:
-/// 1. gather: each spring's separation `d`, `|d|^2`, `w . d` and its parameters into small local
-///    arrays;
-/// 2. the scalar of each spring ([`spring_damper_coefficient_from`], zero for a slack tension-only spring), a
-///    loop over those arrays alone that the compiler turns into two-lane vector code, square roots
-///    and divisions two at a time and many in flight;
-/// 3. scatter: `d` times the scalar into both ends.
-///
-/// The arithmetic is the same operation for operation as one spring at a time, so the forces
-/// are the same bit for bit; only the order of the work differs. (One pass per spring runs near
-/// the latency of its square root and division.)
-#[inline]
-fn add_spring_forces(springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
-    let mut separation = [DVec3::ZERO; SPRING_CHUNK];
-    let mut length_sq = [0.0f64; SPRING_CHUNK];
-    let mut w_dot_d = [0.0f64; SPRING_CHUNK];
-    let mut rest_length = [0.0f64; SPRING_CHUNK];
-    let mut stiffness = [0.0f64; SPRING_CHUNK];
-    let mut damping = [0.0f64; SPRING_CHUNK];
-    let mut tension_only = [false; SPRING_CHUNK];
-    let mut coefficient = [0.0f64; SPRING_CHUNK];
-    for chunk in springs.chunks(SPRING_CHUNK) {
-        let n = chunk.len();
-        for (k, spring) in chunk.iter().enumerate() {
-            let (a, b) = (spring.a as usize, spring.b as usize);
-            let d = x[a] - x[b];
-            separation[k] = d;
-            length_sq[k] = d.length_squared();
-            w_dot_d[k] = (v[a] - v[b]).dot(d);
-            rest_length[k] = spring.rest_length;
-            stiffness[k] = spring.stiffness;
-            damping[k] = spring.damping;
-            tension_only[k] = spring.tension_only;
-        }
-        for k in 0..n {
-            coefficient[k] = tension_only_or_two_way_coefficient(
-                tension_only[k],
-                length_sq[k],
-                w_dot_d[k],
-                rest_length[k],
-                stiffness[k],
-                damping[k],
-            );
-        }
-        for (k, spring) in chunk.iter().enumerate() {
-            let (a, b) = (spring.a as usize, spring.b as usize);
-            let fa = separation[k] * coefficient[k];
-            f[a] += fa;
-            f[b] -= fa;
-        }
-    }
+    /// The vector kernels' two halves, padded.
+    static PADDED_HALVES: std::cell::RefCell<(Vec<Padded>, Vec<Padded>)> =
+        const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
 }
 
 impl MassSpringModel {
@@ -215,27 +161,33 @@ impl MassSpringModel {
         if self.skip_springs {
             return;
         }
+        let kernel = self.spring_kernel.usable();
         if self.springs.len() < SPLIT_SPRINGS_AT {
-            add_spring_forces(&self.springs, x, v, f);
+            kernel.add_spring_forces(&self.springs, x, v, f);
             return;
         }
-        let (first, second) = self.springs.split_at(self.springs.len() / 2);
-        SECOND_HALF_FORCE.with_borrow_mut(|half| {
-            half.clear();
-            half.resize(f.len(), DVec3::ZERO);
-            if self.force_threads == 2 {
-                let pool = bevy::tasks::ComputeTaskPool::get_or_init(bevy::tasks::TaskPool::default);
-                pool.scope(|scope| {
-                    let half = &mut *half;
-                    scope.spawn(async move { add_spring_forces(second, x, v, half) });
-                    add_spring_forces(first, x, v, f);
-                });
-            } else {
-                add_spring_forces(first, x, v, f);
-                add_spring_forces(second, x, v, half);
-            }
-            for (total, part) in f.iter_mut().zip(half.iter()) {
-                *total += *part;
+        let halves = self.springs.split_at(self.springs.len() / 2);
+        let two_threads = self.force_threads == 2;
+        if kernel == SpringKernel::Portable {
+            SECOND_HALF_FORCE.with_borrow_mut(|half| {
+                half.clear();
+                half.resize(f.len(), DVec3::ZERO);
+                super::spring_worker::add_halves(kernel, halves, x, v, (f, half), two_threads);
+                for (total, part) in f.iter_mut().zip(half.iter()) {
+                    *total += *part;
+                }
+            });
+            return;
+        }
+        // The vector kernels add into padded vectors: the first half onto the other forces, the
+        // second onto zeros, summed in the same order as the portable kernel's halves.
+        PADDED_HALVES.with_borrow_mut(|(first, second)| {
+            super::spring_kernel::pad(f, first);
+            second.clear();
+            second.resize(f.len(), Padded::default());
+            super::spring_worker::add_halves(kernel, halves, x, v, (&mut first[..], &mut second[..]), two_threads);
+            for ((total, first), second) in f.iter_mut().zip(first.iter()).zip(second.iter()) {
+                *total = first.xyz() + second.xyz();
             }
         });
     }
@@ -401,6 +353,43 @@ impl Solver {
 
     pub fn body_count(&self) -> usize {
         self.position.len()
+    }
+
+    /// Reorders the springs for the kernels' scatter ([`super::spring_kernel::schedule`]), each
+    /// of the two halves of a split system on its own so that the halves hold the same springs:
+    /// the forces, and every result, stay the same bit for bit. Returns the order, `order[k]`
+    /// being the spring that is now `k`-th.
+    pub fn schedule_springs(&mut self) -> Vec<usize> {
+        let ends: Vec<(u32, u32)> = self.model.springs.iter().map(|s| (s.a, s.b)).collect();
+        let bodies = self.body_count();
+        let half = if ends.len() >= SPLIT_SPRINGS_AT {
+            ends.len() / 2
+        } else {
+            ends.len()
+        };
+        let mut order = super::spring_kernel::schedule(&ends[..half], bodies);
+        order.extend(
+            super::spring_kernel::schedule(&ends[half..], bodies)
+                .into_iter()
+                .map(|j| j + half),
+        );
+        self.permute_springs(&order);
+        order
+    }
+
+    /// Puts the springs in the order `order` (`order[k]` goes `k`-th), the cords following them
+    /// (the list of cords keeps its own order).
+    pub fn permute_springs(&mut self, order: &[usize]) {
+        assert_eq!(order.len(), self.model.springs.len(), "an order of every spring");
+        let old = std::mem::take(&mut self.model.springs);
+        self.model.springs = order.iter().map(|&j| old[j]).collect();
+        let mut now_at = vec![0u32; order.len()];
+        for (k, &j) in order.iter().enumerate() {
+            now_at[j] = k as u32;
+        }
+        for cord in &mut self.model.cords {
+            *cord = now_at[*cord as usize];
+        }
     }
 
     /// The longest any spring is now, over its rest length.

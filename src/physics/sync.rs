@@ -158,12 +158,16 @@ pub(super) fn rebuild_solver(
         );
         spring_entities.push(entity);
     }
+    // Interleaved for the spring kernels' scatter; every result stays the same bit for bit.
+    let order = rebuilt.schedule_springs();
+    let spring_entities: Vec<Entity> = order.iter().map(|&j| spring_entities[j]).collect();
 
     let mut sorted_obstacles: Vec<_> = obstacles.iter().collect();
     sorted_obstacles.sort_by_key(|(entity, _)| *entity);
     rebuilt.model.obstacles = sorted_obstacles.into_iter().map(|(_, obstacle)| *obstacle).collect();
     rebuilt.model.contacts = *contacts;
     rebuilt.model.force_threads = settings.force_threads;
+    rebuilt.model.spring_kernel = settings.spring_kernel;
     rebuilt.model.air = settings.air;
 
     *solver = rebuilt;
@@ -188,7 +192,7 @@ fn usable_mass(entity: Entity, mass: f64, pinned: bool) -> (f64, bool) {
     }
 }
 
-/// Hands the settings the array code reads (gravity, the contacts, the force threads, the air) to the
+/// Hands the settings the array code reads (gravity, the contacts, the force threads and kernel, the air) to the
 /// solver's model when the resources that hold them change, and wakes every island when gravity
 /// changes or sleeping is switched off.
 pub(super) fn copy_settings_in(
@@ -205,6 +209,7 @@ pub(super) fn copy_settings_in(
     solver.model.gravity = settings.gravity;
     solver.model.contacts = *contacts;
     solver.model.force_threads = settings.force_threads;
+    solver.model.spring_kernel = settings.spring_kernel;
     solver.model.air = settings.air;
 }
 

@@ -115,6 +115,7 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
         scene.springs.len() >= swish::physics::solver::SPLIT_SPRINGS_AT,
         "the goal net is big enough to split its spring loop"
     );
+    let worker_jobs = swish::physics::spring_worker::jobs_done();
     let runs: Vec<HeadlessSim> = [1, 2]
         .map(|threads| {
             let mut sim = HeadlessSim::new(&scene);
@@ -124,6 +125,10 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
             sim
         })
         .into();
+    assert!(
+        swish::physics::spring_worker::jobs_done() > worker_jobs,
+        "the second thread summed halves"
+    );
     let (one, two) = (runs[0].solver(), runs[1].solver());
     assert!(
         one.position == two.position && one.velocity == two.velocity && one.force == two.force,
@@ -183,4 +188,55 @@ fn a_run_split_into_many_ticks_matches_one_long_tick() {
         whole.solver().position == split.solver().position,
         "stepping 12 x 10 differs from 1 x 120"
     );
+}
+
+/// Every spring kernel this CPU has (`SpringKernel::available`: the portable one, AVX2, AVX-512)
+/// steps the goal net (its springs in two halves, on two threads) and the game's hoop (tension-only
+/// cords, slack and taut, three balls dropping through and around the rim) exactly as the
+/// portable kernel does: positions, velocities and forces compared bit for bit every 50 steps.
+///
+/// Fails when a vector kernel's arithmetic differs from the portable one's in any bit (a sum in
+/// another order, a fused multiply-add, another select for a slack or pushing cord).
+#[test]
+fn every_spring_kernel_this_cpu_has_steps_the_nets_bit_for_bit_like_the_portable_one() {
+    use swish::physics::spring_kernel::SpringKernel;
+    let kernels = SpringKernel::available();
+    eprintln!("spring kernels on this CPU: {kernels:?}");
+    assert_eq!(kernels[0], SpringKernel::Portable);
+    let hoop = swish::lab::bench::balls_through(swish::scene::built_in("hoop-fine").expect("built in"), 3);
+    for scene in [goal_net(Integrator::Rk4, 0.001), hoop] {
+        let bits = |sim: &HeadlessSim| -> Vec<u64> {
+            let s = sim.solver();
+            [&s.position, &s.velocity, &s.force]
+                .into_iter()
+                .flat_map(|values| values.iter().flat_map(|v| v.to_array().map(f64::to_bits)))
+                .collect()
+        };
+        let runs: Vec<Vec<Vec<u64>>> = kernels
+            .iter()
+            .map(|&kernel| {
+                let mut sim = HeadlessSim::new(&scene);
+                sim.settings_mut().spring_kernel = kernel;
+                let snapshots = (0..6)
+                    .map(|_| {
+                        assert_eq!(sim.run_steps(50), 50);
+                        bits(&sim)
+                    })
+                    .collect();
+                assert_eq!(sim.solver().model.spring_kernel, kernel);
+                snapshots
+            })
+            .collect();
+        for (kernel, run) in kernels.iter().zip(&runs).skip(1) {
+            for (k, (snapshot, reference)) in run.iter().zip(&runs[0]).enumerate() {
+                assert!(
+                    snapshot == reference,
+                    "{}: the {kernel} kernel differs from the portable one after {} steps",
+                    scene.name,
+                    50 * (k + 1)
+                );
+            }
+        }
+        assert!(runs[0][0] != runs[0][5], "{}: the scene moved", scene.name);
+    }
 }

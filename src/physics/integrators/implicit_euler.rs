@@ -22,14 +22,15 @@
 //! of stiffness `3 k depth^2` along the push, between the ball and its point on the cord (shared
 //! by the cord's knots as `(1 - s, s)`), its transverse term left out as a compressed spring's is. The
 //! matrix is never assembled: CG applies it spring by spring. Pinned bodies are filtered out of
-//! the solve (their rows are held at zero), and a Jacobi preconditioner takes the diagonal. CG
+//! the solve (their rows are held at zero), and a block-Jacobi preconditioner takes each body's
+//! 3 x 3 block of the system (`Preconditioner`; the diagonal alone is the other choice). CG
 //! starts from the last step's `dv` (consecutive steps change little) and stops at a residual
 //! [`CG_RELATIVE_TOLERANCE`] of the right-hand side's; a step that reaches
 //! [`CG_MAX_ITERATIONS`] short of it is counted (`ImplicitScratch::capped_steps`, and
 //! `PhysicsClock::implicit_capped_steps`, which counts the attempts of steps the blow-up recovery
 //! rolled back too).
 
-use bevy::math::DVec3;
+use bevy::math::{DMat3, DVec3};
 
 use super::fit;
 use crate::physics::contacts::CordContact;
@@ -91,9 +92,22 @@ impl LinearizedTouch {
     }
 }
 
+/// What CG divides its residual by each iteration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Preconditioner {
+    /// The inverse of each body's 3 x 3 block of the system (its mass and every spring and
+    /// contact block on it, the couplings between the axes included).
+    #[default]
+    BlockJacobi,
+    /// The inverse of the system's diagonal alone, axis by axis.
+    Jacobi,
+}
+
 /// Buffers for the linear solve, kept between steps so that a step allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub struct ImplicitScratch {
+    /// The preconditioner of the solve ([`Preconditioner::BlockJacobi`] unless set).
+    pub preconditioner: Preconditioner,
     springs: Vec<LinearizedSpring>,
     touches: Vec<LinearizedTouch>,
     rhs: Vec<DVec3>,
@@ -103,13 +117,29 @@ pub struct ImplicitScratch {
     direction: Vec<DVec3>,
     product: Vec<DVec3>,
     inverse_diagonal: Vec<DVec3>,
+    inverse_block: Vec<DMat3>,
     /// CG iterations the last step took.
     pub last_iterations: usize,
     /// Steps whose CG stopped at [`CG_MAX_ITERATIONS`] short of the tolerance.
     pub capped_steps: u64,
 }
 
+/// `a b^T`.
+#[inline(always)]
+fn outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
 impl ImplicitScratch {
+    /// Body `i`'s residual `r` through the preconditioner.
+    #[inline(always)]
+    fn precondition(&self, i: usize, r: DVec3) -> DVec3 {
+        match self.preconditioner {
+            Preconditioner::BlockJacobi => self.inverse_block[i] * r,
+            Preconditioner::Jacobi => r * self.inverse_diagonal[i],
+        }
+    }
+
     /// Drops the last step's `dv`, so that the next solve starts from zero.
     pub fn forget_last_solution(&mut self) {
         self.delta_velocity.clear();
@@ -139,11 +169,18 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
     ] {
         fit(buffer, n);
     }
+    let blocks = s.preconditioner == Preconditioner::BlockJacobi;
+    if blocks {
+        fit(&mut s.inverse_block, n);
+    }
 
     // Linearize every spring; build the right-hand side dt (f0 + dt df/dx v0) and the diagonal.
     for i in 0..n {
         s.rhs[i] = force[i] * dt;
         s.inverse_diagonal[i] = DVec3::splat(model.mass[i] + dt * model.drag[i]);
+        if blocks {
+            s.inverse_block[i] = DMat3::from_diagonal(s.inverse_diagonal[i]);
+        }
     }
     for (row, linear) in model.springs.iter().zip(s.springs.iter_mut()) {
         let (a, b) = (row.a as usize, row.b as usize);
@@ -161,10 +198,18 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
             axial: dt * row.damping + dt * dt * jacobian.axial,
             transverse: dt * dt * jacobian.transverse,
         };
-        let u_sq = jacobian.direction * jacobian.direction;
-        let diagonal = DVec3::splat(linear.transverse) + u_sq * (linear.axial - linear.transverse);
-        s.inverse_diagonal[a] += diagonal;
-        s.inverse_diagonal[b] += diagonal;
+        if blocks {
+            let u = jacobian.direction;
+            let block = DMat3::from_diagonal(DVec3::splat(linear.transverse))
+                + outer(u, u * (linear.axial - linear.transverse));
+            s.inverse_block[a] += block;
+            s.inverse_block[b] += block;
+        } else {
+            let u_sq = jacobian.direction * jacobian.direction;
+            let diagonal = DVec3::splat(linear.transverse) + u_sq * (linear.axial - linear.transverse);
+            s.inverse_diagonal[a] += diagonal;
+            s.inverse_diagonal[b] += diagonal;
+        }
     }
     s.touches.clear();
     if let CordContact::Penalty { stiffness, samples } = model.contacts.cord_contact {
@@ -182,16 +227,35 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
     for touch in &s.touches {
         // dt^2 df/dx v0 of the contact (its `axial` holds the dt^2).
         touch.scatter(-touch.apply(velocity), &mut s.rhs);
-        let diagonal = touch.direction * touch.direction * touch.axial;
-        s.inverse_diagonal[touch.ball] += diagonal;
-        s.inverse_diagonal[touch.a] += diagonal * (1.0 - touch.s).powi(2);
-        s.inverse_diagonal[touch.b] += diagonal * touch.s.powi(2);
+        if blocks {
+            let block = outer(touch.direction, touch.direction * touch.axial);
+            s.inverse_block[touch.ball] += block;
+            s.inverse_block[touch.a] += block * (1.0 - touch.s).powi(2);
+            s.inverse_block[touch.b] += block * touch.s.powi(2);
+        } else {
+            let diagonal = touch.direction * touch.direction * touch.axial;
+            s.inverse_diagonal[touch.ball] += diagonal;
+            s.inverse_diagonal[touch.a] += diagonal * (1.0 - touch.s).powi(2);
+            s.inverse_diagonal[touch.b] += diagonal * touch.s.powi(2);
+        }
     }
     for i in 0..n {
         if model.is_pinned(i) {
             s.rhs[i] = DVec3::ZERO;
         }
-        s.inverse_diagonal[i] = s.inverse_diagonal[i].recip();
+        if blocks {
+            // Symmetric positive definite (a mass on its diagonal plus positive semidefinite
+            // blocks), so invertible; one that is not finite (a non-finite state) falls back
+            // to its diagonal, as CG then stops anyway.
+            let inverse = s.inverse_block[i].inverse();
+            s.inverse_block[i] = if inverse.is_finite() {
+                inverse
+            } else {
+                DMat3::from_diagonal(s.inverse_diagonal[i].recip())
+            };
+        } else {
+            s.inverse_diagonal[i] = s.inverse_diagonal[i].recip();
+        }
     }
 
     let converged;
@@ -237,7 +301,7 @@ fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x.dot(*y)).sum()
 }
 
-/// Jacobi-preconditioned CG, starting from the `dv` it holds (the last step's; zero on the
+/// Preconditioned CG (block-Jacobi unless set), starting from the `dv` it holds (the last step's; zero on the
 /// pinned rows, which stay zero); returns the iterations taken and whether it reached the
 /// tolerance.
 fn conjugate_gradient(
@@ -259,7 +323,7 @@ fn conjugate_gradient(
     apply_system(dt, model, (&s.springs, &s.touches), &s.delta_velocity, &mut s.product);
     for i in 0..n {
         s.residual[i] = s.rhs[i] - s.product[i];
-        s.preconditioned[i] = s.residual[i] * s.inverse_diagonal[i];
+        s.preconditioned[i] = s.precondition(i, s.residual[i]);
         s.direction[i] = s.preconditioned[i];
     }
     let target = CG_RELATIVE_TOLERANCE * CG_RELATIVE_TOLERANCE * rhs_sq;
@@ -277,7 +341,7 @@ fn conjugate_gradient(
         for i in 0..n {
             s.delta_velocity[i] += s.direction[i] * alpha;
             s.residual[i] -= s.product[i] * alpha;
-            s.preconditioned[i] = s.residual[i] * s.inverse_diagonal[i];
+            s.preconditioned[i] = s.precondition(i, s.residual[i]);
         }
         let rz_next = dot(&s.residual, &s.preconditioned);
         let beta = rz_next / rz;
