@@ -204,7 +204,7 @@ impl std::str::FromStr for SpringKernel {
 
 /// Where it can, the spring schedule ([`schedule`]) puts at least this many other springs
 /// between two springs on the same body.
-pub const SCHEDULE_WINDOW: usize = 8;
+pub const SCHEDULE_WINDOW: usize = 3;
 
 /// An order of the springs with the ends `ends` (of `bodies` bodies) for the kernels' scatter:
 /// `order[k]` is the spring that goes `k`-th. Each body's springs keep their order, so every
@@ -510,7 +510,7 @@ mod tests {
     use super::*;
 
     /// One awkward case of a spring: its ends, rest length over its length, tension-only, damping.
-    const CASES: [(usize, usize, f64, bool, f64); 8] = [
+    const CASES: [(usize, usize, f64, bool, f64); 9] = [
         (7, 8, 1.0, true, 1.0),   // coincident ends
         (0, 1, 1.5, true, 1.0),   // a slack cord
         (1, 2, 0.999, true, 1e5), // a taut cord closing faster than it follows: its push clamped
@@ -519,6 +519,7 @@ mod tests {
         (4, 0, 0.9, true, 4.0),   // a taut cord pulling
         (5, 6, 1.0, false, 5.0),  // a non-finite velocity
         (6, 1, 1.0, false, 6.0),  // a two-way spring at its rest length
+        (2, 4, 1.5, true, 1e5),   // a slack cord whose ends part fast: its damper alone would pull
     ];
 
     /// The cases in a row, `springs` of them (every length from 0 to 13 covers the vector
@@ -536,6 +537,7 @@ mod tests {
             .map(|i| DVec3::new((2.1 * i as f64).cos(), -0.4, 0.1 * i as f64))
             .collect();
         v[1] = v[2] - (x[1] - x[2]) * 5.0; // ends 1 and 2 close
+        v[4] = v[2] + (x[4] - x[2]) * 5.0; // ends 2 and 4 part
         v[5] = DVec3::new(f64::NAN, 0.0, 0.0);
         let rows = (0..springs)
             .map(|k| {
@@ -577,7 +579,7 @@ mod tests {
     /// The awkward cases are there, as the reference computes them.
     #[test]
     fn the_awkward_system_has_its_cases() {
-        let (rows, x, v) = awkward_system(8);
+        let (rows, x, v) = awkward_system(9);
         let coefficient = |k: usize| {
             let row = &rows[k];
             let (a, b) = (row.a as usize, row.b as usize);
@@ -609,6 +611,84 @@ mod tests {
             row.damping,
         );
         assert!(unclamped > 0.0, "the closing cord would push: {unclamped}");
+        assert_eq!(coefficient(8).to_bits(), 0, "a slack cord parting fast: +0");
+        let row = &rows[8];
+        let d = x[2] - x[4];
+        let damper_alone = crate::physics::forces::spring_damper_coefficient_from(
+            d.length_squared(),
+            (v[2] - v[4]).dot(d),
+            row.rest_length,
+            row.stiffness,
+            row.damping,
+        );
+        assert!(
+            damper_alone < 0.0,
+            "without the slack rule it would pull: {damper_alone}"
+        );
+    }
+
+    /// A 12 x 12 sheet's structural, shear and bending springs sorted by their ends, as the ECS
+    /// sync lays a net out: every spring of knot `a` in a row.
+    fn sheet_springs(n: u32) -> Vec<(u32, u32)> {
+        let mut ends = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                let at = |i: u32, j: u32| i * n + j;
+                for (di, dj) in [(0, 1), (1, 0), (1, 1), (0, 2), (2, 0)] {
+                    if i + di < n && j + dj < n {
+                        ends.push((at(i, j), at(i + di, j + dj)));
+                    }
+                }
+                if i + 1 < n && j >= 1 {
+                    ends.push((at(i, j), at(i + 1, j - 1)));
+                }
+            }
+        }
+        ends.sort();
+        ends
+    }
+
+    /// Springs within [`SCHEDULE_WINDOW`] of one before them on the same body.
+    fn crowded(ends: &[(u32, u32)], order: &[usize]) -> usize {
+        (0..order.len())
+            .filter(|&k| {
+                let (a, b) = ends[order[k]];
+                order[k.saturating_sub(SCHEDULE_WINDOW)..k].iter().any(|&j| {
+                    let (p, q) = ends[j];
+                    p == a || p == b || q == a || q == b
+                })
+            })
+            .count()
+    }
+
+    /// Fails when the schedule changes the order of a body's springs (the sums would change in
+    /// their last bits), drops or repeats one, or leaves them crowded.
+    #[test]
+    fn the_schedule_keeps_each_bodys_springs_in_order_and_spreads_them_out() {
+        let n = 12;
+        let ends = sheet_springs(n);
+        let order = schedule(&ends, (n * n) as usize);
+        let mut every = order.clone();
+        every.sort();
+        assert_eq!(every, (0..ends.len()).collect::<Vec<_>>(), "each spring once");
+        let mut slot = vec![0; ends.len()];
+        for (k, &j) in order.iter().enumerate() {
+            slot[j] = k;
+        }
+        for body in 0..n * n {
+            let slots: Vec<usize> = (0..ends.len())
+                .filter(|&j| ends[j].0 == body || ends[j].1 == body)
+                .map(|j| slot[j])
+                .collect();
+            assert!(slots.is_sorted(), "body {body}'s springs keep their order: {slots:?}");
+        }
+        let as_laid_out = crowded(&ends, &(0..ends.len()).collect::<Vec<_>>());
+        let scheduled = crowded(&ends, &order);
+        assert!(
+            scheduled * 5 < as_laid_out,
+            "crowded springs: {scheduled} scheduled, {as_laid_out} as laid out (of {})",
+            ends.len()
+        );
     }
 
     #[test]

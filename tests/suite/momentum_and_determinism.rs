@@ -240,3 +240,45 @@ fn every_spring_kernel_this_cpu_has_steps_the_nets_bit_for_bit_like_the_portable
         assert!(runs[0][0] != runs[0][5], "{}: the scene moved", scene.name);
     }
 }
+
+/// The layout interleaves the springs for the kernels' scatter (`Solver::schedule_springs`)
+/// keeping each body's springs in their order, so that the forces, and every run, are the same
+/// bit for bit as with the springs in the order they were laid out in (sorted by their ends,
+/// each half on its own).
+///
+/// Fails when the schedule reorders a body's springs.
+#[test]
+fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit() {
+    let mut sim = HeadlessSim::new(&goal_net(Integrator::Rk4, 0.001));
+    assert_eq!(sim.run_steps(100), 100);
+    let scheduled = sim.solver().clone();
+    let mut laid_out = scheduled.clone();
+    let springs = &scheduled.model.springs;
+    let half = springs.len() / 2;
+    let mut order: Vec<usize> = (0..springs.len()).collect();
+    order[..half].sort_by_key(|&j| (springs[j].a, springs[j].b));
+    order[half..].sort_by_key(|&j| (springs[j].a, springs[j].b));
+    laid_out.permute_springs(&order);
+    assert!(
+        laid_out.model.springs != scheduled.model.springs,
+        "the schedule moved springs, so the comparison means something"
+    );
+    let forces = |solver: &swish::physics::Solver| {
+        let mut f = vec![DVec3::ZERO; solver.body_count()];
+        solver
+            .model
+            .accumulate_forces(&solver.position, &solver.velocity, &solver.angular_velocity, &mut f);
+        f
+    };
+    assert!(forces(&scheduled) == forces(&laid_out), "the forces differ");
+    let (mut a, mut b) = (scheduled, laid_out);
+    let (mut stepper_a, mut stepper_b) = (swish::physics::Stepper::default(), swish::physics::Stepper::default());
+    for _ in 0..50 {
+        stepper_a.step(&mut a, Integrator::Rk4, 0.001);
+        stepper_b.step(&mut b, Integrator::Rk4, 0.001);
+    }
+    assert!(
+        a.position == b.position && a.velocity == b.velocity,
+        "50 steps on from there differ"
+    );
+}
