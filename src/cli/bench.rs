@@ -78,21 +78,25 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
          springs and force evaluations, with the row's kernel and, beside it, the portable one)"
     );
     println!();
-    println!("RK4 on the plain arrays, every spring kernel side by side:");
     println!(
-        "{:<18} {:>8} {:<9} {:>8} {:>11} {:>10} {:>9}",
-        "scene", "dt (ms)", "kernel", "springs", "plain (us)", "ns/spring", "speed-up"
+        "RK4 on the plain arrays: the portable kernel on the springs as laid out, then every kernel on \
+         the scheduled springs (the same results bit for bit):"
+    );
+    println!(
+        "{:<18} {:>8} {:<9} {:<11} {:>8} {:>11} {:>10} {:>9}",
+        "scene", "dt (ms)", "kernel", "springs", "count", "plain (us)", "ns/spring", "speed-up"
     );
     for k in &report.kernels {
         println!(
-            "{:<18} {:>8.3} {:<9} {:>8} {:>11.1} {:>10.2} {:>9.2}",
+            "{:<18} {:>8.3} {:<9} {:<11} {:>8} {:>11.1} {:>10.2} {:>9.2}",
             k.scene,
             k.dt * 1e3,
             k.kernel.name(),
+            if k.scheduled { "scheduled" } else { "as laid out" },
             k.springs,
             k.step_us,
             k.ns_per_spring_evaluation,
-            k.speedup_over_portable
+            k.speedup
         );
     }
     println!();

@@ -12,8 +12,9 @@ use bevy::math::DVec3;
 use serde::Serialize;
 
 use crate::headless::HeadlessSim;
+use crate::physics::solver::SPLIT_SPRINGS_AT;
 use crate::physics::spring_kernel::SpringKernel;
-use crate::physics::{Integrator, Stepper};
+use crate::physics::{Integrator, Solver, Stepper};
 use crate::scene::nets::{Sheet, SheetPins};
 use crate::scene::{self, BallDescription, SceneDescription, builtin};
 
@@ -26,7 +27,7 @@ pub struct MethodTiming {
     pub integrator: &'static str,
     pub dt: f64,
     /// Threads of the spring loop (`PhysicsSettings::force_threads`; only systems of
-    /// `SPLIT_SPRINGS_AT` springs or more use a second one).
+    /// `TWO_THREADS_FROM` springs or more use a second one).
     pub threads: u32,
     /// The spring kernel the row ran (`PhysicsSettings::spring_kernel`: the fastest this CPU
     /// has); the portable one's plain-array times are beside it.
@@ -77,13 +78,17 @@ pub struct KernelTiming {
     pub integrator: &'static str,
     pub dt: f64,
     pub kernel: SpringKernel,
+    /// Whether the springs ran in the layout's schedule (`Solver::schedule_springs`) or in the
+    /// order they were laid out in (sorted by their ends, each half on its own): the same
+    /// results, bit for bit.
+    pub scheduled: bool,
     pub springs: usize,
     /// Median step of the plain arrays, microseconds.
     pub step_us: f64,
     /// The step's time over its springs and force evaluations, nanoseconds.
     pub ns_per_spring_evaluation: f64,
-    /// The portable kernel's step over this one's.
-    pub speedup_over_portable: f64,
+    /// The step of the portable kernel on the springs as laid out (the first row) over this one's.
+    pub speedup: f64,
 }
 
 /// Implicit Euler at a large dt with one preconditioner: its cost and its error.
@@ -133,7 +138,7 @@ pub struct BenchReport {
     /// Threads of the main table's runs.
     pub threads: usize,
     pub methods: Vec<MethodTiming>,
-    /// RK4 at 1 ms on the scenes with `SPLIT_SPRINGS_AT` springs or more, the spring loop on
+    /// RK4 at 1 ms on the scenes with `TWO_THREADS_FROM` springs or more, the spring loop on
     /// two threads (the same rows with one thread are in `methods`).
     pub two_threads: Vec<MethodTiming>,
     /// The spring kernels this CPU has, the portable one first; the main table's rows ran the
@@ -303,8 +308,26 @@ pub fn time_method(
     }
 }
 
-/// `integrator` on `scene` at `dt` on the plain arrays with every spring kernel this CPU has, one
-/// after another in each of `repeats` rounds of `ticks` ticks of 16 steps.
+/// The solver's springs in the order they were laid out in, before the schedule: sorted by their
+/// ends, each half of a split system on its own (the same forces, bit for bit).
+pub fn as_laid_out(solver: &Solver) -> Solver {
+    let mut laid_out = solver.clone();
+    let springs = &solver.model.springs;
+    let half = if springs.len() >= SPLIT_SPRINGS_AT {
+        springs.len() / 2
+    } else {
+        springs.len()
+    };
+    let mut order: Vec<usize> = (0..springs.len()).collect();
+    order[..half].sort_by_key(|&j| (springs[j].a, springs[j].b));
+    order[half..].sort_by_key(|&j| (springs[j].a, springs[j].b));
+    laid_out.permute_springs(&order);
+    laid_out
+}
+
+/// `integrator` on `scene` at `dt` on the plain arrays: the portable kernel on the springs as
+/// laid out, then every spring kernel this CPU has on the scheduled springs, one after another
+/// in each of `repeats` rounds of `ticks` ticks of 16 steps.
 pub fn time_kernels(
     scene: &SceneDescription,
     integrator: Integrator,
@@ -316,16 +339,23 @@ pub fn time_kernels(
     run.integrator = integrator;
     run.dt = dt;
     let steps = ticks * STEPS_PER_TICK;
-    let kernels = SpringKernel::available();
+    let kernels: Vec<(SpringKernel, bool)> = std::iter::once((SpringKernel::Portable, false))
+        .chain(SpringKernel::available().into_iter().map(|kernel| (kernel, true)))
+        .collect();
     let mut samples = vec![Vec::new(); kernels.len()];
     let mut evaluations = 0.0;
     for _ in 0..repeats {
         let mut sim = HeadlessSim::new(&run);
         sim.settings_mut().force_threads = 1;
         sim.run_steps(STEPS_PER_TICK);
-        for (kernel, samples) in kernels.iter().zip(&mut samples) {
-            let (mut plain, mut stepper) = (sim.solver().clone(), Stepper::default());
-            plain.model.spring_kernel = *kernel;
+        for (&(kernel, scheduled), samples) in kernels.iter().zip(&mut samples) {
+            let mut plain = if scheduled {
+                sim.solver().clone()
+            } else {
+                as_laid_out(sim.solver())
+            };
+            let mut stepper = Stepper::default();
+            plain.model.spring_kernel = kernel;
             let before = plain.force_evaluations;
             let start = Instant::now();
             for _ in 0..steps {
@@ -340,15 +370,16 @@ pub fn time_kernels(
     kernels
         .iter()
         .zip(&steps)
-        .map(|(kernel, step)| KernelTiming {
+        .map(|(&(kernel, scheduled), step)| KernelTiming {
             scene: scene.name.clone(),
             integrator: integrator.name(),
             dt,
-            kernel: *kernel,
+            kernel,
+            scheduled,
             springs,
             step_us: step * 1e6,
             ns_per_spring_evaluation: step * 1e9 / (evaluations * springs as f64),
-            speedup_over_portable: steps[0] / step,
+            speedup: steps[0] / step,
         })
         .collect()
 }
@@ -522,7 +553,7 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
     // RK4 at 1 ms with the spring loop on two threads, on the scenes big enough to split it.
     let two_threads = scenes
         .iter()
-        .filter(|(scene, _)| scene.springs.len() >= crate::physics::solver::SPLIT_SPRINGS_AT)
+        .filter(|(scene, _)| scene.springs.len() >= crate::physics::solver::TWO_THREADS_FROM)
         .map(|(scene, ticks)| {
             progress(&format!("{}: rk4 at 1 ms on two threads", scene.name));
             time_method(scene, Integrator::Rk4, 0.001, 2, *ticks, repeats)

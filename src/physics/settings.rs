@@ -32,8 +32,8 @@ pub struct PhysicsSettings {
     /// Let the net and the balls fall asleep at rest (see `sleep.rs`). Off by default, so that
     /// the lab's measurements integrate every step; the game turns it on.
     pub sleeping: bool,
-    /// Threads for the spring loop of a system of [`super::solver::SPLIT_SPRINGS_AT`] springs or more:
-    /// 2 (the default) or 1. The results are the same either way, bit for bit.
+    /// Threads for the spring loop of a system of [`super::solver::TWO_THREADS_FROM`] springs or
+    /// more: 2 (the default) or 1. The results are the same either way, bit for bit.
     pub force_threads: u32,
     /// Which kernel sums the springs: the fastest this CPU has unless set
     /// (`spring_kernel::SpringKernel`). The results are the same with every kernel, bit for bit.

@@ -105,7 +105,7 @@ pub struct MassSpringModel {
     pub contacts: crate::physics::contacts::ContactSettings,
     /// The net sleeps (see `sleep.rs`): its springs are skipped.
     pub skip_springs: bool,
-    /// Threads for the spring loop of a large system (see [`SPLIT_SPRINGS_AT`]): 2 runs its two
+    /// Threads for the spring loop of a large system (see [`TWO_THREADS_FROM`]): 2 runs its two
     /// halves side by side, anything else one after the other. The result is the same bit for bit.
     pub force_threads: u32,
     /// Which kernel sums the springs (`PhysicsSettings::spring_kernel`); every kernel gives the
@@ -117,10 +117,14 @@ pub struct MassSpringModel {
 
 /// A system with at least this many springs sums their forces in two fixed halves (each in its
 /// own buffer, added at the end), so that the halves can run on two threads and give the same
-/// result, bit for bit, as on one. Even on the goal net (about 3,950 springs a half) the second
-/// thread takes only 2% to 32% off a step, varying from run to run (`swish bench`), so a system
-/// much smaller than that (the hoop's 192 cords) is left on one.
+/// result, bit for bit, as on one.
 pub const SPLIT_SPRINGS_AT: usize = 2048;
+
+/// A split system with at least this many springs runs its second half on the spring worker
+/// (`spring_worker`) when `force_threads` is 2. On a 2-core Intel Xeon the goal net's 7733
+/// springs stepped RK4 8% slower so (handing the state to the other core cost more than half the
+/// springs saved) and the 100 x 100 sheet's 59 002 24% faster (`swish bench`).
+pub const TWO_THREADS_FROM: usize = 16384;
 
 std::thread_local! {
     /// The second half's force buffer, kept between evaluations so that none allocates.
@@ -167,7 +171,7 @@ impl MassSpringModel {
             return;
         }
         let halves = self.springs.split_at(self.springs.len() / 2);
-        let two_threads = self.force_threads == 2;
+        let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
         if kernel == SpringKernel::Portable {
             SECOND_HALF_FORCE.with_borrow_mut(|half| {
                 half.clear();

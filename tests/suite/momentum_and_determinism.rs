@@ -102,25 +102,29 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
 }
 
 /// A system of `SPLIT_SPRINGS_AT` springs or more sums its spring forces in two fixed halves,
-/// so that the halves may run on two threads. The halves are the same whatever the thread
-/// count, so one thread and two give the same forces and the same runs, bit for bit. That the
-/// comparison would see a split that changed with the thread count: summing the springs in one
-/// pass instead differs in the last bits (and only there).
+/// so that the halves may run on two threads (from `TWO_THREADS_FROM` springs: the 100 x 100
+/// sheet here). The halves are the same whatever the thread count, so one thread and two give
+/// the same forces and the same runs, bit for bit. That the comparison would see a split that
+/// changed with the thread count: summing the springs in one pass instead differs in the last
+/// bits (and only there).
 ///
-/// Fails when the split depends on the thread count (one thread summing in one pass).
+/// Fails when the split depends on the thread count (one thread summing in one pass), and when
+/// the second thread does no work.
 #[test]
 fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
-    let scene = goal_net(Integrator::Rk4, 0.001);
+    let mut scene = swish::lab::bench::sheet(100);
+    scene.integrator = Integrator::Rk4;
+    scene.dt = 0.001;
     assert!(
-        scene.springs.len() >= swish::physics::solver::SPLIT_SPRINGS_AT,
-        "the goal net is big enough to split its spring loop"
+        scene.springs.len() >= swish::physics::solver::TWO_THREADS_FROM,
+        "the sheet is big enough to run its spring loop on two threads"
     );
     let worker_jobs = swish::physics::spring_worker::jobs_done();
     let runs: Vec<HeadlessSim> = [1, 2]
         .map(|threads| {
             let mut sim = HeadlessSim::new(&scene);
             sim.settings_mut().force_threads = threads;
-            assert_eq!(sim.run_steps(300), 300);
+            assert_eq!(sim.run_steps(60), 60);
             assert_eq!(sim.solver().model.force_threads, threads);
             sim
         })
