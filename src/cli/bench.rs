@@ -84,7 +84,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     );
     println!(
         "{:<18} {:>8} {:<9} {:<11} {:>8} {:>11} {:>10} {:>9}",
-        "scene", "dt (ms)", "kernel", "springs", "count", "plain (us)", "ns/spring", "speed-up"
+        "scene", "dt (ms)", "kernel", "order", "springs", "plain (us)", "ns/spring", "speed-up"
     );
     for k in &report.kernels {
         println!(
