@@ -124,17 +124,21 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         );
     }
     println!();
-    println!("implicit Euler, each preconditioner, error after 1 s against RK4:");
     println!(
-        "{:<18} {:>8} {:<13} {:>10} {:>11} {:>10} {:>14}",
-        "scene", "dt (ms)", "preconditioner", "step (us)", "CG / step", "error (m)", "reference (ms)"
+        "implicit Euler, the default solve (block-Jacobi, stopping at 1% of the step's error) and the \
+         one before it (Jacobi, 1e-8 of the right-hand side), error after 1 s against RK4:"
+    );
+    println!(
+        "{:<18} {:>8} {:<14} {:<11} {:>10} {:>11} {:>10} {:>14}",
+        "scene", "dt (ms)", "preconditioner", "stop", "step (us)", "CG / step", "error (m)", "reference (ms)"
     );
     for i in &report.implicit {
         println!(
-            "{:<18} {:>8.3} {:<13} {:>10.1} {:>11.1} {:>10.3e} {:>14.3}",
+            "{:<18} {:>8.3} {:<14} {:<11} {:>10.1} {:>11.1} {:>10.3e} {:>14.3}",
             i.scene,
             i.dt * 1e3,
             i.preconditioner,
+            i.stop,
             i.step_us,
             i.iterations_per_step,
             i.error,

@@ -97,6 +97,10 @@ pub struct ImplicitTiming {
     pub scene: String,
     pub dt: f64,
     pub preconditioner: &'static str,
+    /// When CG stops: `step-error` (at 1% of the step's own error) or `rhs` (at 1e-8 of the
+    /// right-hand side alone: Jacobi with it is the solve as it was before block-Jacobi and the
+    /// step-error stop).
+    pub stop: &'static str,
     /// Median step on the plain arrays over the run, microseconds.
     pub step_us: f64,
     /// CG iterations per step, the mean over the run.
@@ -146,8 +150,8 @@ pub struct BenchReport {
     pub spring_kernels: Vec<SpringKernel>,
     /// RK4 on the scenes with the most springs, every kernel side by side on the plain arrays.
     pub kernels: Vec<KernelTiming>,
-    /// Implicit Euler at 16 ms on the goal net and the game's hoop, block-Jacobi against
-    /// Jacobi.
+    /// Implicit Euler at 16 ms on the goal net and the game's hoop: the default solve beside the
+    /// one before it.
     pub implicit: Vec<ImplicitTiming>,
     /// RK4 on sheets of growing size.
     pub particle_scaling: Vec<ScalingPoint>,
@@ -384,37 +388,68 @@ pub fn time_kernels(
         .collect()
 }
 
-/// Implicit Euler on `scene` at `dt` for [`IMPLICIT_HORIZON`] with each preconditioner, `repeats`
+/// Implicit Euler from `start` at `dt` for `horizon` seconds (whole steps, then one of what is
+/// left) with `preconditioner` and `stop`: the end state, the CG iterations of every step, and
+/// the steps.
+pub fn implicit_run(
+    start: &Solver,
+    dt: f64,
+    horizon: f64,
+    preconditioner: crate::physics::integrators::implicit_euler::Preconditioner,
+    stop: crate::physics::integrators::implicit_euler::CgStop,
+) -> (Solver, usize, u64) {
+    let (mut solver, mut stepper) = (start.clone(), Stepper::default());
+    stepper.integrator.implicit.preconditioner = preconditioner;
+    stepper.integrator.implicit.stop = stop;
+    let whole = (horizon / dt * (1.0 + 1e-12)).floor() as u64;
+    let rest = horizon - whole as f64 * dt;
+    let (mut iterations, mut steps) = (0, 0);
+    for step_dt in std::iter::repeat_n(dt, whole as usize).chain((rest > 1e-9 * dt).then_some(rest)) {
+        stepper.step(&mut solver, Integrator::ImplicitEuler, step_dt);
+        iterations += stepper.integrator.implicit.last_iterations;
+        steps += 1;
+    }
+    (solver, iterations, steps)
+}
+
+/// Implicit Euler on `scene` at `dt` for [`IMPLICIT_HORIZON`]: block-Jacobi with the step-error
+/// stop (the default), block-Jacobi and Jacobi stopping at 1e-8 of the right-hand side; `repeats`
 /// runs each, the end state against RK4 at `reference_dt`.
 pub fn time_implicit(scene: &SceneDescription, dt: f64, reference_dt: f64, repeats: usize) -> Vec<ImplicitTiming> {
     use super::work_precision::{initial_solver, rms_difference, run_for};
-    use crate::physics::integrators::implicit_euler::Preconditioner;
+    use crate::physics::integrators::implicit_euler::{CgStop, Preconditioner};
     let start = initial_solver(scene);
     let reference = run_for(&start, Integrator::Rk4, reference_dt, IMPLICIT_HORIZON).0;
-    let steps = (IMPLICIT_HORIZON / dt).round() as u64;
     [
-        (Preconditioner::BlockJacobi, "block-jacobi"),
-        (Preconditioner::Jacobi, "jacobi"),
+        (
+            Preconditioner::BlockJacobi,
+            "block-jacobi",
+            CgStop::StepError,
+            "step-error",
+        ),
+        (
+            Preconditioner::BlockJacobi,
+            "block-jacobi",
+            CgStop::RightHandSide,
+            "rhs",
+        ),
+        (Preconditioner::Jacobi, "jacobi", CgStop::RightHandSide, "rhs"),
     ]
     .into_iter()
-    .map(|(preconditioner, name)| {
-        let (mut samples, mut iterations, mut end) = (Vec::new(), 0, start.clone());
+    .map(|(preconditioner, name, stop, stop_name)| {
+        let (mut samples, mut run) = (Vec::new(), None);
         for _ in 0..repeats.max(1) {
-            let (mut solver, mut stepper) = (start.clone(), Stepper::default());
-            stepper.integrator.implicit.preconditioner = preconditioner;
-            iterations = 0;
             let timer = Instant::now();
-            for _ in 0..steps {
-                stepper.step(&mut solver, Integrator::ImplicitEuler, dt);
-                iterations += stepper.integrator.implicit.last_iterations;
-            }
+            let (end, iterations, steps) = implicit_run(&start, dt, IMPLICIT_HORIZON, preconditioner, stop);
             samples.push(timer.elapsed().as_secs_f64() / steps as f64);
-            end = solver;
+            run = Some((end, iterations, steps));
         }
+        let (end, iterations, steps) = run.expect("at least one run");
         ImplicitTiming {
             scene: scene.name.clone(),
             dt,
             preconditioner: name,
+            stop: stop_name,
             step_us: median(samples) * 1e6,
             iterations_per_step: iterations as f64 / steps as f64,
             error: rms_difference(&start, &end.position, &reference.position),

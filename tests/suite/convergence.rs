@@ -204,3 +204,35 @@ fn a_settled_hoop_nets_swish_converges_as_its_mesh_refines() {
         study.finest_at_half_dt.difference
     );
 }
+
+/// Implicit Euler's default solve stops conjugate gradient at 1% of the step's own error
+/// (`CgStop::StepError`) instead of at 1e-8 of the right-hand side. On the goal net at 16 ms over
+/// 1 s it takes at most a third of the iterations, and its error against RK4 at 1 ms is the
+/// tight solve's within 1%: the error left in the solve is small beside the method's own.
+///
+/// Fails when the step-error stop does not stop early (as many iterations), or when it stops on
+/// the wrong scale (the error moves).
+#[test]
+fn implicit_eulers_step_error_stop_takes_a_third_of_the_iterations_for_the_same_error() {
+    use swish::lab::bench::implicit_run;
+    use swish::lab::work_precision::{initial_solver, run_for};
+    use swish::physics::integrators::implicit_euler::{CgStop, Preconditioner};
+    let start = initial_solver(&goal_net(Integrator::ImplicitEuler, 0.016));
+    let reference = run_for(&start, Integrator::Rk4, 0.001, 1.0).0;
+    let [(loose, loose_iterations), (tight, tight_iterations)] =
+        [CgStop::StepError, CgStop::RightHandSide].map(|stop| {
+            let (end, iterations, _) = implicit_run(&start, 0.016, 1.0, Preconditioner::BlockJacobi, stop);
+            (rms_difference(&end.position, &reference.position), iterations)
+        });
+    eprintln!(
+        "step-error stop: {loose_iterations} iterations, error {loose:e} m; 1e-8 of the rhs: {tight_iterations}, {tight:e} m"
+    );
+    assert!(
+        3 * loose_iterations <= tight_iterations,
+        "{loose_iterations} iterations against {tight_iterations}"
+    );
+    assert!(
+        (loose - tight).abs() <= 0.01 * tight,
+        "the error {loose:e} m against {tight:e} m"
+    );
+}

@@ -47,6 +47,28 @@ pub const CG_RELATIVE_TOLERANCE: f64 = 1e-8;
 /// CG gives up after this many iterations (the result is still the best iterate so far).
 pub const CG_MAX_ITERATIONS: usize = 1000;
 
+/// With [`CgStop::StepError`], CG stops once the error it leaves in the step's velocity change is
+/// about this fraction of the step's own error.
+pub const STEP_ERROR_FRACTION: f64 = 0.01;
+
+/// When conjugate gradient has converged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CgStop {
+    /// At [`STEP_ERROR_FRACTION`] of the step's own error, or at [`CG_RELATIVE_TOLERANCE`] of the
+    /// right-hand side if that comes first. Backward Euler's error in a step's velocity change is
+    /// about half the change of that change from step to step, `(dv_n - dv_n-1) / 2`; the
+    /// estimate takes the last two steps' (so it needs two solved steps at this dt and layout,
+    /// the right-hand side's tolerance serving until then). The error CG leaves is measured in
+    /// the preconditioned residual's norm, `r . P^-1 r` (an energy, J), against the estimate's
+    /// `sum m |(dv_n-1 - dv_n-2) / 2|^2`. On a system with nothing pinned, the momentum an unfinished
+    /// solve would leave (the residual's sum: the spring blocks sum to zero) is given back as one
+    /// velocity to every body, so that momentum stays conserved to round-off.
+    #[default]
+    StepError,
+    /// At [`CG_RELATIVE_TOLERANCE`] of the right-hand side alone.
+    RightHandSide,
+}
+
 /// The linearized spring: `S d = transverse d + (axial - transverse) u (u . d)`, where `S` is this
 /// spring's block of `-dt df/dv - dt^2 df/dx`.
 #[derive(Debug, Clone, Copy, Default)]
@@ -108,6 +130,13 @@ pub enum Preconditioner {
 pub struct ImplicitScratch {
     /// The preconditioner of the solve ([`Preconditioner::BlockJacobi`] unless set).
     pub preconditioner: Preconditioner,
+    /// When the solve stops ([`CgStop::StepError`] unless set).
+    pub stop: CgStop,
+    /// The `dv` of the step before the last, for the step-error estimate.
+    earlier_delta_velocity: Vec<DVec3>,
+    /// Solved steps in a row at `history_dt` on this layout.
+    history: u32,
+    history_dt: f64,
     springs: Vec<LinearizedSpring>,
     touches: Vec<LinearizedTouch>,
     rhs: Vec<DVec3>,
@@ -140,9 +169,11 @@ impl ImplicitScratch {
         }
     }
 
-    /// Drops the last step's `dv`, so that the next solve starts from zero.
+    /// Drops the last step's `dv`, so that the next solve starts from zero (and has no error
+    /// estimate until two more steps are solved).
     pub fn forget_last_solution(&mut self) {
         self.delta_velocity.clear();
+        self.history = 0;
     }
 }
 
@@ -158,6 +189,10 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
     fit(&mut s.springs, model.springs.len());
     if s.delta_velocity.len() != n {
         fit(&mut s.delta_velocity, n); // a new layout: no last step to start from
+        s.history = 0;
+    }
+    if s.history_dt != dt {
+        s.history = 0;
     }
     for buffer in [
         &mut s.rhs,
@@ -258,11 +293,24 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
         }
     }
 
+    // The step's own error, estimated from the last two steps' dv (before CG overwrites the last).
+    let step_error_sq = (s.stop == CgStop::StepError && s.history >= 2).then(|| {
+        (0..n)
+            .filter(|&i| !model.is_pinned(i))
+            .map(|i| model.mass[i] * ((s.delta_velocity[i] - s.earlier_delta_velocity[i]) * 0.5).length_squared())
+            .sum::<f64>()
+    });
+    s.earlier_delta_velocity.clone_from(&s.delta_velocity);
     let converged;
-    (s.last_iterations, converged) = conjugate_gradient(dt, model, s);
+    (s.last_iterations, converged) = conjugate_gradient(dt, model, s, step_error_sq);
     if !converged {
         s.capped_steps += 1;
     }
+    if s.stop == CgStop::StepError && (0..n).all(|i| !model.is_pinned(i)) {
+        give_back_momentum(dt, model, s);
+    }
+    s.history = if s.history_dt == dt { s.history + 1 } else { 1 };
+    s.history_dt = dt;
 
     for i in 0..n {
         velocity[i] += s.delta_velocity[i];
@@ -297,6 +345,21 @@ fn apply_system(
     }
 }
 
+/// Adds to every body the one velocity that takes the momentum error of the solve (the sum of its
+/// residual `rhs - A dv`, in N s) back to zero: a uniform `c` changes `A dv` by `(m + dt drag) c`
+/// on every body, since the spring and contact blocks of a uniform motion vanish. Only for a
+/// system with nothing pinned (a pinned body's row is not in the solve).
+fn give_back_momentum(dt: f64, model: &crate::physics::solver::MassSpringModel, s: &mut ImplicitScratch) {
+    let residual: DVec3 = s.residual.iter().copied().sum();
+    let mass: f64 = (0..s.residual.len()).map(|i| model.mass[i] + dt * model.drag[i]).sum();
+    if residual.is_finite() && mass > 0.0 {
+        let c = residual / mass;
+        for dv in &mut s.delta_velocity {
+            *dv += c;
+        }
+    }
+}
+
 fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x.dot(*y)).sum()
 }
@@ -308,6 +371,7 @@ fn conjugate_gradient(
     dt: f64,
     model: &crate::physics::solver::MassSpringModel,
     s: &mut ImplicitScratch,
+    step_error_sq: Option<f64>,
 ) -> (usize, bool) {
     let n = s.rhs.len();
     let rhs_sq = dot(&s.rhs, &s.rhs);
@@ -327,9 +391,10 @@ fn conjugate_gradient(
         s.direction[i] = s.preconditioned[i];
     }
     let target = CG_RELATIVE_TOLERANCE * CG_RELATIVE_TOLERANCE * rhs_sq;
+    let energy_target = step_error_sq.map_or(0.0, |e| STEP_ERROR_FRACTION * STEP_ERROR_FRACTION * e);
     let mut rz = dot(&s.residual, &s.preconditioned);
     for iteration in 0..CG_MAX_ITERATIONS {
-        if dot(&s.residual, &s.residual) <= target {
+        if dot(&s.residual, &s.residual) <= target || rz < energy_target {
             return (iteration, true);
         }
         apply_system(dt, model, (&s.springs, &s.touches), &s.direction, &mut s.product);
@@ -350,7 +415,10 @@ fn conjugate_gradient(
             s.direction[i] = s.preconditioned[i] + s.direction[i] * beta;
         }
     }
-    (CG_MAX_ITERATIONS, dot(&s.residual, &s.residual) <= target)
+    (
+        CG_MAX_ITERATIONS,
+        dot(&s.residual, &s.residual) <= target || rz < energy_target,
+    )
 }
 
 #[cfg(test)]
@@ -403,6 +471,8 @@ mod tests {
     #[test]
     fn the_solve_starts_from_the_last_steps_answer() {
         let (mut warm, mut warm_stepper) = (hanging_chain(200, 1e4), Stepper::default());
+        // Both solves to the right-hand side's tolerance, so that they agree to it.
+        warm_stepper.integrator.implicit.stop = CgStop::RightHandSide;
         for _ in 0..10 {
             warm_stepper.step(&mut warm, Integrator::ImplicitEuler, 0.005);
         }
