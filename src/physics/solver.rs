@@ -45,10 +45,13 @@ impl SpringRow {
     /// whose ends do not close is taut, whatever the round-off in its length: it pulls as soon as
     /// it is stretched.
     pub fn exerts_nothing(&self, d: DVec3, w: DVec3) -> bool {
+        if !self.tension_only {
+            return false;
+        }
         let (length_sq, w_dot_d) = (d.length_squared(), w.dot(d));
         let damper_wins = w_dot_d < 0.0
             && spring_damper_coefficient_from(length_sq, w_dot_d, self.rest_length, self.stiffness, self.damping) > 0.0;
-        self.tension_only && (is_slack(true, length_sq, self.rest_length) || damper_wins)
+        is_slack(true, length_sq, self.rest_length) || damper_wins
     }
 }
 

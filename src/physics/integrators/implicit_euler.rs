@@ -318,14 +318,15 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
     }
 }
 
-/// `product = A p` with `A = M + sum of spring and contact blocks`, pinned rows held at zero.
+/// `product = A p` with `A = M + sum of spring and contact blocks`, pinned rows held at zero;
+/// returns `p . A p` (summed in the same pass that zeroes the pinned rows).
 fn apply_system(
     dt: f64,
     model: &crate::physics::solver::MassSpringModel,
     (springs, touches): (&[LinearizedSpring], &[LinearizedTouch]),
     p: &[DVec3],
     product: &mut [DVec3],
-) {
+) -> f64 {
     for i in 0..p.len() {
         product[i] = p[i] * (model.mass[i] + dt * model.drag[i]);
     }
@@ -338,11 +339,14 @@ fn apply_system(
     for touch in touches {
         touch.scatter(touch.apply(p), product);
     }
+    let mut curvature = -0.0;
     for i in 0..p.len() {
         if model.is_pinned(i) {
             product[i] = DVec3::ZERO;
         }
+        curvature += p[i].dot(product[i]);
     }
+    curvature
 }
 
 /// Adds to every body the one velocity that takes the momentum error of the solve (the sum of its
@@ -360,8 +364,9 @@ fn give_back_momentum(dt: f64, model: &crate::physics::solver::MassSpringModel, 
     }
 }
 
+/// `a . b`, summed in index order from -0.0 (as the solve's fused passes sum theirs).
 fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x.dot(*y)).sum()
+    a.iter().zip(b).fold(-0.0, |sum, (x, y)| sum + x.dot(*y))
 }
 
 /// Preconditioned CG (block-Jacobi unless set), starting from the `dv` it holds (the last step's; zero on the
@@ -393,32 +398,33 @@ fn conjugate_gradient(
     let target = CG_RELATIVE_TOLERANCE * CG_RELATIVE_TOLERANCE * rhs_sq;
     let energy_target = step_error_sq.map_or(0.0, |e| STEP_ERROR_FRACTION * STEP_ERROR_FRACTION * e);
     let mut rz = dot(&s.residual, &s.preconditioned);
+    let mut rr = dot(&s.residual, &s.residual);
     for iteration in 0..CG_MAX_ITERATIONS {
-        if dot(&s.residual, &s.residual) <= target || rz < energy_target {
+        if rr <= target || rz < energy_target {
             return (iteration, true);
         }
-        apply_system(dt, model, (&s.springs, &s.touches), &s.direction, &mut s.product);
-        let curvature = dot(&s.direction, &s.product);
+        let curvature = apply_system(dt, model, (&s.springs, &s.touches), &s.direction, &mut s.product);
         if curvature.is_nan() || curvature <= 0.0 {
             return (iteration, true); // converged to round-off, or a non-finite state
         }
         let alpha = rz / curvature;
+        // The update, the preconditioner and both dot products in one pass.
+        let (mut rz_next, mut rr_next) = (-0.0, -0.0);
         for i in 0..n {
             s.delta_velocity[i] += s.direction[i] * alpha;
             s.residual[i] -= s.product[i] * alpha;
             s.preconditioned[i] = s.precondition(i, s.residual[i]);
+            rz_next += s.residual[i].dot(s.preconditioned[i]);
+            rr_next += s.residual[i].dot(s.residual[i]);
         }
-        let rz_next = dot(&s.residual, &s.preconditioned);
+        rr = rr_next;
         let beta = rz_next / rz;
         rz = rz_next;
         for i in 0..n {
             s.direction[i] = s.preconditioned[i] + s.direction[i] * beta;
         }
     }
-    (
-        CG_MAX_ITERATIONS,
-        dot(&s.residual, &s.residual) <= target || rz < energy_target,
-    )
+    (CG_MAX_ITERATIONS, rr <= target || rz < energy_target)
 }
 
 #[cfg(test)]
