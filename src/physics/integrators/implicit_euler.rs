@@ -24,8 +24,9 @@
 //! matrix is never assembled: CG applies it spring by spring. Pinned bodies are filtered out of
 //! the solve (their rows are held at zero), and a block-Jacobi preconditioner takes each body's
 //! 3 x 3 block of the system (`Preconditioner`; the diagonal alone is the other choice). CG
-//! starts from the last step's `dv` (consecutive steps change little) and stops at a residual
-//! [`CG_RELATIVE_TOLERANCE`] of the right-hand side's; a step that reaches
+//! starts from the last step's `dv` (consecutive steps change little) and stops at 1% of the
+//! step's own error or at a residual [`CG_RELATIVE_TOLERANCE`] of the right-hand side's,
+//! whichever comes first ([`CgStop`]); a step that reaches
 //! [`CG_MAX_ITERATIONS`] short of it is counted (`ImplicitScratch::capped_steps`, and
 //! `PhysicsClock::implicit_capped_steps`, which counts the attempts of steps the blow-up recovery
 //! rolled back too).
@@ -38,11 +39,13 @@ use crate::physics::contacts::penalty::{for_each_cord_contact, penalty_stiffness
 use crate::physics::forces::hooke_jacobian;
 use crate::physics::solver::Solver;
 
-/// CG stops when the residual is this small relative to the right-hand side. The step itself
-/// is first order, off by about `dt^2 |a'|` a step, far more than this; what binds is momentum:
-/// the spring blocks sum to zero, so the residual's sum is the step's momentum error. At 1e-6
-/// the goal net, free and shaken, drifted by 2.2e-9 of its momentum's scale in 400 steps, over
-/// the 1e-9 that `tests/suite/momentum_and_determinism.rs` holds every method to; 1e-8 keeps within it.
+/// CG stops when the residual is this small relative to the right-hand side, if the step-error
+/// stop ([`CgStop::StepError`]) has not stopped it first. The step itself is first order, off by
+/// about `dt^2 |a'|` a step, far more than this; what bound the tolerance before the step-error
+/// stop was momentum: the spring blocks sum to zero, so the residual's sum is the step's momentum
+/// error. At 1e-6 the goal net, free and shaken, drifted by 2.2e-9 of its momentum's scale in 400
+/// steps, over the 1e-9 that `tests/suite/momentum_and_determinism.rs` holds every method to;
+/// 1e-8 keeps within it (and the step-error stop gives that momentum back).
 pub const CG_RELATIVE_TOLERANCE: f64 = 1e-8;
 /// CG gives up after this many iterations (the result is still the best iterate so far).
 pub const CG_MAX_ITERATIONS: usize = 1000;
