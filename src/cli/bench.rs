@@ -125,8 +125,8 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     }
     println!();
     println!(
-        "implicit Euler, the default solve (block-Jacobi, stopping at 1% of the step's error) and the \
-         one before it (Jacobi, 1e-8 of the right-hand side), error after 1 s against RK4:"
+        "implicit Euler at 16 ms: the default solve (block-Jacobi, stopping at 1% of the step's error) \
+         beside block-Jacobi and Jacobi stopping at 1e-8 of the right-hand side, error after 1 s against RK4:"
     );
     println!(
         "{:<18} {:>8} {:<14} {:<11} {:>10} {:>11} {:>10} {:>14}",

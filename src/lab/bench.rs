@@ -98,8 +98,7 @@ pub struct ImplicitTiming {
     pub dt: f64,
     pub preconditioner: &'static str,
     /// When CG stops: `step-error` (at 1% of the step's own error) or `rhs` (at 1e-8 of the
-    /// right-hand side alone: Jacobi with it is the solve as it was before block-Jacobi and the
-    /// step-error stop).
+    /// right-hand side alone; with Jacobi, the plain preconditioned solve of Baraff and Witkin).
     pub stop: &'static str,
     /// Median step on the plain arrays over the run, microseconds.
     pub step_us: f64,
@@ -150,8 +149,8 @@ pub struct BenchReport {
     pub spring_kernels: Vec<SpringKernel>,
     /// RK4 on the scenes with the most springs, every kernel side by side on the plain arrays.
     pub kernels: Vec<KernelTiming>,
-    /// Implicit Euler at 16 ms on the goal net and the game's hoop: the default solve beside the
-    /// one before it.
+    /// Implicit Euler at 16 ms on the goal net and the game's hoop: the default solve beside
+    /// block-Jacobi and Jacobi to 1e-8 of the right-hand side.
     pub implicit: Vec<ImplicitTiming>,
     /// RK4 on sheets of growing size.
     pub particle_scaling: Vec<ScalingPoint>,

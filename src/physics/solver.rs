@@ -125,8 +125,9 @@ pub const SPLIT_SPRINGS_AT: usize = 2048;
 
 /// A split system with at least this many springs runs its second half on the spring worker
 /// (`spring_worker`) when `force_threads` is 2. On a 2-core Intel Xeon the goal net's 7733
-/// springs stepped RK4 8% slower so (handing the state to the other core cost more than half the
-/// springs saved) and the 100 x 100 sheet's 59 002 24% faster (`swish bench`).
+/// springs stepped RK4 slower on two threads than on one (handing the state to the other core cost
+/// more than half the springs saved), the 100 x 100 sheet's 59 002 0.91x to 1.24x as fast from run
+/// to run (`swish bench`).
 pub const TWO_THREADS_FROM: usize = 16384;
 
 std::thread_local! {

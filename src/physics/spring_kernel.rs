@@ -701,5 +701,13 @@ mod tests {
             assert_eq!(parsed.is_ok(), kernel.is_available(), "{kernel}: {parsed:?}");
         }
         assert!(SpringKernel::fastest().is_available());
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            assert_eq!(
+                SpringKernel::fastest(),
+                SpringKernel::Avx2,
+                "a CPU with AVX2 runs it by default"
+            );
+        }
     }
 }

@@ -158,7 +158,8 @@ pub(super) fn rebuild_solver(
         );
         spring_entities.push(entity);
     }
-    // Interleaved for the spring kernels' scatter; every result stays the same bit for bit.
+    // Interleaved for the spring kernels' scatter; every force and state stays the same bit for
+    // bit (only a sum over all the springs, such as their energy, changes in its last bits).
     let order = rebuilt.schedule_springs();
     let spring_entities: Vec<Entity> = order.iter().map(|&j| spring_entities[j]).collect();
 

@@ -129,10 +129,12 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
             sim
         })
         .into();
-    assert!(
-        swish::physics::spring_worker::jobs_done() > worker_jobs,
-        "the second thread summed halves"
-    );
+    if std::thread::available_parallelism().is_ok_and(|n| n.get() > 1) {
+        assert!(
+            swish::physics::spring_worker::jobs_done() > worker_jobs,
+            "the second thread summed halves"
+        );
+    }
     let (one, two) = (runs[0].solver(), runs[1].solver());
     assert!(
         one.position == two.position && one.velocity == two.velocity && one.force == two.force,
@@ -195,7 +197,7 @@ fn a_run_split_into_many_ticks_matches_one_long_tick() {
 }
 
 /// Every spring kernel this CPU has (`SpringKernel::available`: the portable one, AVX2, AVX-512)
-/// steps the goal net (its springs in two halves, on two threads) and the game's hoop (tension-only
+/// steps the goal net (its springs in two halves) and the game's hoop (tension-only
 /// cords, slack and taut, three balls dropping through and around the rim) exactly as the
 /// portable kernel does: positions, velocities and forces compared bit for bit every 50 steps.
 ///
@@ -266,6 +268,17 @@ fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit(
     assert!(
         laid_out.model.springs != scheduled.model.springs,
         "the schedule moved springs, so the comparison means something"
+    );
+    // Each half holds the springs it was laid out with: the first half of them all sorted.
+    let ends = |springs: &[swish::physics::solver::SpringRow]| -> Vec<(u32, u32)> {
+        let mut ends: Vec<(u32, u32)> = springs.iter().map(|s| (s.a, s.b)).collect();
+        ends.sort();
+        ends
+    };
+    assert_eq!(
+        ends(&laid_out.model.springs[..half]),
+        ends(&scheduled.model.springs)[..half],
+        "the halves keep their springs"
     );
     let forces = |solver: &swish::physics::Solver| {
         let mut f = vec![DVec3::ZERO; solver.body_count()];

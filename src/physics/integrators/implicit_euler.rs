@@ -137,9 +137,10 @@ pub struct ImplicitScratch {
     pub stop: CgStop,
     /// The `dv` of the step before the last, for the step-error estimate.
     earlier_delta_velocity: Vec<DVec3>,
-    /// Solved steps in a row at `history_dt` on this layout.
+    /// Solved steps in a row at `history_dt` on the layout `history_revision` (`Solver::revision`).
     history: u32,
     history_dt: f64,
+    history_revision: u64,
     springs: Vec<LinearizedSpring>,
     touches: Vec<LinearizedTouch>,
     rhs: Vec<DVec3>,
@@ -181,6 +182,7 @@ impl ImplicitScratch {
 }
 
 pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
+    let solver_revision = solver.revision;
     let Solver {
         model,
         position,
@@ -194,7 +196,7 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
         fit(&mut s.delta_velocity, n); // a new layout: no last step to start from
         s.history = 0;
     }
-    if s.history_dt != dt {
+    if s.history_dt != dt || s.history_revision != solver_revision {
         s.history = 0;
     }
     for buffer in [
@@ -312,8 +314,9 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
     if s.stop == CgStop::StepError && (0..n).all(|i| !model.is_pinned(i)) {
         give_back_momentum(dt, model, s);
     }
-    s.history = if s.history_dt == dt { s.history + 1 } else { 1 };
+    s.history += 1;
     s.history_dt = dt;
+    s.history_revision = solver_revision;
 
     for i in 0..n {
         velocity[i] += s.delta_velocity[i];
