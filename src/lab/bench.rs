@@ -12,7 +12,7 @@ use bevy::math::DVec3;
 use serde::Serialize;
 
 use crate::headless::HeadlessSim;
-use crate::physics::solver::SPLIT_SPRINGS_AT;
+use crate::physics::solver::first_half_len;
 use crate::physics::spring_kernel::SpringKernel;
 use crate::physics::{Integrator, Solver, Stepper};
 use crate::scene::nets::{Sheet, SheetPins};
@@ -316,11 +316,7 @@ pub fn time_method(
 pub fn as_laid_out(solver: &Solver) -> Solver {
     let mut laid_out = solver.clone();
     let springs = &solver.model.springs;
-    let half = if springs.len() >= SPLIT_SPRINGS_AT {
-        springs.len() / 2
-    } else {
-        springs.len()
-    };
+    let half = first_half_len(springs.len());
     let mut order: Vec<usize> = (0..springs.len()).collect();
     order[..half].sort_by_key(|&j| (springs[j].a, springs[j].b));
     order[half..].sort_by_key(|&j| (springs[j].a, springs[j].b));
@@ -397,17 +393,15 @@ pub fn implicit_run(
     preconditioner: crate::physics::integrators::implicit_euler::Preconditioner,
     stop: crate::physics::integrators::implicit_euler::CgStop,
 ) -> (Solver, usize, u64) {
-    let (mut solver, mut stepper) = (start.clone(), Stepper::default());
+    let mut stepper = Stepper::default();
     stepper.integrator.implicit.preconditioner = preconditioner;
     stepper.integrator.implicit.stop = stop;
-    let whole = (horizon / dt * (1.0 + 1e-12)).floor() as u64;
-    let rest = horizon - whole as f64 * dt;
     let (mut iterations, mut steps) = (0, 0);
-    for step_dt in std::iter::repeat_n(dt, whole as usize).chain((rest > 1e-9 * dt).then_some(rest)) {
-        stepper.step(&mut solver, Integrator::ImplicitEuler, step_dt);
-        iterations += stepper.integrator.implicit.last_iterations;
-        steps += 1;
-    }
+    let (solver, _) =
+        super::work_precision::run_with(start, &mut stepper, Integrator::ImplicitEuler, dt, horizon, |stepper| {
+            iterations += stepper.integrator.implicit.last_iterations;
+            steps += 1;
+        });
     (solver, iterations, steps)
 }
 

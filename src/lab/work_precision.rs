@@ -107,16 +107,31 @@ pub fn run_for_with_substeps(
     substeps: u32,
     horizon: f64,
 ) -> (Solver, bool) {
-    let mut solver = start.clone();
     let mut stepper = Stepper {
         xpbd_substeps: substeps,
         ..Default::default()
     };
+    run_with(start, &mut stepper, integrator, dt, horizon, |_| {})
+}
+
+/// Steps `start` with `stepper` and `integrator` at `dt` for `horizon` seconds, calling
+/// `after_step` after each step; the end state, and whether it blew up on the way (stepping
+/// stops there).
+pub fn run_with(
+    start: &Solver,
+    stepper: &mut Stepper,
+    integrator: Integrator,
+    dt: f64,
+    horizon: f64,
+    mut after_step: impl FnMut(&Stepper),
+) -> (Solver, bool) {
+    let mut solver = start.clone();
     // Whole steps, then one shorter step of what is left, so that every run ends at the horizon
     // exactly (1 s is 62.5 steps of 16 ms).
     let steps = (horizon / dt * (1.0 + 1e-12)).floor() as u64;
     for step in 0..steps {
         stepper.step(&mut solver, integrator, dt);
+        after_step(stepper);
         if step % 64 == 63 && solver.is_blown_up() {
             return (solver, true);
         }
@@ -124,6 +139,7 @@ pub fn run_for_with_substeps(
     let rest = horizon - steps as f64 * dt;
     if rest > 1e-9 * dt {
         stepper.step(&mut solver, integrator, rest);
+        after_step(stepper);
     }
     let blown_up = solver.is_blown_up();
     (solver, blown_up)

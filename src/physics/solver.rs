@@ -123,6 +123,15 @@ pub struct MassSpringModel {
 /// result, bit for bit, as on one.
 pub const SPLIT_SPRINGS_AT: usize = 2048;
 
+/// How many of `springs` springs make the first half: all of them below [`SPLIT_SPRINGS_AT`].
+pub fn first_half_len(springs: usize) -> usize {
+    if springs >= SPLIT_SPRINGS_AT {
+        springs / 2
+    } else {
+        springs
+    }
+}
+
 /// A split system with at least this many springs runs its second half on the spring worker
 /// (`spring_worker`) when `force_threads` is 2. On a 2-core Intel Xeon the goal net's 7733
 /// springs stepped RK4 slower on two threads than on one (handing the state to the other core cost
@@ -170,11 +179,11 @@ impl MassSpringModel {
             return;
         }
         let kernel = self.spring_kernel.usable();
-        if self.springs.len() < SPLIT_SPRINGS_AT {
+        let halves = self.springs.split_at(first_half_len(self.springs.len()));
+        if halves.1.is_empty() {
             kernel.add_spring_forces(&self.springs, x, v, f);
             return;
         }
-        let halves = self.springs.split_at(self.springs.len() / 2);
         let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
         if kernel == SpringKernel::Portable {
             SECOND_HALF_FORCE.with_borrow_mut(|half| {
@@ -370,11 +379,7 @@ impl Solver {
     pub fn schedule_springs(&mut self) -> Vec<usize> {
         let ends: Vec<(u32, u32)> = self.model.springs.iter().map(|s| (s.a, s.b)).collect();
         let bodies = self.body_count();
-        let half = if ends.len() >= SPLIT_SPRINGS_AT {
-            ends.len() / 2
-        } else {
-            ends.len()
-        };
+        let half = first_half_len(ends.len());
         let mut order = super::spring_kernel::schedule(&ends[..half], bodies);
         order.extend(
             super::spring_kernel::schedule(&ends[half..], bodies)

@@ -580,12 +580,13 @@ mod tests {
     #[test]
     fn the_awkward_system_has_its_cases() {
         let (rows, x, v) = awkward_system(9);
-        let coefficient = |k: usize| {
+        // Spring `k`'s coefficient with the tension-only rules (`tension_only`) or without them.
+        let coefficient_of = |k: usize, tension_only: bool| {
             let row = &rows[k];
             let (a, b) = (row.a as usize, row.b as usize);
             let d = x[a] - x[b];
             tension_only_or_two_way_coefficient(
-                row.tension_only,
+                tension_only,
                 d.length_squared(),
                 (v[a] - v[b]).dot(d),
                 row.rest_length,
@@ -593,6 +594,7 @@ mod tests {
                 row.damping,
             )
         };
+        let coefficient = |k: usize| coefficient_of(k, rows[k].tension_only);
         assert_eq!(coefficient(0).to_bits(), 0, "coincident ends: +0");
         assert_eq!(coefficient(1).to_bits(), 0, "a slack cord: +0");
         assert_eq!(coefficient(2).to_bits(), 0, "a cord closing faster than it follows: +0");
@@ -601,26 +603,10 @@ mod tests {
         assert!(coefficient(5) < 0.0, "a taut cord pulls");
         assert!(coefficient(6).is_nan(), "a non-finite velocity gives NaN");
         // The closing cord's tension without the clamp is a push.
-        let row = &rows[2];
-        let d = x[1] - x[2];
-        let unclamped = crate::physics::forces::spring_damper_coefficient_from(
-            d.length_squared(),
-            (v[1] - v[2]).dot(d),
-            row.rest_length,
-            row.stiffness,
-            row.damping,
-        );
+        let unclamped = coefficient_of(2, false);
         assert!(unclamped > 0.0, "the closing cord would push: {unclamped}");
         assert_eq!(coefficient(8).to_bits(), 0, "a slack cord parting fast: +0");
-        let row = &rows[8];
-        let d = x[2] - x[4];
-        let damper_alone = crate::physics::forces::spring_damper_coefficient_from(
-            d.length_squared(),
-            (v[2] - v[4]).dot(d),
-            row.rest_length,
-            row.stiffness,
-            row.damping,
-        );
+        let damper_alone = coefficient_of(8, false);
         assert!(
             damper_alone < 0.0,
             "without the slack rule it would pull: {damper_alone}"

@@ -172,25 +172,24 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     two_threads: bool,
 ) {
     let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
-    let Some((worker, _in_use)) = worker.and_then(|w| w.in_use.try_lock().ok().map(|guard| (w, guard))) else {
+    let free = worker.and_then(|w| {
+        let in_use = w.in_use.try_lock().ok()?;
+        let posted = w.shared.job.lock().ok()?;
+        Some((w, in_use, posted))
+    });
+    let Some((worker, _in_use, mut posted)) = free else {
         T::add_springs(kernel, first, x, v, f);
         T::add_springs(kernel, second, x, v, half);
         return;
     };
-    let job = Job {
+    *posted = Some(Job {
         run: run_job::<T>,
         kernel,
         springs: (second.as_ptr(), second.len()),
         position: (x.as_ptr(), x.len()),
         velocity: (v.as_ptr(), v.len()),
         force: (half.as_mut_ptr().cast::<u8>(), half.len()),
-    };
-    let Ok(mut posted) = worker.shared.job.lock() else {
-        T::add_springs(kernel, first, x, v, f);
-        T::add_springs(kernel, second, x, v, half);
-        return;
-    };
-    *posted = Some(job);
+    });
     drop(posted);
     worker.shared.state.store(POSTED, Ordering::Release);
     worker.thread.unpark();

@@ -258,13 +258,12 @@ fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit(
     let mut sim = HeadlessSim::new(&goal_net(Integrator::Rk4, 0.001));
     assert_eq!(sim.run_steps(100), 100);
     let scheduled = sim.solver().clone();
-    let mut laid_out = scheduled.clone();
-    let springs = &scheduled.model.springs;
-    let half = springs.len() / 2;
-    let mut order: Vec<usize> = (0..springs.len()).collect();
-    order[..half].sort_by_key(|&j| (springs[j].a, springs[j].b));
-    order[half..].sort_by_key(|&j| (springs[j].a, springs[j].b));
-    laid_out.permute_springs(&order);
+    let laid_out = swish::lab::bench::as_laid_out(&scheduled);
+    let half = swish::physics::solver::first_half_len(scheduled.model.springs.len());
+    assert!(
+        half < scheduled.model.springs.len(),
+        "the goal net's springs are in two halves"
+    );
     assert!(
         laid_out.model.springs != scheduled.model.springs,
         "the schedule moved springs, so the comparison means something"
