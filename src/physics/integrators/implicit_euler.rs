@@ -72,19 +72,22 @@ pub enum CgStop {
     RightHandSide,
 }
 
-/// The linearized spring: `S d = transverse d + (axial - transverse) u (u . d)`, where `S` is this
-/// spring's block of `-dt df/dv - dt^2 df/dx`.
-#[derive(Debug, Clone, Copy, Default)]
+/// The linearized spring between bodies `a` and `b`: `S d = transverse d + along u (u . d)`,
+/// where `S` is this spring's block of `-dt df/dv - dt^2 df/dx` and `along` is its axial term
+/// less its transverse one. Only the springs that exert something are linearized.
+#[derive(Debug, Clone, Copy)]
 struct LinearizedSpring {
+    a: u32,
+    b: u32,
     direction: DVec3,
-    axial: f64,
     transverse: f64,
+    along: f64,
 }
 
 impl LinearizedSpring {
     #[inline(always)]
     fn apply(&self, d: DVec3) -> DVec3 {
-        d * self.transverse + self.direction * ((self.axial - self.transverse) * self.direction.dot(d))
+        d * self.transverse + self.direction * (self.along * self.direction.dot(d))
     }
 }
 
@@ -191,7 +194,6 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
         ..
     } = solver;
     let n = position.len();
-    fit(&mut s.springs, model.springs.len());
     if s.delta_velocity.len() != n {
         fit(&mut s.delta_velocity, n); // a new layout: no last step to start from
         s.history = 0;
@@ -214,7 +216,44 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
         fit(&mut s.inverse_block, n);
     }
 
-    // Linearize every spring; build the right-hand side dt (f0 + dt df/dx v0) and the diagonal.
+    linearize(dt, model, (position, velocity, force), s, blocks);
+
+    // The step's own error, estimated from the last two steps' dv (before CG overwrites the last).
+    let step_error_sq = (s.stop == CgStop::StepError && s.history >= 2).then(|| {
+        (0..n)
+            .filter(|&i| !model.is_pinned(i))
+            .map(|i| model.mass[i] * ((s.delta_velocity[i] - s.earlier_delta_velocity[i]) * 0.5).length_squared())
+            .sum::<f64>()
+    });
+    s.earlier_delta_velocity.clone_from(&s.delta_velocity);
+    let converged;
+    (s.last_iterations, converged) = conjugate_gradient(dt, model, s, step_error_sq);
+    if !converged {
+        s.capped_steps += 1;
+    }
+    if s.stop == CgStop::StepError && (0..n).all(|i| !model.is_pinned(i)) {
+        give_back_momentum(dt, model, s);
+    }
+    s.history += 1;
+    s.history_dt = dt;
+    s.history_revision = solver_revision;
+
+    for i in 0..n {
+        velocity[i] += s.delta_velocity[i];
+        position[i] += velocity[i] * dt;
+    }
+}
+
+/// Linearizes every spring and contact at the start of the step: the right-hand side
+/// `dt (f0 + dt df/dx v0)`, the spring and contact blocks CG applies, and the preconditioner.
+fn linearize(
+    dt: f64,
+    model: &crate::physics::solver::MassSpringModel,
+    (position, velocity, force): (&[DVec3], &[DVec3], &[DVec3]),
+    s: &mut ImplicitScratch,
+    blocks: bool,
+) {
+    let n = position.len();
     for i in 0..n {
         s.rhs[i] = force[i] * dt;
         s.inverse_diagonal[i] = DVec3::splat(model.mass[i] + dt * model.drag[i]);
@@ -222,31 +261,34 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
             s.inverse_block[i] = DMat3::from_diagonal(s.inverse_diagonal[i]);
         }
     }
-    for (row, linear) in model.springs.iter().zip(s.springs.iter_mut()) {
+    s.springs.clear();
+    for row in &model.springs {
         let (a, b) = (row.a as usize, row.b as usize);
         let d = position[a] - position[b];
         if row.exerts_nothing(d, velocity[a] - velocity[b]) {
-            *linear = LinearizedSpring::default(); // a slack spring couples nothing
-            continue;
+            continue; // a slack spring couples nothing
         }
         let jacobian = hooke_jacobian(d, row.rest_length, row.stiffness, true);
         let stiffness_times_v = jacobian.stiffness_times(velocity[a] - velocity[b]);
         s.rhs[a] -= stiffness_times_v * (dt * dt);
         s.rhs[b] += stiffness_times_v * (dt * dt);
-        *linear = LinearizedSpring {
+        let transverse = dt * dt * jacobian.transverse;
+        let linear = LinearizedSpring {
+            a: row.a,
+            b: row.b,
             direction: jacobian.direction,
-            axial: dt * row.damping + dt * dt * jacobian.axial,
-            transverse: dt * dt * jacobian.transverse,
+            transverse,
+            along: (dt * row.damping + dt * dt * jacobian.axial) - transverse,
         };
+        s.springs.push(linear);
         if blocks {
             let u = jacobian.direction;
-            let block = DMat3::from_diagonal(DVec3::splat(linear.transverse))
-                + outer(u, u * (linear.axial - linear.transverse));
+            let block = DMat3::from_diagonal(DVec3::splat(linear.transverse)) + outer(u, u * linear.along);
             s.inverse_block[a] += block;
             s.inverse_block[b] += block;
         } else {
             let u_sq = jacobian.direction * jacobian.direction;
-            let diagonal = DVec3::splat(linear.transverse) + u_sq * (linear.axial - linear.transverse);
+            let diagonal = DVec3::splat(linear.transverse) + u_sq * linear.along;
             s.inverse_diagonal[a] += diagonal;
             s.inverse_diagonal[b] += diagonal;
         }
@@ -297,31 +339,6 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
             s.inverse_diagonal[i] = s.inverse_diagonal[i].recip();
         }
     }
-
-    // The step's own error, estimated from the last two steps' dv (before CG overwrites the last).
-    let step_error_sq = (s.stop == CgStop::StepError && s.history >= 2).then(|| {
-        (0..n)
-            .filter(|&i| !model.is_pinned(i))
-            .map(|i| model.mass[i] * ((s.delta_velocity[i] - s.earlier_delta_velocity[i]) * 0.5).length_squared())
-            .sum::<f64>()
-    });
-    s.earlier_delta_velocity.clone_from(&s.delta_velocity);
-    let converged;
-    (s.last_iterations, converged) = conjugate_gradient(dt, model, s, step_error_sq);
-    if !converged {
-        s.capped_steps += 1;
-    }
-    if s.stop == CgStop::StepError && (0..n).all(|i| !model.is_pinned(i)) {
-        give_back_momentum(dt, model, s);
-    }
-    s.history += 1;
-    s.history_dt = dt;
-    s.history_revision = solver_revision;
-
-    for i in 0..n {
-        velocity[i] += s.delta_velocity[i];
-        position[i] += velocity[i] * dt;
-    }
 }
 
 /// `product = A p` with `A = M + sum of spring and contact blocks`, pinned rows held at zero;
@@ -336,8 +353,8 @@ fn apply_system(
     for i in 0..p.len() {
         product[i] = p[i] * (model.mass[i] + dt * model.drag[i]);
     }
-    for (row, linear) in model.springs.iter().zip(springs) {
-        let (a, b) = (row.a as usize, row.b as usize);
+    for linear in springs {
+        let (a, b) = (linear.a as usize, linear.b as usize);
         let coupling = linear.apply(p[a] - p[b]);
         product[a] += coupling;
         product[b] -= coupling;
