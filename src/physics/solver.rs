@@ -147,6 +147,44 @@ std::thread_local! {
         const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
 }
 
+/// The force on every body at one integrator stage, in whichever buffers the spring kernel left
+/// it ([`MassSpringModel::accumulate_stage_forces`]), so that the stage's update can read each
+/// total where it lies instead of a pass copying it out first.
+#[derive(Debug, Clone, Default)]
+pub struct StageForces {
+    layout: StageLayout,
+    plain: Vec<DVec3>,
+    first: Vec<Padded>,
+    second: Vec<Padded>,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+enum StageLayout {
+    /// `plain` holds the totals (the portable kernel, or a penalty contact).
+    #[default]
+    Plain,
+    /// `first` holds the totals (a vector kernel, the springs in one piece).
+    Padded,
+    /// The totals are `first + second` (a vector kernel, the springs in two halves).
+    PaddedHalves,
+}
+
+impl StageForces {
+    /// Calls `body(i, force)` with every body's total force, in body order.
+    #[inline(always)]
+    pub fn for_each(&self, mut body: impl FnMut(usize, DVec3)) {
+        match self.layout {
+            StageLayout::Plain => self.plain.iter().enumerate().for_each(|(i, f)| body(i, *f)),
+            StageLayout::Padded => self.first.iter().enumerate().for_each(|(i, f)| body(i, f.xyz())),
+            StageLayout::PaddedHalves => {
+                for (i, (first, second)) in self.first.iter().zip(&self.second).enumerate() {
+                    body(i, first.xyz() + second.xyz());
+                }
+            }
+        }
+    }
+}
+
 impl MassSpringModel {
     pub fn body_count(&self) -> usize {
         self.mass.len()
@@ -207,6 +245,55 @@ impl MassSpringModel {
                 *total = first.xyz() + second.xyz();
             }
         });
+    }
+
+    /// [`MassSpringModel::accumulate_forces`] into `out`, the same forces bit for bit, in fewer
+    /// passes over the bodies with a vector kernel: the forces but the springs' written straight
+    /// into the padded buffers the kernel adds into, the halves left for the reader to sum
+    /// ([`StageForces::for_each`]). A penalty contact, the portable kernel or springs left out
+    /// take `accumulate_forces` itself.
+    pub fn accumulate_stage_forces(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], out: &mut StageForces) {
+        let kernel = self.spring_kernel.usable();
+        let penalty = matches!(self.contacts.cord_contact, CordContact::Penalty { .. });
+        if self.skip_springs || kernel == SpringKernel::Portable || penalty {
+            out.layout = StageLayout::Plain;
+            out.plain.resize(x.len(), DVec3::ZERO);
+            self.accumulate_forces(x, v, spin, &mut out.plain);
+            return;
+        }
+        // The forces but the springs', as `accumulate_forces_but_springs` sums them.
+        out.first.clear();
+        out.first
+            .extend(self.mass.iter().zip(v).zip(&self.drag).map(|((mass, v), drag)| {
+                let f = gravity_force(*mass, self.gravity) - *v * *drag;
+                Padded([f.x, f.y, f.z, 0.0])
+            }));
+        if let Some(air) = &self.air {
+            assert!(spin.len() >= self.ball_radius.len(), "one spin per ball");
+            for (b, radius) in self.ball_radius.iter().enumerate() {
+                let i = self.ball_body(b);
+                let f = out.first[i].xyz() + air.force(*radius, v[i], spin[b]);
+                out.first[i] = Padded([f.x, f.y, f.z, 0.0]);
+            }
+        }
+        let halves = self.springs.split_at(first_half_len(self.springs.len()));
+        if halves.1.is_empty() {
+            out.layout = StageLayout::Padded;
+            kernel.add_padded(&self.springs, x, v, &mut out.first);
+            return;
+        }
+        out.layout = StageLayout::PaddedHalves;
+        out.second.clear();
+        out.second.resize(x.len(), Padded::default());
+        let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
+        super::spring_worker::add_halves(
+            kernel,
+            halves,
+            x,
+            v,
+            (&mut out.first[..], &mut out.second[..]),
+            two_threads,
+        );
     }
 
     /// Every force at state `(x, v)` (the balls spinning at `spin`) but the springs': gravity,

@@ -18,7 +18,6 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     for buffer in [
         &mut scratch.stage_position,
         &mut scratch.stage_velocity,
-        &mut scratch.stage_force,
         &mut scratch.sum_position,
         &mut scratch.sum_velocity,
     ] {
@@ -41,38 +40,44 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
             stage_velocity[i] = velocity[i] + kv * (0.5 * dt);
         }
     }
-    // k2 and k3, each weighted 2 in the sum; the next stage is start + c dt k.
+    // k2 and k3, each weighted 2 in the sum; the next stage is start + c dt k. Each stage's
+    // update reads the forces where the spring kernel left them (`StageForces`).
     for next_stage_fraction in [0.5, 1.0] {
-        model.accumulate_forces(
+        model.accumulate_stage_forces(
             &scratch.stage_position,
             &scratch.stage_velocity,
             angular_velocity,
-            &mut scratch.stage_force,
+            &mut scratch.stage_forces,
         );
         *force_evaluations += 1;
         let (stage_position, stage_velocity) = (&mut scratch.stage_position[..n], &mut scratch.stage_velocity[..n]);
-        let stage_force = &scratch.stage_force[..n];
-        for i in 0..n {
-            let (kx, kv) = (stage_velocity[i], stage_force[i] * im[i]);
-            sum_position[i] += kx * 2.0;
-            sum_velocity[i] += kv * 2.0;
-            stage_position[i] = position[i] + kx * (next_stage_fraction * dt);
-            stage_velocity[i] = velocity[i] + kv * (next_stage_fraction * dt);
-        }
+        scratch.stage_forces.for_each(
+            #[inline(always)]
+            |i, stage_force| {
+                let (kx, kv) = (stage_velocity[i], stage_force * im[i]);
+                sum_position[i] += kx * 2.0;
+                sum_velocity[i] += kv * 2.0;
+                stage_position[i] = position[i] + kx * (next_stage_fraction * dt);
+                stage_velocity[i] = velocity[i] + kv * (next_stage_fraction * dt);
+            },
+        );
     }
     // k4, then the weighted average (k1 + 2 k2 + 2 k3 + k4) / 6.
-    model.accumulate_forces(
+    model.accumulate_stage_forces(
         &scratch.stage_position,
         &scratch.stage_velocity,
         angular_velocity,
-        &mut scratch.stage_force,
+        &mut scratch.stage_forces,
     );
     *force_evaluations += 1;
-    let (stage_velocity, stage_force) = (&scratch.stage_velocity[..n], &scratch.stage_force[..n]);
+    let stage_velocity = &scratch.stage_velocity[..n];
     let sixth = dt / 6.0;
-    for i in 0..n {
-        let (kx, kv) = (stage_velocity[i], stage_force[i] * im[i]);
-        position[i] += (sum_position[i] + kx) * sixth;
-        velocity[i] += (sum_velocity[i] + kv) * sixth;
-    }
+    scratch.stage_forces.for_each(
+        #[inline(always)]
+        |i, stage_force| {
+            let (kx, kv) = (stage_velocity[i], stage_force * im[i]);
+            position[i] += (sum_position[i] + kx) * sixth;
+            velocity[i] += (sum_velocity[i] + kv) * sixth;
+        },
+    );
 }
