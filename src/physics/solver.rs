@@ -142,9 +142,8 @@ pub const TWO_THREADS_FROM: usize = 16384;
 std::thread_local! {
     /// The second half's force buffer, kept between evaluations so that none allocates.
     static SECOND_HALF_FORCE: std::cell::RefCell<Vec<DVec3>> = const { std::cell::RefCell::new(Vec::new()) };
-    /// The vector kernels' two halves, padded.
-    static PADDED_HALVES: std::cell::RefCell<(Vec<Padded>, Vec<Padded>)> =
-        const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+    /// The vector kernels' forces, padded, for `accumulate_forces`.
+    static STAGE_FORCES: std::cell::RefCell<StageForces> = std::cell::RefCell::new(StageForces::default());
 }
 
 /// The force on every body at one integrator stage, in whichever buffers the spring kernel left
@@ -212,37 +211,31 @@ impl MassSpringModel {
     /// inverse mass keeps them still.
     #[inline]
     pub fn accumulate_forces(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], f: &mut [DVec3]) {
+        let kernel = self.spring_kernel.usable();
+        if !self.skip_springs && kernel != SpringKernel::Portable {
+            // The vector kernels add into padded vectors (`accumulate_stage_forces`).
+            STAGE_FORCES.with_borrow_mut(|stage| {
+                self.accumulate_stage_forces(x, v, spin, stage);
+                stage.for_each(|i, total| f[i] = total);
+            });
+            return;
+        }
         self.accumulate_forces_but_springs(x, v, spin, f);
         if self.skip_springs {
             return;
         }
-        let kernel = self.spring_kernel.usable();
         let halves = self.springs.split_at(first_half_len(self.springs.len()));
         if halves.1.is_empty() {
             kernel.add_spring_forces(&self.springs, x, v, f);
             return;
         }
         let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
-        if kernel == SpringKernel::Portable {
-            SECOND_HALF_FORCE.with_borrow_mut(|half| {
-                half.clear();
-                half.resize(f.len(), DVec3::ZERO);
-                super::spring_worker::add_halves(kernel, halves, x, v, (f, half), two_threads);
-                for (total, part) in f.iter_mut().zip(half.iter()) {
-                    *total += *part;
-                }
-            });
-            return;
-        }
-        // The vector kernels add into padded vectors: the first half onto the other forces, the
-        // second onto zeros, summed in the same order as the portable kernel's halves.
-        PADDED_HALVES.with_borrow_mut(|(first, second)| {
-            super::spring_kernel::pad(f, first);
-            second.clear();
-            second.resize(f.len(), Padded::default());
-            super::spring_worker::add_halves(kernel, halves, x, v, (&mut first[..], &mut second[..]), two_threads);
-            for ((total, first), second) in f.iter_mut().zip(first.iter()).zip(second.iter()) {
-                *total = first.xyz() + second.xyz();
+        SECOND_HALF_FORCE.with_borrow_mut(|half| {
+            half.clear();
+            half.resize(f.len(), DVec3::ZERO);
+            super::spring_worker::add_halves(kernel, halves, x, v, (f, half), two_threads);
+            for (total, part) in f.iter_mut().zip(half.iter()) {
+                *total += *part;
             }
         });
     }
@@ -250,30 +243,37 @@ impl MassSpringModel {
     /// [`MassSpringModel::accumulate_forces`] into `out`, the same forces bit for bit, in fewer
     /// passes over the bodies with a vector kernel: the forces but the springs' written straight
     /// into the padded buffers the kernel adds into, the halves left for the reader to sum
-    /// ([`StageForces::for_each`]). A penalty contact, the portable kernel or springs left out
-    /// take `accumulate_forces` itself.
+    /// ([`StageForces::for_each`]). The portable kernel, or springs left out, take
+    /// `accumulate_forces` itself.
     pub fn accumulate_stage_forces(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], out: &mut StageForces) {
         let kernel = self.spring_kernel.usable();
-        let penalty = matches!(self.contacts.cord_contact, CordContact::Penalty { .. });
-        if self.skip_springs || kernel == SpringKernel::Portable || penalty {
+        if self.skip_springs || kernel == SpringKernel::Portable {
             out.layout = StageLayout::Plain;
             out.plain.resize(x.len(), DVec3::ZERO);
             self.accumulate_forces(x, v, spin, &mut out.plain);
             return;
         }
-        // The forces but the springs', as `accumulate_forces_but_springs` sums them.
+        let pad = |f: DVec3| Padded([f.x, f.y, f.z, 0.0]);
         out.first.clear();
-        out.first
-            .extend(self.mass.iter().zip(v).zip(&self.drag).map(|((mass, v), drag)| {
-                let f = gravity_force(*mass, self.gravity) - *v * *drag;
-                Padded([f.x, f.y, f.z, 0.0])
-            }));
-        if let Some(air) = &self.air {
-            assert!(spin.len() >= self.ball_radius.len(), "one spin per ball");
-            for (b, radius) in self.ball_radius.iter().enumerate() {
-                let i = self.ball_body(b);
-                let f = out.first[i].xyz() + air.force(*radius, v[i], spin[b]);
-                out.first[i] = Padded([f.x, f.y, f.z, 0.0]);
+        if matches!(self.contacts.cord_contact, CordContact::Penalty { .. }) {
+            out.plain.resize(x.len(), DVec3::ZERO);
+            self.accumulate_forces_but_springs(x, v, spin, &mut out.plain);
+            out.first.extend(out.plain.iter().map(|f| pad(*f)));
+        } else {
+            // The forces but the springs', as `accumulate_forces_but_springs` sums them.
+            let (mass, drag) = (&self.mass, &self.drag);
+            out.first.extend(
+                mass.iter()
+                    .zip(v)
+                    .zip(drag)
+                    .map(|((mass, v), drag)| pad(gravity_force(*mass, self.gravity) - *v * *drag)),
+            );
+            if let Some(air) = &self.air {
+                assert!(spin.len() >= self.ball_radius.len(), "one spin per ball");
+                for (b, radius) in self.ball_radius.iter().enumerate() {
+                    let i = self.ball_body(b);
+                    out.first[i] = pad(out.first[i].xyz() + air.force(*radius, v[i], spin[b]));
+                }
             }
         }
         let halves = self.springs.split_at(first_half_len(self.springs.len()));
