@@ -231,8 +231,7 @@ impl MassSpringModel {
         }
         let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
         SECOND_HALF_FORCE.with_borrow_mut(|half| {
-            half.clear();
-            half.resize(f.len(), DVec3::ZERO);
+            half.resize(f.len(), DVec3::ZERO); // zeroed by `add_halves`
             super::spring_worker::add_halves(kernel, halves, x, v, (f, half), two_threads);
             for (total, part) in f.iter_mut().zip(half.iter()) {
                 *total += *part;
@@ -283,8 +282,7 @@ impl MassSpringModel {
             return;
         }
         out.layout = StageLayout::PaddedHalves;
-        out.second.clear();
-        out.second.resize(x.len(), Padded::default());
+        out.second.resize(x.len(), Padded::default()); // zeroed by `add_halves`
         let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
         super::spring_worker::add_halves(
             kernel,

@@ -62,6 +62,9 @@ unsafe fn run_job<T: ForceBuffer>(job: &Job) {
             std::slice::from_raw_parts_mut(job.force.0.cast::<T>(), job.force.1),
         )
     };
+    // Zeroed here, by the thread that sums into it, so that its cache lines start out in this
+    // core's cache rather than the caller's.
+    f.fill(T::default());
     T::add_springs(job.kernel, springs, x, v, f);
 }
 
@@ -160,7 +163,7 @@ impl Drop for AwaitJob<'_> {
     }
 }
 
-/// Sums `first` into `f` and `second` into `half` (which must hold zeros), the second on the
+/// Sums `first` into `f` and `second` into `half` (zeroed first, by whichever thread sums it), the second on the
 /// worker thread when `two_threads`, the process has a second CPU and the worker is free, else
 /// after the first on this one.
 pub(crate) fn add_halves<T: ForceBuffer>(
@@ -179,6 +182,7 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     });
     let Some((worker, _in_use, mut posted)) = free else {
         T::add_springs(kernel, first, x, v, f);
+        half.fill(T::default());
         T::add_springs(kernel, second, x, v, half);
         return;
     };
