@@ -232,7 +232,7 @@ impl MassSpringModel {
         let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
         SECOND_HALF_FORCE.with_borrow_mut(|half| {
             half.resize(f.len(), DVec3::ZERO); // zeroed by `add_halves`
-            super::spring_worker::add_halves(kernel, halves, x, v, (f, half), two_threads);
+            super::spring_worker::add_halves(kernel, halves, x, v, (f, half), two_threads, |_| {});
             for (total, part) in f.iter_mut().zip(half.iter()) {
                 *total += *part;
             }
@@ -252,46 +252,48 @@ impl MassSpringModel {
             self.accumulate_forces(x, v, spin, &mut out.plain);
             return;
         }
-        let pad = |f: DVec3| Padded([f.x, f.y, f.z, 0.0]);
-        out.first.clear();
-        if matches!(self.contacts.cord_contact, CordContact::Penalty { .. }) {
-            out.plain.resize(x.len(), DVec3::ZERO);
-            self.accumulate_forces_but_springs(x, v, spin, &mut out.plain);
-            out.first.extend(out.plain.iter().map(|f| pad(*f)));
-        } else {
-            // The forces but the springs', as `accumulate_forces_but_springs` sums them.
-            let (mass, drag) = (&self.mass, &self.drag);
-            out.first.extend(
-                mass.iter()
-                    .zip(v)
-                    .zip(drag)
-                    .map(|((mass, v), drag)| pad(gravity_force(*mass, self.gravity) - *v * *drag)),
-            );
+        let StageForces {
+            layout,
+            plain,
+            first,
+            second,
+        } = out;
+        first.resize(x.len(), Padded::default());
+        // The forces but the springs', as `accumulate_forces_but_springs` sums them, into the
+        // buffer the first half of the springs adds onto.
+        let mut others = |first: &mut [Padded]| {
+            let pad = |f: DVec3| Padded([f.x, f.y, f.z, 0.0]);
+            if matches!(self.contacts.cord_contact, CordContact::Penalty { .. }) {
+                plain.resize(x.len(), DVec3::ZERO);
+                self.accumulate_forces_but_springs(x, v, spin, plain);
+                for (first, f) in first.iter_mut().zip(plain.iter()) {
+                    *first = pad(*f);
+                }
+                return;
+            }
+            for (((first, mass), v), drag) in first.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
+                *first = pad(gravity_force(*mass, self.gravity) - *v * *drag);
+            }
             if let Some(air) = &self.air {
                 assert!(spin.len() >= self.ball_radius.len(), "one spin per ball");
                 for (b, radius) in self.ball_radius.iter().enumerate() {
                     let i = self.ball_body(b);
-                    out.first[i] = pad(out.first[i].xyz() + air.force(*radius, v[i], spin[b]));
+                    first[i] = pad(first[i].xyz() + air.force(*radius, v[i], spin[b]));
                 }
             }
-        }
+        };
         let halves = self.springs.split_at(first_half_len(self.springs.len()));
         if halves.1.is_empty() {
-            out.layout = StageLayout::Padded;
-            kernel.add_padded(&self.springs, x, v, &mut out.first);
+            *layout = StageLayout::Padded;
+            others(first);
+            kernel.add_padded(&self.springs, x, v, first);
             return;
         }
-        out.layout = StageLayout::PaddedHalves;
-        out.second.resize(x.len(), Padded::default()); // zeroed by `add_halves`
+        *layout = StageLayout::PaddedHalves;
+        second.resize(x.len(), Padded::default()); // zeroed by `add_halves`
         let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
-        super::spring_worker::add_halves(
-            kernel,
-            halves,
-            x,
-            v,
-            (&mut out.first[..], &mut out.second[..]),
-            two_threads,
-        );
+        // The other forces go in while the worker (if any) sums the second half.
+        super::spring_worker::add_halves(kernel, halves, x, v, (first, second), two_threads, others);
     }
 
     /// Every force at state `(x, v)` (the balls spinning at `spin`) but the springs': gravity,

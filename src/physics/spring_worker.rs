@@ -163,7 +163,8 @@ impl Drop for AwaitJob<'_> {
     }
 }
 
-/// Sums `first` into `f` and `second` into `half` (zeroed first, by whichever thread sums it), the second on the
+/// Sums `first` into `f` (after `before_first` has written it) and `second` into `half` (zeroed
+/// first, by whichever thread sums it), the second on the
 /// worker thread when `two_threads`, the process has a second CPU and the worker is free, else
 /// after the first on this one.
 pub(crate) fn add_halves<T: ForceBuffer>(
@@ -173,6 +174,7 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     v: &[DVec3],
     (f, half): (&mut [T], &mut [T]),
     two_threads: bool,
+    before_first: impl FnOnce(&mut [T]),
 ) {
     let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
     let free = worker.and_then(|w| {
@@ -181,6 +183,7 @@ pub(crate) fn add_halves<T: ForceBuffer>(
         Some((w, in_use, posted))
     });
     let Some((worker, _in_use, mut posted)) = free else {
+        before_first(f);
         T::add_springs(kernel, first, x, v, f);
         half.fill(T::default());
         T::add_springs(kernel, second, x, v, half);
@@ -198,6 +201,7 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     worker.shared.state.store(POSTED, Ordering::Release);
     worker.thread.unpark();
     let awaited = AwaitJob(&worker.shared);
+    before_first(f);
     T::add_springs(kernel, first, x, v, f);
     assert!(awaited.finished(), "the spring worker's half panicked");
 }
