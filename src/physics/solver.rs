@@ -133,11 +133,12 @@ pub fn first_half_len(springs: usize) -> usize {
 }
 
 /// A split system with at least this many springs runs its second half on the spring worker
-/// (`spring_worker`) when `force_threads` is 2. On a 2-core Intel Xeon the goal net's 7733
-/// springs stepped RK4 slower on two threads than on one (handing the state to the other core cost
-/// more than half the springs saved), the 100 x 100 sheet's 59 002 0.91x to 1.24x as fast from run
-/// to run (`swish bench`).
-pub const TWO_THREADS_FROM: usize = 16384;
+/// (`spring_worker`) when `force_threads` is 2. On a 2-core Intel Xeon, RK4 on sheets
+/// (`lab::bench::sheet`) of 2202, 3798 and 5102 springs stepped 2% to 17% slower on two threads
+/// than on one (handing the state to the other core cost more than half the springs saved), one
+/// of 7418 springs 9% to 21% faster, the goal net's 7733 about 7% faster (`swish bench`'s
+/// two-thread table has the goal net and the 100 x 100 sheet).
+pub const TWO_THREADS_FROM: usize = 6144;
 
 std::thread_local! {
     /// The second half's force buffer, kept between evaluations so that none allocates.
