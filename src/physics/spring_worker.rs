@@ -16,12 +16,15 @@ use bevy::math::DVec3;
 use super::solver::SpringRow;
 use super::spring_kernel::{ForceBuffer, SpringKernel};
 
-/// Halves the worker has summed since the process started (`add_halves` on two threads).
-static JOBS_DONE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+std::thread_local! {
+    /// Halves the worker has summed for this thread's calls of `add_halves`.
+    static JOBS_DONE: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
 
-/// How many halves the worker thread has summed since the process started.
+/// How many halves the worker thread has summed for the calling thread (other threads' jobs,
+/// such as a test running beside it, are not counted).
 pub fn jobs_done() -> u64 {
-    JOBS_DONE.load(Ordering::Relaxed)
+    JOBS_DONE.get()
 }
 
 const IDLE: u8 = 0;
@@ -125,9 +128,6 @@ fn work(shared: &Shared) {
             // SAFETY: posted by `add_halves` for its buffer type, which waits for it.
             std::panic::catch_unwind(|| unsafe { (job.run)(&job) }).is_ok()
         });
-        if finished {
-            JOBS_DONE.fetch_add(1, Ordering::Relaxed);
-        }
         shared
             .state
             .store(if finished { DONE } else { FAILED }, Ordering::Release);
@@ -204,4 +204,5 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     before_first(f);
     T::add_springs(kernel, first, x, v, f);
     assert!(awaited.finished(), "the spring worker's half panicked");
+    JOBS_DONE.set(JOBS_DONE.get() + 1);
 }

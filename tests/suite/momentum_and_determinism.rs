@@ -198,8 +198,9 @@ fn a_run_split_into_many_ticks_matches_one_long_tick() {
 
 /// Every spring kernel this CPU has (`SpringKernel::available`: the portable one, AVX2, AVX-512)
 /// steps the goal net (its springs in two halves) and the game's hoop (tension-only
-/// cords, slack and taut, three balls dropping through and around the rim) exactly as the
-/// portable kernel does: positions, velocities and forces compared bit for bit every 50 steps.
+/// cords, slack and taut, three balls dropping through and around the rim) and the smooth hoop
+/// (its ball meeting the cords through the penalty force) exactly as the portable kernel does:
+/// positions, velocities and forces compared bit for bit every 50 steps.
 ///
 /// Fails when a vector kernel's arithmetic differs from the portable one's in any bit (a sum in
 /// another order, a fused multiply-add, another select for a slack or pushing cord).
@@ -210,7 +211,13 @@ fn every_spring_kernel_this_cpu_has_steps_the_nets_bit_for_bit_like_the_portable
     eprintln!("spring kernels on this CPU: {kernels:?}");
     assert_eq!(kernels[0], SpringKernel::Portable);
     let hoop = swish::lab::bench::balls_through(swish::scene::built_in("hoop-fine").expect("built in"), 3);
-    for scene in [goal_net(Integrator::Rk4, 0.001), hoop] {
+    // The smooth hoop's penalty contact takes the padded force path's other branch; its ball
+    // reaches the cords after about 0.5 s, so it is compared every 250 steps (of 1 ms) to 1.5 s.
+    for (scene, steps) in [
+        (goal_net(Integrator::Rk4, 0.001), 50),
+        (hoop, 50),
+        (swish::scene::builtin::hoop_smooth(), 250),
+    ] {
         let bits = |sim: &HeadlessSim| -> Vec<u64> {
             let s = sim.solver();
             [&s.position, &s.velocity, &s.force]
@@ -225,7 +232,7 @@ fn every_spring_kernel_this_cpu_has_steps_the_nets_bit_for_bit_like_the_portable
                 sim.settings_mut().spring_kernel = kernel;
                 let snapshots = (0..6)
                     .map(|_| {
-                        assert_eq!(sim.run_steps(50), 50);
+                        assert_eq!(sim.run_steps(steps), steps);
                         bits(&sim)
                     })
                     .collect();
@@ -239,7 +246,7 @@ fn every_spring_kernel_this_cpu_has_steps_the_nets_bit_for_bit_like_the_portable
                     snapshot == reference,
                     "{}: the {kernel} kernel differs from the portable one after {} steps",
                     scene.name,
-                    50 * (k + 1)
+                    steps * (k as u64 + 1)
                 );
             }
         }
