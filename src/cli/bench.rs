@@ -100,19 +100,15 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         );
     }
     println!();
-    println!("RK4 at 1 ms, the spring loop on one thread and on two (the same result bit for bit):");
+    println!(
+        "RK4 at 1 ms, the spring loop on one thread and on two, one after the other (the same result bit for bit):"
+    );
     println!(
         "{:<18} {:>14} {:>14} {:>9} {:>14} {:>14}",
         "scene", "1 thread (us)", "2 threads (us)", "speed-up", "1 x realtime", "2 x realtime"
     );
-    for two in &report.two_threads {
-        let Some(one) = report
-            .methods
-            .iter()
-            .find(|m| m.scene == two.scene && m.integrator == two.integrator && m.dt == two.dt)
-        else {
-            continue;
-        };
+    for timing in &report.two_threads {
+        let (one, two) = (&timing.one_thread, &timing.two_threads);
         println!(
             "{:<18} {:>14.1} {:>14.1} {:>9.2} {:>14.2} {:>14.2}",
             two.scene,

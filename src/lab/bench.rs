@@ -21,6 +21,13 @@ use crate::scene::{self, BallDescription, SceneDescription, builtin};
 /// Steps per tick on the ECS path, as in the game.
 const STEPS_PER_TICK: u64 = 16;
 
+/// One scene's RK4 with the spring loop on one thread and on two, timed one after the other.
+#[derive(Debug, Clone, Serialize)]
+pub struct ThreadTiming {
+    pub one_thread: MethodTiming,
+    pub two_threads: MethodTiming,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct MethodTiming {
     pub scene: String,
@@ -141,9 +148,9 @@ pub struct BenchReport {
     /// Threads of the main table's runs.
     pub threads: usize,
     pub methods: Vec<MethodTiming>,
-    /// RK4 at 1 ms on the scenes with `TWO_THREADS_FROM` springs or more, the spring loop on
-    /// two threads (the same rows with one thread are in `methods`).
-    pub two_threads: Vec<MethodTiming>,
+    /// RK4 at 1 ms on the scenes with `TWO_THREADS_FROM` springs or more, the spring loop on one
+    /// thread and on two, timed one after the other.
+    pub two_threads: Vec<ThreadTiming>,
     /// The spring kernels this CPU has, the portable one first; the main table's rows ran the
     /// last of them that [`SpringKernel::fastest`] picks.
     pub spring_kernels: Vec<SpringKernel>,
@@ -583,8 +590,11 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
         .iter()
         .filter(|(scene, _)| scene.springs.len() >= crate::physics::solver::TWO_THREADS_FROM)
         .map(|(scene, ticks)| {
-            progress(&format!("{}: rk4 at 1 ms on two threads", scene.name));
-            time_method(scene, Integrator::Rk4, 0.001, 2, *ticks, repeats)
+            progress(&format!("{}: rk4 at 1 ms on one thread and on two", scene.name));
+            ThreadTiming {
+                one_thread: time_method(scene, Integrator::Rk4, 0.001, 1, *ticks, repeats),
+                two_threads: time_method(scene, Integrator::Rk4, 0.001, 2, *ticks, repeats),
+            }
         })
         .collect();
     let kernels = scenes[2..]

@@ -133,12 +133,14 @@ pub fn first_half_len(springs: usize) -> usize {
 }
 
 /// A split system with at least this many springs runs its second half on the spring worker
-/// (`spring_worker`) when `force_threads` is 2. On a 2-core Intel Xeon, RK4 on sheets
-/// (`lab::bench::sheet`) of 2202, 3798 and 5102 springs stepped 2% to 17% slower on two threads
-/// than on one (handing the state to the other core cost more than half the springs saved), one
-/// of 7418 springs 9% to 21% faster, the goal net's 7733 about 7% faster (`swish bench`'s
-/// two-thread table has the goal net and the 100 x 100 sheet).
-pub const TWO_THREADS_FROM: usize = 6144;
+/// (`spring_worker`) when `force_threads` is 2. On a 2-core Intel Xeon, with this threshold
+/// lowered to 2048 for the measurement, `lab::bench::time_method` stepped RK4 on sheets
+/// (`lab::bench::sheet`) of 2202, 3798 and 5102 springs 2% to 17% slower on two threads than on
+/// one (handing the state to the other core cost more than half the springs saved), one of 7418
+/// springs 9% to 21% faster; the goal net's 7733 measured 7% faster on the plain arrays but 0.88x
+/// to 1.02x on the ECS path in three runs of `swish bench`, not a clear gain, so it stays on one.
+/// The 100 x 100 sheet's 59 002 are in `swish bench`'s two-thread table.
+pub const TWO_THREADS_FROM: usize = 16384;
 
 std::thread_local! {
     /// The second half's force buffer, kept between evaluations so that none allocates.
