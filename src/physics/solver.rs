@@ -12,7 +12,7 @@ use bevy::prelude::Resource;
 use super::contacts::CordContact;
 use super::contacts::penalty::{for_each_cord_contact, penalty_potential_energy};
 use super::forces::{gravity_force, is_slack, spring_damper_coefficient_from, spring_potential_energy};
-use super::spring_kernel::{Padded, SpringKernel};
+use super::spring_kernel::{ForceBuffer, Padded, SpringKernel};
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
 /// (A ball or a knot has no business near 1000 m/s.)
@@ -162,7 +162,7 @@ pub struct StageForces {
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 enum StageLayout {
-    /// `plain` holds the totals (the portable kernel, or a penalty contact).
+    /// `plain` holds the totals (the portable kernel, or the springs left out).
     #[default]
     Plain,
     /// `first` holds the totals (a vector kernel, the springs in one piece).
@@ -256,35 +256,11 @@ impl MassSpringModel {
             return;
         }
         let StageForces {
-            layout,
-            plain,
-            first,
-            second,
+            layout, first, second, ..
         } = out;
         first.resize(x.len(), Padded::default());
-        // The forces but the springs', as `accumulate_forces_but_springs` sums them, into the
-        // buffer the first half of the springs adds onto.
-        let mut others = |first: &mut [Padded]| {
-            let pad = |f: DVec3| Padded([f.x, f.y, f.z, 0.0]);
-            if matches!(self.contacts.cord_contact, CordContact::Penalty { .. }) {
-                plain.resize(x.len(), DVec3::ZERO);
-                self.accumulate_forces_but_springs(x, v, spin, plain);
-                for (first, f) in first.iter_mut().zip(plain.iter()) {
-                    *first = pad(*f);
-                }
-                return;
-            }
-            for (((first, mass), v), drag) in first.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
-                *first = pad(gravity_force(*mass, self.gravity) - *v * *drag);
-            }
-            if let Some(air) = &self.air {
-                assert!(spin.len() >= self.ball_radius.len(), "one spin per ball");
-                for (b, radius) in self.ball_radius.iter().enumerate() {
-                    let i = self.ball_body(b);
-                    first[i] = pad(first[i].xyz() + air.force(*radius, v[i], spin[b]));
-                }
-            }
-        };
+        // The forces but the springs' go into the buffer the first half of the springs adds onto.
+        let others = |first: &mut [Padded]| self.forces_but_springs_into(x, v, spin, first);
         let halves = self.springs.split_at(first_half_len(self.springs.len()));
         if halves.1.is_empty() {
             *layout = StageLayout::Padded;
@@ -303,14 +279,19 @@ impl MassSpringModel {
     /// drag, the air on the balls and the penalty cord contact (what XPBD applies as forces; its
     /// springs are constraints).
     pub fn accumulate_forces_but_springs(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], f: &mut [DVec3]) {
+        self.forces_but_springs_into(x, v, spin, f);
+    }
+
+    /// [`MassSpringModel::accumulate_forces_but_springs`] into plain or padded forces.
+    fn forces_but_springs_into<T: ForceBuffer>(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], f: &mut [T]) {
         for (((f, mass), v), drag) in f.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
-            *f = gravity_force(*mass, self.gravity) - *v * *drag;
+            *f = T::from_xyz(gravity_force(*mass, self.gravity) - *v * *drag);
         }
         if let Some(air) = &self.air {
             assert!(spin.len() >= self.ball_radius.len(), "one spin per ball");
             for (b, radius) in self.ball_radius.iter().enumerate() {
                 let i = self.ball_body(b);
-                f[i] += air.force(*radius, v[i], spin[b]);
+                f[i] = T::from_xyz(f[i].xyz() + air.force(*radius, v[i], spin[b]));
             }
         }
         super::contacts::penalty::add_cord_penalty_forces(self, x, f);

@@ -121,24 +121,47 @@ impl SpringKernel {
 /// `f` as padded vectors in `padded`.
 pub(crate) fn pad(f: &[DVec3], padded: &mut Vec<Padded>) {
     padded.clear();
-    padded.extend(f.iter().map(|f| Padded([f.x, f.y, f.z, 0.0])));
+    padded.extend(f.iter().map(|f| <Padded as ForceBuffer>::from_xyz(*f)));
 }
 
 /// A force buffer a kernel adds springs into: plain vectors (the portable kernel's) or padded
-/// ones (the vector kernels').
+/// ones (the vector kernels'). The other forces go in through `xyz` and `from_xyz`, the same
+/// arithmetic in either.
 pub(crate) trait ForceBuffer: Copy + Default + Send + 'static {
     fn add_springs(kernel: SpringKernel, springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [Self]);
+    fn xyz(self) -> DVec3;
+    fn from_xyz(f: DVec3) -> Self;
 }
 
 impl ForceBuffer for DVec3 {
     fn add_springs(kernel: SpringKernel, springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [Self]) {
         kernel.add_spring_forces(springs, x, v, f);
     }
+
+    #[inline(always)]
+    fn xyz(self) -> DVec3 {
+        self
+    }
+
+    #[inline(always)]
+    fn from_xyz(f: DVec3) -> Self {
+        f
+    }
 }
 
 impl ForceBuffer for Padded {
     fn add_springs(kernel: SpringKernel, springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [Self]) {
         kernel.add_padded(springs, x, v, f);
+    }
+
+    #[inline(always)]
+    fn xyz(self) -> DVec3 {
+        Padded::xyz(self)
+    }
+
+    #[inline(always)]
+    fn from_xyz(f: DVec3) -> Self {
+        Padded([f.x, f.y, f.z, 0.0])
     }
 }
 
