@@ -29,6 +29,7 @@ pub mod settings;
 pub mod sleep;
 pub mod solver;
 pub mod spring_kernel;
+pub mod spring_runs;
 pub mod spring_worker;
 pub mod stability;
 pub mod step;

@@ -92,7 +92,8 @@ pub struct MassSpringModel {
     /// Linear drag of each body, N s/m: a force `-drag v` (air on a net's cords, and the
     /// friction in its knots). Zero for most bodies.
     pub drag: Vec<f64>,
-    pub springs: Vec<SpringRow>,
+    /// The springs, read as rows (`Vec<SpringRow>`); their layout for the kernels rides along.
+    pub springs: super::spring_runs::Springs,
     pub gravity: DVec3,
     /// Bodies `[0, particle_count)` are net particles, the rest are balls.
     pub particle_count: usize,
@@ -227,15 +228,18 @@ impl MassSpringModel {
         if self.skip_springs {
             return;
         }
-        let halves = self.springs.split_at(first_half_len(self.springs.len()));
-        if halves.1.is_empty() {
-            kernel.add_spring_forces(&self.springs, x, v, f);
-            return;
-        }
+        let (first, second) = match self.springs.halves() {
+            [whole] => {
+                whole.add_into(kernel, x, v, f);
+                return;
+            }
+            [first, second] => (first, second),
+            _ => unreachable!("one or two halves"),
+        };
         let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
         SECOND_HALF_FORCE.with_borrow_mut(|half| {
             half.resize(f.len(), DVec3::ZERO); // zeroed by `add_halves`
-            super::spring_worker::add_halves(kernel, halves, x, v, (f, half), two_threads, |_| {});
+            super::spring_worker::add_halves(kernel, (first, second), x, v, (f, half), two_threads, |_| {});
             for (total, part) in f.iter_mut().zip(half.iter()) {
                 *total += *part;
             }
@@ -261,13 +265,16 @@ impl MassSpringModel {
         first.resize(x.len(), Padded::default());
         // The forces but the springs' go into the buffer the first half of the springs adds onto.
         let others = |first: &mut [Padded]| self.forces_but_springs_into(x, v, spin, first);
-        let halves = self.springs.split_at(first_half_len(self.springs.len()));
-        if halves.1.is_empty() {
-            *layout = StageLayout::Padded;
-            others(first);
-            kernel.add_padded(&self.springs, x, v, first);
-            return;
-        }
+        let halves = match self.springs.halves() {
+            [whole] => {
+                *layout = StageLayout::Padded;
+                others(first);
+                whole.add_into(kernel, x, v, first);
+                return;
+            }
+            [first, second] => (first, second),
+            _ => unreachable!("one or two halves"),
+        };
         *layout = StageLayout::PaddedHalves;
         second.resize(x.len(), Padded::default()); // zeroed by `add_halves`
         let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
@@ -466,7 +473,7 @@ impl Solver {
     pub fn permute_springs(&mut self, order: &[usize]) {
         assert_eq!(order.len(), self.model.springs.len(), "an order of every spring");
         let old = std::mem::take(&mut self.model.springs);
-        self.model.springs = order.iter().map(|&j| old[j]).collect();
+        self.model.springs = order.iter().map(|&j| old[j]).collect::<Vec<_>>().into();
         let mut now_at = vec![0u32; order.len()];
         for (k, &j) in order.iter().enumerate() {
             now_at[j] = k as u32;

@@ -13,8 +13,8 @@ use std::thread::Thread;
 
 use bevy::math::DVec3;
 
-use super::solver::SpringRow;
 use super::spring_kernel::{ForceBuffer, SpringKernel};
+use super::spring_runs::LaidOutSprings;
 
 std::thread_local! {
     /// Halves the worker has summed for this thread's calls of `add_halves`.
@@ -43,7 +43,7 @@ struct Job {
     /// [`run_job`] for the force buffer's type.
     run: unsafe fn(&Job),
     kernel: SpringKernel,
-    springs: (*const SpringRow, usize),
+    springs: *const LaidOutSprings,
     position: (*const DVec3, usize),
     velocity: (*const DVec3, usize),
     force: (*mut u8, usize),
@@ -59,7 +59,7 @@ unsafe fn run_job<T: ForceBuffer>(job: &Job) {
     // this job's state is DONE or FAILED.
     let (springs, x, v, f) = unsafe {
         (
-            std::slice::from_raw_parts(job.springs.0, job.springs.1),
+            &*job.springs,
             std::slice::from_raw_parts(job.position.0, job.position.1),
             std::slice::from_raw_parts(job.velocity.0, job.velocity.1),
             std::slice::from_raw_parts_mut(job.force.0.cast::<T>(), job.force.1),
@@ -68,7 +68,7 @@ unsafe fn run_job<T: ForceBuffer>(job: &Job) {
     // Zeroed here, by the thread that sums into it, so that its cache lines start out in this
     // core's cache rather than the caller's.
     f.fill(T::default());
-    T::add_springs(job.kernel, springs, x, v, f);
+    springs.add_into(job.kernel, x, v, f);
 }
 
 /// Whether this process may run on more than one CPU (a process pinned to one core sums both
@@ -169,7 +169,7 @@ impl Drop for AwaitJob<'_> {
 /// after the first on this one.
 pub(crate) fn add_halves<T: ForceBuffer>(
     kernel: SpringKernel,
-    (first, second): (&[SpringRow], &[SpringRow]),
+    (first, second): (&LaidOutSprings, &LaidOutSprings),
     x: &[DVec3],
     v: &[DVec3],
     (f, half): (&mut [T], &mut [T]),
@@ -184,15 +184,15 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     });
     let Some((worker, _in_use, mut posted)) = free else {
         before_first(f);
-        T::add_springs(kernel, first, x, v, f);
+        first.add_into(kernel, x, v, f);
         half.fill(T::default());
-        T::add_springs(kernel, second, x, v, half);
+        second.add_into(kernel, x, v, half);
         return;
     };
     *posted = Some(Job {
         run: run_job::<T>,
         kernel,
-        springs: (second.as_ptr(), second.len()),
+        springs: second,
         position: (x.as_ptr(), x.len()),
         velocity: (v.as_ptr(), v.len()),
         force: (half.as_mut_ptr().cast::<u8>(), half.len()),
@@ -202,7 +202,7 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     worker.thread.unpark();
     let awaited = AwaitJob(&worker.shared);
     before_first(f);
-    T::add_springs(kernel, first, x, v, f);
+    first.add_into(kernel, x, v, f);
     assert!(awaited.finished(), "the spring worker's half panicked");
     JOBS_DONE.set(JOBS_DONE.get() + 1);
 }

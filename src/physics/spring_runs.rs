@@ -1,0 +1,398 @@
+//! The springs of a regular net as runs: rows of springs whose ends step through consecutive
+//! bodies (`a + i` to `b + i`), summed eight at a time with contiguous loads and stores over the
+//! bodies' coordinates in separate arrays, where the scattered kernel gathers each end on its own.
+//!
+//! A net laid out on a grid is nearly all runs: each kind of spring along each row of knots is
+//! one (the goal net's springs are 98% runs of eight or more, the game's hoop 98%). What is left
+//! (the rows' last few springs, a seam's springs) goes through the scattered kernels in the
+//! order it had.
+//!
+//! Why every kernel still gives the same forces bit for bit: the runs are summed by the same
+//! source ([`add_runs`]) compiled once per kernel's target features, with each spring's
+//! coefficient from [`tension_only_or_two_way_coefficient`] itself; the order of the sums is
+//! fixed by the layout, not by the lanes. A half's forces are its runs' (each run in blocks of
+//! [`RUN_BLOCK`]: every block's forces into its `a` ends, then into its `b` ends), summed from
+//! zero and added to the forces already there, then the springs left over one by one.
+
+use std::sync::OnceLock;
+
+use bevy::math::DVec3;
+
+use super::forces::tension_only_or_two_way_coefficient;
+use super::solver::{SpringRow, first_half_len};
+use super::spring_kernel::{ForceBuffer, SpringKernel};
+
+/// Springs per block of a run, and the fewest a run has.
+pub const RUN_BLOCK: usize = 8;
+
+/// `len` springs with ends `(a + i, b + i)`, their parameters at `first + i` of the half's
+/// parameter arrays. The last block may be short: its lanes past the run add nothing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SpringRun {
+    pub a: u32,
+    pub b: u32,
+    pub first: u32,
+    pub len: u32,
+}
+
+impl SpringRun {
+    fn blocks(&self) -> usize {
+        (self.len as usize).div_ceil(RUN_BLOCK)
+    }
+}
+
+/// One half of a system's springs (all of them below `SPLIT_SPRINGS_AT`), as runs and the rest.
+#[derive(Debug, Clone, Default)]
+pub struct LaidOutSprings {
+    pub runs: Vec<SpringRun>,
+    rest_length: Vec<f64>,
+    stiffness: Vec<f64>,
+    damping: Vec<f64>,
+    tension_only: Vec<bool>,
+    /// The springs in no run, in the order they had.
+    pub leftovers: Vec<SpringRow>,
+    /// The bodies the runs' blocks span, `bodies.0..bodies.1` (the last blocks' lanes past a run
+    /// may reach past the last body).
+    bodies: (usize, usize),
+    /// How many springs are in runs.
+    in_runs: usize,
+}
+
+impl LaidOutSprings {
+    /// `springs` as runs (every row of at least [`RUN_BLOCK`] springs of one step between their
+    /// ends over consecutive bodies) and the rest. Which springs make runs,
+    /// and their order, depend only on which springs there are, not on their order; the rest
+    /// keep theirs.
+    pub fn new(springs: &[SpringRow]) -> Self {
+        let offset = |s: &SpringRow| s.b as i64 - s.a as i64;
+        let mut by_row: Vec<usize> = (0..springs.len()).collect();
+        by_row.sort_by_key(|&j| (offset(&springs[j]), springs[j].a, j));
+        let mut in_run = vec![false; springs.len()];
+        let mut laid_out = LaidOutSprings {
+            bodies: (usize::MAX, 0),
+            ..Default::default()
+        };
+        let mut start = 0;
+        while start < by_row.len() {
+            let first = &springs[by_row[start]];
+            let mut end = start + 1;
+            while end < by_row.len() && {
+                let (previous, next) = (&springs[by_row[end - 1]], &springs[by_row[end]]);
+                offset(next) == offset(first) && next.a == previous.a + 1
+            } {
+                end += 1;
+            }
+            if end - start >= RUN_BLOCK {
+                let run = SpringRun {
+                    a: first.a,
+                    b: first.b,
+                    first: laid_out.rest_length.len() as u32,
+                    len: (end - start) as u32,
+                };
+                laid_out.runs.push(run);
+                laid_out.in_runs += end - start;
+                for &j in &by_row[start..end] {
+                    let s = &springs[j];
+                    in_run[j] = true;
+                    laid_out.rest_length.push(s.rest_length);
+                    laid_out.stiffness.push(s.stiffness);
+                    laid_out.damping.push(s.damping);
+                    laid_out.tension_only.push(s.tension_only);
+                }
+                // The last block's lanes past the run: any parameters (their forces are dropped).
+                let span = run.blocks() * RUN_BLOCK;
+                for _ in end - start..span {
+                    laid_out.rest_length.push(0.0);
+                    laid_out.stiffness.push(0.0);
+                    laid_out.damping.push(0.0);
+                    laid_out.tension_only.push(false);
+                }
+                let low = first.a.min(first.b) as usize;
+                let high = first.a.max(first.b) as usize + span;
+                laid_out.bodies = (laid_out.bodies.0.min(low), laid_out.bodies.1.max(high));
+            }
+            start = end;
+        }
+        laid_out.leftovers = springs
+            .iter()
+            .zip(&in_run)
+            .filter(|(_, in_run)| !**in_run)
+            .map(|(s, _)| *s)
+            .collect();
+        if laid_out.runs.is_empty() {
+            laid_out.bodies = (0, 0);
+        }
+        laid_out
+    }
+
+    /// How many springs are in runs.
+    pub fn in_runs(&self) -> usize {
+        self.in_runs
+    }
+
+    /// Adds every spring of this half into `f` with `kernel`: the runs, then the leftovers.
+    pub(crate) fn add_into<T: ForceBuffer>(&self, kernel: SpringKernel, x: &[DVec3], v: &[DVec3], f: &mut [T]) {
+        if !self.runs.is_empty() {
+            assert!(
+                v.len() == x.len() && f.len() == x.len(),
+                "one position, velocity and force per body"
+            );
+            RUN_SCRATCH.with_borrow_mut(|scratch| {
+                scratch.resize(x.len().max(self.bodies.1));
+                match kernel.usable() {
+                    // SAFETY: `usable` checked that the CPU has the kernel's features.
+                    #[cfg(target_arch = "x86_64")]
+                    SpringKernel::Avx2 => unsafe { add_runs_avx2(self, x, v, f, scratch) },
+                    #[cfg(target_arch = "x86_64")]
+                    SpringKernel::Avx512 => unsafe { add_runs_avx512(self, x, v, f, scratch) },
+                    _ => add_runs(self, x, v, f, scratch),
+                }
+            });
+        }
+        T::add_springs(kernel, &self.leftovers, x, v, f);
+    }
+}
+
+/// A system's springs with their layout for the kernels ([`LaidOutSprings`], one per half),
+/// made on the first force evaluation and dropped whenever the springs are touched: the rows
+/// read as a `Vec<SpringRow>`, and any mutable access starts the layout afresh.
+#[derive(Debug, Clone, Default)]
+pub struct Springs {
+    rows: Vec<SpringRow>,
+    layout: OnceLock<Vec<LaidOutSprings>>,
+}
+
+impl Springs {
+    /// The halves of the springs (`first_half_len`), laid out.
+    pub fn halves(&self) -> &[LaidOutSprings] {
+        self.layout.get_or_init(|| {
+            let (first, second) = self.rows.split_at(first_half_len(self.rows.len()));
+            let mut halves = vec![LaidOutSprings::new(first)];
+            if !second.is_empty() {
+                halves.push(LaidOutSprings::new(second));
+            }
+            halves
+        })
+    }
+}
+
+impl From<Vec<SpringRow>> for Springs {
+    fn from(rows: Vec<SpringRow>) -> Self {
+        Springs {
+            rows,
+            layout: OnceLock::new(),
+        }
+    }
+}
+
+impl std::ops::Deref for Springs {
+    type Target = Vec<SpringRow>;
+
+    fn deref(&self) -> &Vec<SpringRow> {
+        &self.rows
+    }
+}
+
+impl std::ops::DerefMut for Springs {
+    /// The rows, to change: the layout is made again on the next evaluation.
+    fn deref_mut(&mut self) -> &mut Vec<SpringRow> {
+        self.layout = OnceLock::new();
+        &mut self.rows
+    }
+}
+
+impl<'a> IntoIterator for &'a Springs {
+    type Item = &'a SpringRow;
+    type IntoIter = std::slice::Iter<'a, SpringRow>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        self.rows.iter()
+    }
+}
+
+impl PartialEq for Springs {
+    fn eq(&self, other: &Self) -> bool {
+        self.rows == other.rows
+    }
+}
+
+/// The bodies' coordinates and the runs' forces, one array per coordinate.
+#[derive(Default)]
+struct RunScratch {
+    x: [Vec<f64>; 3],
+    v: [Vec<f64>; 3],
+    /// The runs' forces on their `a` ends.
+    fa: [Vec<f64>; 3],
+    /// The runs' forces on their `b` ends, with the sign of the `a` ends'.
+    fb: [Vec<f64>; 3],
+}
+
+impl RunScratch {
+    fn resize(&mut self, bodies: usize) {
+        for column in self.x.iter_mut().chain(&mut self.v).chain(&mut self.fa).chain(&mut self.fb) {
+            column.resize(bodies, 0.0);
+        }
+    }
+}
+
+std::thread_local! {
+    /// [`RunScratch`] of this thread, kept so that no evaluation allocates.
+    static RUN_SCRATCH: std::cell::RefCell<RunScratch> = std::cell::RefCell::new(RunScratch::default());
+}
+
+/// The runs of `springs` into `f`: the bodies they touch copied into columns, each run's blocks
+/// summed into zeroed force columns, which are then added to `f`. Compiled once per kernel
+/// (`add_runs_avx2`, `add_runs_avx512`): the same operations in the same order on each.
+#[inline(always)]
+fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [T], scratch: &mut RunScratch) {
+    let (low, high) = springs.bodies;
+    let bodies = high.min(x.len());
+    assert!(low <= bodies, "every run on bodies of the system");
+    let RunScratch {
+        x: [px, py, pz],
+        v: [vx, vy, vz],
+        fa: [fx, fy, fz],
+        fb: [gx_b, gy_b, gz_b],
+    } = scratch;
+    let (px, py, pz, vx, vy, vz) = (&mut px[..], &mut py[..], &mut pz[..], &mut vx[..], &mut vy[..], &mut vz[..]);
+    let (fx, fy, fz, gx_b, gy_b, gz_b) = (
+        &mut fx[..],
+        &mut fy[..],
+        &mut fz[..],
+        &mut gx_b[..],
+        &mut gy_b[..],
+        &mut gz_b[..],
+    );
+    columns_of(&x[low..bodies], &mut px[low..], &mut py[low..], &mut pz[low..]);
+    columns_of(&v[low..bodies], &mut vx[low..], &mut vy[low..], &mut vz[low..]);
+    for column in [&mut *fx, &mut *fy, &mut *fz, &mut *gx_b, &mut *gy_b, &mut *gz_b] {
+        column[low..high].fill(0.0);
+    }
+    let (px, py, pz, vx, vy, vz) = (&*px, &*py, &*pz, &*vx, &*vy, &*vz);
+    const N: usize = RUN_BLOCK;
+    // The run's stretch of a column, in blocks (one bounds check per run, not per block).
+    fn blocks_of<T>(column: &[T], at: usize, blocks: usize) -> &[[T; N]] {
+        let (whole, _) = column[at..at + N * blocks].as_chunks::<N>();
+        assert_eq!(whole.len(), blocks);
+        whole
+    }
+    fn blocks_of_mut(column: &mut [f64], at: usize, blocks: usize) -> &mut [[f64; N]] {
+        let (whole, _) = column[at..at + N * blocks].as_chunks_mut::<N>();
+        assert_eq!(whole.len(), blocks);
+        whole
+    }
+    for run in &springs.runs {
+        let blocks = run.blocks();
+        let (a, b, j) = (run.a as usize, run.b as usize, run.first as usize);
+        let (xa, ya, za) = (blocks_of(px, a, blocks), blocks_of(py, a, blocks), blocks_of(pz, a, blocks));
+        let (xb, yb, zb) = (blocks_of(px, b, blocks), blocks_of(py, b, blocks), blocks_of(pz, b, blocks));
+        let (uxa, uya, uza) = (blocks_of(vx, a, blocks), blocks_of(vy, a, blocks), blocks_of(vz, a, blocks));
+        let (uxb, uyb, uzb) = (blocks_of(vx, b, blocks), blocks_of(vy, b, blocks), blocks_of(vz, b, blocks));
+        let (rest, stiffness, damping) = (
+            blocks_of(&springs.rest_length, j, blocks),
+            blocks_of(&springs.stiffness, j, blocks),
+            blocks_of(&springs.damping, j, blocks),
+        );
+        let tension_only = blocks_of(&springs.tension_only, j, blocks);
+        let (fxa, fya, fza) = (
+            blocks_of_mut(fx, a, blocks),
+            blocks_of_mut(fy, a, blocks),
+            blocks_of_mut(fz, a, blocks),
+        );
+        let (fxb, fyb, fzb) = (
+            blocks_of_mut(gx_b, b, blocks),
+            blocks_of_mut(gy_b, b, blocks),
+            blocks_of_mut(gz_b, b, blocks),
+        );
+        for k in 0..blocks {
+            // Lanes past the run's end (in its last block) add +0.0.
+            let lanes = if k + 1 == blocks {
+                run.len as usize - N * k
+            } else {
+                N
+            };
+            let (mut gx, mut gy, mut gz) = ([0.0; N], [0.0; N], [0.0; N]);
+            for l in 0..N {
+                // `d = x[a] - x[b]`, `w = v[a] - v[b]`, `|d|^2` and `w . d` as glam sums them.
+                let (dx, dy, dz) = (xa[k][l] - xb[k][l], ya[k][l] - yb[k][l], za[k][l] - zb[k][l]);
+                let (wx, wy, wz) = (
+                    uxa[k][l] - uxb[k][l],
+                    uya[k][l] - uyb[k][l],
+                    uza[k][l] - uzb[k][l],
+                );
+                let length_sq = dx * dx + dy * dy + dz * dz;
+                let w_dot_d = wx * dx + wy * dy + wz * dz;
+                let c = tension_only_or_two_way_coefficient(
+                    tension_only[k][l],
+                    length_sq,
+                    w_dot_d,
+                    rest[k][l],
+                    stiffness[k][l],
+                    damping[k][l],
+                );
+                (gx[l], gy[l], gz[l]) = if l < lanes {
+                    (dx * c, dy * c, dz * c)
+                } else {
+                    (0.0, 0.0, 0.0)
+                };
+            }
+            // One column at a time: each loop is one vector add.
+            for (ends, g) in [(&mut fxa[k], &gx), (&mut fya[k], &gy), (&mut fza[k], &gz)] {
+                for l in 0..N {
+                    ends[l] += g[l];
+                }
+            }
+            for (ends, g) in [(&mut fxb[k], &gx), (&mut fyb[k], &gy), (&mut fzb[k], &gz)] {
+                for l in 0..N {
+                    ends[l] += g[l];
+                }
+            }
+        }
+    }
+    let on_a = fx[low..bodies].iter().zip(&fy[low..]).zip(&fz[low..]);
+    let on_b = gx_b[low..bodies].iter().zip(&gy_b[low..]).zip(&gz_b[low..]);
+    for ((f, ((ax, ay), az)), ((bx, by), bz)) in f[low..bodies].iter_mut().zip(on_a).zip(on_b) {
+        let runs = DVec3::new(*ax, *ay, *az) - DVec3::new(*bx, *by, *bz);
+        *f = T::from_xyz(f.xyz() + runs);
+    }
+}
+
+/// The `x`, `y` and `z` of `vectors` into three columns.
+#[inline(always)]
+fn columns_of(vectors: &[DVec3], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
+    for (((vector, x), y), z) in vectors.iter().zip(x).zip(y).zip(z) {
+        (*x, *y, *z) = (vector.x, vector.y, vector.z);
+    }
+}
+
+/// [`add_runs`] compiled for AVX2.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2")]
+unsafe fn add_runs_avx2<T: ForceBuffer>(
+    springs: &LaidOutSprings,
+    x: &[DVec3],
+    v: &[DVec3],
+    f: &mut [T],
+    scratch: &mut RunScratch,
+) {
+    add_runs(springs, x, v, f, scratch);
+}
+
+/// [`add_runs`] compiled for AVX-512.
+///
+/// # Safety
+/// The CPU must have AVX-512 F and VL.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,avx512f,avx512vl")]
+unsafe fn add_runs_avx512<T: ForceBuffer>(
+    springs: &LaidOutSprings,
+    x: &[DVec3],
+    v: &[DVec3],
+    f: &mut [T],
+    scratch: &mut RunScratch,
+) {
+    add_runs(springs, x, v, f, scratch);
+}
