@@ -229,7 +229,13 @@ struct RunScratch {
 
 impl RunScratch {
     fn resize(&mut self, bodies: usize) {
-        for column in self.x.iter_mut().chain(&mut self.v).chain(&mut self.fa).chain(&mut self.fb) {
+        for column in self
+            .x
+            .iter_mut()
+            .chain(&mut self.v)
+            .chain(&mut self.fa)
+            .chain(&mut self.fb)
+        {
             column.resize(bodies, 0.0);
         }
     }
@@ -254,7 +260,14 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
         fa: [fx, fy, fz],
         fb: [gx_b, gy_b, gz_b],
     } = scratch;
-    let (px, py, pz, vx, vy, vz) = (&mut px[..], &mut py[..], &mut pz[..], &mut vx[..], &mut vy[..], &mut vz[..]);
+    let (px, py, pz, vx, vy, vz) = (
+        &mut px[..],
+        &mut py[..],
+        &mut pz[..],
+        &mut vx[..],
+        &mut vy[..],
+        &mut vz[..],
+    );
     let (fx, fy, fz, gx_b, gy_b, gz_b) = (
         &mut fx[..],
         &mut fy[..],
@@ -284,10 +297,26 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
     for run in &springs.runs {
         let blocks = run.blocks();
         let (a, b, j) = (run.a as usize, run.b as usize, run.first as usize);
-        let (xa, ya, za) = (blocks_of(px, a, blocks), blocks_of(py, a, blocks), blocks_of(pz, a, blocks));
-        let (xb, yb, zb) = (blocks_of(px, b, blocks), blocks_of(py, b, blocks), blocks_of(pz, b, blocks));
-        let (uxa, uya, uza) = (blocks_of(vx, a, blocks), blocks_of(vy, a, blocks), blocks_of(vz, a, blocks));
-        let (uxb, uyb, uzb) = (blocks_of(vx, b, blocks), blocks_of(vy, b, blocks), blocks_of(vz, b, blocks));
+        let (xa, ya, za) = (
+            blocks_of(px, a, blocks),
+            blocks_of(py, a, blocks),
+            blocks_of(pz, a, blocks),
+        );
+        let (xb, yb, zb) = (
+            blocks_of(px, b, blocks),
+            blocks_of(py, b, blocks),
+            blocks_of(pz, b, blocks),
+        );
+        let (uxa, uya, uza) = (
+            blocks_of(vx, a, blocks),
+            blocks_of(vy, a, blocks),
+            blocks_of(vz, a, blocks),
+        );
+        let (uxb, uyb, uzb) = (
+            blocks_of(vx, b, blocks),
+            blocks_of(vy, b, blocks),
+            blocks_of(vz, b, blocks),
+        );
         let (rest, stiffness, damping) = (
             blocks_of(&springs.rest_length, j, blocks),
             blocks_of(&springs.stiffness, j, blocks),
@@ -306,20 +335,12 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
         );
         for k in 0..blocks {
             // Lanes past the run's end (in its last block) add +0.0.
-            let lanes = if k + 1 == blocks {
-                run.len as usize - N * k
-            } else {
-                N
-            };
+            let lanes = if k + 1 == blocks { run.len as usize - N * k } else { N };
             let (mut gx, mut gy, mut gz) = ([0.0; N], [0.0; N], [0.0; N]);
             for l in 0..N {
                 // `d = x[a] - x[b]`, `w = v[a] - v[b]`, `|d|^2` and `w . d` as glam sums them.
                 let (dx, dy, dz) = (xa[k][l] - xb[k][l], ya[k][l] - yb[k][l], za[k][l] - zb[k][l]);
-                let (wx, wy, wz) = (
-                    uxa[k][l] - uxb[k][l],
-                    uya[k][l] - uyb[k][l],
-                    uza[k][l] - uzb[k][l],
-                );
+                let (wx, wy, wz) = (uxa[k][l] - uxb[k][l], uya[k][l] - uyb[k][l], uza[k][l] - uzb[k][l]);
                 let length_sq = dx * dx + dy * dy + dz * dz;
                 let w_dot_d = wx * dx + wy * dy + wz * dz;
                 let c = tension_only_or_two_way_coefficient(
@@ -395,4 +416,223 @@ unsafe fn add_runs_avx512<T: ForceBuffer>(
     scratch: &mut RunScratch,
 ) {
     add_runs(springs, x, v, f, scratch);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::spring_kernel::add_spring_forces_portable;
+
+    /// An `n` x `n` sheet's structural, shear and bending springs (ends sorted, as a net is laid
+    /// out), each kind with its own stiffness, at rest length 0.9 of their length at `x`.
+    fn sheet(n: u32) -> (Vec<SpringRow>, Vec<DVec3>, Vec<DVec3>) {
+        let at = |i: u32, j: u32| i * n + j;
+        let x: Vec<DVec3> = (0..n * n)
+            .map(|k| {
+                let (i, j) = ((k / n) as f64, (k % n) as f64);
+                DVec3::new(j * 0.1 + 0.01 * (1.7 * i).sin(), 0.02 * (i + j).cos(), i * 0.1)
+            })
+            .collect();
+        let v: Vec<DVec3> = (0..n * n)
+            .map(|k| DVec3::new((0.3 * k as f64).sin(), 0.1, (0.7 * k as f64).cos()))
+            .collect();
+        let mut rows = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                let kinds = [(0, 1), (1, 0), (1, 1), (0, 2), (2, 0), (1, -1)];
+                for (kind, (di, dj)) in kinds.into_iter().enumerate() {
+                    let (i2, j2) = (i + di, j as i64 + dj);
+                    if i2 < n && (0..n as i64).contains(&j2) {
+                        let (a, b) = (at(i, j), at(i2, j2 as u32));
+                        rows.push(SpringRow {
+                            a,
+                            b,
+                            rest_length: 0.9 * x[a as usize].distance(x[b as usize]),
+                            stiffness: 1000.0 + 100.0 * kind as f64,
+                            damping: 1.0 + kind as f64,
+                            tension_only: kind == 1,
+                        });
+                    }
+                }
+            }
+        }
+        // A seam: springs across the sheet that make no run.
+        for (a, b) in [
+            (0, n * n - 1),
+            (3, 5 * n + 7),
+            (n + 2, 2 * n + 9),
+            (4 * n, 2 * n + 1),
+            (n * n - 2, 1),
+        ] {
+            rows.push(SpringRow {
+                a,
+                b,
+                rest_length: x[a as usize].distance(x[b as usize]),
+                stiffness: 500.0,
+                damping: 0.5,
+                tension_only: false,
+            });
+        }
+        rows.sort_by_key(|s| (s.a, s.b));
+        (rows, x, v)
+    }
+
+    fn bits(f: &[DVec3]) -> Vec<u64> {
+        f.iter().flat_map(|f| f.to_array().map(f64::to_bits)).collect()
+    }
+
+    /// Fails when a spring is lost, repeated or put in a run it does not fit, when the leftovers
+    /// lose their order, or when the runs depend on the order the springs come in.
+    #[test]
+    fn a_sheet_is_nearly_all_runs_each_spring_once_the_rest_in_their_order() {
+        let (rows, _, _) = sheet(12);
+        let laid_out = LaidOutSprings::new(&rows);
+        assert!(
+            laid_out.in_runs() * 10 > rows.len() * 9,
+            "{} of {} springs in runs",
+            laid_out.in_runs(),
+            rows.len()
+        );
+        let mut every: Vec<(u32, u32, u64)> = laid_out
+            .leftovers
+            .iter()
+            .map(|s| (s.a, s.b, s.stiffness.to_bits()))
+            .collect();
+        for run in &laid_out.runs {
+            assert!(run.len as usize >= RUN_BLOCK, "{run:?}");
+            for i in 0..run.len {
+                let j = (run.first + i) as usize;
+                let (a, b) = (run.a + i, run.b + i);
+                let row = rows
+                    .iter()
+                    .find(|s| (s.a, s.b) == (a, b))
+                    .expect("a spring of the sheet");
+                assert_eq!(
+                    (
+                        laid_out.rest_length[j],
+                        laid_out.stiffness[j],
+                        laid_out.damping[j],
+                        laid_out.tension_only[j]
+                    ),
+                    (row.rest_length, row.stiffness, row.damping, row.tension_only),
+                    "spring {a}-{b}'s parameters"
+                );
+                every.push((a, b, row.stiffness.to_bits()));
+            }
+        }
+        every.sort();
+        let mut expected: Vec<(u32, u32, u64)> = rows.iter().map(|s| (s.a, s.b, s.stiffness.to_bits())).collect();
+        expected.sort();
+        assert_eq!(every, expected, "each spring once");
+        let in_order: Vec<usize> = laid_out
+            .leftovers
+            .iter()
+            .map(|s| rows.iter().position(|r| r == s).expect("a spring of the sheet"))
+            .collect();
+        assert!(in_order.len() >= 5, "the seam is left over: {in_order:?}");
+        assert!(in_order.is_sorted(), "the leftovers keep their order");
+        let mut reversed = rows.clone();
+        reversed.reverse();
+        assert_eq!(
+            LaidOutSprings::new(&reversed).runs,
+            laid_out.runs,
+            "the same runs in any order"
+        );
+    }
+
+    /// Fails when a run's force goes to the wrong end or with the wrong sign, or when a kernel's
+    /// runs differ from the portable one's in any bit.
+    #[test]
+    fn runs_give_the_springs_forces_and_every_kernel_the_same_bits() {
+        let (rows, x, v) = sheet(12);
+        let start: Vec<DVec3> = (0..x.len()).map(|i| DVec3::new(0.5, -1.0, 0.25 * i as f64)).collect();
+        let mut one_by_one = start.clone();
+        add_spring_forces_portable(&rows, &x, &v, &mut one_by_one);
+        let laid_out = LaidOutSprings::new(&rows);
+        let mut portable = start.clone();
+        laid_out.add_into(SpringKernel::Portable, &x, &v, &mut portable);
+        let scale = one_by_one.iter().map(|f| f.abs().max_element()).fold(0.0, f64::max);
+        let apart = portable
+            .iter()
+            .zip(&one_by_one)
+            .map(|(a, b)| (*a - *b).abs().max_element())
+            .fold(0.0, f64::max);
+        assert!(
+            scale > 1.0 && apart < 1e-13 * scale,
+            "{apart} N apart (scale {scale} N)"
+        );
+        for kernel in SpringKernel::available() {
+            let mut f = start.clone();
+            laid_out.add_into(kernel, &x, &v, &mut f);
+            assert_eq!(bits(&f), bits(&portable), "{kernel}");
+        }
+    }
+
+    /// A chain of 20 springs (one run: two whole blocks and one of four) through every awkward
+    /// case of a spring (coincident ends, slack and closing cords, a NaN velocity), and four
+    /// bodies past its end that only the last block's empty lanes reach, one moving at NaN.
+    ///
+    /// Fails when a kernel differs from the portable one in any bit, or when the empty lanes
+    /// add anything (the NaN would reach the bodies past the chain).
+    #[test]
+    fn a_runs_awkward_springs_agree_bit_for_bit_and_its_empty_lanes_add_nothing() {
+        let (links, bodies) = (20, 25);
+        let mut x: Vec<DVec3> = (0..bodies)
+            .map(|i| {
+                let t = i as f64;
+                DVec3::new((1.3 * t).sin(), 0.2 * t, (0.7 * t).cos())
+            })
+            .collect();
+        x[8] = x[7];
+        let mut v: Vec<DVec3> = (0..bodies)
+            .map(|i| DVec3::new((2.1 * i as f64).cos(), -0.4, 0.1 * i as f64))
+            .collect();
+        v[2] = v[3] - (x[2] - x[3]) * 50.0; // a taut cord closing fast
+        v[5] = DVec3::new(f64::NAN, 0.0, 0.0);
+        v[22] = DVec3::new(f64::NAN, 0.0, 0.0);
+        let rows: Vec<SpringRow> = (0..links)
+            .map(|i| {
+                let length = x[i].distance(x[i + 1]);
+                SpringRow {
+                    a: i as u32,
+                    b: i as u32 + 1,
+                    rest_length: length * [1.0, 1.5, 0.999, 0.5][i % 4],
+                    stiffness: 100.0 + 7.0 * i as f64,
+                    damping: [1.0, 1e5, 2.0][i % 3],
+                    tension_only: i % 3 != 1,
+                }
+            })
+            .collect();
+        let laid_out = LaidOutSprings::new(&rows);
+        assert_eq!(laid_out.runs.len(), 1, "one run");
+        assert_eq!(laid_out.runs[0].blocks(), 3, "two whole blocks and a short one");
+        let start: Vec<DVec3> = (0..bodies).map(|i| DVec3::splat(0.5 - i as f64)).collect();
+        let mut reference = start.clone();
+        laid_out.add_into(SpringKernel::Portable, &x, &v, &mut reference);
+        assert!(
+            reference[4].is_nan() && !reference[12].is_nan(),
+            "the NaN reaches its springs' ends only"
+        );
+        for i in links + 1..bodies {
+            assert_eq!(bits(&reference[i..=i]), bits(&start[i..=i]), "body {i}, past the chain");
+        }
+        for kernel in SpringKernel::available() {
+            let mut f = start.clone();
+            laid_out.add_into(kernel, &x, &v, &mut f);
+            assert_eq!(bits(&f), bits(&reference), "{kernel}");
+        }
+    }
+
+    /// Fails when a change to the rows keeps a layout made before it.
+    #[test]
+    fn touching_the_springs_lays_them_out_again() {
+        let (rows, _, _) = sheet(12);
+        let mut springs = Springs::from(rows);
+        let before = springs.halves()[0].in_runs();
+        let half = springs.len() / 2;
+        springs.truncate(half);
+        assert!(springs.halves()[0].in_runs() < before, "the layout of the shorter rows");
+        springs.iter_mut().for_each(|s| s.stiffness = 7.0);
+        assert!(springs.halves()[0].stiffness.iter().take(RUN_BLOCK).all(|&k| k == 7.0));
+    }
 }
