@@ -20,14 +20,16 @@ use super::solver::SpringRow;
 /// Which kernel sums the springs. The default is the fastest this CPU has ([`SpringKernel::fastest`]).
 #[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SpringKernel {
-    /// Portable Rust: chunks of 32 springs, the coefficient pass in whatever lanes the baseline
-    /// target has (two with x86-64's SSE2). The reference every other kernel is tested against.
+    /// Portable Rust: the runs ([`super::spring_runs`]) and chunks of 32 scattered springs in
+    /// whatever lanes the baseline target has (two with x86-64's SSE2). The reference every
+    /// other kernel is tested against.
     Portable,
-    /// Four springs at a time in AVX2's 256-bit registers: each end's position and velocity as one
-    /// masked load, the separations transposed into lanes for `|d|^2`, `w . d` and the
-    /// coefficient, each force added as one vector.
+    /// The runs in AVX2's 256-bit registers; the scattered springs four at a time, each end's
+    /// position and velocity as one masked load, the separations transposed into lanes for
+    /// `|d|^2`, `w . d` and the coefficient, each force added as one vector.
     Avx2,
-    /// The AVX2 kernel compiled for AVX-512 (VL): 32 vector registers and single-instruction
+    /// The same source compiled for AVX-512 (F, VL): the runs eight springs to a 512-bit
+    /// register, the scattered springs as AVX2's with 32 registers and single-instruction
     /// masked loads.
     Avx512,
 }
@@ -66,17 +68,16 @@ impl SpringKernel {
         SpringKernel::ALL.into_iter().filter(|k| k.is_available()).collect()
     }
 
-    /// The kernel the physics uses unless told otherwise: AVX2 where the CPU has it, else the
-    /// portable one. (The AVX-512 build of the same kernel measured no faster on a 2-core Intel
-    /// Xeon with AVX-512: `swish bench` times every kernel side by side.)
+    /// The kernel the physics uses unless told otherwise: the widest this CPU has (AVX-512,
+    /// else AVX2, else the portable one). On a 2-core Intel Xeon with AVX-512 its runs step the
+    /// goal net about 10% faster than AVX2's: `swish bench` times every kernel side by side.
     pub fn fastest() -> SpringKernel {
         static FASTEST: std::sync::OnceLock<SpringKernel> = std::sync::OnceLock::new();
         *FASTEST.get_or_init(|| {
-            if SpringKernel::Avx2.is_available() {
-                SpringKernel::Avx2
-            } else {
-                SpringKernel::Portable
-            }
+            [SpringKernel::Avx512, SpringKernel::Avx2]
+                .into_iter()
+                .find(|kernel| kernel.is_available())
+                .unwrap_or(SpringKernel::Portable)
         })
     }
 
@@ -710,13 +711,7 @@ mod tests {
             assert_eq!(parsed.is_ok(), kernel.is_available(), "{kernel}: {parsed:?}");
         }
         assert!(SpringKernel::fastest().is_available());
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            assert_eq!(
-                SpringKernel::fastest(),
-                SpringKernel::Avx2,
-                "a CPU with AVX2 runs it by default"
-            );
-        }
+        let widest = *SpringKernel::available().last().expect("the portable one at least");
+        assert_eq!(SpringKernel::fastest(), widest, "the widest kernel by default");
     }
 }
