@@ -159,6 +159,8 @@ pub struct StageForces {
     plain: Vec<DVec3>,
     first: Vec<Padded>,
     second: Vec<Padded>,
+    /// The bodies the second half of the springs reaches: only there is `second` added.
+    second_bodies: std::ops::Range<usize>,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -168,7 +170,8 @@ enum StageLayout {
     Plain,
     /// `first` holds the totals (a vector kernel, the springs in one piece).
     Padded,
-    /// The totals are `first + second` (a vector kernel, the springs in two halves).
+    /// The totals are `first + second` where the second half of the springs reaches, `first`
+    /// elsewhere (a vector kernel, the springs in two halves).
     PaddedHalves,
 }
 
@@ -180,8 +183,16 @@ impl StageForces {
             StageLayout::Plain => self.plain.iter().enumerate().for_each(|(i, f)| body(i, *f)),
             StageLayout::Padded => self.first.iter().enumerate().for_each(|(i, f)| body(i, f.xyz())),
             StageLayout::PaddedHalves => {
-                for (i, (first, second)) in self.first.iter().zip(&self.second).enumerate() {
+                let reached = self.second_bodies.clone();
+                for (i, first) in self.first[..reached.start].iter().enumerate() {
+                    body(i, first.xyz());
+                }
+                let halves = self.first[reached.clone()].iter().zip(&self.second[reached.clone()]);
+                for (i, (first, second)) in reached.clone().zip(halves) {
                     body(i, first.xyz() + second.xyz());
+                }
+                for (i, first) in self.first.iter().enumerate().skip(reached.end) {
+                    body(i, first.xyz());
                 }
             }
         }
@@ -240,7 +251,8 @@ impl MassSpringModel {
         SECOND_HALF_FORCE.with_borrow_mut(|half| {
             half.resize(f.len(), DVec3::ZERO); // zeroed by `add_halves`
             super::spring_worker::add_halves(kernel, (first, second), x, v, (f, half), two_threads, |_| {});
-            for (total, part) in f.iter_mut().zip(half.iter()) {
+            let reached = second.touched(f.len());
+            for (total, part) in f[reached.clone()].iter_mut().zip(&half[reached]) {
                 *total += *part;
             }
         });
@@ -260,7 +272,11 @@ impl MassSpringModel {
             return;
         }
         let StageForces {
-            layout, first, second, ..
+            layout,
+            first,
+            second,
+            second_bodies,
+            ..
         } = out;
         first.resize(x.len(), Padded::default());
         // The forces but the springs' go into the buffer the first half of the springs adds onto.
@@ -276,7 +292,8 @@ impl MassSpringModel {
             _ => unreachable!("one or two halves"),
         };
         *layout = StageLayout::PaddedHalves;
-        second.resize(x.len(), Padded::default()); // zeroed by `add_halves`
+        *second_bodies = halves.1.touched(x.len());
+        second.resize(x.len(), Padded::default()); // zeroed where it is read by `add_halves`
         let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
         // The other forces go in while the worker (if any) sums the second half.
         super::spring_worker::add_halves(kernel, halves, x, v, (first, second), two_threads, others);

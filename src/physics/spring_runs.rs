@@ -56,6 +56,8 @@ pub struct LaidOutSprings {
     bodies: (usize, usize),
     /// How many springs are in runs.
     in_runs: usize,
+    /// The bodies any of the springs touches: `touched.0..touched.1`.
+    touched: (usize, usize),
 }
 
 impl LaidOutSprings {
@@ -122,7 +124,18 @@ impl LaidOutSprings {
         if laid_out.runs.is_empty() {
             laid_out.bodies = (0, 0);
         }
+        let ends = springs.iter().flat_map(|s| [s.a as usize, s.b as usize]);
+        laid_out.touched = ends.fold((usize::MAX, 0), |(low, high), i| (low.min(i), high.max(i + 1)));
+        if springs.is_empty() {
+            laid_out.touched = (0, 0);
+        }
         laid_out
+    }
+
+    /// The bodies these springs touch, cut to `bodies`: every other body's force is left as it
+    /// was.
+    pub(crate) fn touched(&self, bodies: usize) -> std::ops::Range<usize> {
+        self.touched.0.min(bodies)..self.touched.1.min(bodies)
     }
 
     /// How many springs are in runs.

@@ -65,9 +65,10 @@ unsafe fn run_job<T: ForceBuffer>(job: &Job) {
             std::slice::from_raw_parts_mut(job.force.0.cast::<T>(), job.force.1),
         )
     };
-    // Zeroed here, by the thread that sums into it, so that its cache lines start out in this
-    // core's cache rather than the caller's.
-    f.fill(T::default());
+    // Zeroed here (where the springs reach), by the thread that sums into it, so that its cache
+    // lines start out in this core's cache rather than the caller's.
+    let touched = springs.touched(f.len());
+    f[touched].fill(T::default());
     springs.add_into(job.kernel, x, v, f);
 }
 
@@ -164,7 +165,8 @@ impl Drop for AwaitJob<'_> {
 }
 
 /// Sums `first` into `f` (after `before_first` has written it) and `second` into `half` (zeroed
-/// first, by whichever thread sums it), the second on the
+/// first where `second` reaches, `LaidOutSprings::touched`, by whichever thread sums it; the
+/// rest of `half` is left as it was), the second on the
 /// worker thread when `two_threads`, the process has a second CPU and the worker is free, else
 /// after the first on this one.
 pub(crate) fn add_halves<T: ForceBuffer>(
@@ -185,7 +187,8 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     let Some((worker, _in_use, mut posted)) = free else {
         before_first(f);
         first.add_into(kernel, x, v, f);
-        half.fill(T::default());
+        let touched = second.touched(half.len());
+        half[touched].fill(T::default());
         second.add_into(kernel, x, v, half);
         return;
     };
