@@ -229,28 +229,35 @@ impl PartialEq for Springs {
     }
 }
 
-/// The bodies' coordinates and the runs' forces, one array per coordinate.
+/// The bodies' coordinates and the runs' forces, one column per coordinate: `x`, `y`, `z` of the
+/// positions, then of the velocities, of the forces on the runs' `a` ends and of those on their
+/// `b` ends (with the sign of the `a` ends'), all in one allocation.
 #[derive(Default)]
 struct RunScratch {
-    x: [Vec<f64>; 3],
-    v: [Vec<f64>; 3],
-    /// The runs' forces on their `a` ends.
-    fa: [Vec<f64>; 3],
-    /// The runs' forces on their `b` ends, with the sign of the `a` ends'.
-    fb: [Vec<f64>; 3],
+    columns: Vec<f64>,
+    stride: usize,
 }
 
 impl RunScratch {
+    /// Room for `bodies` in each column. Consecutive columns start whole 4 KiB pages plus six
+    /// cache lines apart, so that the twelve spread over the offsets within a page: a load
+    /// from one column at the page offset of a store just made to another waits for that store
+    /// (the CPU matches the low 12 bits of the addresses first), which cost the goal net's
+    /// step a quarter where two columns fell on the same offsets.
     fn resize(&mut self, bodies: usize) {
-        for column in self
-            .x
-            .iter_mut()
-            .chain(&mut self.v)
-            .chain(&mut self.fa)
-            .chain(&mut self.fb)
-        {
-            column.resize(bodies, 0.0);
+        const PAGE: usize = 4096 / 8;
+        const SPREAD: usize = 6 * 64 / 8;
+        let stride = bodies.div_ceil(PAGE) * PAGE + SPREAD;
+        if stride != self.stride {
+            self.stride = stride;
+            self.columns.clear();
+            self.columns.resize(12 * stride, 0.0);
         }
+    }
+
+    fn columns(&mut self) -> [&mut [f64]; 12] {
+        let mut columns = self.columns.chunks_exact_mut(self.stride);
+        std::array::from_fn(|_| columns.next().expect("twelve columns"))
     }
 }
 
@@ -267,28 +274,7 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
     let (low, high) = springs.bodies;
     let bodies = high.min(x.len());
     assert!(low <= bodies, "every run on bodies of the system");
-    let RunScratch {
-        x: [px, py, pz],
-        v: [vx, vy, vz],
-        fa: [fx, fy, fz],
-        fb: [gx_b, gy_b, gz_b],
-    } = scratch;
-    let (px, py, pz, vx, vy, vz) = (
-        &mut px[..],
-        &mut py[..],
-        &mut pz[..],
-        &mut vx[..],
-        &mut vy[..],
-        &mut vz[..],
-    );
-    let (fx, fy, fz, gx_b, gy_b, gz_b) = (
-        &mut fx[..],
-        &mut fy[..],
-        &mut fz[..],
-        &mut gx_b[..],
-        &mut gy_b[..],
-        &mut gz_b[..],
-    );
+    let [px, py, pz, vx, vy, vz, fx, fy, fz, gx_b, gy_b, gz_b] = scratch.columns();
     columns_of(&x[low..bodies], &mut px[low..], &mut py[low..], &mut pz[low..]);
     columns_of(&v[low..bodies], &mut vx[low..], &mut vy[low..], &mut vz[low..]);
     for column in [&mut *fx, &mut *fy, &mut *fz, &mut *gx_b, &mut *gy_b, &mut *gz_b] {
