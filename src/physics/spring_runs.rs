@@ -48,7 +48,9 @@ pub struct LaidOutSprings {
     rest_length: Vec<f64>,
     stiffness: Vec<f64>,
     damping: Vec<f64>,
-    tension_only: Vec<bool>,
+    /// 1 for a tension-only spring, 0 for a two-way one (as `f64`, so that the test is a lane
+    /// compare in any vector unit, SSE2's too).
+    tension_only: Vec<f64>,
     /// The springs in no run, in the order they had.
     pub leftovers: Vec<SpringRow>,
     /// The bodies the runs' blocks span, `bodies.0..bodies.1` (the last blocks' lanes past a run
@@ -99,7 +101,7 @@ impl LaidOutSprings {
                     laid_out.rest_length.push(s.rest_length);
                     laid_out.stiffness.push(s.stiffness);
                     laid_out.damping.push(s.damping);
-                    laid_out.tension_only.push(s.tension_only);
+                    laid_out.tension_only.push(if s.tension_only { 1.0 } else { 0.0 });
                 }
                 // The last block's lanes past the run: any parameters (their forces are dropped).
                 let span = run.blocks() * RUN_BLOCK;
@@ -107,7 +109,7 @@ impl LaidOutSprings {
                     laid_out.rest_length.push(0.0);
                     laid_out.stiffness.push(0.0);
                     laid_out.damping.push(0.0);
-                    laid_out.tension_only.push(false);
+                    laid_out.tension_only.push(0.0);
                 }
                 let low = first.a.min(first.b) as usize;
                 let high = first.a.max(first.b) as usize + span;
@@ -343,7 +345,7 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
                 let length_sq = dx * dx + dy * dy + dz * dz;
                 let w_dot_d = wx * dx + wy * dy + wz * dz;
                 let c = tension_only_or_two_way_coefficient(
-                    tension_only[k][l],
+                    tension_only[k][l] != 0.0,
                     length_sq,
                     w_dot_d,
                     rest[k][l],
@@ -511,7 +513,7 @@ mod tests {
                         laid_out.rest_length[j],
                         laid_out.stiffness[j],
                         laid_out.damping[j],
-                        laid_out.tension_only[j]
+                        laid_out.tension_only[j] != 0.0
                     ),
                     (row.rest_length, row.stiffness, row.damping, row.tension_only),
                     "spring {a}-{b}'s parameters"
