@@ -530,7 +530,7 @@ mod vector {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// One awkward case of a spring: its ends, rest length over its length, tension-only, damping.
@@ -546,10 +546,9 @@ mod tests {
         (2, 4, 1.5, true, 1e5),   // a slack cord whose ends part fast: its damper alone would pull
     ];
 
-    /// The cases in a row, `springs` of them (every length from 0 to 13 covers the vector
-    /// kernels' four-spring chunks and every remainder).
-    fn awkward_system(springs: usize) -> (Vec<SpringRow>, Vec<DVec3>, Vec<DVec3>) {
-        let bodies = 9;
+    /// `bodies` bodies (at least 9) spread along a curve, each with its own velocity, bodies 7
+    /// and 8 at one place and body 5 moving at NaN.
+    pub(crate) fn awkward_bodies(bodies: usize) -> (Vec<DVec3>, Vec<DVec3>) {
         let mut x: Vec<DVec3> = (0..bodies)
             .map(|i| {
                 let t = i as f64;
@@ -560,9 +559,16 @@ mod tests {
         let mut v: Vec<DVec3> = (0..bodies)
             .map(|i| DVec3::new((2.1 * i as f64).cos(), -0.4, 0.1 * i as f64))
             .collect();
+        v[5] = DVec3::new(f64::NAN, 0.0, 0.0);
+        (x, v)
+    }
+
+    /// The cases in a row, `springs` of them (every length from 0 to 13 covers the vector
+    /// kernels' four-spring chunks and every remainder).
+    fn awkward_system(springs: usize) -> (Vec<SpringRow>, Vec<DVec3>, Vec<DVec3>) {
+        let (x, mut v) = awkward_bodies(9);
         v[1] = v[2] - (x[1] - x[2]) * 5.0; // ends 1 and 2 close
         v[4] = v[2] + (x[4] - x[2]) * 5.0; // ends 2 and 4 part
-        v[5] = DVec3::new(f64::NAN, 0.0, 0.0);
         let rows = (0..springs)
             .map(|k| {
                 let (a, b, rest_over_length, tension_only, damping) = CASES[k % CASES.len()];

@@ -295,34 +295,20 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
         assert_eq!(whole.len(), blocks);
         whole
     }
+    type Three<'c> = (&'c [[f64; N]], &'c [[f64; N]], &'c [[f64; N]]);
+    fn three<'c>((x, y, z): (&'c [f64], &'c [f64], &'c [f64]), at: usize, blocks: usize) -> Three<'c> {
+        (
+            blocks_of(x, at, blocks),
+            blocks_of(y, at, blocks),
+            blocks_of(z, at, blocks),
+        )
+    }
     for run in &springs.runs {
         let blocks = run.blocks();
         let (a, b, j) = (run.a as usize, run.b as usize, run.first as usize);
-        let (xa, ya, za) = (
-            blocks_of(px, a, blocks),
-            blocks_of(py, a, blocks),
-            blocks_of(pz, a, blocks),
-        );
-        let (xb, yb, zb) = (
-            blocks_of(px, b, blocks),
-            blocks_of(py, b, blocks),
-            blocks_of(pz, b, blocks),
-        );
-        let (uxa, uya, uza) = (
-            blocks_of(vx, a, blocks),
-            blocks_of(vy, a, blocks),
-            blocks_of(vz, a, blocks),
-        );
-        let (uxb, uyb, uzb) = (
-            blocks_of(vx, b, blocks),
-            blocks_of(vy, b, blocks),
-            blocks_of(vz, b, blocks),
-        );
-        let (rest, stiffness, damping) = (
-            blocks_of(&springs.rest_length, j, blocks),
-            blocks_of(&springs.stiffness, j, blocks),
-            blocks_of(&springs.damping, j, blocks),
-        );
+        let ((xa, ya, za), (xb, yb, zb)) = (three((px, py, pz), a, blocks), three((px, py, pz), b, blocks));
+        let ((uxa, uya, uza), (uxb, uyb, uzb)) = (three((vx, vy, vz), a, blocks), three((vx, vy, vz), b, blocks));
+        let (rest, stiffness, damping) = three((&springs.rest_length, &springs.stiffness, &springs.damping), j, blocks);
         let tension_only = blocks_of(&springs.tension_only, j, blocks);
         let (fxa, fya, fza) = (
             blocks_of_mut(fx, a, blocks),
@@ -387,37 +373,29 @@ fn columns_of(vectors: &[DVec3], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
     }
 }
 
-/// [`add_runs`] compiled for AVX2.
-///
-/// # Safety
-/// The CPU must have AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx,avx2")]
-unsafe fn add_runs_avx2<T: ForceBuffer>(
-    springs: &LaidOutSprings,
-    x: &[DVec3],
-    v: &[DVec3],
-    f: &mut [T],
-    scratch: &mut RunScratch,
-) {
-    add_runs(springs, x, v, f, scratch);
+/// [`add_runs`] compiled for a kernel's target features.
+macro_rules! add_runs_for {
+    ($name:ident, $features:literal) => {
+        /// [`add_runs`] compiled for these target features.
+        ///
+        /// # Safety
+        /// The CPU must have the features.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name<T: ForceBuffer>(
+            springs: &LaidOutSprings,
+            x: &[DVec3],
+            v: &[DVec3],
+            f: &mut [T],
+            scratch: &mut RunScratch,
+        ) {
+            add_runs(springs, x, v, f, scratch);
+        }
+    };
 }
 
-/// [`add_runs`] compiled for AVX-512.
-///
-/// # Safety
-/// The CPU must have AVX-512 F and VL.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx,avx2,avx512f,avx512vl")]
-unsafe fn add_runs_avx512<T: ForceBuffer>(
-    springs: &LaidOutSprings,
-    x: &[DVec3],
-    v: &[DVec3],
-    f: &mut [T],
-    scratch: &mut RunScratch,
-) {
-    add_runs(springs, x, v, f, scratch);
-}
+add_runs_for!(add_runs_avx2, "avx,avx2");
+add_runs_for!(add_runs_avx512, "avx,avx2,avx512f,avx512vl");
 
 #[cfg(test)]
 mod tests {
@@ -480,6 +458,21 @@ mod tests {
 
     fn bits(f: &[DVec3]) -> Vec<u64> {
         f.iter().flat_map(|f| f.to_array().map(f64::to_bits)).collect()
+    }
+
+    /// Every kernel this CPU has adds `laid_out`'s springs at `(x, v)` onto `start` as `expected`,
+    /// bit for bit.
+    fn assert_every_kernel_gives(
+        laid_out: &LaidOutSprings,
+        (x, v): (&[DVec3], &[DVec3]),
+        start: &[DVec3],
+        expected: &[DVec3],
+    ) {
+        for kernel in SpringKernel::available() {
+            let mut f = start.to_vec();
+            laid_out.add_into(kernel, x, v, &mut f);
+            assert_eq!(bits(&f), bits(expected), "{kernel}");
+        }
     }
 
     /// Fails when a spring is lost, repeated or put in a run it does not fit, when the leftovers
@@ -562,11 +555,7 @@ mod tests {
             scale > 1.0 && apart < 1e-13 * scale,
             "{apart} N apart (scale {scale} N)"
         );
-        for kernel in SpringKernel::available() {
-            let mut f = start.clone();
-            laid_out.add_into(kernel, &x, &v, &mut f);
-            assert_eq!(bits(&f), bits(&portable), "{kernel}");
-        }
+        assert_every_kernel_gives(&laid_out, (&x, &v), &start, &portable);
     }
 
     /// A chain of 20 springs (one run: two whole blocks and one of four) through every awkward
@@ -578,18 +567,8 @@ mod tests {
     #[test]
     fn a_runs_awkward_springs_agree_bit_for_bit_and_its_empty_lanes_add_nothing() {
         let (links, bodies) = (20, 25);
-        let mut x: Vec<DVec3> = (0..bodies)
-            .map(|i| {
-                let t = i as f64;
-                DVec3::new((1.3 * t).sin(), 0.2 * t, (0.7 * t).cos())
-            })
-            .collect();
-        x[8] = x[7];
-        let mut v: Vec<DVec3> = (0..bodies)
-            .map(|i| DVec3::new((2.1 * i as f64).cos(), -0.4, 0.1 * i as f64))
-            .collect();
+        let (x, mut v) = crate::physics::spring_kernel::tests::awkward_bodies(bodies);
         v[2] = v[3] - (x[2] - x[3]) * 50.0; // a taut cord closing fast
-        v[5] = DVec3::new(f64::NAN, 0.0, 0.0);
         v[22] = DVec3::new(f64::NAN, 0.0, 0.0);
         let rows: Vec<SpringRow> = (0..links)
             .map(|i| {
@@ -617,11 +596,7 @@ mod tests {
         for i in links + 1..bodies {
             assert_eq!(bits(&reference[i..=i]), bits(&start[i..=i]), "body {i}, past the chain");
         }
-        for kernel in SpringKernel::available() {
-            let mut f = start.clone();
-            laid_out.add_into(kernel, &x, &v, &mut f);
-            assert_eq!(bits(&f), bits(&reference), "{kernel}");
-        }
+        assert_every_kernel_gives(&laid_out, (&x, &v), &start, &reference);
     }
 
     /// Fails when a change to the rows keeps a layout made before it.
