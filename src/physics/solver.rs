@@ -13,6 +13,7 @@ use super::contacts::CordContact;
 use super::contacts::penalty::{for_each_cord_contact, penalty_potential_energy};
 use super::forces::{gravity_force, is_slack, spring_damper_coefficient_from, spring_potential_energy};
 use super::spring_kernel::{ForceBuffer, Padded, SpringKernel};
+use super::spring_runs::Halves;
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
 /// (A ball or a knot has no business near 1000 m/s.)
@@ -239,17 +240,16 @@ impl MassSpringModel {
         if self.skip_springs {
             return;
         }
-        let (first, second) = match self.springs.halves() {
-            [whole] => {
+        let (first, second) = match self.springs.laid_out() {
+            Halves::Whole(whole) => {
                 whole.add_into(kernel, x, v, f);
                 return;
             }
-            [first, second] => (first, second),
-            _ => unreachable!("one or two halves"),
+            Halves::Two(first, second) => (first, second),
         };
         let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
         SECOND_HALF_FORCE.with_borrow_mut(|half| {
-            half.resize(f.len(), DVec3::ZERO); // zeroed by `add_halves`
+            half.resize(f.len(), DVec3::ZERO); // zeroed where it is read by `add_halves`
             super::spring_worker::add_halves(kernel, (first, second), x, v, (f, half), two_threads, |_| {});
             let reached = second.touched(f.len());
             for (total, part) in f[reached.clone()].iter_mut().zip(&half[reached]) {
@@ -281,15 +281,14 @@ impl MassSpringModel {
         first.resize(x.len(), Padded::default());
         // The forces but the springs' go into the buffer the first half of the springs adds onto.
         let others = |first: &mut [Padded]| self.forces_but_springs_into(x, v, spin, first);
-        let halves = match self.springs.halves() {
-            [whole] => {
+        let halves = match self.springs.laid_out() {
+            Halves::Whole(whole) => {
                 *layout = StageLayout::Padded;
                 others(first);
                 whole.add_into(kernel, x, v, first);
                 return;
             }
-            [first, second] => (first, second),
-            _ => unreachable!("one or two halves"),
+            Halves::Two(first, second) => (first, second),
         };
         *layout = StageLayout::PaddedHalves;
         *second_bodies = halves.1.touched(x.len());
@@ -490,7 +489,7 @@ impl Solver {
     pub fn permute_springs(&mut self, order: &[usize]) {
         assert_eq!(order.len(), self.model.springs.len(), "an order of every spring");
         let old = std::mem::take(&mut self.model.springs);
-        self.model.springs = order.iter().map(|&j| old[j]).collect::<Vec<_>>().into();
+        self.model.springs = order.iter().map(|&j| old[j]).collect();
         let mut now_at = vec![0u32; order.len()];
         for (k, &j) in order.iter().enumerate() {
             now_at[j] = k as u32;

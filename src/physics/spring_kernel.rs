@@ -70,7 +70,8 @@ impl SpringKernel {
 
     /// The kernel the physics uses unless told otherwise: the widest this CPU has (AVX-512,
     /// else AVX2, else the portable one). On a 2-core Intel Xeon with AVX-512 its runs step the
-    /// goal net about 10% faster than AVX2's: `swish bench` times every kernel side by side.
+    /// goal net 12% to 13% faster than AVX2's (and the game's net about as fast): `swish bench`
+    /// times every kernel side by side.
     pub fn fastest() -> SpringKernel {
         static FASTEST: std::sync::OnceLock<SpringKernel> = std::sync::OnceLock::new();
         *FASTEST.get_or_init(|| {

@@ -3,7 +3,7 @@
 //! bodies' coordinates in separate arrays, where the scattered kernel gathers each end on its own.
 //!
 //! A net laid out on a grid is nearly all runs: each kind of spring along each row of knots is
-//! one (the goal net's springs are 98% runs of eight or more, the game's hoop 98%). What is left
+//! one (the goal net's springs are 97% runs of eight or more, the game's hoop 98%). What is left
 //! (the rows' last few springs, a seam's springs) goes through the scattered kernels in the
 //! order it had.
 //!
@@ -53,9 +53,9 @@ pub struct LaidOutSprings {
     tension_only: Vec<f64>,
     /// The springs in no run, in the order they had.
     pub leftovers: Vec<SpringRow>,
-    /// The bodies the runs' blocks span, `bodies.0..bodies.1` (the last blocks' lanes past a run
-    /// may reach past the last body).
-    bodies: (usize, usize),
+    /// The bodies the runs' blocks span, `span.0..span.1` (the last blocks' lanes past a run
+    /// may reach up to `RUN_BLOCK - 1` bodies past the last body).
+    span: (usize, usize),
     /// How many springs are in runs.
     in_runs: usize,
     /// The bodies any of the springs touches: `touched.0..touched.1`.
@@ -73,7 +73,7 @@ impl LaidOutSprings {
         by_row.sort_by_key(|&j| (offset(&springs[j]), springs[j].a, j));
         let mut in_run = vec![false; springs.len()];
         let mut laid_out = LaidOutSprings {
-            bodies: (usize::MAX, 0),
+            span: (usize::MAX, 0),
             ..Default::default()
         };
         let mut start = 0;
@@ -113,7 +113,7 @@ impl LaidOutSprings {
                 }
                 let low = first.a.min(first.b) as usize;
                 let high = first.a.max(first.b) as usize + span;
-                laid_out.bodies = (laid_out.bodies.0.min(low), laid_out.bodies.1.max(high));
+                laid_out.span = (laid_out.span.0.min(low), laid_out.span.1.max(high));
             }
             start = end;
         }
@@ -124,7 +124,7 @@ impl LaidOutSprings {
             .map(|(s, _)| *s)
             .collect();
         if laid_out.runs.is_empty() {
-            laid_out.bodies = (0, 0);
+            laid_out.span = (0, 0);
         }
         let ends = springs.iter().flat_map(|s| [s.a as usize, s.b as usize]);
         laid_out.touched = ends.fold((usize::MAX, 0), |(low, high), i| (low.min(i), high.max(i + 1)));
@@ -145,15 +145,25 @@ impl LaidOutSprings {
         self.in_runs
     }
 
+    /// Sets `f` to this half's spring forces alone where its springs reach ([`Self::touched`]),
+    /// leaving the rest of `f` as it was: the second half's buffer.
+    pub(crate) fn sum_into_zeroed<T: ForceBuffer>(&self, kernel: SpringKernel, x: &[DVec3], v: &[DVec3], f: &mut [T]) {
+        let touched = self.touched(f.len());
+        f[touched].fill(T::default());
+        self.add_into(kernel, x, v, f);
+    }
+
     /// Adds every spring of this half into `f` with `kernel`: the runs, then the leftovers.
     pub(crate) fn add_into<T: ForceBuffer>(&self, kernel: SpringKernel, x: &[DVec3], v: &[DVec3], f: &mut [T]) {
         if !self.runs.is_empty() {
             assert!(
-                v.len() == x.len() && f.len() == x.len(),
-                "one position, velocity and force per body"
+                v.len() == x.len() && f.len() == x.len() && self.touched.1 <= x.len(),
+                "one position, velocity and force per body, and every spring on bodies of the system"
             );
             RUN_SCRATCH.with_borrow_mut(|scratch| {
-                scratch.resize(x.len().max(self.bodies.1));
+                // The same room for either half: a block reaches at most RUN_BLOCK - 1 bodies past
+                // the last one.
+                scratch.resize(x.len() + RUN_BLOCK);
                 match kernel.usable() {
                     // SAFETY: `usable` checked that the CPU has the kernel's features.
                     #[cfg(target_arch = "x86_64")]
@@ -177,7 +187,22 @@ pub struct Springs {
     layout: OnceLock<Vec<LaidOutSprings>>,
 }
 
+/// A system's springs laid out: in one piece, or in the two halves of a large system.
+pub enum Halves<'a> {
+    Whole(&'a LaidOutSprings),
+    Two(&'a LaidOutSprings, &'a LaidOutSprings),
+}
+
 impl Springs {
+    /// The springs laid out, whole or in their two halves.
+    pub fn laid_out(&self) -> Halves<'_> {
+        match self.halves() {
+            [whole] => Halves::Whole(whole),
+            [first, second] => Halves::Two(first, second),
+            _ => unreachable!("one or two halves"),
+        }
+    }
+
     /// The halves of the springs (`first_half_len`), laid out.
     pub fn halves(&self) -> &[LaidOutSprings] {
         self.layout.get_or_init(|| {
@@ -197,6 +222,12 @@ impl From<Vec<SpringRow>> for Springs {
             rows,
             layout: OnceLock::new(),
         }
+    }
+}
+
+impl FromIterator<SpringRow> for Springs {
+    fn from_iter<I: IntoIterator<Item = SpringRow>>(rows: I) -> Self {
+        Springs::from(rows.into_iter().collect::<Vec<_>>())
     }
 }
 
@@ -273,13 +304,13 @@ std::thread_local! {
 /// (`add_runs_avx2`, `add_runs_avx512`): the same operations in the same order on each.
 #[inline(always)]
 fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [T], scratch: &mut RunScratch) {
-    let (low, high) = springs.bodies;
+    let (low, high) = springs.span;
     let bodies = high.min(x.len());
     assert!(low <= bodies, "every run on bodies of the system");
-    let [px, py, pz, vx, vy, vz, fx, fy, fz, gx_b, gy_b, gz_b] = scratch.columns();
+    let [px, py, pz, vx, vy, vz, fa_x, fa_y, fa_z, fb_x, fb_y, fb_z] = scratch.columns();
     columns_of(&x[low..bodies], &mut px[low..], &mut py[low..], &mut pz[low..]);
     columns_of(&v[low..bodies], &mut vx[low..], &mut vy[low..], &mut vz[low..]);
-    for column in [&mut *fx, &mut *fy, &mut *fz, &mut *gx_b, &mut *gy_b, &mut *gz_b] {
+    for column in [&mut *fa_x, &mut *fa_y, &mut *fa_z, &mut *fb_x, &mut *fb_y, &mut *fb_z] {
         column[low..high].fill(0.0);
     }
     let (px, py, pz, vx, vy, vz) = (&*px, &*py, &*pz, &*vx, &*vy, &*vz);
@@ -295,8 +326,8 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
         assert_eq!(whole.len(), blocks);
         whole
     }
-    type Three<'c> = (&'c [[f64; N]], &'c [[f64; N]], &'c [[f64; N]]);
-    fn three<'c>((x, y, z): (&'c [f64], &'c [f64], &'c [f64]), at: usize, blocks: usize) -> Three<'c> {
+    type BlocksXyz<'c> = (&'c [[f64; N]], &'c [[f64; N]], &'c [[f64; N]]);
+    fn blocks_xyz<'c>((x, y, z): (&'c [f64], &'c [f64], &'c [f64]), at: usize, blocks: usize) -> BlocksXyz<'c> {
         (
             blocks_of(x, at, blocks),
             blocks_of(y, at, blocks),
@@ -306,24 +337,26 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
     for run in &springs.runs {
         let blocks = run.blocks();
         let (a, b, j) = (run.a as usize, run.b as usize, run.first as usize);
-        let ((xa, ya, za), (xb, yb, zb)) = (three((px, py, pz), a, blocks), three((px, py, pz), b, blocks));
-        let ((uxa, uya, uza), (uxb, uyb, uzb)) = (three((vx, vy, vz), a, blocks), three((vx, vy, vz), b, blocks));
-        let (rest, stiffness, damping) = three((&springs.rest_length, &springs.stiffness, &springs.damping), j, blocks);
+        let ((xa, ya, za), (xb, yb, zb)) = (blocks_xyz((px, py, pz), a, blocks), blocks_xyz((px, py, pz), b, blocks));
+        let ((uxa, uya, uza), (uxb, uyb, uzb)) =
+            (blocks_xyz((vx, vy, vz), a, blocks), blocks_xyz((vx, vy, vz), b, blocks));
+        let (rest, stiffness, damping) =
+            blocks_xyz((&springs.rest_length, &springs.stiffness, &springs.damping), j, blocks);
         let tension_only = blocks_of(&springs.tension_only, j, blocks);
-        let (fxa, fya, fza) = (
-            blocks_of_mut(fx, a, blocks),
-            blocks_of_mut(fy, a, blocks),
-            blocks_of_mut(fz, a, blocks),
+        let (on_a_x, on_a_y, on_a_z) = (
+            blocks_of_mut(fa_x, a, blocks),
+            blocks_of_mut(fa_y, a, blocks),
+            blocks_of_mut(fa_z, a, blocks),
         );
-        let (fxb, fyb, fzb) = (
-            blocks_of_mut(gx_b, b, blocks),
-            blocks_of_mut(gy_b, b, blocks),
-            blocks_of_mut(gz_b, b, blocks),
+        let (on_b_x, on_b_y, on_b_z) = (
+            blocks_of_mut(fb_x, b, blocks),
+            blocks_of_mut(fb_y, b, blocks),
+            blocks_of_mut(fb_z, b, blocks),
         );
         for k in 0..blocks {
             // Lanes past the run's end (in its last block) add +0.0.
             let lanes = if k + 1 == blocks { run.len as usize - N * k } else { N };
-            let (mut gx, mut gy, mut gz) = ([0.0; N], [0.0; N], [0.0; N]);
+            let (mut block_fx, mut block_fy, mut block_fz) = ([0.0; N], [0.0; N], [0.0; N]);
             for l in 0..N {
                 // `d = x[a] - x[b]`, `w = v[a] - v[b]`, `|d|^2` and `w . d` as glam sums them.
                 let (dx, dy, dz) = (xa[k][l] - xb[k][l], ya[k][l] - yb[k][l], za[k][l] - zb[k][l]);
@@ -338,27 +371,35 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
                     stiffness[k][l],
                     damping[k][l],
                 );
-                (gx[l], gy[l], gz[l]) = if l < lanes {
+                (block_fx[l], block_fy[l], block_fz[l]) = if l < lanes {
                     (dx * c, dy * c, dz * c)
                 } else {
                     (0.0, 0.0, 0.0)
                 };
             }
             // One column at a time: each loop is one vector add.
-            for (ends, g) in [(&mut fxa[k], &gx), (&mut fya[k], &gy), (&mut fza[k], &gz)] {
+            for (ends, g) in [
+                (&mut on_a_x[k], &block_fx),
+                (&mut on_a_y[k], &block_fy),
+                (&mut on_a_z[k], &block_fz),
+            ] {
                 for l in 0..N {
                     ends[l] += g[l];
                 }
             }
-            for (ends, g) in [(&mut fxb[k], &gx), (&mut fyb[k], &gy), (&mut fzb[k], &gz)] {
+            for (ends, g) in [
+                (&mut on_b_x[k], &block_fx),
+                (&mut on_b_y[k], &block_fy),
+                (&mut on_b_z[k], &block_fz),
+            ] {
                 for l in 0..N {
                     ends[l] += g[l];
                 }
             }
         }
     }
-    let on_a = fx[low..bodies].iter().zip(&fy[low..]).zip(&fz[low..]);
-    let on_b = gx_b[low..bodies].iter().zip(&gy_b[low..]).zip(&gz_b[low..]);
+    let on_a = fa_x[low..bodies].iter().zip(&fa_y[low..]).zip(&fa_z[low..]);
+    let on_b = fb_x[low..bodies].iter().zip(&fb_y[low..]).zip(&fb_z[low..]);
     for ((f, ((ax, ay), az)), ((bx, by), bz)) in f[low..bodies].iter_mut().zip(on_a).zip(on_b) {
         let runs = DVec3::new(*ax, *ay, *az) - DVec3::new(*bx, *by, *bz);
         *f = T::from_xyz(f.xyz() + runs);
@@ -402,6 +443,10 @@ mod tests {
     use super::*;
     use crate::physics::spring_kernel::add_spring_forces_portable;
 
+    /// The steps between the ends of the sheet's row of seven springs and of its row of eight.
+    const SEVEN_STEP: u32 = 5;
+    const EIGHT_STEP: u32 = 6;
+
     /// An `n` x `n` sheet's structural, shear and bending springs (ends sorted, as a net is laid
     /// out), each kind with its own stiffness, at rest length 0.9 of their length at `x`.
     fn sheet(n: u32) -> (Vec<SpringRow>, Vec<DVec3>, Vec<DVec3>) {
@@ -435,14 +480,18 @@ mod tests {
                 }
             }
         }
-        // A seam: springs across the sheet that make no run.
-        for (a, b) in [
+        // A seam: springs across the sheet that make no run; then a row of seven springs of a
+        // step no other spring has (one short of a run) and a row of eight of another (a run).
+        let seam = [
             (0, n * n - 1),
             (3, 5 * n + 7),
             (n + 2, 2 * n + 9),
             (4 * n, 2 * n + 1),
             (n * n - 2, 1),
-        ] {
+        ];
+        let seven = (0..7).map(|a| (a, a + SEVEN_STEP));
+        let eight = (20..28).map(|a| (a, a + EIGHT_STEP));
+        for (a, b) in seam.into_iter().chain(seven).chain(eight) {
             rows.push(SpringRow {
                 a,
                 b,
@@ -460,15 +509,15 @@ mod tests {
         f.iter().flat_map(|f| f.to_array().map(f64::to_bits)).collect()
     }
 
-    /// Every kernel this CPU has adds `laid_out`'s springs at `(x, v)` onto `start` as `expected`,
-    /// bit for bit.
+    /// Every vector kernel this CPU has adds `laid_out`'s springs at `(x, v)` onto `start` as
+    /// `expected` (the portable kernel's), bit for bit.
     fn assert_every_kernel_gives(
         laid_out: &LaidOutSprings,
         (x, v): (&[DVec3], &[DVec3]),
         start: &[DVec3],
         expected: &[DVec3],
     ) {
-        for kernel in SpringKernel::available() {
+        for kernel in SpringKernel::available().into_iter().skip(1) {
             let mut f = start.to_vec();
             laid_out.add_into(kernel, x, v, &mut f);
             assert_eq!(bits(&f), bits(expected), "{kernel}");
@@ -478,14 +527,13 @@ mod tests {
     /// Fails when a spring is lost, repeated or put in a run it does not fit, when the leftovers
     /// lose their order, or when the runs depend on the order the springs come in.
     #[test]
-    fn a_sheet_is_nearly_all_runs_each_spring_once_the_rest_in_their_order() {
+    fn a_sheets_rows_are_runs_each_spring_once_the_rest_in_their_order() {
         let (rows, _, _) = sheet(12);
         let laid_out = LaidOutSprings::new(&rows);
-        assert!(
-            laid_out.in_runs() * 10 > rows.len() * 9,
-            "{} of {} springs in runs",
-            laid_out.in_runs(),
-            rows.len()
+        assert_eq!(
+            laid_out.in_runs() + laid_out.leftovers.len(),
+            rows.len(),
+            "every spring in a run or left over"
         );
         let mut every: Vec<(u32, u32, u64)> = laid_out
             .leftovers
@@ -523,7 +571,16 @@ mod tests {
             .iter()
             .map(|s| rows.iter().position(|r| r == s).expect("a spring of the sheet"))
             .collect();
-        assert!(in_order.len() >= 5, "the seam is left over: {in_order:?}");
+        assert!(
+            in_order.len() >= 5 + 7,
+            "the seam and the row of seven are left over: {in_order:?}"
+        );
+        let of_step = |step: u32| laid_out.leftovers.iter().filter(|s| s.b == s.a + step).count();
+        assert_eq!(of_step(SEVEN_STEP), 7, "seven springs in a row make no run");
+        assert_eq!(of_step(EIGHT_STEP), 0, "eight do");
+        let eight: Vec<&SpringRun> = laid_out.runs.iter().filter(|r| r.b == r.a + EIGHT_STEP).collect();
+        assert_eq!(eight.len(), 1, "one run of eight: {eight:?}");
+        assert_eq!((eight[0].a, eight[0].len), (20, 8));
         assert!(in_order.is_sorted(), "the leftovers keep their order");
         let mut reversed = rows.clone();
         reversed.reverse();

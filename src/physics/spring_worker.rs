@@ -67,9 +67,7 @@ unsafe fn run_job<T: ForceBuffer>(job: &Job) {
     };
     // Zeroed here (where the springs reach), by the thread that sums into it, so that its cache
     // lines start out in this core's cache rather than the caller's.
-    let touched = springs.touched(f.len());
-    f[touched].fill(T::default());
-    springs.add_into(job.kernel, x, v, f);
+    springs.sum_into_zeroed(job.kernel, x, v, f);
 }
 
 /// Whether this process may run on more than one CPU (a process pinned to one core sums both
@@ -187,9 +185,7 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     let Some((worker, _in_use, mut posted)) = free else {
         before_first(f);
         first.add_into(kernel, x, v, f);
-        let touched = second.touched(half.len());
-        half[touched].fill(T::default());
-        second.add_into(kernel, x, v, half);
+        second.sum_into_zeroed(kernel, x, v, half);
         return;
     };
     *posted = Some(Job {
