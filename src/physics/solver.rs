@@ -217,6 +217,12 @@ impl MassSpringModel {
         body.checked_sub(self.particle_count)
     }
 
+    /// Whether the second half of the springs may go to the spring worker: two force threads
+    /// and at least [`TWO_THREADS_FROM`] springs.
+    fn sums_on_two_threads(&self) -> bool {
+        self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM
+    }
+
     pub fn is_pinned(&self, body: usize) -> bool {
         self.inverse_mass[body] == 0.0
     }
@@ -247,7 +253,7 @@ impl MassSpringModel {
             }
             Halves::Two(first, second) => (first, second),
         };
-        let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
+        let two_threads = self.sums_on_two_threads();
         SECOND_HALF_FORCE.with_borrow_mut(|half| {
             half.resize(f.len(), DVec3::ZERO); // zeroed where it is read by `add_halves`
             super::spring_worker::add_halves(kernel, (first, second), x, v, (f, half), two_threads, |_| {});
@@ -293,7 +299,7 @@ impl MassSpringModel {
         *layout = StageLayout::PaddedHalves;
         *second_bodies = halves.1.touched(x.len());
         second.resize(x.len(), Padded::default()); // zeroed where it is read by `add_halves`
-        let two_threads = self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM;
+        let two_threads = self.sums_on_two_threads();
         // The other forces go in while the worker (if any) sums the second half.
         super::spring_worker::add_halves(kernel, halves, x, v, (first, second), two_threads, others);
     }

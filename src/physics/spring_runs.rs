@@ -56,8 +56,6 @@ pub struct LaidOutSprings {
     /// The bodies the runs' blocks span, `span.0..span.1` (the last blocks' lanes past a run
     /// may reach up to `RUN_BLOCK - 1` bodies past the last body).
     span: (usize, usize),
-    /// How many springs are in runs.
-    in_runs: usize,
     /// The bodies any of the springs touches: `touched.0..touched.1`.
     touched: (usize, usize),
 }
@@ -94,7 +92,6 @@ impl LaidOutSprings {
                     len: (end - start) as u32,
                 };
                 laid_out.runs.push(run);
-                laid_out.in_runs += end - start;
                 for &j in &by_row[start..end] {
                     let s = &springs[j];
                     in_run[j] = true;
@@ -142,7 +139,7 @@ impl LaidOutSprings {
 
     /// How many springs are in runs.
     pub fn in_runs(&self) -> usize {
-        self.in_runs
+        self.runs.iter().map(|run| run.len as usize).sum()
     }
 
     /// Sets `f` to this half's spring forces alone where its springs reach ([`Self::touched`]),
@@ -184,7 +181,8 @@ impl LaidOutSprings {
 #[derive(Debug, Clone, Default)]
 pub struct Springs {
     rows: Vec<SpringRow>,
-    layout: OnceLock<Vec<LaidOutSprings>>,
+    /// The first half (or the whole) and the second half, if any.
+    layout: OnceLock<(LaidOutSprings, Option<LaidOutSprings>)>,
 }
 
 /// A system's springs laid out: in one piece, or in the two halves of a large system.
@@ -194,25 +192,19 @@ pub enum Halves<'a> {
 }
 
 impl Springs {
-    /// The springs laid out, whole or in their two halves.
+    /// The springs laid out, whole or in their two halves (`first_half_len`).
     pub fn laid_out(&self) -> Halves<'_> {
-        match self.halves() {
-            [whole] => Halves::Whole(whole),
-            [first, second] => Halves::Two(first, second),
-            _ => unreachable!("one or two halves"),
-        }
-    }
-
-    /// The halves of the springs (`first_half_len`), laid out.
-    pub fn halves(&self) -> &[LaidOutSprings] {
-        self.layout.get_or_init(|| {
+        let (first, second) = self.layout.get_or_init(|| {
             let (first, second) = self.rows.split_at(first_half_len(self.rows.len()));
-            let mut halves = vec![LaidOutSprings::new(first)];
-            if !second.is_empty() {
-                halves.push(LaidOutSprings::new(second));
-            }
-            halves
-        })
+            (
+                LaidOutSprings::new(first),
+                (!second.is_empty()).then(|| LaidOutSprings::new(second)),
+            )
+        });
+        match second {
+            None => Halves::Whole(first),
+            Some(second) => Halves::Two(first, second),
+        }
     }
 }
 
@@ -334,6 +326,23 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
             blocks_of(z, at, blocks),
         )
     }
+    type BlocksXyzMut<'c> = [&'c mut [[f64; N]]; 3];
+    fn blocks_xyz_mut<'c>([x, y, z]: [&'c mut [f64]; 3], at: usize, blocks: usize) -> BlocksXyzMut<'c> {
+        [
+            blocks_of_mut(x, at, blocks),
+            blocks_of_mut(y, at, blocks),
+            blocks_of_mut(z, at, blocks),
+        ]
+    }
+    /// One block's forces into its ends, one column at a time: each loop is one vector add.
+    #[inline(always)]
+    fn add_block(ends: [&mut [f64; N]; 3], forces: [&[f64; N]; 3]) {
+        for (ends, forces) in ends.into_iter().zip(forces) {
+            for l in 0..N {
+                ends[l] += forces[l];
+            }
+        }
+    }
     for run in &springs.runs {
         let blocks = run.blocks();
         let (a, b, j) = (run.a as usize, run.b as usize, run.first as usize);
@@ -343,16 +352,8 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
         let (rest, stiffness, damping) =
             blocks_xyz((&springs.rest_length, &springs.stiffness, &springs.damping), j, blocks);
         let tension_only = blocks_of(&springs.tension_only, j, blocks);
-        let (on_a_x, on_a_y, on_a_z) = (
-            blocks_of_mut(fa_x, a, blocks),
-            blocks_of_mut(fa_y, a, blocks),
-            blocks_of_mut(fa_z, a, blocks),
-        );
-        let (on_b_x, on_b_y, on_b_z) = (
-            blocks_of_mut(fb_x, b, blocks),
-            blocks_of_mut(fb_y, b, blocks),
-            blocks_of_mut(fb_z, b, blocks),
-        );
+        let [on_a_x, on_a_y, on_a_z] = blocks_xyz_mut([&mut *fa_x, &mut *fa_y, &mut *fa_z], a, blocks);
+        let [on_b_x, on_b_y, on_b_z] = blocks_xyz_mut([&mut *fb_x, &mut *fb_y, &mut *fb_z], b, blocks);
         for k in 0..blocks {
             // Lanes past the run's end (in its last block) add +0.0.
             let lanes = if k + 1 == blocks { run.len as usize - N * k } else { N };
@@ -377,25 +378,9 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
                     (0.0, 0.0, 0.0)
                 };
             }
-            // One column at a time: each loop is one vector add.
-            for (ends, g) in [
-                (&mut on_a_x[k], &block_fx),
-                (&mut on_a_y[k], &block_fy),
-                (&mut on_a_z[k], &block_fz),
-            ] {
-                for l in 0..N {
-                    ends[l] += g[l];
-                }
-            }
-            for (ends, g) in [
-                (&mut on_b_x[k], &block_fx),
-                (&mut on_b_y[k], &block_fy),
-                (&mut on_b_z[k], &block_fz),
-            ] {
-                for l in 0..N {
-                    ends[l] += g[l];
-                }
-            }
+            let forces = [&block_fx, &block_fy, &block_fz];
+            add_block([&mut on_a_x[k], &mut on_a_y[k], &mut on_a_z[k]], forces);
+            add_block([&mut on_b_x[k], &mut on_b_y[k], &mut on_b_z[k]], forces);
         }
     }
     let on_a = fa_x[low..bodies].iter().zip(&fa_y[low..]).zip(&fa_z[low..]);
@@ -661,11 +646,15 @@ mod tests {
     fn touching_the_springs_lays_them_out_again() {
         let (rows, _, _) = sheet(12);
         let mut springs = Springs::from(rows);
-        let before = springs.halves()[0].in_runs();
+        let whole = |springs: &Springs| match springs.laid_out() {
+            Halves::Whole(whole) => whole.clone(),
+            Halves::Two(..) => panic!("a small sheet is laid out whole"),
+        };
+        let before = whole(&springs).in_runs();
         let half = springs.len() / 2;
         springs.truncate(half);
-        assert!(springs.halves()[0].in_runs() < before, "the layout of the shorter rows");
+        assert!(whole(&springs).in_runs() < before, "the layout of the shorter rows");
         springs.iter_mut().for_each(|s| s.stiffness = 7.0);
-        assert!(springs.halves()[0].stiffness.iter().take(RUN_BLOCK).all(|&k| k == 7.0));
+        assert!(whole(&springs).stiffness.iter().take(RUN_BLOCK).all(|&k| k == 7.0));
     }
 }
