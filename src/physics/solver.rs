@@ -548,21 +548,76 @@ impl Solver {
     }
 
     /// True when any position or velocity is non-finite, or any body moves faster than
-    /// [`BLOW_UP_SPEED`]. The ECS pipeline asks after every step, so both scans are branch-free
-    /// folds of "and": a NaN or infinite speed fails `<=`, and a coordinate times zero is zero
-    /// unless it is NaN or infinite. (`any` with `is_finite` branched on every coordinate.)
+    /// [`BLOW_UP_SPEED`] (see [`Motion`]).
     pub fn is_blown_up(&self) -> bool {
+        !self.motion().in_bounds
+    }
+
+    /// One pass over the state: whether it is in bounds, and how fast its knots and balls go
+    /// against the balls' radii. The ECS pipeline asks after every (sub)step, for the blow-up and
+    /// for the next step's substeps, so it is one branch-free pass in four lanes rather than one
+    /// scan for each (a NaN or infinite speed fails `<=`, and a coordinate times zero is zero
+    /// unless it is NaN or infinite).
+    pub fn motion(&self) -> Motion {
+        let model = &self.model;
         let limit_sq = BLOW_UP_SPEED * BLOW_UP_SPEED;
-        let all_slow = self
-            .velocity
-            .iter()
-            .fold(true, |all, v| all & (v.length_squared() <= limit_sq));
-        let all_finite = self
+        let mut in_bounds = self
             .position
             .iter()
             .fold(true, |all, x| all & ((*x * 0.0).element_sum() == 0.0));
-        !(all_slow & all_finite)
+        let (knots, balls) = self.velocity.split_at(model.particle_count);
+        // Four running maxima, so the speeds' compares and selects fill vector lanes instead of
+        // waiting on one another.
+        let (mut fastest, mut slow) = ([0.0f64; 4], [true; 4]);
+        let four_at_a_time = knots.chunks_exact(4);
+        let rest = four_at_a_time.remainder();
+        for four in four_at_a_time {
+            for lane in 0..4 {
+                let speed_sq = four[lane].length_squared();
+                slow[lane] &= speed_sq <= limit_sq;
+                fastest[lane] = if speed_sq > fastest[lane] {
+                    speed_sq
+                } else {
+                    fastest[lane]
+                };
+            }
+        }
+        for (lane, v) in rest.iter().enumerate() {
+            let speed_sq = v.length_squared();
+            slow[lane] &= speed_sq <= limit_sq;
+            fastest[lane] = if speed_sq > fastest[lane] {
+                speed_sq
+            } else {
+                fastest[lane]
+            };
+        }
+        in_bounds &= slow.iter().all(|&s| s);
+        let fastest_knot = fastest.into_iter().fold(0.0f64, f64::max).sqrt();
+        let mut fastest_ball_per_radius = 0.0f64;
+        for (v, radius) in balls.iter().zip(&model.ball_radius) {
+            in_bounds &= v.length_squared() <= limit_sq;
+            fastest_ball_per_radius = fastest_ball_per_radius.max(v.length() / radius);
+        }
+        let smallest_radius = model.ball_radius.iter().copied().reduce(f64::min);
+        Motion {
+            in_bounds,
+            fastest_knot_per_radius: smallest_radius.map_or(0.0, |r| fastest_knot / r),
+            fastest_ball_per_radius,
+        }
     }
+}
+
+/// What one pass over a state says ([`Solver::motion`]): whether it is in bounds, and the
+/// speeds that size the next step's substeps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motion {
+    /// False when any position or velocity is non-finite, or any body moves faster than
+    /// [`BLOW_UP_SPEED`].
+    pub in_bounds: bool,
+    /// The fastest knot's speed over the smallest ball's radius (1/s); 0 without balls.
+    pub fastest_knot_per_radius: f64,
+    /// The largest of each ball's speed over its own radius (1/s); 0 without balls.
+    pub fastest_ball_per_radius: f64,
 }
 
 #[cfg(test)]

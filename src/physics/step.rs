@@ -9,6 +9,7 @@ use bevy::prelude::*;
 use super::contacts::{self, ContactScratch};
 use super::integrators::{self, Integrator, IntegratorScratch};
 use super::sleep::StepSnapshot;
+use super::solver::Motion;
 use super::{BlowUpPolicy, PhysicsClock, PhysicsSettings, Solver};
 
 /// The most substeps a recovering step is cut into before implicit Euler takes over.
@@ -147,19 +148,12 @@ impl Stepper {
 /// ball's (a knot snapping back faster than that could pass through a ball between two contact
 /// checks): 1 at 1 ms up to 60 m/s, 10 for a 30 m/s ball at 20 ms. Without balls, 1.
 pub fn substeps_for_speed(solver: &Solver, dt: f64) -> u32 {
-    let model = &solver.model;
-    let Some(smallest) = model.ball_radius.iter().copied().reduce(f64::min) else {
-        return 1;
-    };
-    let balls = model.ball_radius.iter().enumerate().fold(0.0f64, |worst, (b, radius)| {
-        let travel = solver.velocity[model.ball_body(b)].length() * dt;
-        worst.max(travel / (MAX_BALL_TRAVEL_PER_STEP * radius))
-    });
-    let fastest_knot_sq = solver.velocity[..model.particle_count]
-        .iter()
-        .fold(0.0f64, |fastest, v| fastest.max(v.length_squared()));
-    let knots = fastest_knot_sq.sqrt() * dt / (MAX_BALL_TRAVEL_PER_STEP * smallest);
-    let worst = balls.max(knots);
+    substeps_for_motion(&solver.motion(), dt)
+}
+
+/// [`substeps_for_speed`] from a state's [`Motion`], already measured.
+fn substeps_for_motion(motion: &Motion, dt: f64) -> u32 {
+    let worst = motion.fastest_ball_per_radius.max(motion.fastest_knot_per_radius) * dt / MAX_BALL_TRAVEL_PER_STEP;
     if worst.is_finite() {
         (worst.ceil() as u32).clamp(1, MAX_SPEED_SUBSTEPS)
     } else {
@@ -196,9 +190,14 @@ pub(super) fn run_physics_steps(world: &mut World) {
     }
     world.schedule_scope(PhysicsStep, |world, schedule| match settings.on_blow_up {
         BlowUpPolicy::Stop => {
+            // Each step's substeps from the motion the step before it left (measured in the same
+            // pass as its blow-up check); the tick's first from the state as it came in.
+            let mut motion = world.resource::<Solver>().motion();
             for _ in 0..steps {
-                let parts = substeps_for_speed(world.resource::<Solver>(), settings.dt);
-                let blown_up = !step_in_parts(world, schedule, &settings, settings.integrator, parts);
+                let parts = substeps_for_motion(&motion, settings.dt);
+                let after = step_in_parts(world, schedule, &settings, settings.integrator, parts);
+                let blown_up = after.is_none();
+                motion = after.unwrap_or(motion);
                 let mut clock = world.resource_mut::<PhysicsClock>();
                 clock.steps += 1;
                 clock.time += settings.dt;
@@ -229,16 +228,18 @@ fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, settin
     let mut substeps = 1u32;
     let mut implicit = false;
     let mut good = StepSnapshot::default();
+    let mut good_motion = world.resource::<Solver>().motion();
     for _ in 0..steps {
         good.save(world.resource::<Solver>());
         loop {
-            let parts = substeps.max(substeps_for_speed(world.resource::<Solver>(), dt));
+            let parts = substeps.max(substeps_for_motion(&good_motion, dt));
             let method = if implicit {
                 Integrator::ImplicitEuler
             } else {
                 integrator
             };
-            if step_in_parts(world, schedule, settings, method, parts) {
+            if let Some(after) = step_in_parts(world, schedule, settings, method, parts) {
+                good_motion = after;
                 break;
             }
             // Roll back to the state before this step, who sleeps included, and take it smaller;
@@ -271,24 +272,80 @@ fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, settin
     }
 }
 
-/// One step of `settings.dt` with `integrator` as `parts` substeps; false if any substep blew up.
+/// One step of `settings.dt` with `integrator` as `parts` substeps: the state's [`Motion`] after
+/// it, or `None` if any substep blew up.
 fn step_in_parts(
     world: &mut World,
     schedule: &mut Schedule,
     settings: &PhysicsSettings,
     integrator: Integrator,
     parts: u32,
-) -> bool {
+) -> Option<Motion> {
     *world.resource_mut::<CurrentStep>() = CurrentStep {
         dt: settings.dt / parts as f64,
         integrator,
         xpbd_substeps: settings.xpbd_substeps,
     };
+    let mut motion = None;
     for _ in 0..parts {
         schedule.run(world);
-        if world.resource::<Solver>().is_blown_up() {
-            return false;
+        let after = world.resource::<Solver>().motion();
+        if !after.in_bounds {
+            return None;
         }
+        motion = Some(after);
     }
-    true
+    motion
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bevy::math::DVec3;
+
+    /// Seven knots at 1 m/s and two balls (radii 1/8 and 1/16 m), stepped at 1/64 s, in exact
+    /// binary numbers so that each count sits on its boundary.
+    fn knots_and_balls() -> Solver {
+        let mut solver = Solver::new(DVec3::ZERO);
+        for i in 0..7 {
+            solver.add_particle(DVec3::new(i as f64, 1.0, 0.0), DVec3::X, 0.1, false);
+        }
+        solver.add_ball(DVec3::new(0.0, 3.0, 0.0), DVec3::ZERO, 0.6, 0.125);
+        solver.add_ball(DVec3::new(2.0, 3.0, 0.0), DVec3::ZERO, 0.6, 0.0625);
+        solver
+    }
+
+    #[test]
+    fn the_fastest_ball_or_knot_sizes_the_substeps() {
+        let dt = 1.0 / 64.0;
+        let mut solver = knots_and_balls();
+        assert_eq!(substeps_for_speed(&solver, dt), 1, "slow: one step");
+        // 32 m/s on a radius of 1/8: 256 radii a second, 4 in the step, 8 half-radii.
+        let big_ball = solver.model.ball_body(0);
+        solver.velocity[big_ball] = DVec3::new(0.0, 0.0, 32.0);
+        assert_eq!(substeps_for_speed(&solver, dt), 8, "exactly 8 half-radii");
+        solver.velocity[big_ball].z = 33.0;
+        assert_eq!(substeps_for_speed(&solver, dt), 9, "a little over 8");
+        // A knot is measured against the smallest ball: 40 m/s on 1/16 is 20 half-radii. Knot 5
+        // is past the last whole four, knot 2 inside them.
+        for knot in [5, 2] {
+            let mut fast_knot = knots_and_balls();
+            fast_knot.velocity[knot] = DVec3::new(0.0, -40.0, 0.0);
+            assert_eq!(substeps_for_speed(&fast_knot, dt), 20, "knot {knot} at 40 m/s");
+        }
+        // A NaN is no speed (the blow-up check catches it), and hides no other.
+        let mut nan = knots_and_balls();
+        nan.velocity[1].x = f64::NAN;
+        nan.velocity[5] = DVec3::new(0.0, -40.0, 0.0);
+        assert!(!nan.motion().in_bounds);
+        assert_eq!(substeps_for_speed(&nan, dt), 20, "the fast knot beside a NaN");
+        // Without balls nothing can tunnel: one step, however fast the knots.
+        let mut no_balls = Solver::new(DVec3::ZERO);
+        no_balls.add_particle(DVec3::ZERO, DVec3::new(900.0, 0.0, 0.0), 0.1, false);
+        assert_eq!(substeps_for_speed(&no_balls, dt), 1);
+        // And never more than the cap.
+        solver.velocity[big_ball].z = 999.0;
+        solver.velocity[3].y = 999.0;
+        assert_eq!(substeps_for_speed(&solver, 1.0), MAX_SPEED_SUBSTEPS);
+    }
 }
