@@ -34,6 +34,9 @@ pub struct ContactScratch {
     /// Each static obstacle's bounding box, and whether it can reach the net's knots this step,
     /// for the contact pass's early outs.
     pub obstacle_bounds: Vec<(Option<shapes::Aabb>, bool)>,
+    /// For each shape, the index of the first from it on that can reach the net's knots (the
+    /// number of shapes for none): a knot skips the rest without a look.
+    pub next_reaching_net: Vec<usize>,
     /// The balls touching a cord, with the penalty cord contact.
     pub touching_balls: Vec<u32>,
 }
@@ -379,6 +382,13 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
         let reaches_net = net_bounds.is_some_and(|net| o.shape.may_touch_region(&net, settings.cord_radius));
         (o.shape.bounds(), reaches_net)
     }));
+    // From each shape on, the first that reaches the net's box (past the last: none).
+    let next_reaching_net = &mut scratch.next_reaching_net;
+    next_reaching_net.clear();
+    next_reaching_net.resize(bounds.len() + 1, bounds.len());
+    for o in (0..bounds.len()).rev() {
+        next_reaching_net[o] = if bounds[o].1 { o } else { next_reaching_net[o + 1] };
+    }
     for i in 0..position.len() {
         let w = model.inverse_mass[i];
         if w == 0.0 {
@@ -392,10 +402,16 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
         // each takes back only its share, so two shapes touched at once (the floor and the
         // pole) do not undo each other's push out.
         let mut unheld = step_start.map(|start| position[i] - start[i]);
-        for (obstacle, &(shape_bounds, reaches_net)) in model.obstacles.iter().zip(bounds.iter()) {
-            if !is_ball && !pushed && !reaches_net {
-                continue;
-            }
+        // The shapes in order, a knot not yet pushed only those that reach the net's box.
+        let mut next = if is_ball { 0 } else { next_reaching_net[0] };
+        while next < model.obstacles.len() {
+            let o = next;
+            next = if is_ball || pushed {
+                o + 1
+            } else {
+                next_reaching_net[o + 1]
+            };
+            let (obstacle, shape_bounds) = (&model.obstacles[o], bounds[o].0);
             if shape_bounds.is_some_and(|b| !b.may_touch_sphere(position[i], radius)) {
                 continue;
             }
@@ -452,6 +468,7 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
                 }
                 position[i] += p.normal * push + (change - p.normal * change.dot(p.normal)) * inside;
                 pushed = true;
+                next = o + 1; // pushed, it may have left the net's box: every shape after this one
                 knots_pushed |= !is_ball;
                 if let Some(b) = ball {
                     ball_touches[b] |= obstacle.part.touch_flag();
@@ -615,6 +632,50 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
             if approach > gravity_rest {
                 ball_impacts[ball][Struck::Net as usize] += r.impulse.dot(p.normal);
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn slab(center_y: f64, half_height: f64) -> StaticObstacle {
+        StaticObstacle {
+            shape: Shape::Box {
+                center: DVec3::new(0.0, center_y, 0.0),
+                half_extents: DVec3::new(0.5, half_height, 0.5),
+            },
+            part: SurfacePart::Other,
+            ball: materials::BALL_FLOOR,
+            net: materials::GOAL_NET,
+        }
+    }
+
+    /// A knot pushed out of one shape is tested against every shape after it, also one whose box
+    /// is clear of the net's (which an unpushed knot skips): two knots at y = 0 inside a slab down
+    /// to y = -0.05 are pushed out of its bottom into a second slab, y = -0.06 to -0.02, clear of
+    /// the net's box, and out of that one's bottom too (a slab far aside between them, missed).
+    #[test]
+    fn a_knot_pushed_out_of_one_shape_is_pushed_out_of_the_next() {
+        let mut solver = Solver::new(DVec3::ZERO);
+        for x in [0.0, 0.1] {
+            solver.add_particle(DVec3::new(x, 0.0, 0.0), DVec3::ZERO, 0.1, false);
+        }
+        // Between the two, a third slab far aside: missed, it must not end the pushed knot's tests.
+        let mut aside = slab(0.0, 0.02);
+        if let Shape::Box { center, .. } = &mut aside.shape {
+            center.x = 5.0;
+        }
+        solver.model.obstacles = vec![slab(0.03, 0.08), aside, slab(-0.04, 0.02)];
+        let r = solver.model.contacts.cord_radius;
+        resolve_all(&mut solver, &mut ContactScratch::default(), 0.001);
+        for (i, x) in solver.position.iter().enumerate() {
+            assert!(
+                (x.y - (-0.06 - r)).abs() < 1e-12,
+                "knot {i} out of the second slab's bottom, at y = {}",
+                x.y
+            );
         }
     }
 }
