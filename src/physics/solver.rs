@@ -553,11 +553,11 @@ impl Solver {
         !self.motion().in_bounds
     }
 
-    /// One pass over the state: whether it is in bounds, and how fast its knots and balls go
-    /// against the balls' radii. The ECS pipeline asks after every (sub)step, for the blow-up and
-    /// for the next step's substeps, so it is one branch-free pass in four lanes rather than one
-    /// scan for each (a NaN or infinite speed fails `<=`, and a coordinate times zero is zero
-    /// unless it is NaN or infinite).
+    /// One pass over the state: whether it is in bounds, and how fast its fastest knot goes
+    /// (what sizes the next step's substeps with the balls' own speeds, [`super::substeps_for_speed`]).
+    /// The ECS pipeline asks after every (sub)step, so positions and velocities are each read once
+    /// for both, in branch-free folds: a NaN or infinite speed fails `<=`, and a coordinate times
+    /// zero is zero unless it is NaN or infinite.
     pub fn motion(&self) -> Motion {
         let model = &self.model;
         let limit_sq = BLOW_UP_SPEED * BLOW_UP_SPEED;
@@ -566,23 +566,12 @@ impl Solver {
             .iter()
             .fold(true, |all, x| all & ((*x * 0.0).element_sum() == 0.0));
         let (knots, balls) = self.velocity.split_at(model.particle_count);
-        // Four running maxima, so the speeds' compares and selects fill vector lanes instead of
-        // waiting on one another.
+        debug_assert_eq!(balls.len(), model.ball_radius.len(), "every body a knot or a ball");
+        // Four running maxima, so that the compares and selects fill vector lanes instead of each
+        // waiting on the one before. A select, as `f64::max` did before: a NaN is never the
+        // maximum (the blow-up check catches it) and hides no other speed.
         let (mut fastest, mut slow) = ([0.0f64; 4], [true; 4]);
-        let four_at_a_time = knots.chunks_exact(4);
-        let rest = four_at_a_time.remainder();
-        for four in four_at_a_time {
-            for lane in 0..4 {
-                let speed_sq = four[lane].length_squared();
-                slow[lane] &= speed_sq <= limit_sq;
-                fastest[lane] = if speed_sq > fastest[lane] {
-                    speed_sq
-                } else {
-                    fastest[lane]
-                };
-            }
-        }
-        for (lane, v) in rest.iter().enumerate() {
+        let mut lane = |lane: usize, v: &DVec3| {
             let speed_sq = v.length_squared();
             slow[lane] &= speed_sq <= limit_sq;
             fastest[lane] = if speed_sq > fastest[lane] {
@@ -590,34 +579,36 @@ impl Solver {
             } else {
                 fastest[lane]
             };
+        };
+        let four_at_a_time = knots.chunks_exact(4);
+        let rest = four_at_a_time.remainder();
+        for four in four_at_a_time {
+            for (l, v) in four.iter().enumerate() {
+                lane(l, v);
+            }
+        }
+        for (l, v) in rest.iter().enumerate() {
+            lane(l, v);
         }
         in_bounds &= slow.iter().all(|&s| s);
-        let fastest_knot = fastest.into_iter().fold(0.0f64, f64::max).sqrt();
-        let mut fastest_ball_per_radius = 0.0f64;
-        for (v, radius) in balls.iter().zip(&model.ball_radius) {
+        for v in balls {
             in_bounds &= v.length_squared() <= limit_sq;
-            fastest_ball_per_radius = fastest_ball_per_radius.max(v.length() / radius);
         }
-        let smallest_radius = model.ball_radius.iter().copied().reduce(f64::min);
         Motion {
             in_bounds,
-            fastest_knot_per_radius: smallest_radius.map_or(0.0, |r| fastest_knot / r),
-            fastest_ball_per_radius,
+            fastest_knot_sq: fastest.into_iter().fold(0.0f64, f64::max),
         }
     }
 }
 
-/// What one pass over a state says ([`Solver::motion`]): whether it is in bounds, and the
-/// speeds that size the next step's substeps.
+/// What one pass over a state says ([`Solver::motion`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Motion {
     /// False when any position or velocity is non-finite, or any body moves faster than
     /// [`BLOW_UP_SPEED`].
     pub in_bounds: bool,
-    /// The fastest knot's speed over the smallest ball's radius (1/s); 0 without balls.
-    pub fastest_knot_per_radius: f64,
-    /// The largest of each ball's speed over its own radius (1/s); 0 without balls.
-    pub fastest_ball_per_radius: f64,
+    /// The fastest knot's speed, squared (m^2/s^2); NaN speeds left out.
+    pub fastest_knot_sq: f64,
 }
 
 #[cfg(test)]

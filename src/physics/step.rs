@@ -148,12 +148,22 @@ impl Stepper {
 /// ball's (a knot snapping back faster than that could pass through a ball between two contact
 /// checks): 1 at 1 ms up to 60 m/s, 10 for a 30 m/s ball at 20 ms. Without balls, 1.
 pub fn substeps_for_speed(solver: &Solver, dt: f64) -> u32 {
-    substeps_for_motion(&solver.motion(), dt)
+    substeps_for_motion(solver, &solver.motion(), dt)
 }
 
-/// [`substeps_for_speed`] from a state's [`Motion`], already measured.
-fn substeps_for_motion(motion: &Motion, dt: f64) -> u32 {
-    let worst = motion.fastest_ball_per_radius.max(motion.fastest_knot_per_radius) * dt / MAX_BALL_TRAVEL_PER_STEP;
+/// [`substeps_for_speed`] with the knots' speed from the state's [`Motion`], already measured
+/// (the balls, a few, are read again).
+fn substeps_for_motion(solver: &Solver, motion: &Motion, dt: f64) -> u32 {
+    let model = &solver.model;
+    let Some(smallest) = model.ball_radius.iter().copied().reduce(f64::min) else {
+        return 1;
+    };
+    let balls = model.ball_radius.iter().enumerate().fold(0.0f64, |worst, (b, radius)| {
+        let travel = solver.velocity[model.ball_body(b)].length() * dt;
+        worst.max(travel / (MAX_BALL_TRAVEL_PER_STEP * radius))
+    });
+    let knots = motion.fastest_knot_sq.sqrt() * dt / (MAX_BALL_TRAVEL_PER_STEP * smallest);
+    let worst = balls.max(knots);
     if worst.is_finite() {
         (worst.ceil() as u32).clamp(1, MAX_SPEED_SUBSTEPS)
     } else {
@@ -194,21 +204,20 @@ pub(super) fn run_physics_steps(world: &mut World) {
             // pass as its blow-up check); the tick's first from the state as it came in.
             let mut motion = world.resource::<Solver>().motion();
             for _ in 0..steps {
-                let parts = substeps_for_motion(&motion, settings.dt);
+                let parts = substeps_for_motion(world.resource::<Solver>(), &motion, settings.dt);
                 let after = step_in_parts(world, schedule, &settings, settings.integrator, parts);
-                let blown_up = after.is_none();
-                motion = after.unwrap_or(motion);
                 let mut clock = world.resource_mut::<PhysicsClock>();
                 clock.steps += 1;
                 clock.time += settings.dt;
-                if blown_up {
+                let Some(after) = after else {
                     clock.blown_up_at_step = Some(clock.steps);
                     warn!(
                         "the simulation blew up at step {} (t = {:.4} s)",
                         clock.steps, clock.time
                     );
                     break;
-                }
+                };
+                motion = after;
             }
         }
         BlowUpPolicy::Recover => run_recovering(world, schedule, steps, &settings),
@@ -232,7 +241,7 @@ fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, settin
     for _ in 0..steps {
         good.save(world.resource::<Solver>());
         loop {
-            let parts = substeps.max(substeps_for_motion(&good_motion, dt));
+            let parts = substeps.max(substeps_for_motion(world.resource::<Solver>(), &good_motion, dt));
             let method = if implicit {
                 Integrator::ImplicitEuler
             } else {
@@ -281,6 +290,7 @@ fn step_in_parts(
     integrator: Integrator,
     parts: u32,
 ) -> Option<Motion> {
+    debug_assert!(parts > 0, "a step is at least one substep");
     *world.resource_mut::<CurrentStep>() = CurrentStep {
         dt: settings.dt / parts as f64,
         integrator,
@@ -315,6 +325,8 @@ mod tests {
         solver
     }
 
+    /// Each count on its boundary, from the fastest ball or knot; a NaN or a ball too fast is out
+    /// of bounds.
     #[test]
     fn the_fastest_ball_or_knot_sizes_the_substeps() {
         let dt = 1.0 / 64.0;
@@ -326,9 +338,9 @@ mod tests {
         assert_eq!(substeps_for_speed(&solver, dt), 8, "exactly 8 half-radii");
         solver.velocity[big_ball].z = 33.0;
         assert_eq!(substeps_for_speed(&solver, dt), 9, "a little over 8");
-        // A knot is measured against the smallest ball: 40 m/s on 1/16 is 20 half-radii. Knot 5
-        // is past the last whole four, knot 2 inside them.
-        for knot in [5, 2] {
+        // A knot is measured against the smallest ball: 40 m/s on 1/16 is 20 half-radii, whichever
+        // knot it is (0 to 3 in the whole four, 4 to 6 past them).
+        for knot in 0..7 {
             let mut fast_knot = knots_and_balls();
             fast_knot.velocity[knot] = DVec3::new(0.0, -40.0, 0.0);
             assert_eq!(substeps_for_speed(&fast_knot, dt), 20, "knot {knot} at 40 m/s");
@@ -339,6 +351,13 @@ mod tests {
         nan.velocity[5] = DVec3::new(0.0, -40.0, 0.0);
         assert!(!nan.motion().in_bounds);
         assert_eq!(substeps_for_speed(&nan, dt), 20, "the fast knot beside a NaN");
+        // A ball is in the blow-up check too.
+        for bad in [f64::NAN, 1001.0] {
+            let mut ball = knots_and_balls();
+            ball.velocity[ball.model.ball_body(1)].y = bad;
+            assert!(!ball.motion().in_bounds, "a ball at {bad} m/s");
+        }
+        assert!(knots_and_balls().motion().in_bounds);
         // Without balls nothing can tunnel: one step, however fast the knots.
         let mut no_balls = Solver::new(DVec3::ZERO);
         no_balls.add_particle(DVec3::ZERO, DVec3::new(900.0, 0.0, 0.0), 0.1, false);

@@ -13,6 +13,7 @@
 use crate::common;
 use bevy::math::DVec3;
 use swish::headless::HeadlessSim;
+use swish::physics::BlowUpPolicy;
 use swish::physics::contacts::{Material, materials};
 use swish::scene::builtin::{self, court};
 use swish::scene::{BallDescription, SceneDescription};
@@ -234,12 +235,19 @@ fn watch_every_substep(
 /// Fails without the ball-cord contact (the ball's centre goes through the first cord it meets,
 /// and it flies on at full speed); and at 10 ms and 10 m/s, 0.15 m below the rim, when the
 /// substeps are sized by the balls' speed alone (`substeps_for_speed` without its knots: a knot
-/// of the net, stretched far by the ball, snaps back 24 cm in one 5 ms substep, through it).
+/// of the net, stretched far by the ball, snaps back 24 cm in one 5 ms substep, through it);
+/// under the game's policy, also when a step's substeps are sized from the tick's first state
+/// instead of each step's.
 #[test]
 fn the_net_holds_at_any_speed() {
     use bevy::prelude::IntoScheduleConfigs;
     let rim = court::rim_center();
-    for (dt, speed) in DTS.iter().flat_map(|&dt| SPEEDS.map(|s| (dt, s))) {
+    // The tests' policy (stop at a blow-up) and the game's (roll back and retry), which size the
+    // substeps in their own loops.
+    let runs = [BlowUpPolicy::Stop, BlowUpPolicy::Recover]
+        .into_iter()
+        .flat_map(|policy| DTS.iter().flat_map(move |&dt| SPEEDS.map(|s| (policy, dt, s))));
+    for (policy, dt, speed) in runs {
         for height in [0.15, 0.3] {
             let target = rim - DVec3::new(0.0, height, 0.0);
             let scene = hoop_with(target + DVec3::new(0.6, 0.0, 0.0), DVec3::new(-speed, 0.0, 0.0), dt);
@@ -249,8 +257,9 @@ fn the_net_holds_at_any_speed() {
                     watch_every_substep.after(swish::physics::StepSystems::Collide),
                 );
             });
+            sim.settings_mut().on_blow_up = policy;
             sim.run_steps((0.15 / dt).round() as u64);
-            let what = format!("dt {dt}: {speed} m/s, {height} m below the rim");
+            let what = format!("{policy:?}, dt {dt}: {speed} m/s, {height} m below the rim");
             let watch = sim.world().resource::<SubstepWatch>();
             assert!(
                 watch.substeps as f64 >= 0.15 / dt,

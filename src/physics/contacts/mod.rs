@@ -641,11 +641,12 @@ mod tests {
     use super::*;
 
     fn slab(center_y: f64, half_height: f64) -> StaticObstacle {
+        block(DVec3::new(0.0, center_y, 0.0), DVec3::new(0.5, half_height, 0.5))
+    }
+
+    fn block(center: DVec3, half_extents: DVec3) -> StaticObstacle {
         StaticObstacle {
-            shape: Shape::Box {
-                center: DVec3::new(0.0, center_y, 0.0),
-                half_extents: DVec3::new(0.5, half_height, 0.5),
-            },
+            shape: Shape::Box { center, half_extents },
             part: SurfacePart::Other,
             ball: materials::BALL_FLOOR,
             net: materials::GOAL_NET,
@@ -677,5 +678,33 @@ mod tests {
                 x.y
             );
         }
+    }
+
+    /// A knot not pushed by one shape that reaches the net's box still meets the next that does,
+    /// and a ball meets every shape, also the first one, clear of the net's box.
+    #[test]
+    fn every_knot_meets_each_shape_reaching_the_net_and_a_ball_every_shape() {
+        let mut solver = Solver::new(DVec3::ZERO);
+        for x in [0.0, 1.0] {
+            solver.add_particle(DVec3::new(x, 0.0, 0.0), DVec3::ZERO, 0.1, false);
+        }
+        let ball = solver.add_ball(DVec3::new(5.0, 0.25, 0.0), DVec3::ZERO, 0.6, 0.12);
+        let around_knot = |x: f64| block(DVec3::new(x, 0.03, 0.0), DVec3::new(0.2, 0.08, 0.2));
+        let far = block(DVec3::new(5.0, 0.0, 0.0), DVec3::new(0.5, 0.3, 0.5));
+        solver.model.obstacles = vec![far, around_knot(0.0), around_knot(1.0)];
+        let r = solver.model.contacts.cord_radius;
+        resolve_all(&mut solver, &mut ContactScratch::default(), 0.001);
+        for knot in 0..2 {
+            let y = solver.position[knot].y;
+            assert!(
+                (y - (-0.05 - r)).abs() < 1e-12,
+                "knot {knot} out of its block's bottom, at y = {y}"
+            );
+        }
+        let y = solver.position[ball].y;
+        assert!(
+            y >= 0.3 + 0.12 - 1e-9,
+            "the ball out of the far block's top, at y = {y}"
+        );
     }
 }
