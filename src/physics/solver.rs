@@ -568,8 +568,8 @@ impl Solver {
         let (knots, balls) = self.velocity.split_at(model.particle_count);
         debug_assert_eq!(balls.len(), model.ball_radius.len(), "every body a knot or a ball");
         // Four running maxima, so that the compares and selects fill vector lanes instead of each
-        // waiting on the one before. A select, as `f64::max` did before: a NaN is never the
-        // maximum (the blow-up check catches it) and hides no other speed.
+        // waiting on the one before. A select that, like `f64::max`, never takes a NaN for the
+        // maximum (the blow-up check catches it), so a NaN hides no other speed.
         let (mut fastest, mut slow) = ([0.0f64; 4], [true; 4]);
         let mut lane = |lane: usize, v: &DVec3| {
             let speed_sq = v.length_squared();

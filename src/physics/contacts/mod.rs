@@ -664,10 +664,7 @@ mod tests {
             solver.add_particle(DVec3::new(x, 0.0, 0.0), DVec3::ZERO, 0.1, false);
         }
         // Between the two, a third slab far aside: missed, it must not end the pushed knot's tests.
-        let mut aside = slab(0.0, 0.02);
-        if let Shape::Box { center, .. } = &mut aside.shape {
-            center.x = 5.0;
-        }
+        let aside = block(DVec3::new(5.0, 0.0, 0.0), DVec3::new(0.5, 0.02, 0.5));
         solver.model.obstacles = vec![slab(0.03, 0.08), aside, slab(-0.04, 0.02)];
         let r = solver.model.contacts.cord_radius;
         resolve_all(&mut solver, &mut ContactScratch::default(), 0.001);
