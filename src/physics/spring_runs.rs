@@ -153,66 +153,26 @@ impl LaidOutSprings {
     /// Adds every spring of this half into `f` with `kernel`: the runs, then the leftovers.
     pub(crate) fn add_into<T: ForceBuffer>(&self, kernel: SpringKernel, x: &[DVec3], v: &[DVec3], f: &mut [T]) {
         if !self.runs.is_empty() {
+            assert!(
+                v.len() == x.len() && f.len() == x.len() && self.touched.1 <= x.len(),
+                "one position, velocity and force per body, and every spring on bodies of the system"
+            );
             RUN_SCRATCH.with_borrow_mut(|scratch| {
-                scratch.hold_state(self.span, x, v, kernel);
-                self.add_runs_from(scratch, kernel, f);
+                // The same room for either half: a block reaches at most RUN_BLOCK - 1 bodies past
+                // the last one.
+                scratch.resize(x.len() + RUN_BLOCK);
+                match kernel.usable() {
+                    // SAFETY: `usable` checked that the CPU has the kernel's features.
+                    #[cfg(target_arch = "x86_64")]
+                    SpringKernel::Avx2 => unsafe { add_runs_avx2(self, x, v, f, scratch) },
+                    #[cfg(target_arch = "x86_64")]
+                    SpringKernel::Avx512 => unsafe { add_runs_avx512(self, x, v, f, scratch) },
+                    _ => add_runs(self, x, v, f, scratch),
+                }
             });
         }
         T::add_springs(kernel, &self.leftovers, x, v, f);
     }
-
-    /// The runs into `f` from the bodies' state in `scratch`'s columns (which must hold every
-    /// body the runs span).
-    fn add_runs_from<T: ForceBuffer>(&self, scratch: &mut RunScratch, kernel: SpringKernel, f: &mut [T]) {
-        assert!(
-            f.len() == scratch.bodies && self.touched.1 <= f.len(),
-            "one force per body, and every spring on bodies of the system"
-        );
-        assert!(
-            scratch.holds.0 <= self.span.0 && self.span.1.min(f.len()) <= scratch.holds.1,
-            "the columns hold the state of every body the runs span"
-        );
-        match kernel.usable() {
-            // SAFETY: `usable` checked that the CPU has the kernel's features.
-            #[cfg(target_arch = "x86_64")]
-            SpringKernel::Avx2 => unsafe { add_runs_avx2(self, f, scratch) },
-            #[cfg(target_arch = "x86_64")]
-            SpringKernel::Avx512 => unsafe { add_runs_avx512(self, f, scratch) },
-            _ => add_runs(self, f, scratch),
-        }
-    }
-}
-
-/// `first` into `f` and `second` into `half` (zeroed first where `second` reaches), both on this
-/// thread: the same sums in the same order as `first.add_into` and then
-/// `second.sum_into_zeroed`, with the bodies' state copied into the runs' columns once for the
-/// two halves instead of once for each.
-pub(crate) fn add_halves_here<T: ForceBuffer>(
-    kernel: SpringKernel,
-    (first, second): (&LaidOutSprings, &LaidOutSprings),
-    x: &[DVec3],
-    v: &[DVec3],
-    (f, half): (&mut [T], &mut [T]),
-) {
-    let with_runs = [first, second].into_iter().filter(|half| !half.runs.is_empty());
-    let span = with_runs.fold((usize::MAX, 0), |(low, high), half| {
-        (low.min(half.span.0), high.max(half.span.1))
-    });
-    RUN_SCRATCH.with_borrow_mut(|scratch| {
-        if span.0 < span.1 {
-            scratch.hold_state(span, x, v, kernel);
-        }
-        if !first.runs.is_empty() {
-            first.add_runs_from(scratch, kernel, f);
-        }
-        T::add_springs(kernel, &first.leftovers, x, v, f);
-        let touched = second.touched(half.len());
-        half[touched].fill(T::default());
-        if !second.runs.is_empty() {
-            second.add_runs_from(scratch, kernel, half);
-        }
-        T::add_springs(kernel, &second.leftovers, x, v, half);
-    });
 }
 
 /// A system's springs with their layout for the kernels ([`LaidOutSprings`], one per half),
@@ -301,10 +261,6 @@ impl PartialEq for Springs {
 struct RunScratch {
     columns: Vec<f64>,
     stride: usize,
-    /// The bodies of the system whose state the columns hold.
-    bodies: usize,
-    /// The bodies whose state the columns hold: `holds.0..holds.1`.
-    holds: (usize, usize),
     /// Whether the force columns may hold anything but zeros (a sum was cut short).
     forces_dirty: bool,
 }
@@ -330,40 +286,6 @@ impl RunScratch {
         let mut columns = self.columns.chunks_exact_mut(self.stride);
         std::array::from_fn(|_| columns.next().expect("twelve columns"))
     }
-
-    /// The positions and velocities of the bodies `span.0..span.1` (cut to the system's) into
-    /// the columns, for runs of a system of `x.len()` bodies to read.
-    fn hold_state(&mut self, span: (usize, usize), x: &[DVec3], v: &[DVec3], kernel: SpringKernel) {
-        assert_eq!(v.len(), x.len(), "one position and velocity per body");
-        let bodies = span.1.min(x.len());
-        assert!(span.0 <= bodies, "every run on bodies of the system");
-        // The same room for either half: a block reaches at most RUN_BLOCK - 1 bodies past the
-        // last one.
-        self.resize(x.len() + RUN_BLOCK);
-        self.bodies = x.len();
-        self.holds = (span.0, bodies);
-        let span = span.0..bodies;
-        match kernel.usable() {
-            // SAFETY: `usable` checked that the CPU has the kernel's features.
-            #[cfg(target_arch = "x86_64")]
-            SpringKernel::Avx2 => unsafe {
-                state_into_columns_avx2(self, &x[span.clone()], &v[span.clone()], span.start)
-            },
-            #[cfg(target_arch = "x86_64")]
-            SpringKernel::Avx512 => unsafe {
-                state_into_columns_avx512(self, &x[span.clone()], &v[span.clone()], span.start)
-            },
-            _ => state_into_columns(self, &x[span.clone()], &v[span.clone()], span.start),
-        }
-    }
-}
-
-/// Positions `x` and velocities `v` of the bodies from `low` on into the columns.
-#[inline(always)]
-fn state_into_columns(scratch: &mut RunScratch, x: &[DVec3], v: &[DVec3], low: usize) {
-    let [px, py, pz, vx, vy, vz, ..] = scratch.columns();
-    columns_of(x, &mut px[low..], &mut py[low..], &mut pz[low..]);
-    columns_of(v, &mut vx[low..], &mut vy[low..], &mut vz[low..]);
 }
 
 std::thread_local! {
@@ -371,21 +293,25 @@ std::thread_local! {
     static RUN_SCRATCH: std::cell::RefCell<RunScratch> = std::cell::RefCell::new(RunScratch::default());
 }
 
-/// The runs of `springs` into `f`, from the bodies' state in the columns
-/// ([`RunScratch::hold_state`]): each run's blocks summed into zeroed force columns, which are
-/// then added to `f`. Compiled once per kernel (`add_runs_avx2`, `add_runs_avx512`): the same
-/// operations in the same order on each.
+/// The runs of `springs` into `f`: the bodies they touch copied into columns, each run's blocks
+/// summed into the force columns (zero at the start), which are then added to `f` and zeroed.
+/// Compiled once per kernel (`add_runs_avx2`, `add_runs_avx512`): the same operations in the
+/// same order on each.
 #[inline(always)]
-fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, f: &mut [T], scratch: &mut RunScratch) {
+fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [T], scratch: &mut RunScratch) {
     let (low, high) = springs.span;
-    let bodies = high.min(f.len());
-    // The force columns are zero between sums (each sum's read-out zeroes what it read); after
-    // a sum cut short, or on a new allocation, zeroed here.
+    let bodies = high.min(x.len());
+    assert!(low <= bodies, "every run on bodies of the system");
+    // The force columns are zero between sums: each sum's read-out zeroes what it read, and a
+    // new allocation starts at zero. A sum cut short (a panic between its runs and its
+    // read-out) leaves them marked, and the next zeroes them first.
     if scratch.forces_dirty {
         scratch.columns[6 * scratch.stride..].fill(0.0);
     }
     scratch.forces_dirty = true;
     let [px, py, pz, vx, vy, vz, fa_x, fa_y, fa_z, fb_x, fb_y, fb_z] = scratch.columns();
+    columns_of(&x[low..bodies], &mut px[low..], &mut py[low..], &mut pz[low..]);
+    columns_of(&v[low..bodies], &mut vx[low..], &mut vy[low..], &mut vz[low..]);
     let (px, py, pz, vx, vy, vz) = (&*px, &*py, &*pz, &*vx, &*vy, &*vz);
     const N: usize = RUN_BLOCK;
     // The run's stretch of a column, in blocks (one bounds check per run, not per block).
@@ -493,32 +419,20 @@ macro_rules! add_runs_for {
         /// The CPU must have the features.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
-        unsafe fn $name<T: ForceBuffer>(springs: &LaidOutSprings, f: &mut [T], scratch: &mut RunScratch) {
-            add_runs(springs, f, scratch);
+        unsafe fn $name<T: ForceBuffer>(
+            springs: &LaidOutSprings,
+            x: &[DVec3],
+            v: &[DVec3],
+            f: &mut [T],
+            scratch: &mut RunScratch,
+        ) {
+            add_runs(springs, x, v, f, scratch);
         }
     };
 }
 
 add_runs_for!(add_runs_avx2, "avx,avx2");
 add_runs_for!(add_runs_avx512, "avx,avx2,avx512f,avx512vl");
-
-/// [`state_into_columns`] compiled for a kernel's target features.
-macro_rules! state_into_columns_for {
-    ($name:ident, $features:literal) => {
-        /// [`state_into_columns`] compiled for these target features.
-        ///
-        /// # Safety
-        /// The CPU must have the features.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        unsafe fn $name(scratch: &mut RunScratch, x: &[DVec3], v: &[DVec3], low: usize) {
-            state_into_columns(scratch, x, v, low);
-        }
-    };
-}
-
-state_into_columns_for!(state_into_columns_avx2, "avx,avx2");
-state_into_columns_for!(state_into_columns_avx512, "avx,avx2,avx512f,avx512vl");
 
 #[cfg(test)]
 mod tests {
@@ -738,85 +652,50 @@ mod tests {
         assert_every_kernel_gives(&laid_out, (&x, &v), &start, &reference);
     }
 
-    /// A sheet's springs split in two halves (one of them without runs at either end of the
-    /// rows, or both with runs over bodies the other's do not reach), summed by
-    /// `add_halves_here` at one state after another, each time with the columns holding the
-    /// other state.
+    /// A sum cut short by a panic after some runs have added their forces into the columns
+    /// (a run whose parameters lie past the layout's), then whole sums: each gives the forces of
+    /// a sum from scratch, and leaves every force column at +0.0.
     ///
-    /// Fails when the columns get only one half's bodies, or when the halves' sums go into the
-    /// wrong buffer or in another order than each half's on its own.
-    #[test]
-    fn two_halves_on_one_thread_sum_as_each_half_on_its_own() {
-        let (rows, x, v) = sheet(12);
-        let x2: Vec<DVec3> = x.iter().map(|p| *p * 1.01 + DVec3::new(0.0, 0.003, 0.0)).collect();
-        let v2: Vec<DVec3> = v.iter().map(|u| DVec3::new(u.z, u.x, u.y) * -0.5).collect();
-        let start: Vec<DVec3> = (0..x.len()).map(|i| DVec3::new(0.5, -1.0, 0.25 * i as f64)).collect();
-        let untouched = vec![DVec3::splat(9.0); x.len()];
-        for split in [rows.len() / 2, 5, rows.len() - 5] {
-            let (first, second) = (LaidOutSprings::new(&rows[..split]), LaidOutSprings::new(&rows[split..]));
-            assert_eq!(
-                (first.runs.is_empty(), second.runs.is_empty()),
-                (split == 5, split == rows.len() - 5),
-                "split at {split}"
-            );
-            if split == rows.len() / 2 {
-                assert!(
-                    second.span.1 > first.span.1,
-                    "the second half's runs reach bodies the first's do not"
-                );
-            }
-            for kernel in SpringKernel::available() {
-                let sums = |(x, v): (&[DVec3], &[DVec3])| {
-                    let (mut f, mut half) = (start.clone(), untouched.clone());
-                    first.add_into(kernel, x, v, &mut f);
-                    second.sum_into_zeroed(kernel, x, v, &mut half);
-                    (bits(&f), bits(&half))
-                };
-                let expected = [sums((&x, &v)), sums((&x2, &v2))];
-                assert_ne!(expected[0], expected[1], "the two states' forces differ");
-                for round in 0..4 {
-                    let (x, v) = if round % 2 == 0 { (&x, &v) } else { (&x2, &v2) };
-                    let (mut f, mut half) = (start.clone(), untouched.clone());
-                    add_halves_here(kernel, (&first, &second), x, v, (&mut f, &mut half));
-                    assert_eq!(
-                        (bits(&f), bits(&half)),
-                        expected[round % 2],
-                        "{kernel}, split at {split}, round {round}"
-                    );
-                }
-            }
-        }
-    }
-
-    /// A sum cut short (a panic between the runs and their read-out) leaves forces in the
-    /// columns; the next sum starts from zero all the same, and every sum leaves them zero.
-    ///
-    /// Fails when a sum trusts columns marked as left over, or when the read-out does not zero
-    /// what it read.
+    /// Fails when a sum does not mark the columns before it adds into them, when a marked sum
+    /// does not zero them first, or when the read-out does not zero what it read.
     #[test]
     fn a_sum_cut_short_leaves_no_force_behind() {
         let (rows, x, v) = sheet(12);
         let laid_out = LaidOutSprings::new(&rows);
+        let mut cut_short = laid_out.clone();
+        cut_short.runs.push(SpringRun {
+            first: u32::MAX,
+            ..laid_out.runs[0]
+        });
         let start: Vec<DVec3> = (0..x.len()).map(|i| DVec3::new(0.5, -1.0, 0.25 * i as f64)).collect();
         let mut expected = start.clone();
         laid_out.add_into(SpringKernel::Portable, &x, &v, &mut expected);
-        for kernel in SpringKernel::available() {
-            RUN_SCRATCH.with_borrow_mut(|scratch| {
-                scratch.resize(x.len() + RUN_BLOCK);
-                scratch.columns[6 * scratch.stride..].fill(1.0);
-                scratch.forces_dirty = true;
-            });
-            let mut f = start.clone();
-            laid_out.add_into(kernel, &x, &v, &mut f);
-            assert_eq!(bits(&f), bits(&expected), "{kernel} after a sum cut short");
+        let forces_are_zero = || {
             RUN_SCRATCH.with_borrow(|scratch| {
-                assert!(!scratch.forces_dirty, "{kernel}: a whole sum");
                 let forces = &scratch.columns[6 * scratch.stride..];
+                !forces.is_empty() && forces.iter().all(|f| f.to_bits() == 0)
+            })
+        };
+        assert!(forces_are_zero(), "a whole sum leaves the force columns at +0.0");
+        for kernel in SpringKernel::available() {
+            let mut f = start.clone();
+            let sum = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                cut_short.add_into(kernel, &x, &v, &mut f);
+            }));
+            assert!(sum.is_err(), "{kernel}: the run past the parameters panics");
+            assert!(
+                !forces_are_zero(),
+                "{kernel}: the runs before it left forces in the columns"
+            );
+            for round in 0..2 {
+                let mut f = start.clone();
+                laid_out.add_into(kernel, &x, &v, &mut f);
+                assert_eq!(bits(&f), bits(&expected), "{kernel}, sum {round} after one cut short");
                 assert!(
-                    forces.iter().all(|&f| f == 0.0),
-                    "{kernel}: every force column zero after a sum"
+                    forces_are_zero(),
+                    "{kernel}: sum {round} leaves the force columns at +0.0"
                 );
-            });
+            }
         }
     }
 

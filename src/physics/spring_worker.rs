@@ -184,7 +184,8 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     });
     let Some((worker, _in_use, mut posted)) = free else {
         before_first(f);
-        super::spring_runs::add_halves_here(kernel, (first, second), x, v, (f, half));
+        first.add_into(kernel, x, v, f);
+        second.sum_into_zeroed(kernel, x, v, half);
         return;
     };
     *posted = Some(Job {
