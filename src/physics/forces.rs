@@ -54,14 +54,23 @@ pub fn spring_damper_coefficient_from(
     stiffness: f64,
     damping: f64,
 ) -> f64 {
+    let coefficient = coefficient_of_ends_apart(length_sq, w_dot_d, rest_length, stiffness, damping);
+    if ends_apart(length_sq) { coefficient } else { 0.0 }
+}
+
+/// [`spring_damper_coefficient_from`] before the coincident ends' zero: not finite when they are.
+#[inline(always)]
+fn coefficient_of_ends_apart(length_sq: f64, w_dot_d: f64, rest_length: f64, stiffness: f64, damping: f64) -> f64 {
     let inv_length = length_sq.sqrt().recip();
     let length = length_sq * inv_length;
-    let coefficient = -(stiffness * (length - rest_length) + damping * w_dot_d * inv_length) * inv_length;
-    if length_sq <= f64::MIN_POSITIVE {
-        0.0
-    } else {
-        coefficient
-    }
+    -(stiffness * (length - rest_length) + damping * w_dot_d * inv_length) * inv_length
+}
+
+/// Whether the ends are far enough apart to give the spring a direction (also true for a NaN
+/// length, which then stays NaN).
+#[inline(always)]
+fn ends_apart(length_sq: f64) -> bool {
+    (length_sq > f64::MIN_POSITIVE) | length_sq.is_nan()
 }
 
 /// The slack rule from `|d|^2` alone: a tension-only spring shorter than its rest length. Both
@@ -87,21 +96,15 @@ pub fn tension_only_or_two_way_coefficient(
     stiffness: f64,
     damping: f64,
 ) -> f64 {
-    let coefficient = spring_damper_coefficient_from(length_sq, w_dot_d, rest_length, stiffness, damping);
+    let coefficient = coefficient_of_ends_apart(length_sq, w_dot_d, rest_length, stiffness, damping);
     // The force on end a is `d` times the coefficient, so a pull (positive tension) is a
-    // coefficient of at most zero.
-    match (tension_only, is_slack(tension_only, length_sq, rest_length)) {
-        (false, _) => coefficient,
-        (true, true) => 0.0,
-        // A select, not `min`: a zero or NaN coefficient gives +0.0 on every kernel.
-        (true, false) => {
-            if coefficient < 0.0 {
-                coefficient
-            } else {
-                0.0
-            }
-        }
-    }
+    // coefficient below zero. Kept are the coefficients of ends apart, of a two-way spring or of
+    // a tension-only one neither slack nor pushing (a zero or NaN coefficient is not kept); the
+    // rest are +0.0. The choice is a mask on the bits, not a chain of selects: in lanes every
+    // condition is a compare's mask of all ones or zeros, so the whole choice is three ands.
+    let pulls = !is_slack(tension_only, length_sq, rest_length) & (coefficient < 0.0);
+    let keep = ends_apart(length_sq) & (!tension_only | pulls);
+    f64::from_bits(coefficient.to_bits() & 0u64.wrapping_sub(keep as u64))
 }
 
 /// Potential energy stored in a Hooke spring: `ks (l - r)^2 / 2`.
@@ -222,6 +225,14 @@ mod tests {
         assert_eq!(spring_force(XA, XA, 1.0, 10.0), DVec3::ZERO);
         assert_eq!(damper_force(XA, XA, DVec3::X, DVec3::Y, 10.0), DVec3::ZERO);
         assert_eq!(spring_damper_force(DVec3::ZERO, DVec3::X, 1.0, 10.0, 1.0), DVec3::ZERO);
+        for tension_only in [false, true] {
+            let c = tension_only_or_two_way_coefficient(tension_only, 0.0, 0.0, 1.0, 10.0, 1.0);
+            assert_eq!(
+                c.to_bits(),
+                0,
+                "coincident ends, tension-only {tension_only}: +0.0, not {c}"
+            );
+        }
     }
 
     #[test]
@@ -277,18 +288,38 @@ mod tests {
             "a two-way spring pushes its closing ends apart"
         );
         assert_eq!(
-            c(true, d, closing),
-            0.0,
-            "a tension-only spring's tension never goes below zero"
+            c(true, d, closing).to_bits(),
+            0,
+            "a tension-only spring's tension never goes below zero: +0.0 on every kernel"
         );
         let opening = -closing;
         let expected = spring_damper_coefficient_from(d.length_squared(), opening.dot(d), rest, ks, kd);
         assert_eq!(c(true, d, opening), expected, "taut, it pulls as a two-way spring");
         let short = DVec3::new(0.4, 0.0, 0.0);
         assert_eq!(
-            c(true, short, opening),
-            0.0,
-            "shorter than its rest length, it is slack"
+            c(true, short, opening).to_bits(),
+            0,
+            "shorter than its rest length, it is slack: +0.0"
+        );
+        assert!(
+            spring_damper_coefficient_from(short.length_squared(), (opening * 100.0).dot(short), rest, ks, kd) < 0.0,
+            "the damper of ends opening fast pulls"
+        );
+        assert_eq!(
+            c(true, short, opening * 100.0).to_bits(),
+            0,
+            "shorter than its rest length, it is slack even while its damper would pull"
+        );
+        let at_rest = DVec3::new(rest, 0.0, 0.0);
+        assert_eq!(
+            spring_damper_coefficient_from(at_rest.length_squared(), 0.0, rest, ks, kd).to_bits(),
+            (-0.0f64).to_bits(),
+            "at its rest length and still, a spring's coefficient is -0.0"
+        );
+        assert_eq!(
+            c(true, at_rest, DVec3::ZERO).to_bits(),
+            0,
+            "which a tension-only one makes +0.0"
         );
         assert!(c(false, short, DVec3::ZERO) > 0.0, "a compressed spring pushes");
     }

@@ -51,6 +51,9 @@ pub struct LaidOutSprings {
     /// 1 for a tension-only spring, 0 for a two-way one (as `f64`, so that the test is a lane
     /// compare in any vector unit, SSE2's too).
     tension_only: Vec<f64>,
+    /// All ones for a spring of a run, zero for the lanes past a run's end (a mask on the bits
+    /// of the forces, so that those lanes add +0.0 whatever the bodies past the run hold).
+    in_run: Vec<u64>,
     /// The springs in no run, in the order they had.
     pub leftovers: Vec<SpringRow>,
     /// The bodies the runs' blocks span, `span.0..span.1` (the last blocks' lanes past a run
@@ -99,6 +102,7 @@ impl LaidOutSprings {
                     laid_out.stiffness.push(s.stiffness);
                     laid_out.damping.push(s.damping);
                     laid_out.tension_only.push(if s.tension_only { 1.0 } else { 0.0 });
+                    laid_out.in_run.push(u64::MAX);
                 }
                 // The last block's lanes past the run: any parameters (their forces are dropped).
                 let span = run.blocks() * RUN_BLOCK;
@@ -107,6 +111,7 @@ impl LaidOutSprings {
                     laid_out.stiffness.push(0.0);
                     laid_out.damping.push(0.0);
                     laid_out.tension_only.push(0.0);
+                    laid_out.in_run.push(0);
                 }
                 let low = first.a.min(first.b) as usize;
                 let high = first.a.max(first.b) as usize + span;
@@ -359,11 +364,10 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
         let (rest, stiffness, damping) =
             blocks_xyz((&springs.rest_length, &springs.stiffness, &springs.damping), j, blocks);
         let tension_only = blocks_of(&springs.tension_only, j, blocks);
+        let in_run = blocks_of(&springs.in_run, j, blocks);
         let [on_a_x, on_a_y, on_a_z] = blocks_xyz_mut([&mut *fa_x, &mut *fa_y, &mut *fa_z], a, blocks);
         let [on_b_x, on_b_y, on_b_z] = blocks_xyz_mut([&mut *fb_x, &mut *fb_y, &mut *fb_z], b, blocks);
         for k in 0..blocks {
-            // Lanes past the run's end (in its last block) add +0.0.
-            let lanes = if k + 1 == blocks { run.len as usize - N * k } else { N };
             let (mut block_fx, mut block_fy, mut block_fz) = ([0.0; N], [0.0; N], [0.0; N]);
             for l in 0..N {
                 // `d = x[a] - x[b]`, `w = v[a] - v[b]`, `|d|^2` and `w . d` as glam sums them.
@@ -379,11 +383,10 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
                     stiffness[k][l],
                     damping[k][l],
                 );
-                (block_fx[l], block_fy[l], block_fz[l]) = if l < lanes {
-                    (dx * c, dy * c, dz * c)
-                } else {
-                    (0.0, 0.0, 0.0)
-                };
+                // Lanes past the run's end (in its last block) add +0.0: a mask, not a select, so
+                // that the compiler has no branch to turn into masked loads.
+                let in_run = |force: f64| f64::from_bits(force.to_bits() & in_run[k][l]);
+                (block_fx[l], block_fy[l], block_fz[l]) = (in_run(dx * c), in_run(dy * c), in_run(dz * c));
             }
             let forces = [&block_fx, &block_fy, &block_fz];
             add_block([&mut on_a_x[k], &mut on_a_y[k], &mut on_a_z[k]], forces);
