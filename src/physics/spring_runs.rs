@@ -25,8 +25,9 @@ use super::spring_kernel::{ForceBuffer, SpringKernel};
 /// Springs per block of a run, and the fewest a run has.
 pub const RUN_BLOCK: usize = 8;
 
-/// `len` springs with ends `(a + i, b + i)`, their parameters at `first + i` of the half's
-/// parameter arrays. The last block may be short: its lanes past the run add nothing.
+/// `len` springs with ends `(a + i, b + i)`, their parameters in lane `i % RUN_BLOCK` of the
+/// half's block `first + i / RUN_BLOCK`. The last block may be short: its lanes past the run add
+/// nothing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SpringRun {
     pub a: u32,
@@ -41,19 +42,28 @@ impl SpringRun {
     }
 }
 
+/// The parameters of a block of a run's springs, lane by lane, together: one block's loads
+/// come from one place (separate arrays cost the block loop a pointer each, more than the
+/// registers hold).
+#[derive(Debug, Clone, Copy, Default)]
+struct RunBlock {
+    rest_length: [f64; RUN_BLOCK],
+    stiffness: [f64; RUN_BLOCK],
+    damping: [f64; RUN_BLOCK],
+    /// 1 for a tension-only spring, 0 for a two-way one (as `f64`, so that the test is a lane
+    /// compare in any vector unit, SSE2's too).
+    tension_only: [f64; RUN_BLOCK],
+    /// All ones for a spring of the run, zero for the lanes past its end (a mask on the bits of
+    /// the forces, so that those lanes add +0.0 whatever the bodies past the run hold).
+    in_run: [u64; RUN_BLOCK],
+}
+
 /// One half of a system's springs (all of them below `SPLIT_SPRINGS_AT`), as runs and the rest.
 #[derive(Debug, Clone, Default)]
 pub struct LaidOutSprings {
     pub runs: Vec<SpringRun>,
-    rest_length: Vec<f64>,
-    stiffness: Vec<f64>,
-    damping: Vec<f64>,
-    /// 1 for a tension-only spring, 0 for a two-way one (as `f64`, so that the test is a lane
-    /// compare in any vector unit, SSE2's too).
-    tension_only: Vec<f64>,
-    /// All ones for a spring of a run, zero for the lanes past a run's end (a mask on the bits
-    /// of the forces, so that those lanes add +0.0 whatever the bodies past the run hold).
-    in_run: Vec<u64>,
+    /// The runs' parameters, block by block.
+    blocks: Vec<RunBlock>,
     /// The springs in no run, in the order they had.
     pub leftovers: Vec<SpringRow>,
     /// The bodies the runs' blocks span, `span.0..span.1` (the last blocks' lanes past a run
@@ -91,28 +101,26 @@ impl LaidOutSprings {
                 let run = SpringRun {
                     a: first.a,
                     b: first.b,
-                    first: laid_out.rest_length.len() as u32,
+                    first: laid_out.blocks.len() as u32,
                     len: (end - start) as u32,
                 };
                 laid_out.runs.push(run);
-                for &j in &by_row[start..end] {
+                // The last block's lanes past the run keep the default's zeros: no parameters,
+                // and out of the run.
+                laid_out
+                    .blocks
+                    .resize(run.first as usize + run.blocks(), RunBlock::default());
+                for (i, &j) in by_row[start..end].iter().enumerate() {
                     let s = &springs[j];
                     in_run[j] = true;
-                    laid_out.rest_length.push(s.rest_length);
-                    laid_out.stiffness.push(s.stiffness);
-                    laid_out.damping.push(s.damping);
-                    laid_out.tension_only.push(if s.tension_only { 1.0 } else { 0.0 });
-                    laid_out.in_run.push(u64::MAX);
+                    let (block, l) = (&mut laid_out.blocks[run.first as usize + i / RUN_BLOCK], i % RUN_BLOCK);
+                    block.rest_length[l] = s.rest_length;
+                    block.stiffness[l] = s.stiffness;
+                    block.damping[l] = s.damping;
+                    block.tension_only[l] = if s.tension_only { 1.0 } else { 0.0 };
+                    block.in_run[l] = u64::MAX;
                 }
-                // The last block's lanes past the run: any parameters (their forces are dropped).
                 let span = run.blocks() * RUN_BLOCK;
-                for _ in end - start..span {
-                    laid_out.rest_length.push(0.0);
-                    laid_out.stiffness.push(0.0);
-                    laid_out.damping.push(0.0);
-                    laid_out.tension_only.push(0.0);
-                    laid_out.in_run.push(0);
-                }
                 let low = first.a.min(first.b) as usize;
                 let high = first.a.max(first.b) as usize + span;
                 laid_out.span = (laid_out.span.0.min(low), laid_out.span.1.max(high));
@@ -361,13 +369,17 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
         let ((xa, ya, za), (xb, yb, zb)) = (blocks_xyz((px, py, pz), a, blocks), blocks_xyz((px, py, pz), b, blocks));
         let ((uxa, uya, uza), (uxb, uyb, uzb)) =
             (blocks_xyz((vx, vy, vz), a, blocks), blocks_xyz((vx, vy, vz), b, blocks));
-        let (rest, stiffness, damping) =
-            blocks_xyz((&springs.rest_length, &springs.stiffness, &springs.damping), j, blocks);
-        let tension_only = blocks_of(&springs.tension_only, j, blocks);
-        let in_run = blocks_of(&springs.in_run, j, blocks);
+        let parameters = &springs.blocks[j..j + blocks];
         let [on_a_x, on_a_y, on_a_z] = blocks_xyz_mut([&mut *fa_x, &mut *fa_y, &mut *fa_z], a, blocks);
         let [on_b_x, on_b_y, on_b_z] = blocks_xyz_mut([&mut *fb_x, &mut *fb_y, &mut *fb_z], b, blocks);
         for k in 0..blocks {
+            let RunBlock {
+                rest_length,
+                stiffness,
+                damping,
+                tension_only,
+                in_run,
+            } = &parameters[k];
             let (mut block_fx, mut block_fy, mut block_fz) = ([0.0; N], [0.0; N], [0.0; N]);
             for l in 0..N {
                 // `d = x[a] - x[b]`, `w = v[a] - v[b]`, `|d|^2` and `w . d` as glam sums them.
@@ -376,16 +388,16 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
                 let length_sq = dx * dx + dy * dy + dz * dz;
                 let w_dot_d = wx * dx + wy * dy + wz * dz;
                 let c = tension_only_or_two_way_coefficient(
-                    tension_only[k][l] != 0.0,
+                    tension_only[l] != 0.0,
                     length_sq,
                     w_dot_d,
-                    rest[k][l],
-                    stiffness[k][l],
-                    damping[k][l],
+                    rest_length[l],
+                    stiffness[l],
+                    damping[l],
                 );
                 // Lanes past the run's end (in its last block) add +0.0: a mask, not a select, so
                 // that the compiler has no branch to turn into masked loads.
-                let in_run = |force: f64| f64::from_bits(force.to_bits() & in_run[k][l]);
+                let in_run = |force: f64| f64::from_bits(force.to_bits() & in_run[l]);
                 (block_fx[l], block_fy[l], block_fz[l]) = (in_run(dx * c), in_run(dy * c), in_run(dz * c));
             }
             let forces = [&block_fx, &block_fy, &block_fz];
@@ -542,7 +554,8 @@ mod tests {
         for run in &laid_out.runs {
             assert!(run.len as usize >= RUN_BLOCK, "{run:?}");
             for i in 0..run.len {
-                let j = (run.first + i) as usize;
+                let block = &laid_out.blocks[run.first as usize + i as usize / RUN_BLOCK];
+                let l = i as usize % RUN_BLOCK;
                 let (a, b) = (run.a + i, run.b + i);
                 let row = rows
                     .iter()
@@ -550,10 +563,10 @@ mod tests {
                     .expect("a spring of the sheet");
                 assert_eq!(
                     (
-                        laid_out.rest_length[j],
-                        laid_out.stiffness[j],
-                        laid_out.damping[j],
-                        laid_out.tension_only[j] != 0.0
+                        block.rest_length[l],
+                        block.stiffness[l],
+                        block.damping[l],
+                        block.tension_only[l] != 0.0
                     ),
                     (row.rest_length, row.stiffness, row.damping, row.tension_only),
                     "spring {a}-{b}'s parameters"
@@ -716,6 +729,6 @@ mod tests {
         springs.truncate(half);
         assert!(whole(&springs).in_runs() < before, "the layout of the shorter rows");
         springs.iter_mut().for_each(|s| s.stiffness = 7.0);
-        assert!(whole(&springs).stiffness.iter().take(RUN_BLOCK).all(|&k| k == 7.0));
+        assert!(whole(&springs).blocks[0].stiffness.iter().all(|&k| k == 7.0));
     }
 }
