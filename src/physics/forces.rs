@@ -69,8 +69,12 @@ fn coefficient_of_ends_apart(length_sq: f64, w_dot_d: f64, rest_length: f64, sti
 /// Whether the ends are far enough apart to give the spring a direction (also true for a NaN
 /// length, which then stays NaN).
 #[inline(always)]
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "true for NaN, in one compare (`> MIN_POSITIVE | is_nan` is two in lanes)"
+)]
 fn ends_apart(length_sq: f64) -> bool {
-    (length_sq > f64::MIN_POSITIVE) | length_sq.is_nan()
+    !(length_sq <= f64::MIN_POSITIVE)
 }
 
 /// The slack rule from `|d|^2` alone: a tension-only spring shorter than its rest length. Both
@@ -233,6 +237,13 @@ mod tests {
                 "coincident ends, tension-only {tension_only}: +0.0, not {c}"
             );
         }
+    }
+
+    /// A blown-up state must stay visible: a NaN separation gives a NaN force, not zero.
+    #[test]
+    fn a_nan_length_gives_a_two_way_spring_a_nan_force() {
+        assert!(spring_damper_coefficient_from(f64::NAN, 0.0, 1.0, 10.0, 1.0).is_nan());
+        assert!(tension_only_or_two_way_coefficient(false, f64::NAN, 0.0, 1.0, 10.0, 1.0).is_nan());
     }
 
     #[test]
