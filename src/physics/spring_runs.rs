@@ -156,15 +156,34 @@ impl LaidOutSprings {
     }
 
     /// Sets `f` to this half's spring forces alone where its springs reach ([`Self::touched`]),
-    /// leaving the rest of `f` as it was: the second half's buffer.
+    /// leaving the rest of `f` as it was: the second half's buffer. Where the runs' read-out
+    /// reaches it writes their sums (as `0 + sum`, what adding them to a zero would give), so
+    /// only the rest of the touched bodies is zeroed first.
     pub(crate) fn sum_into_zeroed<T: ForceBuffer>(&self, kernel: SpringKernel, x: &[DVec3], v: &[DVec3], f: &mut [T]) {
         let touched = self.touched(f.len());
-        f[touched].fill(T::default());
-        self.add_into(kernel, x, v, f);
+        if self.runs.is_empty() {
+            f[touched.clone()].fill(T::default());
+        } else {
+            let written = self.written_by_runs(touched.end);
+            f[touched.start..written.start].fill(T::default());
+            f[written.end..touched.end].fill(T::default());
+        }
+        self.add_with(ReadOut::Write(touched.end), kernel, x, v, f);
+    }
+
+    /// The bodies whose forces the runs' read-out writes when it writes them up to `end`.
+    fn written_by_runs(&self, end: usize) -> std::ops::Range<usize> {
+        let (low, high) = self.span;
+        low.min(end)..high.min(end)
     }
 
     /// Adds every spring of this half into `f` with `kernel`: the runs, then the leftovers.
     pub(crate) fn add_into<T: ForceBuffer>(&self, kernel: SpringKernel, x: &[DVec3], v: &[DVec3], f: &mut [T]) {
+        self.add_with(ReadOut::Add, kernel, x, v, f);
+    }
+
+    /// The runs with `read_out`, then the leftovers added.
+    fn add_with<T: ForceBuffer>(&self, read_out: ReadOut, kernel: SpringKernel, x: &[DVec3], v: &[DVec3], f: &mut [T]) {
         if !self.runs.is_empty() {
             assert!(
                 v.len() == x.len() && f.len() == x.len() && self.touched.1 <= x.len(),
@@ -177,10 +196,10 @@ impl LaidOutSprings {
                 match kernel.usable() {
                     // SAFETY: `usable` checked that the CPU has the kernel's features.
                     #[cfg(target_arch = "x86_64")]
-                    SpringKernel::Avx2 => unsafe { add_runs_avx2(self, x, v, f, scratch) },
+                    SpringKernel::Avx2 => unsafe { add_runs_avx2(self, read_out, x, v, f, scratch) },
                     #[cfg(target_arch = "x86_64")]
-                    SpringKernel::Avx512 => unsafe { add_runs_avx512(self, x, v, f, scratch) },
-                    _ => add_runs(self, x, v, f, scratch),
+                    SpringKernel::Avx512 => unsafe { add_runs_avx512(self, read_out, x, v, f, scratch) },
+                    _ => add_runs(self, read_out, x, v, f, scratch),
                 }
             });
         }
@@ -267,6 +286,17 @@ impl PartialEq for Springs {
     }
 }
 
+/// How the runs' read-out puts their sums into the body forces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ReadOut {
+    /// Added to the forces already there.
+    Add,
+    /// Written as `0 + sum` (the bits adding them to +0 gives) below this body, the end of the
+    /// bodies the half's springs touch: past it the runs' last blocks add only +0, so nothing
+    /// past it is written.
+    Write(usize),
+}
+
 /// The bodies' coordinates and the runs' forces, one column per coordinate: `x`, `y`, `z` of the
 /// positions, then of the velocities, of the forces on the runs' `a` ends and of those on their
 /// `b` ends (with the sign of the `a` ends'), all in one allocation.
@@ -311,7 +341,14 @@ std::thread_local! {
 /// Compiled once per kernel (`add_runs_avx2`, `add_runs_avx512`): the same operations in the
 /// same order on each.
 #[inline(always)]
-fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [T], scratch: &mut RunScratch) {
+fn add_runs<T: ForceBuffer>(
+    springs: &LaidOutSprings,
+    read_out: ReadOut,
+    x: &[DVec3],
+    v: &[DVec3],
+    f: &mut [T],
+    scratch: &mut RunScratch,
+) {
     let (low, high) = springs.span;
     let bodies = high.min(x.len());
     assert!(low <= bodies, "every run on bodies of the system");
@@ -405,14 +442,20 @@ fn add_runs<T: ForceBuffer>(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], 
             add_block([&mut on_b_x[k], &mut on_b_y[k], &mut on_b_z[k]], forces);
         }
     }
-    // Read out and zeroed for the next sum. Past the last body (`bodies..high`) the lanes past
-    // the runs' ends added only +0.0: those stay zero.
-    let on_a = fa_x[low..bodies].iter_mut().zip(&mut fa_y[low..]).zip(&mut fa_z[low..]);
-    let on_b = fb_x[low..bodies].iter_mut().zip(&mut fb_y[low..]).zip(&mut fb_z[low..]);
-    for ((f, ((ax, ay), az)), ((bx, by), bz)) in f[low..bodies].iter_mut().zip(on_a).zip(on_b) {
-        let runs = DVec3::new(*ax, *ay, *az) - DVec3::new(*bx, *by, *bz);
-        *f = T::from_xyz(f.xyz() + runs);
-        (*ax, *ay, *az, *bx, *by, *bz) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    // Read out and zeroed for the next sum. Past the last body (`bodies..high`), and past the
+    // last body a spring touches, the lanes past the runs' ends added only +0.0: those stay zero.
+    let mut read_out_into = |end: usize, before: fn(T) -> DVec3| {
+        let on_a = fa_x[low..end].iter_mut().zip(&mut fa_y[low..]).zip(&mut fa_z[low..]);
+        let on_b = fb_x[low..end].iter_mut().zip(&mut fb_y[low..]).zip(&mut fb_z[low..]);
+        for ((f, ((ax, ay), az)), ((bx, by), bz)) in f[low..end].iter_mut().zip(on_a).zip(on_b) {
+            let runs = DVec3::new(*ax, *ay, *az) - DVec3::new(*bx, *by, *bz);
+            *f = T::from_xyz(before(*f) + runs);
+            (*ax, *ay, *az, *bx, *by, *bz) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        }
+    };
+    match read_out {
+        ReadOut::Add => read_out_into(bodies, |f| f.xyz()),
+        ReadOut::Write(end) => read_out_into(end.clamp(low, bodies), |_| DVec3::ZERO),
     }
     scratch.forces_dirty = false;
 }
@@ -436,12 +479,13 @@ macro_rules! add_runs_for {
         #[target_feature(enable = $features)]
         unsafe fn $name<T: ForceBuffer>(
             springs: &LaidOutSprings,
+            read_out: ReadOut,
             x: &[DVec3],
             v: &[DVec3],
             f: &mut [T],
             scratch: &mut RunScratch,
         ) {
-            add_runs(springs, x, v, f, scratch);
+            add_runs(springs, read_out, x, v, f, scratch);
         }
     };
 }
@@ -625,6 +669,73 @@ mod tests {
             "{apart} N apart (scale {scale} N)"
         );
         assert_every_kernel_gives(&laid_out, (&x, &v), &start, &portable);
+    }
+
+    /// The middle rows of a sheet as a second half, with a spring in front of their runs and,
+    /// in one of two layouts, one behind them: bodies before and after the ones its springs
+    /// touch, leftovers reaching before and after the runs' read-out, and (in the other layout)
+    /// runs whose last blocks reach past the last body a spring touches.
+    ///
+    /// Fails when `sum_into_zeroed` keeps anything its buffer held where the springs reach
+    /// (in front of the runs, behind them, or under the runs' read-out, which writes there), or
+    /// writes anything where they do not; on every kernel, twice in a row (the second sum finds
+    /// the runs' columns as the first left them).
+    #[test]
+    fn a_half_summed_into_zeroed_is_its_springs_alone_whatever_its_buffer_held() {
+        let n = 12;
+        let (rows, x, v) = sheet(n);
+        let middle = rows
+            .into_iter()
+            .filter(|s| s.a.min(s.b) >= 2 * n && s.a.max(s.b) < 9 * n + 3);
+        let spring = |a: u32, b: u32| SpringRow {
+            a,
+            b,
+            rest_length: 0.5,
+            stiffness: 300.0,
+            damping: 0.5,
+            tension_only: false,
+        };
+        let in_front = [spring(2 * n - 3, 2 * n + 40)];
+        let behind = [spring(2 * n + 5, 10 * n + 6)];
+        for with_behind in [false, true] {
+            let springs: Vec<SpringRow> = middle
+                .clone()
+                .chain(in_front)
+                .chain(behind.into_iter().filter(|_| with_behind))
+                .collect();
+            let laid_out = LaidOutSprings::new(&springs);
+            let touched = laid_out.touched(x.len());
+            let written = laid_out.written_by_runs(touched.end);
+            assert!(
+                0 < touched.start && touched.start < written.start && touched.end < x.len(),
+                "bodies before and after, a spring in front of the runs: {touched:?}, {written:?}"
+            );
+            if with_behind {
+                assert!(written.end < touched.end, "a spring behind the runs' read-out");
+            } else {
+                assert!(
+                    laid_out.span.1 > touched.end,
+                    "a run's last block past the touched bodies"
+                );
+            }
+            let mut alone = vec![DVec3::ZERO; x.len()];
+            laid_out.add_into(SpringKernel::Portable, &x, &v, &mut alone);
+            let held: Vec<DVec3> = (0..x.len()).map(|i| DVec3::new(1e3, -2e3, 3e3 + i as f64)).collect();
+            for kernel in SpringKernel::available() {
+                for sum in 0..2 {
+                    let mut f = held.clone();
+                    laid_out.sum_into_zeroed(kernel, &x, &v, &mut f);
+                    for i in 0..x.len() {
+                        let expected = if touched.contains(&i) { alone[i] } else { held[i] };
+                        assert_eq!(
+                            bits(&f[i..=i]),
+                            bits(&[expected]),
+                            "{kernel}, behind {with_behind}, sum {sum}, body {i} (touched {touched:?})"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     /// A chain of 20 springs (one run: two whole blocks and one of four) through every awkward
