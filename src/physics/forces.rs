@@ -237,13 +237,20 @@ mod tests {
                 "coincident ends, tension-only {tension_only}: +0.0, not {c}"
             );
         }
+        // Not slack (a rest length of 0) and pulling (-inf): still no force, the ends coincide.
+        let c = tension_only_or_two_way_coefficient(true, 1e-310, 1.0, 0.0, 10.0, 1.0);
+        assert_eq!(c.to_bits(), 0, "coincident ends of a taut cord: +0.0, not {c}");
     }
 
-    /// A blown-up state must stay visible: a NaN separation gives a NaN force, not zero.
+    /// A blown-up state must stay visible: a NaN separation gives a two-way spring a NaN force,
+    /// not zero; a cord (tension-only) never pushes, so its NaN is no force.
     #[test]
-    fn a_nan_length_gives_a_two_way_spring_a_nan_force() {
+    fn a_nan_gives_a_two_way_spring_a_nan_force_and_a_cord_none() {
         assert!(spring_damper_coefficient_from(f64::NAN, 0.0, 1.0, 10.0, 1.0).is_nan());
         assert!(tension_only_or_two_way_coefficient(false, f64::NAN, 0.0, 1.0, 10.0, 1.0).is_nan());
+        // A taut cord's NaN coefficient is no pull: +0.0 (as the clamp of any other push).
+        let c = tension_only_or_two_way_coefficient(true, 1.0, f64::NAN, 0.5, 10.0, 1.0);
+        assert_eq!(c.to_bits(), 0, "a taut cord's NaN coefficient: +0.0, not {c}");
     }
 
     #[test]

@@ -12,7 +12,8 @@
 //! coefficient from [`tension_only_or_two_way_coefficient`] itself; the order of the sums is
 //! fixed by the layout, not by the lanes. A half's forces are its runs' (each run in blocks of
 //! [`RUN_BLOCK`]: every block's forces into its `a` ends, then into its `b` ends), summed from
-//! zero and added to the forces already there, then the springs left over one by one.
+//! zero and added to the forces already there (or, into a half's own buffer, written as
+//! `0 + sum`: the same bits), then the springs left over one by one.
 
 use std::sync::OnceLock;
 
@@ -337,7 +338,8 @@ std::thread_local! {
 }
 
 /// The runs of `springs` into `f`: the bodies they touch copied into columns, each run's blocks
-/// summed into the force columns (zero at the start), which are then added to `f` and zeroed.
+/// summed into the force columns (zero at the start), which are then added to `f` (or written,
+/// [`ReadOut::Write`]) and zeroed.
 /// Compiled once per kernel (`add_runs_avx2`, `add_runs_avx512`): the same operations in the
 /// same order on each.
 #[inline(always)]
@@ -496,7 +498,7 @@ add_runs_for!(add_runs_avx512, "avx,avx2,avx512f,avx512vl");
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::spring_kernel::add_spring_forces_portable;
+    use crate::physics::spring_kernel::{Padded, add_spring_forces_portable};
 
     /// The steps between the ends of the sheet's row of seven springs and of its row of eight.
     const SEVEN_STEP: u32 = 5;
@@ -562,6 +564,14 @@ mod tests {
 
     fn bits(f: &[DVec3]) -> Vec<u64> {
         f.iter().flat_map(|f| f.to_array().map(f64::to_bits)).collect()
+    }
+
+    /// Whether this thread's runs left every force column at +0.0 (the next sum starts there).
+    fn forces_are_zero() -> bool {
+        RUN_SCRATCH.with_borrow(|scratch| {
+            let forces = &scratch.columns[6 * scratch.stride..];
+            !forces.is_empty() && forces.iter().all(|f| f.to_bits() == 0)
+        })
     }
 
     /// Every vector kernel this CPU has adds `laid_out`'s springs at `(x, v)` onto `start` as
@@ -678,8 +688,9 @@ mod tests {
     ///
     /// Fails when `sum_into_zeroed` keeps anything its buffer held where the springs reach
     /// (in front of the runs, behind them, or under the runs' read-out, which writes there), or
-    /// writes anything where they do not; on every kernel, twice in a row (the second sum finds
-    /// the runs' columns as the first left them).
+    /// writes anything where they do not (a -0.0 there would turn +0.0 if anything added to
+    /// it), or leaves anything in the runs' force columns; on every kernel, into plain and
+    /// padded buffers, twice in a row.
     #[test]
     fn a_half_summed_into_zeroed_is_its_springs_alone_whatever_its_buffer_held() {
         let n = 12;
@@ -720,18 +731,28 @@ mod tests {
             }
             let mut alone = vec![DVec3::ZERO; x.len()];
             laid_out.add_into(SpringKernel::Portable, &x, &v, &mut alone);
-            let held: Vec<DVec3> = (0..x.len()).map(|i| DVec3::new(1e3, -2e3, 3e3 + i as f64)).collect();
+            let held: Vec<DVec3> = (0..x.len())
+                .map(|i| match i % 3 {
+                    0 => DVec3::splat(-0.0),
+                    _ => DVec3::new(1e3, -2e3, 3e3 + i as f64),
+                })
+                .collect();
             for kernel in SpringKernel::available() {
                 for sum in 0..2 {
                     let mut f = held.clone();
                     laid_out.sum_into_zeroed(kernel, &x, &v, &mut f);
+                    assert!(forces_are_zero(), "{kernel}: the force columns left at +0.0");
+                    let mut padded: Vec<Padded> = held.iter().map(|h| Padded::from_xyz(*h)).collect();
+                    laid_out.sum_into_zeroed(kernel, &x, &v, &mut padded);
                     for i in 0..x.len() {
                         let expected = if touched.contains(&i) { alone[i] } else { held[i] };
-                        assert_eq!(
-                            bits(&f[i..=i]),
-                            bits(&[expected]),
-                            "{kernel}, behind {with_behind}, sum {sum}, body {i} (touched {touched:?})"
-                        );
+                        for (buffer, got) in [("plain", f[i]), ("padded", padded[i].xyz())] {
+                            assert_eq!(
+                                bits(&[got]),
+                                bits(&[expected]),
+                                "{kernel}, {buffer}, behind {with_behind}, sum {sum}, body {i} (touched {touched:?})"
+                            );
+                        }
                     }
                 }
             }
@@ -797,12 +818,6 @@ mod tests {
         let start: Vec<DVec3> = (0..x.len()).map(|i| DVec3::new(0.5, -1.0, 0.25 * i as f64)).collect();
         let mut expected = start.clone();
         laid_out.add_into(SpringKernel::Portable, &x, &v, &mut expected);
-        let forces_are_zero = || {
-            RUN_SCRATCH.with_borrow(|scratch| {
-                let forces = &scratch.columns[6 * scratch.stride..];
-                !forces.is_empty() && forces.iter().all(|f| f.to_bits() == 0)
-            })
-        };
         assert!(forces_are_zero(), "a whole sum leaves the force columns at +0.0");
         for kernel in SpringKernel::available() {
             let mut f = start.clone();
