@@ -163,13 +163,14 @@ impl LaidOutSprings {
     pub(crate) fn sum_into_zeroed<T: ForceBuffer>(&self, kernel: SpringKernel, x: &[DVec3], v: &[DVec3], f: &mut [T]) {
         let touched = self.touched(f.len());
         if self.runs.is_empty() {
-            f[touched.clone()].fill(T::default());
+            f[touched].fill(T::default());
+            self.add_with(ReadOut::Add, kernel, x, v, f);
         } else {
             let written = self.written_by_runs(touched.end);
             f[touched.start..written.start].fill(T::default());
             f[written.end..touched.end].fill(T::default());
+            self.add_with(ReadOut::Write(written.end), kernel, x, v, f);
         }
-        self.add_with(ReadOut::Write(touched.end), kernel, x, v, f);
     }
 
     /// The bodies whose forces the runs' read-out writes when it writes them up to `end`.
@@ -292,9 +293,9 @@ impl PartialEq for Springs {
 enum ReadOut {
     /// Added to the forces already there.
     Add,
-    /// Written as `0 + sum` (the bits adding them to +0 gives) below this body, the end of the
-    /// bodies the half's springs touch: past it the runs' last blocks add only +0, so nothing
-    /// past it is written.
+    /// Written as `0 + sum` (the bits adding them to +0 gives) from the runs' first body up to
+    /// this one, the end of [`LaidOutSprings::written_by_runs`]: past it the runs' last blocks
+    /// add only +0, so nothing past it is written.
     Write(usize),
 }
 
@@ -457,7 +458,7 @@ fn add_runs<T: ForceBuffer>(
     };
     match read_out {
         ReadOut::Add => read_out_into(bodies, |f| f.xyz()),
-        ReadOut::Write(end) => read_out_into(end.clamp(low, bodies), |_| DVec3::ZERO),
+        ReadOut::Write(end) => read_out_into(end, |_| DVec3::ZERO),
     }
     scratch.forces_dirty = false;
 }
