@@ -179,20 +179,50 @@ enum StageLayout {
 impl StageForces {
     /// Calls `body(i, force)` with every body's total force, in body order.
     #[inline(always)]
-    pub fn for_each(&self, mut body: impl FnMut(usize, DVec3)) {
+    pub fn for_each(&self, body: impl FnMut(usize, DVec3)) {
+        self.for_each_in(0..self.len(), body);
+    }
+
+    /// How many bodies the forces are of.
+    pub fn len(&self) -> usize {
         match self.layout {
-            StageLayout::Plain => self.plain.iter().enumerate().for_each(|(i, f)| body(i, *f)),
-            StageLayout::Padded => self.first.iter().enumerate().for_each(|(i, f)| body(i, f.xyz())),
+            StageLayout::Plain => self.plain.len(),
+            StageLayout::Padded | StageLayout::PaddedHalves => self.first.len(),
+        }
+    }
+
+    /// Whether there are forces on no body.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Calls `body(i, force)` with the total force of every body in `bodies`, in body order.
+    #[inline(always)]
+    pub fn for_each_in(&self, bodies: std::ops::Range<usize>, mut body: impl FnMut(usize, DVec3)) {
+        match self.layout {
+            StageLayout::Plain => {
+                for (i, f) in bodies.clone().zip(&self.plain[bodies]) {
+                    body(i, *f);
+                }
+            }
+            StageLayout::Padded => {
+                for (i, f) in bodies.clone().zip(&self.first[bodies]) {
+                    body(i, f.xyz());
+                }
+            }
             StageLayout::PaddedHalves => {
-                let reached = self.second_bodies.clone();
-                for (i, first) in self.first[..reached.start].iter().enumerate() {
+                // The bodies the second half reaches, within `bodies`.
+                let reached = self.second_bodies.start.clamp(bodies.start, bodies.end)
+                    ..self.second_bodies.end.clamp(bodies.start, bodies.end);
+                let reached = reached.start..reached.end.max(reached.start);
+                for (i, first) in (bodies.start..reached.start).zip(&self.first[bodies.start..reached.start]) {
                     body(i, first.xyz());
                 }
                 let halves = self.first[reached.clone()].iter().zip(&self.second[reached.clone()]);
                 for (i, (first, second)) in reached.clone().zip(halves) {
                     body(i, first.xyz() + second.xyz());
                 }
-                for (i, first) in self.first.iter().enumerate().skip(reached.end) {
+                for (i, first) in (reached.end..bodies.end).zip(&self.first[reached.end..bodies.end]) {
                     body(i, first.xyz());
                 }
             }
@@ -219,7 +249,7 @@ impl MassSpringModel {
 
     /// Whether the second half of the springs may go to the spring worker: two force threads
     /// and at least [`TWO_THREADS_FROM`] springs.
-    fn sums_on_two_threads(&self) -> bool {
+    pub(crate) fn sums_on_two_threads(&self) -> bool {
         self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM
     }
 

@@ -1,11 +1,13 @@
-//! The spring loop's second thread: one persistent worker that sums the second half of a large
-//! system's springs while the calling thread sums the first, handed each job through an atomic
-//! flag instead of a task spawned per force evaluation.
+//! A large system's second thread: one persistent worker that runs the second half of each job
+//! (the second half of the springs in a force evaluation, the second half of the bodies in RK4's
+//! stage update) while the calling thread runs the first, handed each job through an atomic flag
+//! instead of a task spawned per job.
 //!
 //! The worker spins for a short while after each job (RK4 asks again within microseconds) and
 //! then parks until the next. One caller at a time uses it; a second caller meanwhile (two
-//! simulations on two threads) sums both halves itself. Either way the halves are the same and
-//! are added in the same order, so the result never depends on who summed them.
+//! simulations on two threads) runs both halves itself. Either way the halves are the same and
+//! their results are put together in the same order, so the result never depends on who ran
+//! them.
 
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
@@ -17,12 +19,12 @@ use super::spring_kernel::{ForceBuffer, SpringKernel};
 use super::spring_runs::LaidOutSprings;
 
 std::thread_local! {
-    /// Halves the worker has summed for this thread's calls of `add_halves`.
+    /// Jobs the worker has run for this thread's calls of `join`.
     static JOBS_DONE: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
 
-/// How many halves the worker thread has summed for the calling thread (other threads' jobs,
-/// such as a test running beside it, are not counted).
+/// How many jobs (halves of the springs, halves of the bodies) the worker thread has run for the
+/// calling thread (other threads' jobs, such as a test running beside it, are not counted).
 pub fn jobs_done() -> u64 {
     JOBS_DONE.get()
 }
@@ -37,37 +39,27 @@ const FAILED: u8 = 3;
 /// force evaluations of a large net.
 const SPINS: u32 = 2000;
 
-/// One half's work, as raw parts: the caller waits for it to finish before any borrow ends.
+/// One half's work: a closure on the posting caller's stack and the function that runs it. The
+/// caller waits for it to finish before the closure, or any borrow in it, goes away.
 #[derive(Clone, Copy)]
 struct Job {
-    /// [`run_job`] for the force buffer's type.
-    run: unsafe fn(&Job),
-    kernel: SpringKernel,
-    springs: *const LaidOutSprings,
-    position: (*const DVec3, usize),
-    velocity: (*const DVec3, usize),
-    force: (*mut u8, usize),
+    /// [`run_job`] for the closure's type.
+    run: unsafe fn(*mut ()),
+    /// The `Option` holding the closure, taken when it runs.
+    closure: *mut (),
 }
 
-// SAFETY: the pointers are only used while the posting caller blocks on the job's end.
+// SAFETY: the closure is `Send`, and is only used while the posting caller blocks on the job's end.
 unsafe impl Send for Job {}
 
 /// # Safety
-/// `job` must come from [`add_halves`] for buffers of `T`, whose caller still waits for it.
-unsafe fn run_job<T: ForceBuffer>(job: &Job) {
-    // SAFETY: the caller keeps every slice alive, and touches none of the force buffer, until
-    // this job's state is DONE or FAILED.
-    let (springs, x, v, f) = unsafe {
-        (
-            &*job.springs,
-            std::slice::from_raw_parts(job.position.0, job.position.1),
-            std::slice::from_raw_parts(job.velocity.0, job.velocity.1),
-            std::slice::from_raw_parts_mut(job.force.0.cast::<T>(), job.force.1),
-        )
-    };
-    // Zeroed here (where the springs reach), by the thread that sums into it, so that its cache
-    // lines start out in this core's cache rather than the caller's.
-    springs.sum_into_zeroed(job.kernel, x, v, f);
+/// `closure` must point to the `Option<F>` that [`join`] posted, whose caller still waits for it.
+unsafe fn run_job<F: FnOnce() + Send>(closure: *mut ()) {
+    // SAFETY: the caller keeps the closure alive, and touches nothing it borrows, until this
+    // job's state is DONE or FAILED.
+    if let Some(job) = unsafe { &mut *closure.cast::<Option<F>>() }.take() {
+        job();
+    }
 }
 
 /// Whether this process may run on more than one CPU (a process pinned to one core sums both
@@ -124,8 +116,8 @@ fn work(shared: &Shared) {
         }
         let job = shared.job.lock().ok().and_then(|mut job| job.take());
         let finished = job.is_some_and(|job| {
-            // SAFETY: posted by `add_halves` for its buffer type, which waits for it.
-            std::panic::catch_unwind(|| unsafe { (job.run)(&job) }).is_ok()
+            // SAFETY: posted by `join` for its closure's type, which waits for it.
+            std::panic::catch_unwind(|| unsafe { (job.run)(job.closure) }).is_ok()
         });
         shared
             .state
@@ -162,11 +154,45 @@ impl Drop for AwaitJob<'_> {
     }
 }
 
+/// Runs `here` on this thread and `there` on the worker at the same time, when `two_threads`,
+/// the process has a second CPU and the worker is free; else `here` and then `there`, both on
+/// this one. Returns once both are done. A panic in `there` on the worker panics here.
+pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() + Send) {
+    let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
+    let free = worker.and_then(|w| {
+        let in_use = w.in_use.try_lock().ok()?;
+        let posted = w.shared.job.lock().ok()?;
+        Some((w, in_use, posted))
+    });
+    let Some((worker, _in_use, mut posted)) = free else {
+        here();
+        there();
+        return;
+    };
+    let mut there = Some(there);
+    *posted = Some(Job {
+        run: run_job_of(&there),
+        closure: (&raw mut there).cast::<()>(),
+    });
+    drop(posted);
+    worker.shared.state.store(POSTED, Ordering::Release);
+    worker.thread.unpark();
+    let awaited = AwaitJob(&worker.shared);
+    here();
+    assert!(awaited.finished(), "the spring worker's job panicked");
+    JOBS_DONE.set(JOBS_DONE.get() + 1);
+}
+
+/// [`run_job`] for the closure in `_closure`.
+fn run_job_of<F: FnOnce() + Send>(_closure: &Option<F>) -> unsafe fn(*mut ()) {
+    run_job::<F>
+}
+
 /// Sums `first` into `f` (after `before_first` has written it) and `second` into `half` (zeroed
 /// first where `second` reaches, `LaidOutSprings::touched`, by whichever thread sums it; the
-/// rest of `half` is left as it was), the second on the
-/// worker thread when `two_threads`, the process has a second CPU and the worker is free, else
-/// after the first on this one.
+/// rest of `half` is left as it was): the second on the worker thread when [`join`] can, else
+/// after the first on this one. The worker zeroes its half's buffer itself, so that its cache
+/// lines start out in that core's cache rather than the caller's.
 pub(crate) fn add_halves<T: ForceBuffer>(
     kernel: SpringKernel,
     (first, second): (&LaidOutSprings, &LaidOutSprings),
@@ -176,32 +202,94 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     two_threads: bool,
     before_first: impl FnOnce(&mut [T]),
 ) {
-    let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
-    let free = worker.and_then(|w| {
-        let in_use = w.in_use.try_lock().ok()?;
-        let posted = w.shared.job.lock().ok()?;
-        Some((w, in_use, posted))
-    });
-    let Some((worker, _in_use, mut posted)) = free else {
-        before_first(f);
-        first.add_into(kernel, x, v, f);
-        second.sum_into_zeroed(kernel, x, v, half);
-        return;
-    };
-    *posted = Some(Job {
-        run: run_job::<T>,
-        kernel,
-        springs: second,
-        position: (x.as_ptr(), x.len()),
-        velocity: (v.as_ptr(), v.len()),
-        force: (half.as_mut_ptr().cast::<u8>(), half.len()),
-    });
-    drop(posted);
-    worker.shared.state.store(POSTED, Ordering::Release);
-    worker.thread.unpark();
-    let awaited = AwaitJob(&worker.shared);
-    before_first(f);
-    first.add_into(kernel, x, v, f);
-    assert!(awaited.finished(), "the spring worker's half panicked");
-    JOBS_DONE.set(JOBS_DONE.get() + 1);
+    join(
+        two_threads,
+        || {
+            before_first(f);
+            first.add_into(kernel, x, v, f);
+        },
+        || second.sum_into_zeroed(kernel, x, v, half),
+    );
+}
+
+/// Runs `update` over the bodies `0..bodies` in two halves at `split` (`parts`, slices indexed
+/// by body, cut there too), the second on the worker when [`join`] can: for a step's per-body
+/// work, which gives the same result whichever thread does a body.
+pub(crate) fn in_body_halves<const K: usize>(
+    two_threads: bool,
+    split: usize,
+    parts: [&mut [DVec3]; K],
+    update: impl Fn(std::ops::Range<usize>, [&mut [DVec3]; K]) + Sync,
+) {
+    let bodies = parts.first().map_or(0, |part| part.len());
+    assert!(
+        split <= bodies && parts.iter().all(|part| part.len() == bodies),
+        "one element per body in every part"
+    );
+    let mut first = parts.map(|part| part.split_at_mut(split));
+    let second: [&mut [DVec3]; K] = std::array::from_fn(|k| std::mem::take(&mut first[k].1));
+    let first = first.map(|(part, _)| part);
+    let update = &update;
+    join(
+        two_threads,
+        || update(0..split, first),
+        || update(split..bodies, second),
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Mutex;
+    use std::thread::ThreadId;
+
+    use bevy::math::DVec3;
+
+    use super::*;
+
+    /// Each call updates every body once, in the two halves cut at `split`; with `two_threads`
+    /// (and a second CPU) the second half runs on the worker, at least once in a few tries (a
+    /// test beside this one may hold the worker for a while, and then this thread runs both).
+    #[test]
+    fn body_halves_update_every_body_once_the_second_half_on_the_worker() {
+        let (n, split) = (1000, 300);
+        let (mut counts, mut indices) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n]);
+        let here = std::thread::current().id();
+        for two_threads in [false, true] {
+            let mut on_the_worker = 0;
+            for call in 1..=200 {
+                let halves: Mutex<Vec<(std::ops::Range<usize>, ThreadId)>> = Mutex::new(Vec::new());
+                in_body_halves(
+                    two_threads,
+                    split,
+                    [&mut counts, &mut indices],
+                    |bodies, [counts, indices]| {
+                        halves
+                            .lock()
+                            .unwrap()
+                            .push((bodies.clone(), std::thread::current().id()));
+                        for (j, i) in bodies.enumerate() {
+                            counts[j].x += 1.0;
+                            indices[j] = DVec3::splat(i as f64);
+                        }
+                    },
+                );
+                let mut halves = halves.into_inner().unwrap();
+                halves.sort_by_key(|(bodies, _)| bodies.start);
+                let ranges: Vec<_> = halves.iter().map(|(bodies, _)| bodies.clone()).collect();
+                assert_eq!(ranges, [0..split, split..n], "the two halves, cut at the split");
+                assert_eq!(halves[0].1, here, "the first half on the calling thread");
+                on_the_worker += usize::from(halves[1].1 != here);
+                let calls = f64::from(call + if two_threads { 200 } else { 0 });
+                assert!(
+                    counts.iter().all(|c| c.x == calls) && indices.iter().enumerate().all(|(i, at)| at.x == i as f64),
+                    "every body updated once a call, as itself"
+                );
+            }
+            if !two_threads {
+                assert_eq!(on_the_worker, 0, "one thread runs both halves itself");
+            } else if has_a_second_cpu() {
+                assert!(on_the_worker > 0, "the second half ran on the worker");
+            }
+        }
+    }
 }

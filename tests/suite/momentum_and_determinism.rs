@@ -108,8 +108,12 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
 /// changed with the thread count: summing the springs in one pass instead differs in the last
 /// bits (and only there).
 ///
-/// Fails when the split depends on the thread count (one thread summing in one pass), and when
-/// the second thread does no work.
+/// RK4's stage update runs in two halves of the bodies then, the second on the worker too: each
+/// body's update is its own, so that changes nothing either.
+///
+/// Fails when the split depends on the thread count (one thread summing in one pass), when the
+/// second thread does no work, and when the worker's half of the stage update reads another
+/// body's state (its stage velocities not cut to its bodies).
 #[test]
 fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
     let mut scene = swish::lab::bench::sheet(100);

@@ -3,6 +3,7 @@
 
 use super::{IntegratorScratch, fit_to_overwrite};
 use crate::physics::solver::Solver;
+use crate::physics::spring_worker::in_body_halves;
 
 pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     let Solver {
@@ -23,22 +24,42 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     ] {
         fit_to_overwrite(buffer, n);
     }
-    // Every array cut to the same length, so that the loops below need no bounds checks.
+    // A large system (one whose springs go to two threads) updates its bodies in two halves too,
+    // the second on the spring worker: each body's update is its own, so the result is the same.
+    let two_threads = model.sums_on_two_threads();
+    let split = if two_threads { n / 2 } else { n };
     let im = &model.inverse_mass[..n];
     let (position, velocity, force) = (&mut position[..n], &mut velocity[..n], &force[..n]);
-    let sum_position = &mut scratch.sum_position[..n];
-    let sum_velocity = &mut scratch.sum_velocity[..n];
+    let (sum_position, sum_velocity) = (&mut scratch.sum_position[..n], &mut scratch.sum_velocity[..n]);
 
     // k1 from the start state; the stage-2 state is start + dt/2 k1.
     {
+        let (position, velocity) = (&*position, &*velocity);
         let (stage_position, stage_velocity) = (&mut scratch.stage_position[..n], &mut scratch.stage_velocity[..n]);
-        for i in 0..n {
-            let (kx, kv) = (velocity[i], force[i] * im[i]);
-            sum_position[i] = kx;
-            sum_velocity[i] = kv;
-            stage_position[i] = position[i] + kx * (0.5 * dt);
-            stage_velocity[i] = velocity[i] + kv * (0.5 * dt);
-        }
+        in_body_halves(
+            two_threads,
+            split,
+            [&mut *sum_position, &mut *sum_velocity, stage_position, stage_velocity],
+            |bodies, [sum_position, sum_velocity, stage_position, stage_velocity]| {
+                // Every array cut to the same length, so that the loop needs no bounds checks.
+                let (x, v, f, im) = (
+                    &position[bodies.clone()],
+                    &velocity[bodies.clone()],
+                    &force[bodies.clone()],
+                    &im[bodies],
+                );
+                let m = x.len();
+                let (sum_position, sum_velocity) = (&mut sum_position[..m], &mut sum_velocity[..m]);
+                let (stage_position, stage_velocity) = (&mut stage_position[..m], &mut stage_velocity[..m]);
+                for j in 0..m {
+                    let (kx, kv) = (v[j], f[j] * im[j]);
+                    sum_position[j] = kx;
+                    sum_velocity[j] = kv;
+                    stage_position[j] = x[j] + kx * (0.5 * dt);
+                    stage_velocity[j] = v[j] + kv * (0.5 * dt);
+                }
+            },
+        );
     }
     // k2 and k3, each weighted 2 in the sum; the next stage is start + c dt k. Each stage's
     // update reads the forces where the spring kernel left them (`StageForces`).
@@ -50,15 +71,34 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
             &mut scratch.stage_forces,
         );
         *force_evaluations += 1;
+        let (position, velocity, stage_forces) = (&*position, &*velocity, &scratch.stage_forces);
         let (stage_position, stage_velocity) = (&mut scratch.stage_position[..n], &mut scratch.stage_velocity[..n]);
-        scratch.stage_forces.for_each(
-            #[inline(always)]
-            |i, stage_force| {
-                let (kx, kv) = (stage_velocity[i], stage_force * im[i]);
-                sum_position[i] += kx * 2.0;
-                sum_velocity[i] += kv * 2.0;
-                stage_position[i] = position[i] + kx * (next_stage_fraction * dt);
-                stage_velocity[i] = velocity[i] + kv * (next_stage_fraction * dt);
+        in_body_halves(
+            two_threads,
+            split,
+            [&mut *sum_position, &mut *sum_velocity, stage_position, stage_velocity],
+            |bodies, [sum_position, sum_velocity, stage_position, stage_velocity]| {
+                let at = bodies.start;
+                let (x, v, im) = (
+                    &position[bodies.clone()],
+                    &velocity[bodies.clone()],
+                    &im[bodies.clone()],
+                );
+                let m = x.len();
+                let (sum_position, sum_velocity) = (&mut sum_position[..m], &mut sum_velocity[..m]);
+                let (stage_position, stage_velocity) = (&mut stage_position[..m], &mut stage_velocity[..m]);
+                stage_forces.for_each_in(
+                    bodies,
+                    #[inline(always)]
+                    |i, stage_force| {
+                        let j = i - at;
+                        let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
+                        sum_position[j] += kx * 2.0;
+                        sum_velocity[j] += kv * 2.0;
+                        stage_position[j] = x[j] + kx * (next_stage_fraction * dt);
+                        stage_velocity[j] = v[j] + kv * (next_stage_fraction * dt);
+                    },
+                );
             },
         );
     }
@@ -70,14 +110,29 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
         &mut scratch.stage_forces,
     );
     *force_evaluations += 1;
-    let stage_velocity = &scratch.stage_velocity[..n];
+    let (sum_position, sum_velocity) = (&*sum_position, &*sum_velocity);
+    let (stage_velocity, stage_forces) = (&scratch.stage_velocity[..n], &scratch.stage_forces);
     let sixth = dt / 6.0;
-    scratch.stage_forces.for_each(
-        #[inline(always)]
-        |i, stage_force| {
-            let (kx, kv) = (stage_velocity[i], stage_force * im[i]);
-            position[i] += (sum_position[i] + kx) * sixth;
-            velocity[i] += (sum_velocity[i] + kv) * sixth;
+    in_body_halves(
+        two_threads,
+        split,
+        [position, velocity],
+        |bodies, [position, velocity]| {
+            let at = bodies.start;
+            let (sum_position, sum_velocity) = (&sum_position[bodies.clone()], &sum_velocity[bodies.clone()]);
+            let (stage_velocity, im) = (&stage_velocity[bodies.clone()], &im[bodies.clone()]);
+            let m = im.len();
+            let (position, velocity) = (&mut position[..m], &mut velocity[..m]);
+            stage_forces.for_each_in(
+                bodies,
+                #[inline(always)]
+                |i, stage_force| {
+                    let j = i - at;
+                    let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
+                    position[j] += (sum_position[j] + kx) * sixth;
+                    velocity[j] += (sum_velocity[j] + kv) * sixth;
+                },
+            );
         },
     );
 }
