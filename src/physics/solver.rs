@@ -214,7 +214,6 @@ impl StageForces {
                 // The bodies the second half reaches, within `bodies`.
                 let reached = self.second_bodies.start.clamp(bodies.start, bodies.end)
                     ..self.second_bodies.end.clamp(bodies.start, bodies.end);
-                let reached = reached.start..reached.end.max(reached.start);
                 for (i, first) in (bodies.start..reached.start).zip(&self.first[bodies.start..reached.start]) {
                     body(i, first.xyz());
                 }
@@ -644,6 +643,76 @@ pub struct Motion {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `for_each_in` over any range gives the bodies of that range with the totals `for_each`
+    /// gives them, in every layout, wherever the range lies against the bodies the second half
+    /// reaches (before, across either end, inside, after, around, empty).
+    #[test]
+    fn stage_forces_over_a_range_are_the_whole_pass_cut_to_it() {
+        let n = 12;
+        let padded = |offset: f64| -> Vec<Padded> {
+            (0..n)
+                .map(|i| <Padded as ForceBuffer>::from_xyz(DVec3::splat(offset + i as f64)))
+                .collect()
+        };
+        let plain: Vec<DVec3> = (0..n).map(|i| DVec3::new(i as f64, -1.0, 2.0)).collect();
+        let layouts = [
+            StageForces {
+                layout: StageLayout::Plain,
+                plain: plain.clone(),
+                ..Default::default()
+            },
+            StageForces {
+                layout: StageLayout::Padded,
+                first: padded(0.0),
+                ..Default::default()
+            },
+            StageForces {
+                layout: StageLayout::PaddedHalves,
+                first: padded(0.0),
+                second: padded(100.0),
+                second_bodies: 4..9,
+                ..Default::default()
+            },
+        ];
+        for forces in &layouts {
+            let mut whole = Vec::new();
+            forces.for_each(|i, f| whole.push((i, f)));
+            assert_eq!(whole.len(), n);
+            for range in [
+                0..n,
+                0..3,
+                0..4,
+                0..6,
+                2..10,
+                5..7,
+                4..9,
+                6..12,
+                9..12,
+                10..11,
+                5..5,
+                0..0,
+                12..12,
+            ] {
+                let mut cut = Vec::new();
+                forces.for_each_in(range.clone(), |i, f| cut.push((i, f)));
+                assert_eq!(cut, whole[range.clone()], "{:?} over {range:?}", forces.layout);
+            }
+        }
+        // The halves' totals are where the second half reaches, the first alone elsewhere.
+        let mut totals = Vec::new();
+        layouts[2].for_each(|_, f| totals.push(f.x));
+        let expected: Vec<f64> = (0..n)
+            .map(|i| {
+                if (4..9).contains(&i) {
+                    100.0 + 2.0 * i as f64
+                } else {
+                    i as f64
+                }
+            })
+            .collect();
+        assert_eq!(totals, expected);
+    }
 
     #[test]
     fn a_state_is_blown_up_by_any_non_finite_value_or_a_body_too_fast() {

@@ -10,7 +10,7 @@
 //! them.
 
 use std::sync::atomic::{AtomicU8, Ordering};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock, PoisonError, TryLockError};
 use std::thread::Thread;
 
 use bevy::math::DVec3;
@@ -19,14 +19,26 @@ use super::spring_kernel::{ForceBuffer, SpringKernel};
 use super::spring_runs::LaidOutSprings;
 
 std::thread_local! {
-    /// Jobs the worker has run for this thread's calls of `join`.
-    static JOBS_DONE: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+    /// Halves of the springs the worker has summed for this thread's calls of `add_halves`.
+    static SPRING_HALVES_DONE: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+    /// Halves of the bodies the worker has updated for this thread's calls of `in_body_halves`.
+    static BODY_HALVES_DONE: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
 
-/// How many jobs (halves of the springs, halves of the bodies) the worker thread has run for the
-/// calling thread (other threads' jobs, such as a test running beside it, are not counted).
-pub fn jobs_done() -> u64 {
-    JOBS_DONE.get()
+/// How many halves of the springs the worker thread has summed for the calling thread (other
+/// threads' jobs, such as a test running beside it, are not counted).
+pub fn spring_halves_done() -> u64 {
+    SPRING_HALVES_DONE.get()
+}
+
+/// How many halves of the bodies (RK4's stage updates) the worker thread has updated for the
+/// calling thread.
+pub fn body_halves_done() -> u64 {
+    BODY_HALVES_DONE.get()
+}
+
+fn count(done: &'static std::thread::LocalKey<std::cell::Cell<u64>>) {
+    done.set(done.get() + 1);
 }
 
 const IDLE: u8 = 0;
@@ -35,8 +47,8 @@ const DONE: u8 = 2;
 const FAILED: u8 = 3;
 
 /// Spins (`spin_loop` hints, about 40 ns each) before the worker parks, and before a waiting
-/// caller starts yielding: a few tens of microseconds, longer than RK4's stage update between two
-/// force evaluations of a large net.
+/// caller starts yielding: a few tens of microseconds, longer than the gap between two jobs of
+/// a large net's RK4 step (the caller's extra work, such as gravity, and the halves' unevenness).
 const SPINS: u32 = 2000;
 
 /// One half's work: a closure on the posting caller's stack and the function that runs it. The
@@ -114,7 +126,7 @@ fn work(shared: &Shared) {
                 std::thread::park();
             }
         }
-        let job = shared.job.lock().ok().and_then(|mut job| job.take());
+        let job = shared.job.lock().unwrap_or_else(PoisonError::into_inner).take();
         let finished = job.is_some_and(|job| {
             // SAFETY: posted by `join` for its closure's type, which waits for it.
             std::panic::catch_unwind(|| unsafe { (job.run)(job.closure) }).is_ok()
@@ -156,18 +168,26 @@ impl Drop for AwaitJob<'_> {
 
 /// Runs `here` on this thread and `there` on the worker at the same time, when `two_threads`,
 /// the process has a second CPU and the worker is free; else `here` and then `there`, both on
-/// this one. Returns once both are done. A panic in `there` on the worker panics here.
-pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() + Send) {
+/// this one. Returns once both are done, and whether `there` ran on the worker. A panic in
+/// `there` on the worker panics here; a panic in `here` waits for `there` to finish before it
+/// unwinds further (a panic of `there` meanwhile is then dropped), so that nothing `there`
+/// borrows goes away under it. A panic leaves the worker usable.
+pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
     let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
     let free = worker.and_then(|w| {
-        let in_use = w.in_use.try_lock().ok()?;
-        let posted = w.shared.job.lock().ok()?;
+        // The locks guard no data of their own, so a panic that poisoned them changes nothing.
+        let in_use = match w.in_use.try_lock() {
+            Ok(in_use) => in_use,
+            Err(TryLockError::Poisoned(poisoned)) => poisoned.into_inner(),
+            Err(TryLockError::WouldBlock) => return None,
+        };
+        let posted = w.shared.job.lock().unwrap_or_else(PoisonError::into_inner);
         Some((w, in_use, posted))
     });
     let Some((worker, _in_use, mut posted)) = free else {
         here();
         there();
-        return;
+        return false;
     };
     let mut there = Some(there);
     *posted = Some(Job {
@@ -180,7 +200,7 @@ pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() 
     let awaited = AwaitJob(&worker.shared);
     here();
     assert!(awaited.finished(), "the spring worker's job panicked");
-    JOBS_DONE.set(JOBS_DONE.get() + 1);
+    true
 }
 
 /// [`run_job`] for the closure in `_closure`.
@@ -202,7 +222,7 @@ pub(crate) fn add_halves<T: ForceBuffer>(
     two_threads: bool,
     before_first: impl FnOnce(&mut [T]),
 ) {
-    join(
+    let on_the_worker = join(
         two_threads,
         || {
             before_first(f);
@@ -210,11 +230,16 @@ pub(crate) fn add_halves<T: ForceBuffer>(
         },
         || second.sum_into_zeroed(kernel, x, v, half),
     );
+    if on_the_worker {
+        count(&SPRING_HALVES_DONE);
+    }
 }
 
-/// Runs `update` over the bodies `0..bodies` in two halves at `split` (`parts`, slices indexed
-/// by body, cut there too), the second on the worker when [`join`] can: for a step's per-body
-/// work, which gives the same result whichever thread does a body.
+/// Runs `update` over every body of `parts` (slices of one element per body) in two halves cut at
+/// body `split`, the second on the worker when [`join`] can: for a step's per-body work, which
+/// gives the same result whichever thread does a body. Each call gets its bodies' range in
+/// body numbers and the parts cut to that range, so that body `i` is element
+/// `i - range.start` of each part.
 pub(crate) fn in_body_halves<const K: usize>(
     two_threads: bool,
     split: usize,
@@ -230,11 +255,13 @@ pub(crate) fn in_body_halves<const K: usize>(
     let second: [&mut [DVec3]; K] = std::array::from_fn(|k| std::mem::take(&mut first[k].1));
     let first = first.map(|(part, _)| part);
     let update = &update;
-    join(
+    if join(
         two_threads,
         || update(0..split, first),
         || update(split..bodies, second),
-    );
+    ) {
+        count(&BODY_HALVES_DONE);
+    }
 }
 
 #[cfg(test)]
@@ -245,6 +272,52 @@ mod tests {
     use bevy::math::DVec3;
 
     use super::*;
+
+    /// A panic in `here` unwinds out of `join` only once `there` has finished (it borrows from
+    /// the caller); a panic in `there` on the worker panics the caller; and after either the
+    /// worker takes jobs again.
+    #[test]
+    fn a_panic_on_either_side_waits_for_the_other_and_leaves_the_worker_usable() {
+        use std::sync::atomic::{AtomicBool, AtomicU32};
+        let (started, finished) = (AtomicU32::new(0), AtomicU32::new(0));
+        // Until the worker has taken the other side a few times (a test beside this one may hold
+        // it for a while, and then this thread runs `here` alone and panics first).
+        for _ in 0..500 {
+            if started.load(Ordering::SeqCst) >= 3 || !has_a_second_cpu() {
+                break;
+            }
+            let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                join(
+                    true,
+                    || panic!("a panic on the calling thread"),
+                    || {
+                        started.fetch_add(1, Ordering::SeqCst);
+                        std::thread::sleep(std::time::Duration::from_millis(5));
+                        finished.fetch_add(1, Ordering::SeqCst);
+                    },
+                )
+            }));
+            assert!(ran.is_err(), "the caller's panic reaches the caller");
+            assert_eq!(
+                started.load(Ordering::SeqCst),
+                finished.load(Ordering::SeqCst),
+                "the worker's job finished before the caller's panic left join"
+            );
+        }
+        if has_a_second_cpu() {
+            assert!(started.load(Ordering::SeqCst) >= 3, "the worker ran the other side");
+        }
+        let worker_panicked = std::panic::catch_unwind(|| join(true, || {}, || panic!("a panic on the worker")));
+        assert!(worker_panicked.is_err(), "the worker's panic panics the caller");
+        let ran_there = AtomicBool::new(false);
+        let on_the_worker = (0..200).any(|_| join(true, || {}, || ran_there.store(true, Ordering::SeqCst)));
+        assert!(ran_there.load(Ordering::SeqCst));
+        assert_eq!(
+            on_the_worker,
+            has_a_second_cpu(),
+            "the worker takes jobs after the panics"
+        );
+    }
 
     /// Each call updates every body once, in the two halves cut at `split`; with `two_threads`
     /// (and a second CPU) the second half runs on the worker, at least once in a few tries (a

@@ -112,8 +112,8 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
 /// body's update is its own, so that changes nothing either.
 ///
 /// Fails when the split depends on the thread count (one thread summing in one pass), when the
-/// second thread does no work, and when the worker's half of the stage update reads another
-/// body's state (its stage velocities not cut to its bodies).
+/// second thread sums no springs or updates no bodies, and when the worker's half of the stage
+/// update reads another body's state (its stage velocities not cut to its bodies).
 #[test]
 fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
     let mut scene = swish::lab::bench::sheet(100);
@@ -123,7 +123,8 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
         scene.springs.len() >= swish::physics::solver::TWO_THREADS_FROM,
         "the sheet is big enough to run its spring loop on two threads"
     );
-    let worker_jobs = swish::physics::spring_worker::jobs_done();
+    use swish::physics::spring_worker::{body_halves_done, spring_halves_done};
+    let worker_jobs = (spring_halves_done(), body_halves_done());
     let runs: Vec<HeadlessSim> = [1, 2]
         .map(|threads| {
             let mut sim = HeadlessSim::new(&scene);
@@ -135,8 +136,12 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
         .into();
     if std::thread::available_parallelism().is_ok_and(|n| n.get() > 1) {
         assert!(
-            swish::physics::spring_worker::jobs_done() > worker_jobs,
-            "the second thread summed halves"
+            spring_halves_done() > worker_jobs.0,
+            "the second thread summed halves of the springs"
+        );
+        assert!(
+            body_halves_done() > worker_jobs.1,
+            "the second thread updated halves of the bodies"
         );
     }
     let (one, two) = (runs[0].solver(), runs[1].solver());
