@@ -101,7 +101,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     }
     println!();
     println!(
-        "RK4 at 1 ms, the spring loop on one thread and on two, one after the other (the same result bit for bit):"
+        "RK4 at 1 ms, the spring loop on one thread and on two in turns, the median round of each (the same result bit for bit):"
     );
     println!(
         "{:<18} {:>14} {:>14} {:>9} {:>14} {:>14}",

@@ -45,8 +45,8 @@ pub struct SimulateArgs {
     /// given; every kernel gives the same result bit for bit).
     #[arg(long, value_name = "KERNEL", value_parser = clap::builder::ValueParser::new(|name: &str| name.parse::<crate::physics::spring_kernel::SpringKernel>()))]
     pub spring_kernel: Option<crate::physics::spring_kernel::SpringKernel>,
-    /// Threads for the spring loop of a net of 16 384 springs or more: 1 or 2 (the default; the
-    /// same result bit for bit).
+    /// Threads for the spring loop of a net of 6000 springs or more (the goal net): 1 or 2 (the
+    /// default; the same result bit for bit).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=2))]
     pub threads: Option<u32>,
     /// Throw this many shots (one after another) and print what happened, instead of a state.

@@ -4,7 +4,7 @@
 //! Each figure is the median of several timed runs. The ECS path steps a minimal app in ticks of
 //! 16 steps (the game's 64 Hz at dt = 1 ms), so its sync in and out of the arrays is counted;
 //! the plain-array kernel is the same `Stepper::step` called in a loop on a copy of the same
-//! arrays, with no app around it. Everything runs on one thread.
+//! arrays, with no app around it. Everything but the two-thread table runs on one thread.
 
 use std::time::Instant;
 
@@ -21,7 +21,8 @@ use crate::scene::{self, BallDescription, SceneDescription, builtin};
 /// Steps per tick on the ECS path, as in the game.
 const STEPS_PER_TICK: u64 = 16;
 
-/// One scene's RK4 with the spring loop on one thread and on two, timed one after the other.
+/// One scene's RK4 with the spring loop on one thread and on two, timed in turns
+/// ([`time_one_and_two_threads`]).
 #[derive(Debug, Clone, Serialize)]
 pub struct ThreadTiming {
     pub one_thread: MethodTiming,
@@ -149,7 +150,7 @@ pub struct BenchReport {
     pub threads: usize,
     pub methods: Vec<MethodTiming>,
     /// RK4 at 1 ms on the scenes with `TWO_THREADS_FROM` springs or more, the spring loop on one
-    /// thread and on two, timed one after the other.
+    /// thread and on two, timed in turns.
     pub two_threads: Vec<ThreadTiming>,
     /// The spring kernels this CPU has, the portable one first; the main table's rows ran the
     /// last of them that [`SpringKernel::fastest`] picks.
@@ -315,6 +316,25 @@ pub fn time_method(
         portable_ns_per_spring_evaluation: per_spring(portable),
         realtime_factor: dt / ecs,
         app_realtime_factor: dt / app,
+    }
+}
+
+/// RK4 at 1 ms on `scene` with the spring loop on one thread and on two, in `repeats` rounds that
+/// time one then the other, so that a slow spell of a shared machine falls on both; each side is
+/// its round of median ECS step time.
+pub fn time_one_and_two_threads(scene: &SceneDescription, ticks: u64, repeats: usize) -> ThreadTiming {
+    let (mut one, mut two) = (Vec::new(), Vec::new());
+    for _ in 0..repeats.max(1) {
+        one.push(time_method(scene, Integrator::Rk4, 0.001, 1, ticks, 1));
+        two.push(time_method(scene, Integrator::Rk4, 0.001, 2, ticks, 1));
+    }
+    let median_round = |mut rounds: Vec<MethodTiming>| {
+        rounds.sort_by(|a, b| a.ecs_step_us.total_cmp(&b.ecs_step_us));
+        rounds.swap_remove(rounds.len() / 2)
+    };
+    ThreadTiming {
+        one_thread: median_round(one),
+        two_threads: median_round(two),
     }
 }
 
@@ -591,10 +611,7 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
         .filter(|(scene, _)| scene.springs.len() >= crate::physics::solver::TWO_THREADS_FROM)
         .map(|(scene, ticks)| {
             progress(&format!("{}: rk4 at 1 ms on one thread and on two", scene.name));
-            ThreadTiming {
-                one_thread: time_method(scene, Integrator::Rk4, 0.001, 1, *ticks, repeats),
-                two_threads: time_method(scene, Integrator::Rk4, 0.001, 2, *ticks, repeats),
-            }
+            time_one_and_two_threads(scene, *ticks, repeats)
         })
         .collect();
     let kernels = scenes[2..]

@@ -11,7 +11,7 @@
 //! | `air` | drag and Magnus lift on a ball, where a scene has air |
 //! | `solver` | the compact arrays the hot loop runs on, and the force sum |
 //! | `spring_kernel` | the spring loop's kernels (portable, AVX2, AVX-512), chosen at run time |
-//! | `spring_worker` | a large net's persistent second thread (half its springs, half of RK4's stage updates) |
+//! | `spring_worker` | a large net's persistent second thread (half its springs, half of RK4's stage updates, used while it pays) |
 //! | `sync` | ECS to solver and back, once per fixed tick |
 //! | `step` | one step (forces, integrate, contacts, sleep), its substeps and its recovery |
 //! | `integrators/` | explicit and symplectic Euler, Verlet, RK4, implicit Euler |

@@ -135,14 +135,14 @@ pub fn first_half_len(springs: usize) -> usize {
 }
 
 /// A split system with at least this many springs runs its second half on the spring worker
-/// (`spring_worker`) when `force_threads` is 2. On a 2-core Intel Xeon, with this threshold
-/// lowered to 2048 for the measurement, `lab::bench::time_method` stepped RK4 on sheets
-/// (`lab::bench::sheet`) of 2202, 3798 and 5102 springs 2% to 17% slower on two threads than on
-/// one (handing the state to the other core cost more than half the springs saved), one of 7418
-/// springs 9% to 21% faster; the goal net's 7733 measured 7% faster on the plain arrays but 0.88x
-/// to 1.02x on the ECS path in three runs of `swish bench`, not a clear gain, so it stays on one.
-/// The 100 x 100 sheet's 59 002 are in `swish bench`'s two-thread table.
-pub const TWO_THREADS_FROM: usize = 16384;
+/// (`spring_worker`) when `force_threads` is 2, and RK4's stage updates in two halves of the
+/// bodies. On a 2-core AMD EPYC (Zen 3), with this threshold lowered to 2048 for the
+/// measurement, RK4 on the plain arrays of sheets (`lab::bench::sheet`) of 2202 and 2686 springs
+/// ran 0.67x to 1.07x as fast on two threads as on one (handing the state to the other core
+/// costs about what half the springs save), 3502 and 4758 springs 0.65x to 1.67x (either way
+/// from round to round), 7002 springs 1.25x to 1.86x and the goal net's 7733 1.07x to 1.71x.
+/// The 100 x 100 sheet's 59 002 and the goal net are in `swish bench`'s two-thread table.
+pub const TWO_THREADS_FROM: usize = 6000;
 
 std::thread_local! {
     /// The second half's force buffer, kept between evaluations so that none allocates.

@@ -5,9 +5,11 @@
 //!
 //! The worker spins for a short while after each job (RK4 asks again within microseconds) and
 //! then parks until the next. One caller at a time uses it; a second caller meanwhile (two
-//! simulations on two threads) runs both halves itself. Either way the halves are the same and
-//! their results are put together in the same order, so the result never depends on who ran
-//! them.
+//! simulations on two threads) runs both halves itself. A caller whose half is done before the
+//! worker has started its own takes that half back, and a caller the worker has kept waiting
+//! (a machine whose second core is busy with other work) runs both halves itself while that is
+//! faster, timed as it goes ([`Pace`]). Either way the halves are the same and their results are put together in the
+//! same order, so the result never depends on who ran them.
 
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::{Arc, Mutex, OnceLock, PoisonError, TryLockError};
@@ -19,6 +21,8 @@ use super::spring_kernel::{ForceBuffer, SpringKernel};
 use super::spring_runs::LaidOutSprings;
 
 std::thread_local! {
+    /// How this thread's joins have paid off lately.
+    static PACE: std::cell::Cell<Pace> = const { std::cell::Cell::new(Pace::new()) };
     /// Halves of the springs the worker has summed for this thread's calls of `add_halves`.
     static SPRING_HALVES_DONE: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
     /// Halves of the bodies the worker has updated for this thread's calls of `in_body_halves`.
@@ -41,10 +45,120 @@ fn count(done: &'static std::thread::LocalKey<std::cell::Cell<u64>>) {
     done.set(done.get() + 1);
 }
 
+/// Joins in one of a caller's timed windows ([`Pace`]): about 4 ms of the goal net's RK4.
+const PACE_WINDOW: u32 = 256;
+
+/// Windows a caller keeps using the worker, while each is faster than its last window alone,
+/// before it times a window alone again.
+const WORKER_WINDOWS: u32 = 64;
+
+/// Windows a caller runs alone after the worker lost, before it tries the worker again.
+const ALONE_WINDOWS: u32 = 16;
+
+/// Windows in a row the worker must lose before the caller leaves it: one slow window alone
+/// is often the worker's core waking from idle (the first window after a stretch alone).
+const LOSSES_TO_LEAVE: u32 = 2;
+
+/// Whether a caller's joins use the worker, and for how many more windows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum PaceMode {
+    /// With the worker, `windows` more (each compared with the last window alone).
+    Worker { windows: u32 },
+    /// One window alone, to time what the worker is compared with.
+    TimingAlone,
+    /// Alone, `windows` more, after the worker lost.
+    Alone { windows: u32 },
+}
+
+/// A caller's choice between the worker and running both halves itself, timed as it goes:
+/// windows of [`PACE_WINDOW`] joins with the worker are compared with a window alone now and
+/// then, and the caller stays with whichever was faster (on a machine whose second core is busy
+/// with another process, the worker comes late and one thread is faster). Only the timing
+/// changes: the halves and their order are the same whoever runs them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Pace {
+    mode: PaceMode,
+    joins: u32,
+    spent_ns: u64,
+    /// The last window alone and the last with the worker, nanoseconds.
+    alone_ns: Option<u64>,
+    worker_ns: Option<u64>,
+    /// Windows in a row with the worker slower than the last alone.
+    losses: u32,
+    /// The system the joins are of (its bodies, as `join` is told).
+    system: usize,
+}
+
+impl Pace {
+    const fn new() -> Self {
+        Self {
+            mode: PaceMode::Worker { windows: 1 },
+            joins: 0,
+            spent_ns: 0,
+            alone_ns: None,
+            worker_ns: None,
+            losses: 0,
+            system: 0,
+        }
+    }
+
+    /// Whether the next join uses the worker.
+    fn uses_worker(&self) -> bool {
+        matches!(self.mode, PaceMode::Worker { .. })
+    }
+
+    /// Counts a join that took `spent_ns` (with the worker if [`Self::uses_worker`] said so,
+    /// else alone), and at a window's end chooses how the next window runs.
+    fn record(&mut self, spent_ns: u64) {
+        self.joins += 1;
+        self.spent_ns = self.spent_ns.saturating_add(spent_ns);
+        if self.joins < PACE_WINDOW {
+            return;
+        }
+        let window = std::mem::take(&mut self.spent_ns);
+        self.joins = 0;
+        self.mode = match self.mode {
+            PaceMode::Worker { windows } => {
+                self.worker_ns = Some(window);
+                let lost = self.alone_ns.is_some_and(|alone| window > alone);
+                self.losses = if lost { self.losses + 1 } else { 0 };
+                if self.losses >= LOSSES_TO_LEAVE {
+                    self.losses = 0;
+                    PaceMode::Alone { windows: ALONE_WINDOWS }
+                } else if windows > 1 {
+                    PaceMode::Worker { windows: windows - 1 }
+                } else {
+                    PaceMode::TimingAlone
+                }
+            }
+            PaceMode::TimingAlone => {
+                self.alone_ns = Some(window);
+                if self.worker_ns.is_some_and(|worker| worker < window) {
+                    PaceMode::Worker {
+                        windows: WORKER_WINDOWS,
+                    }
+                } else {
+                    PaceMode::Alone { windows: ALONE_WINDOWS }
+                }
+            }
+            PaceMode::Alone { windows } if windows > 1 => PaceMode::Alone { windows: windows - 1 },
+            PaceMode::Alone { .. } => PaceMode::Worker {
+                windows: WORKER_WINDOWS,
+            },
+        };
+    }
+}
+
+fn nanos_since(start: std::time::Instant) -> u64 {
+    u64::try_from(start.elapsed().as_nanos()).unwrap_or(u64::MAX)
+}
+
 const IDLE: u8 = 0;
 const POSTED: u8 = 1;
 const DONE: u8 = 2;
 const FAILED: u8 = 3;
+/// The worker has taken the posted job and runs it.
+const RUNNING: u8 = 4;
 
 /// Spins (`spin_loop` hints, about 40 ns each) before the worker parks, and before a waiting
 /// caller starts yielding: a few tens of microseconds, longer than the gap between two jobs of
@@ -126,6 +240,14 @@ fn work(shared: &Shared) {
                 std::thread::park();
             }
         }
+        // The caller takes a job back that the worker has not started when its own half is done.
+        if shared
+            .state
+            .compare_exchange(POSTED, RUNNING, Ordering::AcqRel, Ordering::Acquire)
+            .is_err()
+        {
+            continue;
+        }
         let job = shared.job.lock().unwrap_or_else(PoisonError::into_inner).take();
         let finished = job.is_some_and(|job| {
             // SAFETY: posted by `join` for its closure's type, which waits for it.
@@ -142,6 +264,22 @@ fn work(shared: &Shared) {
 struct AwaitJob<'a>(&'a Shared);
 
 impl AwaitJob<'_> {
+    /// Takes the job back if the worker has not started it (a worker the system has not run
+    /// since the job was posted, such as one sharing its core with another busy process): then
+    /// the caller runs it itself, instead of waiting for the worker's turn.
+    fn taken_back(&self) -> bool {
+        let taken = self
+            .0
+            .state
+            .compare_exchange(POSTED, IDLE, Ordering::AcqRel, Ordering::Acquire)
+            .is_ok();
+        if taken {
+            // Nothing may run the job's closure but this caller now.
+            self.0.job.lock().unwrap_or_else(PoisonError::into_inner).take();
+        }
+        taken
+    }
+
     fn finished(&self) -> bool {
         let mut spins = 0;
         loop {
@@ -160,7 +298,7 @@ impl AwaitJob<'_> {
 
 impl Drop for AwaitJob<'_> {
     fn drop(&mut self) {
-        if self.0.state.load(Ordering::Acquire) != IDLE {
+        if self.0.state.load(Ordering::Acquire) != IDLE && !self.taken_back() {
             self.finished();
         }
     }
@@ -168,12 +306,20 @@ impl Drop for AwaitJob<'_> {
 
 /// Runs `here` on this thread and `there` on the worker at the same time, when `two_threads`,
 /// the process has a second CPU and the worker is free; else `here` and then `there`, both on
-/// this one. Returns once both are done, and whether `there` ran on the worker. A panic in
+/// this one; and on this one too while the worker has not paid off lately for joins of this
+/// `system` (a number that tells systems apart, such as its bodies: [`Pace`]). When
+/// `here` is done before the worker has started `there`, this thread takes `there` back and
+/// runs it too. Returns once both are done, and whether `there` ran on the worker. A panic in
 /// `there` on the worker panics here; a panic in `here` waits for `there` to finish before it
 /// unwinds further (a panic of `there` meanwhile is then dropped), so that nothing `there`
 /// borrows goes away under it. A panic leaves the worker usable.
-pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
+pub(crate) fn join(two_threads: bool, system: usize, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
     let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
+    // A caller that could use the worker times its joins, and uses it while that pays off; a
+    // join that finds the worker busy with another caller's job is not counted.
+    let alone_by_choice = worker.is_some() && !with_pace(system, |pace| pace.uses_worker());
+    let start = std::time::Instant::now();
+    let worker = worker.filter(|_| !alone_by_choice);
     let free = worker.and_then(|w| {
         // The locks guard no data of their own, so a panic that poisoned them changes nothing.
         let in_use = match w.in_use.try_lock() {
@@ -187,6 +333,9 @@ pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() 
     let Some((worker, _in_use, mut posted)) = free else {
         here();
         there();
+        if alone_by_choice {
+            with_pace(system, |pace| pace.record(nanos_since(start)));
+        }
         return false;
     };
     let mut there = Some(there);
@@ -199,8 +348,31 @@ pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() 
     worker.thread.unpark();
     let awaited = AwaitJob(&worker.shared);
     here();
-    assert!(awaited.finished(), "the spring worker's job panicked");
-    true
+    let on_the_worker = if awaited.taken_back() {
+        if let Some(there) = there.take() {
+            there();
+        }
+        false
+    } else {
+        assert!(awaited.finished(), "the spring worker's job panicked");
+        true
+    };
+    with_pace(system, |pace| pace.record(nanos_since(start)));
+    on_the_worker
+}
+
+/// This thread's pace for `system`: a new one when the last join was another system's, so that
+/// one system's windows are not compared with another's.
+fn with_pace<R>(system: usize, change: impl FnOnce(&mut Pace) -> R) -> R {
+    PACE.with(|cell| {
+        let mut pace = cell.get();
+        if pace.system != system {
+            pace = Pace { system, ..Pace::new() };
+        }
+        let result = change(&mut pace);
+        cell.set(pace);
+        result
+    })
 }
 
 /// [`run_job`] for the closure in `_closure`.
@@ -224,6 +396,7 @@ pub(crate) fn add_halves<T: ForceBuffer>(
 ) {
     let on_the_worker = join(
         two_threads,
+        x.len(),
         || {
             before_first(f);
             first.add_into(kernel, x, v, f);
@@ -257,6 +430,7 @@ pub(crate) fn in_body_halves<const K: usize>(
     let update = &update;
     if join(
         two_threads,
+        bodies,
         || update(0..split, first),
         || update(split..bodies, second),
     ) {
@@ -273,9 +447,120 @@ mod tests {
 
     use super::*;
 
+    /// Records a window of joins of `join_ns` each and returns the mode it chose next.
+    fn window(pace: &mut Pace, join_ns: u64) -> PaceMode {
+        for _ in 0..PACE_WINDOW {
+            pace.record(join_ns);
+        }
+        pace.mode
+    }
+
+    /// A caller times a window with the worker, then one alone, and stays with the worker while
+    /// it is faster, timing a window alone again after `WORKER_WINDOWS`; one slow window does
+    /// not make it leave, two in a row do; alone for `ALONE_WINDOWS`, it then tries the worker
+    /// again.
+    #[test]
+    fn a_caller_keeps_the_worker_while_it_pays_and_leaves_it_for_a_while_when_it_does_not() {
+        let mut pace = Pace::new();
+        assert!(pace.uses_worker(), "a new caller starts with the worker");
+        assert_eq!(
+            window(&mut pace, 10),
+            PaceMode::TimingAlone,
+            "then times a window alone"
+        );
+        assert!(!pace.uses_worker());
+        assert_eq!(
+            window(&mut pace, 20),
+            PaceMode::Worker {
+                windows: WORKER_WINDOWS
+            }
+        );
+        assert_eq!(
+            window(&mut pace, 30),
+            PaceMode::Worker {
+                windows: WORKER_WINDOWS - 1
+            },
+            "one loss: stays"
+        );
+        assert_eq!(
+            window(&mut pace, 10),
+            PaceMode::Worker {
+                windows: WORKER_WINDOWS - 2
+            }
+        );
+        for left in (1..WORKER_WINDOWS - 2).rev() {
+            assert_eq!(window(&mut pace, 10), PaceMode::Worker { windows: left });
+        }
+        assert_eq!(window(&mut pace, 10), PaceMode::TimingAlone, "times alone again");
+        assert_eq!(
+            window(&mut pace, 20),
+            PaceMode::Worker {
+                windows: WORKER_WINDOWS
+            }
+        );
+        assert_eq!(
+            window(&mut pace, 30),
+            PaceMode::Worker {
+                windows: WORKER_WINDOWS - 1
+            }
+        );
+        assert_eq!(
+            window(&mut pace, 30),
+            PaceMode::Alone { windows: ALONE_WINDOWS },
+            "two losses in a row: alone"
+        );
+        for left in (1..ALONE_WINDOWS).rev() {
+            assert_eq!(window(&mut pace, 20), PaceMode::Alone { windows: left });
+        }
+        assert_eq!(
+            window(&mut pace, 20),
+            PaceMode::Worker {
+                windows: WORKER_WINDOWS
+            },
+            "tries the worker again"
+        );
+        let mut slow_worker = Pace::new();
+        window(&mut slow_worker, 30);
+        assert_eq!(
+            window(&mut slow_worker, 20),
+            PaceMode::Alone { windows: ALONE_WINDOWS },
+            "a worker slower than alone from the start is left"
+        );
+        // Each thread keeps one pace, for the system it last joined halves of.
+        with_pace(7, |pace| *pace = Pace { system: 7, ..slow_worker });
+        assert!(!with_pace(7, |pace| pace.uses_worker()), "the same system: its pace kept");
+        assert!(with_pace(8, |pace| pace.uses_worker()), "another system starts afresh");
+    }
+
+    /// A posted job the worker has not started is the caller's to take back (and then nothing
+    /// else may run it); one the worker runs, or has finished, is not.
+    #[test]
+    fn only_a_job_not_yet_started_is_taken_back() {
+        fn noop(_: *mut ()) {}
+        let job = Job {
+            run: noop,
+            closure: std::ptr::null_mut(),
+        };
+        for (state, taken) in [(POSTED, true), (RUNNING, false), (DONE, false), (FAILED, false)] {
+            let shared = Shared {
+                state: AtomicU8::new(state),
+                job: Mutex::new(Some(job)),
+            };
+            // Never dropped: with no worker behind `shared`, waiting for the job would not end.
+            let awaited = std::mem::ManuallyDrop::new(AwaitJob(&shared));
+            assert_eq!(awaited.taken_back(), taken, "state {state}");
+            assert_eq!(
+                shared.job.lock().unwrap().is_none(),
+                taken,
+                "the job left for the worker"
+            );
+            assert_eq!(shared.state.load(Ordering::SeqCst), if taken { IDLE } else { state });
+        }
+    }
+
     /// A panic in `here` unwinds out of `join` only once `there` has finished (it borrows from
-    /// the caller); a panic in `there` on the worker panics the caller; and after either the
-    /// worker takes jobs again.
+    /// the caller) or has been taken back unstarted; a panic in `there` on the worker panics the
+    /// caller; and after either the worker takes jobs again.
     #[test]
     fn a_panic_on_either_side_waits_for_the_other_and_leaves_the_worker_usable() {
         use std::sync::atomic::{AtomicBool, AtomicU32};
@@ -289,6 +574,7 @@ mod tests {
             let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                 join(
                     true,
+                    0,
                     || panic!("a panic on the calling thread"),
                     || {
                         started.fetch_add(1, Ordering::SeqCst);
@@ -307,10 +593,37 @@ mod tests {
         if has_a_second_cpu() {
             assert!(started.load(Ordering::SeqCst) >= 3, "the worker ran the other side");
         }
-        let worker_panicked = std::panic::catch_unwind(|| join(true, || {}, || panic!("a panic on the worker")));
+        // The caller's side waits (up to 10 ms) for the other to start, so that the worker
+        // starts it rather than the caller taking it back.
+        let until_started = |started: &AtomicBool| {
+            let since = std::time::Instant::now();
+            while !started.load(Ordering::SeqCst) && since.elapsed() < std::time::Duration::from_millis(10) {
+                std::hint::spin_loop();
+            }
+        };
+        let worker_started = AtomicBool::new(false);
+        let worker_panicked = std::panic::catch_unwind(|| {
+            join(
+                true,
+                0,
+                || until_started(&worker_started),
+                || {
+                    worker_started.store(true, Ordering::SeqCst);
+                    panic!("a panic on the worker")
+                },
+            )
+        });
         assert!(worker_panicked.is_err(), "the worker's panic panics the caller");
         let ran_there = AtomicBool::new(false);
-        let on_the_worker = (0..200).any(|_| join(true, || {}, || ran_there.store(true, Ordering::SeqCst)));
+        let on_the_worker = (0..200).any(|_| {
+            ran_there.store(false, Ordering::SeqCst);
+            join(
+                true,
+                0,
+                || until_started(&ran_there),
+                || ran_there.store(true, Ordering::SeqCst),
+            )
+        });
         assert!(ran_there.load(Ordering::SeqCst));
         assert_eq!(
             on_the_worker,
@@ -320,16 +633,25 @@ mod tests {
     }
 
     /// Each call updates every body once, in the two halves cut at `split`; with `two_threads`
-    /// (and a second CPU) the second half runs on the worker, at least once in a few tries (a
-    /// test beside this one may hold the worker for a while, and then this thread runs both).
+    /// (and a second CPU) the second half runs on the worker, at least once in a few hundred
+    /// tries (a test beside this one may hold the worker for a while, and then this thread runs
+    /// both; the calls after the first 200 wait a little, so that such a test gives it back).
     #[test]
     fn body_halves_update_every_body_once_the_second_half_on_the_worker() {
         let (n, split) = (1000, 300);
         let (mut counts, mut indices) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n]);
         let here = std::thread::current().id();
+        let mut calls = 0.0;
         for two_threads in [false, true] {
             let mut on_the_worker = 0;
-            for call in 1..=200 {
+            for call in 1..=1000 {
+                if call > 200 {
+                    if !two_threads || on_the_worker > 0 || !has_a_second_cpu() {
+                        break;
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(1));
+                }
+                calls += 1.0;
                 let halves: Mutex<Vec<(std::ops::Range<usize>, ThreadId)>> = Mutex::new(Vec::new());
                 in_body_halves(
                     two_threads,
@@ -352,7 +674,6 @@ mod tests {
                 assert_eq!(ranges, [0..split, split..n], "the two halves, cut at the split");
                 assert_eq!(halves[0].1, here, "the first half on the calling thread");
                 on_the_worker += usize::from(halves[1].1 != here);
-                let calls = f64::from(call + if two_threads { 200 } else { 0 });
                 assert!(
                     counts.iter().all(|c| c.x == calls) && indices.iter().enumerate().all(|(i, at)| at.x == i as f64),
                     "every body updated once a call, as itself"

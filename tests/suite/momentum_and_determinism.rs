@@ -1,12 +1,13 @@
 //! Conservation of linear momentum with nothing pinned; bit-identical repeated runs; the ECS
 //! pipeline around the solver changing nothing, edits through the ECS included; and the spring
-//! sum's two halves the same on one thread as on two.
+//! sum's two halves the same on one thread as on two (a sheet, the goal net with balls).
 
 use crate::common;
 use crate::common::{goal_net, run};
 use bevy::math::DVec3;
 use swish::headless::HeadlessSim;
 use swish::physics::Integrator;
+use swish::scene::SceneDescription;
 
 #[test]
 fn momentum_is_conserved_with_gravity_off_and_nothing_pinned() {
@@ -114,26 +115,35 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
 /// Fails when the split depends on the thread count (one thread summing in one pass), when the
 /// second thread sums no springs or updates no bodies, and when the worker's half of the stage
 /// update reads another body's state (its stage velocities not cut to its bodies).
-#[test]
-fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
-    let mut scene = swish::lab::bench::sheet(100);
-    scene.integrator = Integrator::Rk4;
-    scene.dt = 0.001;
+/// Runs `scene` on one thread and on two, `chunks` times `steps` steps each, and asserts after
+/// every chunk that the two hold the same state, bit for bit, and that the worker (where this
+/// machine has a second core) summed halves of the springs and updated halves of the bodies.
+fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64) -> [HeadlessSim; 2] {
     assert!(
         scene.springs.len() >= swish::physics::solver::TWO_THREADS_FROM,
-        "the sheet is big enough to run its spring loop on two threads"
+        "{} is big enough to run its spring loop on two threads",
+        scene.name
     );
     use swish::physics::spring_worker::{body_halves_done, spring_halves_done};
     let worker_jobs = (spring_halves_done(), body_halves_done());
-    let runs: Vec<HeadlessSim> = [1, 2]
-        .map(|threads| {
-            let mut sim = HeadlessSim::new(&scene);
-            sim.settings_mut().force_threads = threads;
-            assert_eq!(sim.run_steps(60), 60);
+    let mut runs = [1, 2].map(|threads| {
+        let mut sim = HeadlessSim::new(scene);
+        sim.settings_mut().force_threads = threads;
+        sim
+    });
+    for chunk in 1..=chunks {
+        for (sim, threads) in runs.iter_mut().zip([1, 2]) {
+            assert_eq!(sim.run_steps(steps), steps);
             assert_eq!(sim.solver().model.force_threads, threads);
-            sim
-        })
-        .into();
+        }
+        let (one, two) = (runs[0].solver(), runs[1].solver());
+        assert!(
+            one.position == two.position && one.velocity == two.velocity && one.force == two.force,
+            "{}: one thread and two differ after {} steps",
+            scene.name,
+            chunk * steps
+        );
+    }
     if std::thread::available_parallelism().is_ok_and(|n| n.get() > 1) {
         assert!(
             spring_halves_done() > worker_jobs.0,
@@ -144,11 +154,16 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
             "the second thread updated halves of the bodies"
         );
     }
-    let (one, two) = (runs[0].solver(), runs[1].solver());
-    assert!(
-        one.position == two.position && one.velocity == two.velocity && one.force == two.force,
-        "one thread and two differ"
-    );
+    runs
+}
+
+#[test]
+fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
+    let mut scene = swish::lab::bench::sheet(100);
+    scene.integrator = Integrator::Rk4;
+    scene.dt = 0.001;
+    let runs = run_on_one_and_two_threads(&scene, 3, 20);
+    let one = runs[0].solver();
     let start = HeadlessSim::new(&scene);
     assert!(
         one.position != start.solver().position,
@@ -188,6 +203,27 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
     assert!(
         apart < 1e-12 * scale,
         "and only there: {apart} N apart, scale {scale} N"
+    );
+}
+
+/// The goal net (over `TWO_THREADS_FROM` springs) with three balls flying into it: the
+/// contacts, the balls' air and spin and the net's split springs on two threads give the same
+/// run as on one, bit for bit, checked every 50 steps as the balls reach the net and bounce.
+#[test]
+fn the_goal_net_with_balls_on_two_threads_is_bit_identical_to_one() {
+    let mut scene = swish::scene::built_in("goal-net-balls").expect("a built-in scene");
+    scene.integrator = Integrator::Rk4;
+    scene.dt = 0.001;
+    let runs = run_on_one_and_two_threads(&scene, 12, 50);
+    let (start, end) = (HeadlessSim::new(&scene), runs[0].solver());
+    let balls = end.position.len() - scene.balls.len()..end.position.len();
+    assert!(
+        balls
+            .clone()
+            .all(|i| start.solver().velocity[i].x < 0.0 && end.velocity[i].x > 0.0),
+        "every ball flew into the net and bounced back (air alone cannot turn it), so the contacts \
+         ran on both: {:?}",
+        &end.velocity[balls]
     );
 }
 
