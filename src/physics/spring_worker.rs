@@ -45,107 +45,79 @@ fn count(done: &'static std::thread::LocalKey<std::cell::Cell<u64>>) {
     done.set(done.get() + 1);
 }
 
-/// Joins in one of a caller's timed windows ([`Pace`]): about 4 ms of the goal net's RK4.
+/// Joins with the worker in one of a caller's timed windows ([`Pace`]): about 4 ms of the goal
+/// net's RK4.
 const PACE_WINDOW: u32 = 256;
 
-/// Windows a caller keeps using the worker, while each is faster than its last window alone,
-/// before it times a window alone again.
-const WORKER_WINDOWS: u32 = 64;
-
-/// Windows a caller runs alone after the worker lost, before it tries the worker again.
-const ALONE_WINDOWS: u32 = 16;
-
-/// Windows in a row the worker must lose before the caller leaves it: one slow window alone
-/// is often the worker's core waking from idle (the first window after a stretch alone).
+/// Windows with the worker in a row that must lose before the caller leaves it: one slow window
+/// alone is often the worker's core waking from idle (the first window after a stretch alone).
 const LOSSES_TO_LEAVE: u32 = 2;
 
-/// Whether a caller's joins use the worker, and for how many more windows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum PaceMode {
-    /// With the worker, `windows` more (each compared with the last window alone).
-    Worker { windows: u32 },
-    /// One window alone, to time what the worker is compared with.
-    TimingAlone,
-    /// Alone, `windows` more, after the worker lost.
-    Alone { windows: u32 },
-}
+/// Windows of joins a caller runs alone after the worker lost, before it tries the worker again:
+/// long enough that the losing windows cost little beside them (about 60 ms of the goal net's
+/// RK4), short enough that the worker is soon tried again.
+const ALONE_WINDOWS: u32 = 16;
 
-/// A caller's choice between the worker and running both halves itself, timed as it goes:
-/// windows of [`PACE_WINDOW`] joins with the worker are compared with a window alone now and
-/// then, and the caller stays with whichever was faster (on a machine whose second core is busy
-/// with another process, the worker comes late and one thread is faster). Only the timing
-/// changes: the halves and their order are the same whoever runs them.
+/// A caller's choice between the worker and running both halves itself, timed as it goes. Each
+/// join with the worker is timed whole and against twice the caller's own half (what both
+/// halves would have cost it alone, the halves being about even); when a window of
+/// [`PACE_WINDOW`] such joins took longer than that, [`LOSSES_TO_LEAVE`] windows in a row (the
+/// worker came late: its core busy with another process, or the system slow to run it), the
+/// caller runs both halves itself for [`ALONE_WINDOWS`] windows and then tries the worker again.
+/// Each join is measured against itself, so a change of system or kernel between joins does not
+/// confuse it. Only the timing changes: the halves and their order are the same whoever runs
+/// them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Pace {
-    mode: PaceMode,
     joins: u32,
     spent_ns: u64,
-    /// The last window alone and the last with the worker, nanoseconds.
-    alone_ns: Option<u64>,
-    worker_ns: Option<u64>,
-    /// Windows in a row with the worker slower than the last alone.
+    alone_ns: u64,
     losses: u32,
-    /// The system the joins are of (its bodies, as `join` is told).
-    system: usize,
+    /// Windows left to run alone (0: with the worker).
+    alone_windows: u32,
 }
 
 impl Pace {
     const fn new() -> Self {
         Self {
-            mode: PaceMode::Worker { windows: 1 },
             joins: 0,
             spent_ns: 0,
-            alone_ns: None,
-            worker_ns: None,
+            alone_ns: 0,
             losses: 0,
-            system: 0,
+            alone_windows: 0,
         }
     }
 
     /// Whether the next join uses the worker.
     fn uses_worker(&self) -> bool {
-        matches!(self.mode, PaceMode::Worker { .. })
+        self.alone_windows == 0
     }
 
-    /// Counts a join that took `spent_ns` (with the worker if [`Self::uses_worker`] said so,
-    /// else alone), and at a window's end chooses how the next window runs.
-    fn record(&mut self, spent_ns: u64) {
+    /// Counts a join with the worker that took `spent_ns`, `own_half_ns` of it the caller's own
+    /// half; at a window's end, leaves the worker if it lost too often.
+    fn record_with_worker(&mut self, spent_ns: u64, own_half_ns: u64) {
         self.joins += 1;
         self.spent_ns = self.spent_ns.saturating_add(spent_ns);
+        self.alone_ns = self.alone_ns.saturating_add(own_half_ns.saturating_mul(2));
         if self.joins < PACE_WINDOW {
             return;
         }
-        let window = std::mem::take(&mut self.spent_ns);
-        self.joins = 0;
-        self.mode = match self.mode {
-            PaceMode::Worker { windows } => {
-                self.worker_ns = Some(window);
-                let lost = self.alone_ns.is_some_and(|alone| window > alone);
-                self.losses = if lost { self.losses + 1 } else { 0 };
-                if self.losses >= LOSSES_TO_LEAVE {
-                    self.losses = 0;
-                    PaceMode::Alone { windows: ALONE_WINDOWS }
-                } else if windows > 1 {
-                    PaceMode::Worker { windows: windows - 1 }
-                } else {
-                    PaceMode::TimingAlone
-                }
-            }
-            PaceMode::TimingAlone => {
-                self.alone_ns = Some(window);
-                if self.worker_ns.is_some_and(|worker| worker < window) {
-                    PaceMode::Worker {
-                        windows: WORKER_WINDOWS,
-                    }
-                } else {
-                    PaceMode::Alone { windows: ALONE_WINDOWS }
-                }
-            }
-            PaceMode::Alone { windows } if windows > 1 => PaceMode::Alone { windows: windows - 1 },
-            PaceMode::Alone { .. } => PaceMode::Worker {
-                windows: WORKER_WINDOWS,
-            },
-        };
+        let lost = self.spent_ns > self.alone_ns;
+        (self.joins, self.spent_ns, self.alone_ns) = (0, 0, 0);
+        self.losses = if lost { self.losses + 1 } else { 0 };
+        if self.losses >= LOSSES_TO_LEAVE {
+            self.losses = 0;
+            self.alone_windows = ALONE_WINDOWS;
+        }
+    }
+
+    /// Counts a join run alone by choice; after the last window alone, the worker is tried again.
+    fn record_alone(&mut self) {
+        self.joins += 1;
+        if self.joins == PACE_WINDOW {
+            self.joins = 0;
+            self.alone_windows = self.alone_windows.saturating_sub(1);
+        }
     }
 }
 
@@ -306,19 +278,17 @@ impl Drop for AwaitJob<'_> {
 
 /// Runs `here` on this thread and `there` on the worker at the same time, when `two_threads`,
 /// the process has a second CPU and the worker is free; else `here` and then `there`, both on
-/// this one; and on this one too while the worker has not paid off lately for joins of this
-/// `system` (a number that tells systems apart, such as its bodies: [`Pace`]). When
+/// this one; and on this one too while the worker has not paid off lately ([`Pace`]). When
 /// `here` is done before the worker has started `there`, this thread takes `there` back and
 /// runs it too. Returns once both are done, and whether `there` ran on the worker. A panic in
 /// `there` on the worker panics here; a panic in `here` waits for `there` to finish before it
 /// unwinds further (a panic of `there` meanwhile is then dropped), so that nothing `there`
 /// borrows goes away under it. A panic leaves the worker usable.
-pub(crate) fn join(two_threads: bool, system: usize, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
+pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
     let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
     // A caller that could use the worker times its joins, and uses it while that pays off; a
     // join that finds the worker busy with another caller's job is not counted.
-    let alone_by_choice = worker.is_some() && !with_pace(system, |pace| pace.uses_worker());
-    let start = std::time::Instant::now();
+    let alone_by_choice = worker.is_some() && !PACE.get().uses_worker();
     let worker = worker.filter(|_| !alone_by_choice);
     let free = worker.and_then(|w| {
         // The locks guard no data of their own, so a panic that poisoned them changes nothing.
@@ -334,7 +304,7 @@ pub(crate) fn join(two_threads: bool, system: usize, here: impl FnOnce(), there:
         here();
         there();
         if alone_by_choice {
-            with_pace(system, |pace| pace.record(nanos_since(start)));
+            with_pace(Pace::record_alone);
         }
         return false;
     };
@@ -347,7 +317,9 @@ pub(crate) fn join(two_threads: bool, system: usize, here: impl FnOnce(), there:
     worker.shared.state.store(POSTED, Ordering::Release);
     worker.thread.unpark();
     let awaited = AwaitJob(&worker.shared);
+    let start = std::time::Instant::now();
     here();
+    let own_half_ns = nanos_since(start);
     let on_the_worker = if awaited.taken_back() {
         if let Some(there) = there.take() {
             there();
@@ -357,18 +329,14 @@ pub(crate) fn join(two_threads: bool, system: usize, here: impl FnOnce(), there:
         assert!(awaited.finished(), "the spring worker's job panicked");
         true
     };
-    with_pace(system, |pace| pace.record(nanos_since(start)));
+    let spent_ns = nanos_since(start);
+    with_pace(|pace| pace.record_with_worker(spent_ns, own_half_ns));
     on_the_worker
 }
 
-/// This thread's pace for `system`: a new one when the last join was another system's, so that
-/// one system's windows are not compared with another's.
-fn with_pace<R>(system: usize, change: impl FnOnce(&mut Pace) -> R) -> R {
+fn with_pace<R>(change: impl FnOnce(&mut Pace) -> R) -> R {
     PACE.with(|cell| {
         let mut pace = cell.get();
-        if pace.system != system {
-            pace = Pace { system, ..Pace::new() };
-        }
         let result = change(&mut pace);
         cell.set(pace);
         result
@@ -396,7 +364,6 @@ pub(crate) fn add_halves<T: ForceBuffer>(
 ) {
     let on_the_worker = join(
         two_threads,
-        x.len(),
         || {
             before_first(f);
             first.add_into(kernel, x, v, f);
@@ -430,7 +397,6 @@ pub(crate) fn in_body_halves<const K: usize>(
     let update = &update;
     if join(
         two_threads,
-        bodies,
         || update(0..split, first),
         || update(split..bodies, second),
     ) {
@@ -447,89 +413,43 @@ mod tests {
 
     use super::*;
 
-    /// Records a window of joins of `join_ns` each and returns the mode it chose next.
-    fn window(pace: &mut Pace, join_ns: u64) -> PaceMode {
+    /// Records a window of joins with the worker of `spent_ns` each, `own_half_ns` of it the
+    /// caller's, and returns whether the next join uses the worker.
+    fn window_with_worker(pace: &mut Pace, spent_ns: u64, own_half_ns: u64) -> bool {
         for _ in 0..PACE_WINDOW {
-            pace.record(join_ns);
+            pace.record_with_worker(spent_ns, own_half_ns);
         }
-        pace.mode
+        pace.uses_worker()
     }
 
-    /// A caller times a window with the worker, then one alone, and stays with the worker while
-    /// it is faster, timing a window alone again after `WORKER_WINDOWS`; one slow window does
-    /// not make it leave, two in a row do; alone for `ALONE_WINDOWS`, it then tries the worker
-    /// again.
+    /// A caller stays with the worker while its joins take less than twice its own half; one
+    /// slow window does not make it leave, two in a row do; it then runs `ALONE_WINDOWS`
+    /// windows alone and tries the worker again.
     #[test]
     fn a_caller_keeps_the_worker_while_it_pays_and_leaves_it_for_a_while_when_it_does_not() {
         let mut pace = Pace::new();
         assert!(pace.uses_worker(), "a new caller starts with the worker");
-        assert_eq!(
-            window(&mut pace, 10),
-            PaceMode::TimingAlone,
-            "then times a window alone"
-        );
-        assert!(!pace.uses_worker());
-        assert_eq!(
-            window(&mut pace, 20),
-            PaceMode::Worker {
-                windows: WORKER_WINDOWS
-            }
-        );
-        assert_eq!(
-            window(&mut pace, 30),
-            PaceMode::Worker {
-                windows: WORKER_WINDOWS - 1
-            },
-            "one loss: stays"
-        );
-        assert_eq!(
-            window(&mut pace, 10),
-            PaceMode::Worker {
-                windows: WORKER_WINDOWS - 2
-            }
-        );
-        for left in (1..WORKER_WINDOWS - 2).rev() {
-            assert_eq!(window(&mut pace, 10), PaceMode::Worker { windows: left });
+        assert!(window_with_worker(&mut pace, 12, 10), "faster than alone: stays");
+        assert!(window_with_worker(&mut pace, 25, 10), "one slow window: stays");
+        assert!(window_with_worker(&mut pace, 12, 10));
+        assert!(window_with_worker(&mut pace, 25, 10), "losses must come in a row");
+        assert!(!window_with_worker(&mut pace, 25, 10), "two in a row: alone");
+        for _ in 1..ALONE_WINDOWS * PACE_WINDOW {
+            pace.record_alone();
+            assert!(!pace.uses_worker(), "alone for its windows");
         }
-        assert_eq!(window(&mut pace, 10), PaceMode::TimingAlone, "times alone again");
-        assert_eq!(
-            window(&mut pace, 20),
-            PaceMode::Worker {
-                windows: WORKER_WINDOWS
-            }
-        );
-        assert_eq!(
-            window(&mut pace, 30),
-            PaceMode::Worker {
-                windows: WORKER_WINDOWS - 1
-            }
-        );
-        assert_eq!(
-            window(&mut pace, 30),
-            PaceMode::Alone { windows: ALONE_WINDOWS },
-            "two losses in a row: alone"
-        );
-        for left in (1..ALONE_WINDOWS).rev() {
-            assert_eq!(window(&mut pace, 20), PaceMode::Alone { windows: left });
+        pace.record_alone();
+        assert!(pace.uses_worker(), "then tries the worker again");
+        assert!(window_with_worker(&mut pace, 25, 10), "and counts its losses afresh");
+        let mut mixed = Pace::new();
+        for _ in 0..PACE_WINDOW / 2 {
+            mixed.record_with_worker(30, 10);
+            mixed.record_with_worker(10, 10);
         }
         assert_eq!(
-            window(&mut pace, 20),
-            PaceMode::Worker {
-                windows: WORKER_WINDOWS
-            },
-            "tries the worker again"
+            mixed.losses, 0,
+            "a window is judged on its sum: 40 against 40 is no loss"
         );
-        let mut slow_worker = Pace::new();
-        window(&mut slow_worker, 30);
-        assert_eq!(
-            window(&mut slow_worker, 20),
-            PaceMode::Alone { windows: ALONE_WINDOWS },
-            "a worker slower than alone from the start is left"
-        );
-        // Each thread keeps one pace, for the system it last joined halves of.
-        with_pace(7, |pace| *pace = Pace { system: 7, ..slow_worker });
-        assert!(!with_pace(7, |pace| pace.uses_worker()), "the same system: its pace kept");
-        assert!(with_pace(8, |pace| pace.uses_worker()), "another system starts afresh");
     }
 
     /// A posted job the worker has not started is the caller's to take back (and then nothing
@@ -574,7 +494,6 @@ mod tests {
             let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                 join(
                     true,
-                    0,
                     || panic!("a panic on the calling thread"),
                     || {
                         started.fetch_add(1, Ordering::SeqCst);
@@ -605,7 +524,6 @@ mod tests {
         let worker_panicked = std::panic::catch_unwind(|| {
             join(
                 true,
-                0,
                 || until_started(&worker_started),
                 || {
                     worker_started.store(true, Ordering::SeqCst);
@@ -619,7 +537,6 @@ mod tests {
             ran_there.store(false, Ordering::SeqCst);
             join(
                 true,
-                0,
                 || until_started(&ran_there),
                 || ran_there.store(true, Ordering::SeqCst),
             )
