@@ -263,6 +263,7 @@ pub fn time_method(
     let mut evaluations = 0.0;
     let mut kernel = SpringKernel::Portable;
     for _ in 0..repeats {
+        crate::physics::spring_worker::start_a_new_pace();
         let mut sim = HeadlessSim::new(&run);
         sim.settings_mut().force_threads = threads;
         sim.run_steps(STEPS_PER_TICK); // warm: first tick lays out the arrays and fills the caches
@@ -280,11 +281,13 @@ pub fn time_method(
         app_samples.push(start.elapsed().as_secs_f64() / steps as f64);
         ecs_samples.push(in_pipeline / steps as f64);
         evaluations = (sim.solver().force_evaluations - before) as f64 / steps as f64;
+        crate::physics::spring_worker::start_a_new_pace();
         let start = Instant::now();
         for _ in 0..steps {
             stepper.step(&mut plain, integrator, dt);
         }
         plain_samples.push(start.elapsed().as_secs_f64() / steps as f64);
+        crate::physics::spring_worker::start_a_new_pace();
         let start = Instant::now();
         for _ in 0..steps {
             portable_stepper.step(&mut portable, integrator, dt);

@@ -59,8 +59,9 @@ const LOSSES_TO_LEAVE: u32 = 2;
 const ALONE_WINDOWS: u32 = 16;
 
 /// A caller's choice between the worker and running both halves itself, timed as it goes. Each
-/// join with the worker is timed whole and against twice the caller's own half (what both
-/// halves would have cost it alone, the halves being about even); when a window of
+/// join with the worker is timed whole, posting included, against what both halves would have
+/// cost the caller alone (twice its own half, the halves being about even; a half taken back
+/// unstarted is timed as it runs, so that such a join always counts as a loss); when a window of
 /// [`PACE_WINDOW`] such joins took longer than that, [`LOSSES_TO_LEAVE`] windows in a row (the
 /// worker came late: its core busy with another process, or the system slow to run it), the
 /// caller runs both halves itself for [`ALONE_WINDOWS`] windows and then tries the worker again.
@@ -93,12 +94,12 @@ impl Pace {
         self.alone_windows == 0
     }
 
-    /// Counts a join with the worker that took `spent_ns`, `own_half_ns` of it the caller's own
-    /// half; at a window's end, leaves the worker if it lost too often.
-    fn record_with_worker(&mut self, spent_ns: u64, own_half_ns: u64) {
+    /// Counts a join with the worker that took `spent_ns` where both halves alone would have
+    /// taken about `alone_ns`; at a window's end, leaves the worker if it lost too often.
+    fn record_with_worker(&mut self, spent_ns: u64, alone_ns: u64) {
         self.joins += 1;
         self.spent_ns = self.spent_ns.saturating_add(spent_ns);
-        self.alone_ns = self.alone_ns.saturating_add(own_half_ns.saturating_mul(2));
+        self.alone_ns = self.alone_ns.saturating_add(alone_ns);
         if self.joins < PACE_WINDOW {
             return;
         }
@@ -138,7 +139,8 @@ const RUNNING: u8 = 4;
 const SPINS: u32 = 2000;
 
 /// One half's work: a closure on the posting caller's stack and the function that runs it. The
-/// caller waits for it to finish before the closure, or any borrow in it, goes away.
+/// caller waits for it to finish, or takes it back unstarted, before the closure or any borrow
+/// in it goes away.
 #[derive(Clone, Copy)]
 struct Job {
     /// [`run_job`] for the closure's type.
@@ -231,8 +233,8 @@ fn work(shared: &Shared) {
     }
 }
 
-/// Waits for the posted job on drop, so that no borrow it uses ends before it does (a panic in
-/// the caller's own half unwinds through here too).
+/// Takes the posted job back unstarted, or waits for it, on drop, so that no borrow it uses ends
+/// before it does (a panic in the caller's own half unwinds through here too).
 struct AwaitJob<'a>(&'a Shared);
 
 impl AwaitJob<'_> {
@@ -281,15 +283,17 @@ impl Drop for AwaitJob<'_> {
 /// this one; and on this one too while the worker has not paid off lately ([`Pace`]). When
 /// `here` is done before the worker has started `there`, this thread takes `there` back and
 /// runs it too. Returns once both are done, and whether `there` ran on the worker. A panic in
-/// `there` on the worker panics here; a panic in `here` waits for `there` to finish before it
-/// unwinds further (a panic of `there` meanwhile is then dropped), so that nothing `there`
-/// borrows goes away under it. A panic leaves the worker usable.
+/// `there` on the worker panics here; a panic in `here` takes `there` back if the worker has not
+/// started it (then it never runs), else waits for it to finish before it unwinds further (a
+/// panic of `there` meanwhile is then dropped), so that nothing `there` borrows goes away under
+/// it. A panic leaves the worker usable.
 pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
     let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
     // A caller that could use the worker times its joins, and uses it while that pays off; a
     // join that finds the worker busy with another caller's job is not counted.
     let alone_by_choice = worker.is_some() && !PACE.get().uses_worker();
     let worker = worker.filter(|_| !alone_by_choice);
+    let start = std::time::Instant::now();
     let free = worker.and_then(|w| {
         // The locks guard no data of their own, so a panic that poisoned them changes nothing.
         let in_use = match w.in_use.try_lock() {
@@ -309,6 +313,7 @@ pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() 
         return false;
     };
     let mut there = Some(there);
+    let awaited = AwaitJob(&worker.shared);
     *posted = Some(Job {
         run: run_job_of(&there),
         closure: (&raw mut there).cast::<()>(),
@@ -316,22 +321,31 @@ pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() 
     drop(posted);
     worker.shared.state.store(POSTED, Ordering::Release);
     worker.thread.unpark();
-    let awaited = AwaitJob(&worker.shared);
-    let start = std::time::Instant::now();
+    let here_start = std::time::Instant::now();
     here();
-    let own_half_ns = nanos_since(start);
-    let on_the_worker = if awaited.taken_back() {
+    let own_half_ns = nanos_since(here_start);
+    // What the two halves would have cost alone: twice the caller's own (the halves are about
+    // even), or, taken back, the caller's half and the other as it ran here. The join's whole
+    // time, posting included, is weighed against that.
+    let (on_the_worker, alone_ns) = if awaited.taken_back() {
+        let there_start = std::time::Instant::now();
         if let Some(there) = there.take() {
             there();
         }
-        false
+        (false, own_half_ns.saturating_add(nanos_since(there_start)))
     } else {
         assert!(awaited.finished(), "the spring worker's job panicked");
-        true
+        (true, own_half_ns.saturating_mul(2))
     };
     let spent_ns = nanos_since(start);
-    with_pace(|pace| pace.record_with_worker(spent_ns, own_half_ns));
+    with_pace(|pace| pace.record_with_worker(spent_ns, alone_ns));
     on_the_worker
+}
+
+/// Forgets this thread's [`Pace`], so that its next join starts as a new caller's: for a timed
+/// run (`swish bench`) that should not inherit a stretch alone from the loop before it.
+pub fn start_a_new_pace() {
+    PACE.set(Pace::new());
 }
 
 fn with_pace<R>(change: impl FnOnce(&mut Pace) -> R) -> R {
@@ -417,7 +431,7 @@ mod tests {
     /// caller's, and returns whether the next join uses the worker.
     fn window_with_worker(pace: &mut Pace, spent_ns: u64, own_half_ns: u64) -> bool {
         for _ in 0..PACE_WINDOW {
-            pace.record_with_worker(spent_ns, own_half_ns);
+            pace.record_with_worker(spent_ns, 2 * own_half_ns);
         }
         pace.uses_worker()
     }
@@ -443,8 +457,8 @@ mod tests {
         assert!(window_with_worker(&mut pace, 25, 10), "and counts its losses afresh");
         let mut mixed = Pace::new();
         for _ in 0..PACE_WINDOW / 2 {
-            mixed.record_with_worker(30, 10);
-            mixed.record_with_worker(10, 10);
+            mixed.record_with_worker(30, 20);
+            mixed.record_with_worker(10, 20);
         }
         assert_eq!(
             mixed.losses, 0,
@@ -491,10 +505,21 @@ mod tests {
             if started.load(Ordering::SeqCst) >= 3 || !has_a_second_cpu() {
                 break;
             }
+            let before = started.load(Ordering::SeqCst);
             let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                 join(
                     true,
-                    || panic!("a panic on the calling thread"),
+                    || {
+                        // Up to 10 ms for the worker to start the other side, so that the
+                        // panic meets a running job rather than taking it back.
+                        let since = std::time::Instant::now();
+                        while started.load(Ordering::SeqCst) == before
+                            && since.elapsed() < std::time::Duration::from_millis(10)
+                        {
+                            std::hint::spin_loop();
+                        }
+                        panic!("a panic on the calling thread")
+                    },
                     || {
                         started.fetch_add(1, Ordering::SeqCst);
                         std::thread::sleep(std::time::Duration::from_millis(5));
@@ -550,31 +575,36 @@ mod tests {
     }
 
     /// Each call updates every body once, in the two halves cut at `split`; with `two_threads`
-    /// (and a second CPU) the second half runs on the worker, at least once in a few hundred
-    /// tries (a test beside this one may hold the worker for a while, and then this thread runs
-    /// both; the calls after the first 200 wait a little, so that such a test gives it back).
+    /// (and a second CPU) the second half runs on the worker, at least once in 200 calls (a
+    /// test beside this one may hold the worker for a while, and then this thread runs both).
+    /// The first half waits (up to 2 ms) for the second to start, so that the worker, not a
+    /// take-back, runs it where it can.
     #[test]
     fn body_halves_update_every_body_once_the_second_half_on_the_worker() {
+        use std::sync::atomic::AtomicBool;
         let (n, split) = (1000, 300);
         let (mut counts, mut indices) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n]);
         let here = std::thread::current().id();
-        let mut calls = 0.0;
         for two_threads in [false, true] {
             let mut on_the_worker = 0;
-            for call in 1..=1000 {
-                if call > 200 {
-                    if !two_threads || on_the_worker > 0 || !has_a_second_cpu() {
-                        break;
-                    }
-                    std::thread::sleep(std::time::Duration::from_millis(1));
-                }
-                calls += 1.0;
+            for call in 1..=200 {
                 let halves: Mutex<Vec<(std::ops::Range<usize>, ThreadId)>> = Mutex::new(Vec::new());
+                let second_started = AtomicBool::new(false);
                 in_body_halves(
                     two_threads,
                     split,
                     [&mut counts, &mut indices],
                     |bodies, [counts, indices]| {
+                        if bodies.start == 0 && two_threads {
+                            let since = std::time::Instant::now();
+                            while !second_started.load(Ordering::SeqCst)
+                                && since.elapsed() < std::time::Duration::from_millis(2)
+                            {
+                                std::hint::spin_loop();
+                            }
+                        } else {
+                            second_started.store(true, Ordering::SeqCst);
+                        }
                         halves
                             .lock()
                             .unwrap()
@@ -591,6 +621,7 @@ mod tests {
                 assert_eq!(ranges, [0..split, split..n], "the two halves, cut at the split");
                 assert_eq!(halves[0].1, here, "the first half on the calling thread");
                 on_the_worker += usize::from(halves[1].1 != here);
+                let calls = f64::from(call + if two_threads { 200 } else { 0 });
                 assert!(
                     counts.iter().all(|c| c.x == calls) && indices.iter().enumerate().all(|(i, at)| at.x == i as f64),
                     "every body updated once a call, as itself"

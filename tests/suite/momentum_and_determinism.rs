@@ -102,22 +102,9 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
     }
 }
 
-/// A system of `SPLIT_SPRINGS_AT` springs or more sums its spring forces in two fixed halves,
-/// so that the halves may run on two threads (from `TWO_THREADS_FROM` springs: the 100 x 100
-/// sheet here). The halves are the same whatever the thread count, so one thread and two give
-/// the same forces and the same runs, bit for bit. That the comparison would see a split that
-/// changed with the thread count: summing the springs in one pass instead differs in the last
-/// bits (and only there).
-///
-/// RK4's stage update runs in two halves of the bodies then, the second on the worker too: each
-/// body's update is its own, so that changes nothing either.
-///
-/// Fails when the split depends on the thread count (one thread summing in one pass), when the
-/// second thread sums no springs or updates no bodies, and when the worker's half of the stage
-/// update reads another body's state (its stage velocities not cut to its bodies).
-/// Runs `scene` on one thread and on two, `chunks` times `steps` steps each, and asserts after
-/// every chunk that the two hold the same state, bit for bit, and that the worker (where this
-/// machine has a second core) summed halves of the springs and updated halves of the bodies.
+/// Runs `scene` on one thread and on two, `chunks` times `steps` steps each, asserts after every
+/// chunk that the two hold the same state, bit for bit, and at the end that the worker (where
+/// this machine has a second core) summed halves of the springs and updated halves of the bodies.
 fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64) -> [HeadlessSim; 2] {
     assert!(
         scene.springs.len() >= swish::physics::solver::TWO_THREADS_FROM,
@@ -157,6 +144,19 @@ fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64)
     runs
 }
 
+/// A system of `SPLIT_SPRINGS_AT` springs or more sums its spring forces in two fixed halves,
+/// so that the halves may run on two threads (from `TWO_THREADS_FROM` springs: the 100 x 100
+/// sheet here). The halves are the same whatever the thread count, so one thread and two give
+/// the same forces and the same runs, bit for bit. That the comparison would see a split that
+/// changed with the thread count: summing the springs in one pass instead differs in the last
+/// bits (and only there).
+///
+/// RK4's stage update runs in two halves of the bodies then, the second on the worker too: each
+/// body's update is its own, so that changes nothing either.
+///
+/// Fails when the split depends on the thread count (one thread summing in one pass), when the
+/// second thread sums no springs or updates no bodies, and when the worker's half of the stage
+/// update reads another body's state (its stage velocities not cut to its bodies).
 #[test]
 fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
     let mut scene = swish::lab::bench::sheet(100);
