@@ -8,8 +8,8 @@
 //! simulations on two threads) runs both halves itself. A caller whose half is done before the
 //! worker has started its own takes that half back, and a caller the worker has kept waiting
 //! (a machine whose second core is busy with other work) runs both halves itself while that is
-//! faster, timed as it goes ([`Pace`]). Either way the halves are the same and their results are put together in the
-//! same order, so the result never depends on who ran them.
+//! faster, timed as it goes ([`Pace`]). Either way the halves are the same and their results
+//! are put together in the same order, so the result never depends on who ran them.
 
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::{Arc, Mutex, OnceLock, PoisonError, TryLockError};
@@ -293,7 +293,6 @@ pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() 
     // join that finds the worker busy with another caller's job is not counted.
     let alone_by_choice = worker.is_some() && !PACE.get().uses_worker();
     let worker = worker.filter(|_| !alone_by_choice);
-    let start = std::time::Instant::now();
     let free = worker.and_then(|w| {
         // The locks guard no data of their own, so a panic that poisoned them changes nothing.
         let in_use = match w.in_use.try_lock() {
@@ -312,6 +311,8 @@ pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() 
         }
         return false;
     };
+    // Timed from here (not for a join that never had the worker: every small net's step).
+    let start = std::time::Instant::now();
     let mut there = Some(there);
     let awaited = AwaitJob(&worker.shared);
     *posted = Some(Job {
@@ -348,13 +349,10 @@ pub fn start_a_new_pace() {
     PACE.set(Pace::new());
 }
 
-fn with_pace<R>(change: impl FnOnce(&mut Pace) -> R) -> R {
-    PACE.with(|cell| {
-        let mut pace = cell.get();
-        let result = change(&mut pace);
-        cell.set(pace);
-        result
-    })
+fn with_pace(change: impl FnOnce(&mut Pace)) {
+    let mut pace = PACE.get();
+    change(&mut pace);
+    PACE.set(pace);
 }
 
 /// [`run_job`] for the closure in `_closure`.
@@ -426,6 +424,15 @@ mod tests {
     use bevy::math::DVec3;
 
     use super::*;
+
+    /// Spins until `done` or `limit_ms` have passed: a caller's half that gives the worker time
+    /// to start the other, so that the worker, not a take-back, runs it where it can.
+    fn spin_until(limit_ms: u64, done: impl Fn() -> bool) {
+        let since = std::time::Instant::now();
+        while !done() && since.elapsed() < std::time::Duration::from_millis(limit_ms) {
+            std::hint::spin_loop();
+        }
+    }
 
     /// Records a window of joins with the worker of `spent_ns` each, `own_half_ns` of it the
     /// caller's, and returns whether the next join uses the worker.
@@ -510,14 +517,8 @@ mod tests {
                 join(
                     true,
                     || {
-                        // Up to 10 ms for the worker to start the other side, so that the
-                        // panic meets a running job rather than taking it back.
-                        let since = std::time::Instant::now();
-                        while started.load(Ordering::SeqCst) == before
-                            && since.elapsed() < std::time::Duration::from_millis(10)
-                        {
-                            std::hint::spin_loop();
-                        }
+                        // So that the panic meets a running job rather than taking it back.
+                        spin_until(10, || started.load(Ordering::SeqCst) != before);
                         panic!("a panic on the calling thread")
                     },
                     || {
@@ -537,14 +538,7 @@ mod tests {
         if has_a_second_cpu() {
             assert!(started.load(Ordering::SeqCst) >= 3, "the worker ran the other side");
         }
-        // The caller's side waits (up to 10 ms) for the other to start, so that the worker
-        // starts it rather than the caller taking it back.
-        let until_started = |started: &AtomicBool| {
-            let since = std::time::Instant::now();
-            while !started.load(Ordering::SeqCst) && since.elapsed() < std::time::Duration::from_millis(10) {
-                std::hint::spin_loop();
-            }
-        };
+        let until_started = |started: &AtomicBool| spin_until(10, || started.load(Ordering::SeqCst));
         let worker_started = AtomicBool::new(false);
         let worker_panicked = std::panic::catch_unwind(|| {
             join(
@@ -596,12 +590,7 @@ mod tests {
                     [&mut counts, &mut indices],
                     |bodies, [counts, indices]| {
                         if bodies.start == 0 && two_threads {
-                            let since = std::time::Instant::now();
-                            while !second_started.load(Ordering::SeqCst)
-                                && since.elapsed() < std::time::Duration::from_millis(2)
-                            {
-                                std::hint::spin_loop();
-                            }
+                            spin_until(2, || second_started.load(Ordering::SeqCst));
                         } else {
                             second_started.store(true, Ordering::SeqCst);
                         }
