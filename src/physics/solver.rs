@@ -196,33 +196,35 @@ impl StageForces {
         self.len() == 0
     }
 
-    /// Calls `body(i, force)` with the total force of every body in `bodies`, in body order.
+    /// Calls `body(j, force)` with the total force of body `bodies.start + j`, for every body in
+    /// `bodies`, in body order: `j` indexes the range's own slices of the other arrays.
     #[inline(always)]
     pub fn for_each_in(&self, bodies: std::ops::Range<usize>, mut body: impl FnMut(usize, DVec3)) {
         match self.layout {
             StageLayout::Plain => {
-                for (i, f) in bodies.clone().zip(&self.plain[bodies]) {
-                    body(i, *f);
+                for (j, f) in self.plain[bodies].iter().enumerate() {
+                    body(j, *f);
                 }
             }
             StageLayout::Padded => {
-                for (i, f) in bodies.clone().zip(&self.first[bodies]) {
-                    body(i, f.xyz());
+                for (j, f) in self.first[bodies].iter().enumerate() {
+                    body(j, f.xyz());
                 }
             }
             StageLayout::PaddedHalves => {
                 // The bodies the second half reaches, within `bodies`.
                 let reached = self.second_bodies.start.clamp(bodies.start, bodies.end)
                     ..self.second_bodies.end.clamp(bodies.start, bodies.end);
-                for (i, first) in (bodies.start..reached.start).zip(&self.first[bodies.start..reached.start]) {
-                    body(i, first.xyz());
+                let (before, after) = (reached.start - bodies.start, reached.end - bodies.start);
+                for (j, first) in self.first[bodies.start..reached.start].iter().enumerate() {
+                    body(j, first.xyz());
                 }
                 let halves = self.first[reached.clone()].iter().zip(&self.second[reached.clone()]);
-                for (i, (first, second)) in reached.clone().zip(halves) {
-                    body(i, first.xyz() + second.xyz());
+                for (j, (first, second)) in (before..).zip(halves) {
+                    body(j, first.xyz() + second.xyz());
                 }
-                for (i, first) in (reached.end..bodies.end).zip(&self.first[reached.end..bodies.end]) {
-                    body(i, first.xyz());
+                for (j, first) in (after..).zip(&self.first[reached.end..bodies.end]) {
+                    body(j, first.xyz());
                 }
             }
         }
@@ -695,7 +697,7 @@ mod tests {
                 12..12,
             ] {
                 let mut cut = Vec::new();
-                forces.for_each_in(range.clone(), |i, f| cut.push((i, f)));
+                forces.for_each_in(range.clone(), |j, f| cut.push((range.start + j, f)));
                 assert_eq!(cut, whole[range.clone()], "{:?} over {range:?}", forces.layout);
             }
         }

@@ -78,7 +78,6 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
             split,
             [&mut *sum_position, &mut *sum_velocity, stage_position, stage_velocity],
             |bodies, [sum_position, sum_velocity, stage_position, stage_velocity]| {
-                let at = bodies.start;
                 let (x, v, im) = (
                     &position[bodies.clone()],
                     &velocity[bodies.clone()],
@@ -90,8 +89,7 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
                 stage_forces.for_each_in(
                     bodies,
                     #[inline(always)]
-                    |i, stage_force| {
-                        let j = i - at;
+                    |j, stage_force| {
                         let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
                         sum_position[j] += kx * 2.0;
                         sum_velocity[j] += kv * 2.0;
@@ -118,7 +116,6 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
         split,
         [position, velocity],
         |bodies, [position, velocity]| {
-            let at = bodies.start;
             let (sum_position, sum_velocity) = (&sum_position[bodies.clone()], &sum_velocity[bodies.clone()]);
             let (stage_velocity, im) = (&stage_velocity[bodies.clone()], &im[bodies.clone()]);
             let m = im.len();
@@ -126,8 +123,7 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
             stage_forces.for_each_in(
                 bodies,
                 #[inline(always)]
-                |i, stage_force| {
-                    let j = i - at;
+                |j, stage_force| {
                     let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
                     position[j] += (sum_position[j] + kx) * sixth;
                     velocity[j] += (sum_velocity[j] + kv) * sixth;
