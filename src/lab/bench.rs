@@ -614,7 +614,10 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
         .filter(|(scene, _)| scene.springs.len() >= crate::physics::solver::TWO_THREADS_FROM)
         .map(|(scene, ticks)| {
             progress(&format!("{}: rk4 at 1 ms on one thread and on two", scene.name));
-            time_one_and_two_threads(scene, *ticks, repeats)
+            // Rounds of four times the scene's ticks, so that each holds many of the worker's
+            // timed windows (256 joins: 32 RK4 steps of a split net) and measures its steady
+            // pace, not the start of one.
+            time_one_and_two_threads(scene, 4 * *ticks, repeats)
         })
         .collect();
     let kernels = scenes[2..]
