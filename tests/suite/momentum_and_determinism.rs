@@ -350,3 +350,40 @@ fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit(
         "50 steps on from there differ"
     );
 }
+
+/// The game's schedules keep Bevy's multi-threaded executor, whose pool threads run ordinary
+/// systems. The physics steps are an exclusive system, which that executor runs on the thread
+/// that updates the app, and each step's own schedule (`PhysicsStep`) runs on one thread, the
+/// plugin's choice: so every join with the spring worker comes from that one thread. The worker's
+/// pace (how its joins paid off lately) and its counts live per calling thread, so the game's
+/// pace is never split between threads.
+///
+/// Fails when the steps' systems run on other threads than the one updating the app (seen with
+/// `PhysicsStep` on the multi-threaded executor too: the worker's halves then count there).
+#[test]
+fn under_the_multi_threaded_executor_the_steps_join_the_worker_from_the_updating_thread() {
+    if !std::thread::available_parallelism().is_ok_and(|n| n.get() > 1) {
+        return; // one core: no worker to join
+    }
+    use bevy::ecs::schedule::{MultiThreadedExecutor, ScheduleLabel, Schedules};
+    use swish::physics::PhysicsStep;
+    use swish::physics::spring_worker::spring_halves_done;
+    // Balls thrown into the net keep it awake (a net at rest would sleep and sum nothing).
+    let mut scene = swish::scene::built_in("goal-net-balls").expect("a built-in scene");
+    scene.integrator = Integrator::Rk4;
+    scene.dt = 0.001;
+    let mut sim = HeadlessSim::new(&scene);
+    sim.settings_mut().force_threads = 2;
+    let mut schedules = sim.world_mut().resource_mut::<Schedules>();
+    for (_, schedule) in schedules.iter_mut() {
+        if schedule.label() != PhysicsStep.intern() {
+            schedule.set_executor(MultiThreadedExecutor::new());
+        }
+    }
+    let before = spring_halves_done();
+    assert_eq!(sim.run_steps(64), 64);
+    assert!(
+        spring_halves_done() > before,
+        "the worker's halves counted on the thread that updated the app"
+    );
+}
