@@ -49,6 +49,12 @@ fn count(done: &'static std::thread::LocalKey<std::cell::Cell<u64>>) {
 /// net's RK4.
 const PACE_WINDOW: u32 = 256;
 
+/// Joins a window runs before it may be judged early: one whose joins have taken more than
+/// twice what both halves would have cost alone is lost at once (a worker pre-empted mid-job
+/// keeps its caller waiting for a whole time slice of the other process: a window of such joins
+/// costs many times what it saves).
+const EARLIEST_VERDICT: u32 = 16;
+
 /// Windows with the worker in a row that must lose before the caller leaves it: one slow window
 /// alone is often the worker's core waking from idle (the first window after a stretch alone).
 const LOSSES_TO_LEAVE: u32 = 2;
@@ -58,13 +64,22 @@ const LOSSES_TO_LEAVE: u32 = 2;
 /// RK4), short enough that the worker is soon tried again.
 const ALONE_WINDOWS: u32 = 16;
 
+/// The longest stretch alone: each time the worker loses again straight after a stretch alone,
+/// the next stretch is twice as long, up to this (about half a second of the goal net's RK4), so
+/// that on a second core kept busy by another process the tries cost less and less; a window
+/// the worker wins brings the stretch back to [`ALONE_WINDOWS`].
+const MOST_ALONE_WINDOWS: u32 = 128;
+
 /// A caller's choice between the worker and running both halves itself, timed as it goes. Each
 /// join with the worker is timed whole, posting included, against what both halves would have
 /// cost the caller alone (twice its own half, the halves being about even; a half taken back
 /// unstarted is timed as it runs, so that such a join always counts as a loss); when a window of
-/// [`PACE_WINDOW`] such joins took longer than that, [`LOSSES_TO_LEAVE`] windows in a row (the
+/// [`PACE_WINDOW`] such joins took longer than that (or, from [`EARLIEST_VERDICT`] joins on,
+/// more than twice as long: the window ends there), [`LOSSES_TO_LEAVE`] windows in a row (the
 /// worker came late: its core busy with another process, or the system slow to run it), the
-/// caller runs both halves itself for [`ALONE_WINDOWS`] windows and then tries the worker again.
+/// caller runs both halves itself for [`ALONE_WINDOWS`] windows and then tries the worker again
+/// (for twice as long each time it loses again before it wins a window, up to
+/// [`MOST_ALONE_WINDOWS`]).
 /// Each join is measured against itself, so a change of system or kernel between joins does not
 /// confuse it. Only the timing changes: the halves and their order are the same whoever runs
 /// them.
@@ -76,6 +91,8 @@ pub(crate) struct Pace {
     losses: u32,
     /// Windows left to run alone (0: with the worker).
     alone_windows: u32,
+    /// Windows the next stretch alone lasts.
+    next_stretch: u32,
 }
 
 impl Pace {
@@ -86,6 +103,7 @@ impl Pace {
             alone_ns: 0,
             losses: 0,
             alone_windows: 0,
+            next_stretch: ALONE_WINDOWS,
         }
     }
 
@@ -100,15 +118,20 @@ impl Pace {
         self.joins += 1;
         self.spent_ns = self.spent_ns.saturating_add(spent_ns);
         self.alone_ns = self.alone_ns.saturating_add(alone_ns);
-        if self.joins < PACE_WINDOW {
+        let clearly_lost = self.joins >= EARLIEST_VERDICT && self.spent_ns / 2 > self.alone_ns;
+        if self.joins < PACE_WINDOW && !clearly_lost {
             return;
         }
         let lost = self.spent_ns > self.alone_ns;
         (self.joins, self.spent_ns, self.alone_ns) = (0, 0, 0);
         self.losses = if lost { self.losses + 1 } else { 0 };
+        if !lost {
+            self.next_stretch = ALONE_WINDOWS;
+        }
         if self.losses >= LOSSES_TO_LEAVE {
             self.losses = 0;
-            self.alone_windows = ALONE_WINDOWS;
+            self.alone_windows = self.next_stretch;
+            self.next_stretch = (2 * self.next_stretch).min(MOST_ALONE_WINDOWS);
         }
     }
 
@@ -443,9 +466,21 @@ mod tests {
         pace.uses_worker()
     }
 
+    /// Runs a caller's stretch alone to its end and returns how many windows it lasted.
+    fn windows_alone(pace: &mut Pace) -> u32 {
+        let mut joins = 0;
+        while !pace.uses_worker() {
+            pace.record_alone();
+            joins += 1;
+        }
+        assert_eq!(joins % PACE_WINDOW, 0, "whole windows");
+        joins / PACE_WINDOW
+    }
+
     /// A caller stays with the worker while its joins take less than twice its own half; one
     /// slow window does not make it leave, two in a row do; it then runs `ALONE_WINDOWS`
-    /// windows alone and tries the worker again.
+    /// windows alone and tries the worker again; losing again at once, it stays away twice as
+    /// long each time (up to `MOST_ALONE_WINDOWS`), until a window it wins.
     #[test]
     fn a_caller_keeps_the_worker_while_it_pays_and_leaves_it_for_a_while_when_it_does_not() {
         let mut pace = Pace::new();
@@ -462,6 +497,47 @@ mod tests {
         pace.record_alone();
         assert!(pace.uses_worker(), "then tries the worker again");
         assert!(window_with_worker(&mut pace, 25, 10), "and counts its losses afresh");
+        // Losing again straight away: each stretch alone twice the one before, up to the most.
+        let mut stretch = ALONE_WINDOWS;
+        for _ in 0..6 {
+            assert!(!window_with_worker(&mut pace, 25, 10), "lost again: alone");
+            stretch = (2 * stretch).min(MOST_ALONE_WINDOWS);
+            assert_eq!(windows_alone(&mut pace), stretch, "twice as long, up to the most");
+            assert!(window_with_worker(&mut pace, 25, 10), "one slow window: stays");
+        }
+        assert_eq!(stretch, MOST_ALONE_WINDOWS, "the stretches reached the longest");
+        // A window the worker wins brings the stretch back.
+        assert!(window_with_worker(&mut pace, 12, 10), "faster than alone: stays");
+        assert!(window_with_worker(&mut pace, 25, 10), "one slow window: stays");
+        assert!(!window_with_worker(&mut pace, 25, 10), "two in a row: alone");
+        assert_eq!(
+            windows_alone(&mut pace),
+            ALONE_WINDOWS,
+            "after a win, the first stretch again"
+        );
+        // A window whose joins cost more than twice what they would alone is lost early.
+        let mut stalled = Pace::new();
+        for _ in 0..EARLIEST_VERDICT - 1 {
+            stalled.record_with_worker(30, 10);
+        }
+        assert_eq!(stalled.losses, 0, "not judged before its earliest verdict");
+        stalled.record_with_worker(30, 10);
+        assert_eq!((stalled.losses, stalled.joins), (1, 0), "lost early: the window ends");
+        for _ in 0..EARLIEST_VERDICT {
+            stalled.record_with_worker(30, 10);
+        }
+        assert!(!stalled.uses_worker(), "two early losses in a row: alone");
+        let mut slow = Pace::new();
+        for _ in 0..PACE_WINDOW - 1 {
+            slow.record_with_worker(19, 10);
+        }
+        assert_eq!(
+            (slow.losses, slow.joins),
+            (0, PACE_WINDOW - 1),
+            "under twice: judged at the window's end"
+        );
+        slow.record_with_worker(19, 10);
+        assert_eq!((slow.losses, slow.joins), (1, 0), "and lost there");
         let mut mixed = Pace::new();
         for _ in 0..PACE_WINDOW / 2 {
             mixed.record_with_worker(30, 20);
