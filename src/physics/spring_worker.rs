@@ -65,7 +65,8 @@ const LOSSES_TO_LEAVE: u32 = 2;
 const ALONE_WINDOWS: u32 = 16;
 
 /// The longest stretch alone: each time the worker loses again straight after a stretch alone,
-/// the next stretch is twice as long, up to this (about half a second of the goal net's RK4), so
+/// the next stretch is twice as long, up to this (about half a second of the goal net's RK4 run
+/// flat out, as in `swish simulate`; in the game, at real time, about 4 s), so
 /// that on a second core kept busy by another process the tries cost less and less; a window
 /// the worker wins brings the stretch back to [`ALONE_WINDOWS`].
 const MOST_ALONE_WINDOWS: u32 = 128;
