@@ -354,36 +354,45 @@ fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit(
 /// The game's schedules keep Bevy's multi-threaded executor, whose pool threads run ordinary
 /// systems. The physics steps are an exclusive system, which that executor runs on the thread
 /// that updates the app, and each step's own schedule (`PhysicsStep`) runs on one thread, the
-/// plugin's choice: so every join with the spring worker comes from that one thread. The worker's
-/// pace (how its joins paid off lately) and its counts live per calling thread, so the game's
-/// pace is never split between threads.
+/// plugin's choice: so every step's systems, and every join with the spring worker they make,
+/// run on that one thread. The worker's pace (how its joins paid off lately) and its counts live
+/// per calling thread, so the game's pace is never split between threads.
 ///
-/// Fails when the steps' systems run on other threads than the one updating the app (seen with
-/// `PhysicsStep` on the multi-threaded executor too: the worker's halves then count there).
+/// Fails when a step's systems run on another thread than the one updating the app (seen with
+/// `PhysicsStep` on the multi-threaded executor too: they then run on pool threads).
 #[test]
-fn under_the_multi_threaded_executor_the_steps_join_the_worker_from_the_updating_thread() {
-    if !std::thread::available_parallelism().is_ok_and(|n| n.get() > 1) {
-        return; // one core: no worker to join
-    }
+fn under_the_multi_threaded_executor_the_steps_run_on_the_updating_thread() {
     use bevy::ecs::schedule::{MultiThreadedExecutor, ScheduleLabel, Schedules};
-    use swish::physics::PhysicsStep;
-    use swish::physics::spring_worker::spring_halves_done;
+    use bevy::prelude::{IntoScheduleConfigs, ResMut, Resource};
+    use std::thread::ThreadId;
+    use swish::physics::{PhysicsStep, StepSystems};
+    /// The thread of every run of a system in each step's forces stage.
+    #[derive(Resource, Default)]
+    struct StepThreads(Vec<ThreadId>);
+    fn record_thread(mut threads: ResMut<StepThreads>) {
+        threads.0.push(std::thread::current().id());
+    }
     // Balls thrown into the net keep it awake (a net at rest would sleep and sum nothing).
     let mut scene = swish::scene::built_in("goal-net-balls").expect("a built-in scene");
     scene.integrator = Integrator::Rk4;
     scene.dt = 0.001;
     let mut sim = HeadlessSim::new(&scene);
     sim.settings_mut().force_threads = 2;
+    sim.app
+        .init_resource::<StepThreads>()
+        .add_systems(PhysicsStep, record_thread.in_set(StepSystems::Forces));
     let mut schedules = sim.world_mut().resource_mut::<Schedules>();
     for (_, schedule) in schedules.iter_mut() {
         if schedule.label() != PhysicsStep.intern() {
             schedule.set_executor(MultiThreadedExecutor::new());
         }
     }
-    let before = spring_halves_done();
     assert_eq!(sim.run_steps(64), 64);
+    let threads = &sim.world().resource::<StepThreads>().0;
+    assert_eq!(threads.len(), 64, "one record a step");
+    let here = std::thread::current().id();
     assert!(
-        spring_halves_done() > before,
-        "the worker's halves counted on the thread that updated the app"
+        threads.iter().all(|&t| t == here),
+        "every step on the thread that updated the app"
     );
 }
