@@ -372,7 +372,9 @@ fn under_the_multi_threaded_executor_the_steps_run_on_the_updating_thread() {
     fn record_thread(mut threads: ResMut<StepThreads>) {
         threads.0.push(std::thread::current().id());
     }
-    // Balls thrown into the net keep it awake (a net at rest would sleep and sum nothing).
+    // Balls thrown into the net keep it awake (a net at rest would fall asleep, and a tick with
+    // everything asleep runs no step's systems); two force threads, the game's default, so that
+    // the steps join the worker.
     let mut scene = swish::scene::built_in("goal-net-balls").expect("a built-in scene");
     scene.integrator = Integrator::Rk4;
     scene.dt = 0.001;
