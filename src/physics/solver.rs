@@ -586,50 +586,105 @@ impl Solver {
 
     /// One pass over the state: whether it is in bounds, and how fast its fastest knot goes
     /// (what sizes the next step's substeps with the balls' own speeds, [`super::substeps_for_speed`]).
-    /// The ECS pipeline asks after every (sub)step, so positions and velocities are each read once
-    /// for both, in branch-free folds: a NaN or infinite speed fails `<=`, and a coordinate times
-    /// zero is zero unless it is NaN or infinite.
+    /// The ECS pipeline asks after every (sub)step, so it reads the state as flat runs of
+    /// coordinates in branch-free folds, in AVX2's lanes where the spring kernel runs there (the
+    /// same answer either way): every coordinate finite, and no body faster than
+    /// [`BLOW_UP_SPEED`].
     pub fn motion(&self) -> Motion {
-        let model = &self.model;
-        let limit_sq = BLOW_UP_SPEED * BLOW_UP_SPEED;
-        let mut in_bounds = self
-            .position
-            .iter()
-            .fold(true, |all, x| all & ((*x * 0.0).element_sum() == 0.0));
-        let (knots, balls) = self.velocity.split_at(model.particle_count);
-        debug_assert_eq!(balls.len(), model.ball_radius.len(), "every body a knot or a ball");
-        // Four running maxima, so that the compares and selects fill vector lanes instead of each
-        // waiting on the one before. A select that, like `f64::max`, never takes a NaN for the
-        // maximum (the blow-up check catches it), so a NaN hides no other speed.
-        let (mut fastest, mut slow) = ([0.0f64; 4], [true; 4]);
-        let mut lane = |lane: usize, v: &DVec3| {
-            let speed_sq = v.length_squared();
-            slow[lane] &= speed_sq <= limit_sq;
-            fastest[lane] = if speed_sq > fastest[lane] {
-                speed_sq
-            } else {
-                fastest[lane]
-            };
+        let (knots, balls) = self.velocity.split_at(self.model.particle_count);
+        debug_assert_eq!(balls.len(), self.model.ball_radius.len(), "every body a knot or a ball");
+        let (finite, fastest_knot_sq) = if self.model.spring_kernel.usable() == SpringKernel::Portable {
+            state_pass(&self.position, &self.velocity, knots)
+        } else {
+            state_pass_avx2(&self.position, &self.velocity, knots)
         };
-        let four_at_a_time = knots.chunks_exact(4);
-        let rest = four_at_a_time.remainder();
-        for four in four_at_a_time {
-            for (l, v) in four.iter().enumerate() {
-                lane(l, v);
-            }
-        }
-        for (l, v) in rest.iter().enumerate() {
-            lane(l, v);
-        }
-        in_bounds &= slow.iter().all(|&s| s);
-        for v in balls {
-            in_bounds &= v.length_squared() <= limit_sq;
-        }
+        let limit_sq = BLOW_UP_SPEED * BLOW_UP_SPEED;
+        let balls_slow = balls.iter().fold(true, |all, v| all & (v.length_squared() <= limit_sq));
         Motion {
-            in_bounds,
-            fastest_knot_sq: fastest.into_iter().fold(0.0f64, f64::max),
+            in_bounds: finite & (fastest_knot_sq <= limit_sq) & balls_slow,
+            fastest_knot_sq,
         }
     }
+}
+
+/// The coordinates of `vectors`, x, y and z of each in turn.
+fn coordinates(vectors: &[DVec3]) -> &[f64] {
+    const { assert!(std::mem::size_of::<DVec3>() == 3 * std::mem::size_of::<f64>()) };
+    // SAFETY: `DVec3` is `#[repr(C)]` with three `f64` fields and no padding (asserted above), so
+    // a slice of them is `3 * len` contiguous, aligned `f64`s, borrowed for as long.
+    unsafe { std::slice::from_raw_parts(vectors.as_ptr().cast::<f64>(), vectors.len() * 3) }
+}
+
+/// Whether every position and velocity is finite, and the knots' largest squared speed (the
+/// [`Solver::motion`] pass). Inlined into [`state_pass_avx2`]'s copy too, so it calls only
+/// functions that are always inlined (a closure might not be, and would then lose the lanes).
+#[inline(always)]
+fn state_pass(position: &[DVec3], velocity: &[DVec3], knots: &[DVec3]) -> (bool, f64) {
+    (all_finite(position) & all_finite(velocity), fastest_speed_sq(knots))
+}
+
+/// Whether every coordinate is finite: sixteen running sums of each times zero, which stay zero
+/// unless a NaN or an infinity joins them (sixteen, so that the adds fill the lanes instead of
+/// each waiting on the one before).
+#[inline(always)]
+fn all_finite(vectors: &[DVec3]) -> bool {
+    let mut zero = [0.0f64; 16];
+    let sixteen = coordinates(vectors).chunks_exact(16);
+    let rest = sixteen.remainder();
+    for chunk in sixteen {
+        for k in 0..16 {
+            zero[k] += chunk[k] * 0.0;
+        }
+    }
+    for (sum, x) in zero.iter_mut().zip(rest) {
+        *sum += x * 0.0;
+    }
+    zero.iter().sum::<f64>() == 0.0
+}
+
+/// The largest squared speed of `velocities`, four at a time in four running maxima so that the
+/// compares and selects fill vector lanes. Each squared speed is `(x x + y y) + z z`, as
+/// `DVec3::length_squared`; the select, like `f64::max`, never takes a NaN for the maximum (the
+/// finite check catches it), so a NaN hides no other speed.
+#[inline(always)]
+fn fastest_speed_sq(velocities: &[DVec3]) -> f64 {
+    let mut fastest = [0.0f64; 4];
+    let four_at_a_time = coordinates(velocities).chunks_exact(12);
+    let rest = four_at_a_time.remainder();
+    for four in four_at_a_time {
+        for l in 0..4 {
+            take_speed(&mut fastest[l], &four[3 * l..3 * l + 3]);
+        }
+    }
+    for (l, v) in rest.chunks_exact(3).enumerate() {
+        take_speed(&mut fastest[l], v);
+    }
+    fastest.into_iter().fold(0.0f64, f64::max)
+}
+
+/// One velocity `v` (three coordinates) into a running maximum of [`fastest_speed_sq`].
+#[inline(always)]
+fn take_speed(fastest: &mut f64, v: &[f64]) {
+    let speed_sq = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    *fastest = if speed_sq > *fastest { speed_sq } else { *fastest };
+}
+
+/// [`state_pass`] compiled for AVX2 where the CPU has it (else the baseline's copy).
+fn state_pass_avx2(position: &[DVec3], velocity: &[DVec3], knots: &[DVec3]) -> (bool, f64) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        /// # Safety
+        /// The CPU must have AVX2.
+        #[target_feature(enable = "avx2")]
+        unsafe fn wide(position: &[DVec3], velocity: &[DVec3], knots: &[DVec3]) -> (bool, f64) {
+            state_pass(position, velocity, knots)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { wide(position, velocity, knots) };
+        }
+    }
+    state_pass(position, velocity, knots)
 }
 
 /// What one pass over a state says ([`Solver::motion`]).
@@ -645,6 +700,64 @@ pub struct Motion {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The state pass says what its plain definition says (every coordinate finite, no body past
+    /// `BLOW_UP_SPEED`, the knots' largest `length_squared`) with every kernel this CPU has, for
+    /// nets of every length against the passes' chunks of 16 coordinates and 4 knots, with a
+    /// NaN, an infinity or a speed past the limit on each body in turn.
+    #[test]
+    fn the_state_pass_is_its_plain_definition_in_every_lane() {
+        let reference = |solver: &Solver| {
+            let finite = solver.position.iter().chain(&solver.velocity).all(|v| v.is_finite());
+            let (knots, balls) = solver.velocity.split_at(solver.model.particle_count);
+            let fastest = knots.iter().map(|v| v.length_squared()).fold(0.0f64, f64::max);
+            let limit = BLOW_UP_SPEED * BLOW_UP_SPEED;
+            let slow = fastest <= limit && balls.iter().all(|v| v.length_squared() <= limit);
+            (finite && slow, fastest)
+        };
+        let mut checked = 0;
+        for knots in [0, 1, 3, 4, 5, 7, 16, 17, 33] {
+            let mut solver = Solver::new(DVec3::ZERO);
+            for i in 0..knots {
+                let x = DVec3::new(i as f64 * 0.3, 1.0 - i as f64, 0.5);
+                let v = DVec3::new((i % 5) as f64 - 2.0, (i * 7 % 11) as f64, -(i as f64) * 1.5);
+                solver.add_particle(x, v, 0.1, false);
+            }
+            solver.add_ball(DVec3::new(0.0, 3.0, 0.0), DVec3::new(0.0, -4.0, 1.0), 0.6, 0.12);
+            let bodies = solver.body_count();
+            let mut states = vec![solver.clone()];
+            for body in 0..bodies {
+                for coordinate in 0..3 {
+                    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                        let (mut x, mut v) = (solver.clone(), solver.clone());
+                        x.position[body][coordinate] = bad;
+                        v.velocity[body][coordinate] = bad;
+                        states.extend([x, v]);
+                    }
+                }
+                let mut fast = solver.clone();
+                fast.velocity[body] = DVec3::new(0.0, BLOW_UP_SPEED * 1.01, 0.0);
+                let mut fastest_but_in_bounds = solver.clone();
+                fastest_but_in_bounds.velocity[body] = DVec3::new(0.0, 0.0, -BLOW_UP_SPEED);
+                states.extend([fast, fastest_but_in_bounds]);
+            }
+            for state in &mut states {
+                let expected = reference(state);
+                for kernel in SpringKernel::available() {
+                    state.model.spring_kernel = kernel;
+                    let motion = state.motion();
+                    assert_eq!(
+                        (motion.in_bounds, motion.fastest_knot_sq.to_bits()),
+                        (expected.0, expected.1.to_bits()),
+                        "{knots} knots, kernel {}",
+                        kernel.name()
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1000, "{checked} states checked");
+    }
 
     /// `for_each_in` over any range gives the bodies of that range with the totals `for_each`
     /// gives them, in every layout, wherever the range lies against the bodies the second half
