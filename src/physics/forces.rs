@@ -5,7 +5,7 @@
 use bevy::math::{DMat3, DVec3};
 
 /// Gravity on a body of mass `mass`.
-#[inline]
+#[inline(always)]
 pub fn gravity_force(mass: f64, gravity: DVec3) -> DVec3 {
     gravity * mass
 }

@@ -344,9 +344,14 @@ impl MassSpringModel {
 
     /// [`MassSpringModel::accumulate_forces_but_springs`] into plain or padded forces.
     fn forces_but_springs_into<T: ForceBuffer>(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], f: &mut [T]) {
-        for (((f, mass), v), drag) in f.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
-            *f = T::from_xyz(gravity_force(*mass, self.gravity) - *v * *drag);
-        }
+        self.spring_kernel.in_its_lanes(
+            #[inline(always)]
+            || {
+                for (((f, mass), v), drag) in f.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
+                    *f = T::from_xyz(gravity_force(*mass, self.gravity) - *v * *drag);
+                }
+            },
+        );
         if let Some(air) = &self.air {
             assert!(spin.len() >= self.ball_radius.len(), "one spin per ball");
             for (b, radius) in self.ball_radius.iter().enumerate() {
@@ -593,11 +598,10 @@ impl Solver {
     pub fn motion(&self) -> Motion {
         let (knots, balls) = self.velocity.split_at(self.model.particle_count);
         debug_assert_eq!(balls.len(), self.model.ball_radius.len(), "every body a knot or a ball");
-        let (finite, fastest_knot_sq) = if self.model.spring_kernel.usable() == SpringKernel::Portable {
-            state_pass(&self.position, &self.velocity, knots)
-        } else {
-            state_pass_avx2(&self.position, &self.velocity, knots)
-        };
+        let (finite, fastest_knot_sq) = self.model.spring_kernel.in_its_lanes(
+            #[inline(always)]
+            || state_pass(&self.position, &self.velocity, knots),
+        );
         let limit_sq = BLOW_UP_SPEED * BLOW_UP_SPEED;
         let balls_slow = balls.iter().fold(true, |all, v| all & (v.length_squared() <= limit_sq));
         Motion {
@@ -616,8 +620,7 @@ fn coordinates(vectors: &[DVec3]) -> &[f64] {
 }
 
 /// Whether every position and velocity is finite, and the knots' largest squared speed (the
-/// [`Solver::motion`] pass). Inlined into [`state_pass_avx2`]'s copy too, so it calls only
-/// functions that are always inlined (a closure might not be, and would then lose the lanes).
+/// [`Solver::motion`] pass), in the spring kernel's lanes (`SpringKernel::in_its_lanes`).
 #[inline(always)]
 fn state_pass(position: &[DVec3], velocity: &[DVec3], knots: &[DVec3]) -> (bool, f64) {
     (all_finite(position) & all_finite(velocity), fastest_speed_sq(knots))
@@ -667,24 +670,6 @@ fn fastest_speed_sq(velocities: &[DVec3]) -> f64 {
 fn take_speed(fastest: &mut f64, v: &[f64]) {
     let speed_sq = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     *fastest = if speed_sq > *fastest { speed_sq } else { *fastest };
-}
-
-/// [`state_pass`] compiled for AVX2 where the CPU has it (else the baseline's copy).
-fn state_pass_avx2(position: &[DVec3], velocity: &[DVec3], knots: &[DVec3]) -> (bool, f64) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        /// # Safety
-        /// The CPU must have AVX2.
-        #[target_feature(enable = "avx2")]
-        unsafe fn wide(position: &[DVec3], velocity: &[DVec3], knots: &[DVec3]) -> (bool, f64) {
-            state_pass(position, velocity, knots)
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2, checked just above.
-            return unsafe { wide(position, velocity, knots) };
-        }
-    }
-    state_pass(position, velocity, knots)
 }
 
 /// What one pass over a state says ([`Solver::motion`]).

@@ -91,6 +91,29 @@ impl SpringKernel {
         }
     }
 
+    /// Runs `pass` compiled for AVX2 when this kernel is a vector one the CPU can run (AVX-512
+    /// machines have AVX2), else as the baseline target compiles it: for the passes over the
+    /// bodies beside the spring loop (the integrators' stage updates, the state check), which
+    /// then fill the same lanes. The results are the same either way: Rust contracts no
+    /// `a * b + c` into a fused multiply-add, so each lane does the baseline's IEEE operations.
+    /// `pass` must be an `#[inline(always)]` closure calling only `#[inline(always)]` functions
+    /// and closures: whatever is not inlined into the AVX2 copy is compiled for the baseline.
+    #[inline(always)]
+    pub fn in_its_lanes<R>(self, pass: impl FnOnce() -> R) -> R {
+        #[cfg(target_arch = "x86_64")]
+        if self.usable() != SpringKernel::Portable {
+            /// # Safety
+            /// The CPU must have AVX2.
+            #[target_feature(enable = "avx2")]
+            unsafe fn avx2<R>(pass: impl FnOnce() -> R) -> R {
+                pass()
+            }
+            // SAFETY: a vector kernel is usable only where the CPU has AVX2 (`is_available`).
+            return unsafe { avx2(pass) };
+        }
+        pass()
+    }
+
     /// Adds every spring and damper of `springs`, equal and opposite on the two ends, into `f`.
     /// A kernel this CPU lacks runs the portable one (the same result).
     pub fn add_spring_forces(self, springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {

@@ -27,6 +27,8 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     // A large system (one whose springs go to two threads) updates its bodies in two halves too,
     // the second on the spring worker: each body's update is its own, so the result is the same.
     let two_threads = model.sums_on_two_threads();
+    // Each update in the spring kernel's lanes (the same results in any).
+    let lanes = model.spring_kernel;
     let split = if two_threads { n / 2 } else { n };
     let im = &model.inverse_mass[..n];
     let (position, velocity, force) = (&mut position[..n], &mut velocity[..n], &force[..n]);
@@ -51,13 +53,18 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
                 let m = x.len();
                 let (sum_position, sum_velocity) = (&mut sum_position[..m], &mut sum_velocity[..m]);
                 let (stage_position, stage_velocity) = (&mut stage_position[..m], &mut stage_velocity[..m]);
-                for j in 0..m {
-                    let (kx, kv) = (v[j], f[j] * im[j]);
-                    sum_position[j] = kx;
-                    sum_velocity[j] = kv;
-                    stage_position[j] = x[j] + kx * (0.5 * dt);
-                    stage_velocity[j] = v[j] + kv * (0.5 * dt);
-                }
+                lanes.in_its_lanes(
+                    #[inline(always)]
+                    || {
+                        for j in 0..m {
+                            let (kx, kv) = (v[j], f[j] * im[j]);
+                            sum_position[j] = kx;
+                            sum_velocity[j] = kv;
+                            stage_position[j] = x[j] + kx * (0.5 * dt);
+                            stage_velocity[j] = v[j] + kv * (0.5 * dt);
+                        }
+                    },
+                );
             },
         );
     }
@@ -86,15 +93,20 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
                 let m = x.len();
                 let (sum_position, sum_velocity) = (&mut sum_position[..m], &mut sum_velocity[..m]);
                 let (stage_position, stage_velocity) = (&mut stage_position[..m], &mut stage_velocity[..m]);
-                stage_forces.for_each_in(
-                    bodies,
+                lanes.in_its_lanes(
                     #[inline(always)]
-                    |j, stage_force| {
-                        let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
-                        sum_position[j] += kx * 2.0;
-                        sum_velocity[j] += kv * 2.0;
-                        stage_position[j] = x[j] + kx * (next_stage_fraction * dt);
-                        stage_velocity[j] = v[j] + kv * (next_stage_fraction * dt);
+                    || {
+                        stage_forces.for_each_in(
+                            bodies,
+                            #[inline(always)]
+                            |j, stage_force| {
+                                let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
+                                sum_position[j] += kx * 2.0;
+                                sum_velocity[j] += kv * 2.0;
+                                stage_position[j] = x[j] + kx * (next_stage_fraction * dt);
+                                stage_velocity[j] = v[j] + kv * (next_stage_fraction * dt);
+                            },
+                        )
                     },
                 );
             },
@@ -120,13 +132,18 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
             let (stage_velocity, im) = (&stage_velocity[bodies.clone()], &im[bodies.clone()]);
             let m = im.len();
             let (position, velocity) = (&mut position[..m], &mut velocity[..m]);
-            stage_forces.for_each_in(
-                bodies,
+            lanes.in_its_lanes(
                 #[inline(always)]
-                |j, stage_force| {
-                    let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
-                    position[j] += (sum_position[j] + kx) * sixth;
-                    velocity[j] += (sum_velocity[j] + kv) * sixth;
+                || {
+                    stage_forces.for_each_in(
+                        bodies,
+                        #[inline(always)]
+                        |j, stage_force| {
+                            let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
+                            position[j] += (sum_position[j] + kx) * sixth;
+                            velocity[j] += (sum_velocity[j] + kv) * sixth;
+                        },
+                    )
                 },
             );
         },
