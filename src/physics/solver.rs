@@ -592,9 +592,9 @@ impl Solver {
     /// One pass over the state: whether it is in bounds, and how fast its fastest knot goes
     /// (what sizes the next step's substeps with the balls' own speeds, [`super::substeps_for_speed`]).
     /// The ECS pipeline asks after every (sub)step, so it reads the state as flat runs of
-    /// coordinates in branch-free folds, in AVX2's lanes where the spring kernel runs there (the
-    /// same answer either way): every coordinate finite, and no body faster than
-    /// [`BLOW_UP_SPEED`].
+    /// coordinates in branch-free folds, compiled for AVX2 wherever a vector kernel is in use
+    /// (`SpringKernel::in_its_lanes`; the same answer either way): every coordinate finite, and
+    /// no body faster than [`BLOW_UP_SPEED`].
     pub fn motion(&self) -> Motion {
         let (knots, balls) = self.velocity.split_at(self.model.particle_count);
         debug_assert_eq!(balls.len(), self.model.ball_radius.len(), "every body a knot or a ball");
@@ -612,6 +612,7 @@ impl Solver {
 }
 
 /// The coordinates of `vectors`, x, y and z of each in turn.
+#[inline(always)]
 fn coordinates(vectors: &[DVec3]) -> &[f64] {
     const { assert!(std::mem::size_of::<DVec3>() == 3 * std::mem::size_of::<f64>()) };
     // SAFETY: `DVec3` is `#[repr(C)]` with three `f64` fields and no padding (asserted above), so
@@ -620,7 +621,7 @@ fn coordinates(vectors: &[DVec3]) -> &[f64] {
 }
 
 /// Whether every position and velocity is finite, and the knots' largest squared speed (the
-/// [`Solver::motion`] pass), in the spring kernel's lanes (`SpringKernel::in_its_lanes`).
+/// [`Solver::motion`] pass), run through `SpringKernel::in_its_lanes`.
 #[inline(always)]
 fn state_pass(position: &[DVec3], velocity: &[DVec3], knots: &[DVec3]) -> (bool, f64) {
     (all_finite(position) & all_finite(velocity), fastest_speed_sq(knots))
@@ -701,7 +702,9 @@ mod tests {
             (finite && slow, fastest)
         };
         let mut checked = 0;
-        for knots in [0, 1, 3, 4, 5, 7, 16, 17, 33] {
+        let kernels = SpringKernel::available();
+        eprintln!("spring kernels on this CPU: {kernels:?}");
+        for knots in [0, 1, 2, 3, 4, 5, 6, 7, 15, 16, 17, 31, 33] {
             let mut solver = Solver::new(DVec3::ZERO);
             for i in 0..knots {
                 let x = DVec3::new(i as f64 * 0.3, 1.0 - i as f64, 0.5);
@@ -724,11 +727,14 @@ mod tests {
                 fast.velocity[body] = DVec3::new(0.0, BLOW_UP_SPEED * 1.01, 0.0);
                 let mut fastest_but_in_bounds = solver.clone();
                 fastest_but_in_bounds.velocity[body] = DVec3::new(0.0, 0.0, -BLOW_UP_SPEED);
-                states.extend([fast, fastest_but_in_bounds]);
+                // Finite, but its squared speed is infinite.
+                let mut overflowing = solver.clone();
+                overflowing.velocity[body] = DVec3::new(1e200, 0.0, 0.0);
+                states.extend([fast, fastest_but_in_bounds, overflowing]);
             }
             for state in &mut states {
                 let expected = reference(state);
-                for kernel in SpringKernel::available() {
+                for &kernel in &kernels {
                     state.model.spring_kernel = kernel;
                     let motion = state.motion();
                     assert_eq!(

@@ -91,13 +91,13 @@ impl SpringKernel {
         }
     }
 
-    /// Runs `pass` compiled for AVX2 when this kernel is a vector one the CPU can run (AVX-512
-    /// machines have AVX2), else as the baseline target compiles it: for the passes over the
-    /// bodies beside the spring loop (the integrators' stage updates, the state check), which
-    /// then fill the same lanes. The results are the same either way: Rust contracts no
-    /// `a * b + c` into a fused multiply-add, so each lane does the baseline's IEEE operations.
-    /// `pass` must be an `#[inline(always)]` closure calling only `#[inline(always)]` functions
-    /// and closures: whatever is not inlined into the AVX2 copy is compiled for the baseline.
+    /// Runs `pass` compiled for AVX2 when this kernel is a vector one the CPU can run (AVX2's or
+    /// AVX-512's: AVX-512 machines have AVX2), else as the baseline target compiles it: for the
+    /// passes over the bodies beside the spring loop (RK4's stage updates, gravity and drag, the
+    /// state check). The results are the same either way: Rust contracts no `a * b + c` into a
+    /// fused multiply-add, so each lane does the baseline's IEEE operations. `pass` should be an
+    /// `#[inline(always)]` closure whose own closures and helpers are inlined too: whatever is
+    /// left a call of its own is compiled for the baseline (slower, never wrong).
     #[inline(always)]
     pub fn in_its_lanes<R>(self, pass: impl FnOnce() -> R) -> R {
         #[cfg(target_arch = "x86_64")]

@@ -27,8 +27,8 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     // A large system (one whose springs go to two threads) updates its bodies in two halves too,
     // the second on the spring worker: each body's update is its own, so the result is the same.
     let two_threads = model.sums_on_two_threads();
-    // Each update in the spring kernel's lanes (the same results in any).
-    let lanes = model.spring_kernel;
+    // Each update compiled for AVX2 wherever a vector kernel is in use (the same results).
+    let kernel = model.spring_kernel;
     let split = if two_threads { n / 2 } else { n };
     let im = &model.inverse_mass[..n];
     let (position, velocity, force) = (&mut position[..n], &mut velocity[..n], &force[..n]);
@@ -53,7 +53,7 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
                 let m = x.len();
                 let (sum_position, sum_velocity) = (&mut sum_position[..m], &mut sum_velocity[..m]);
                 let (stage_position, stage_velocity) = (&mut stage_position[..m], &mut stage_velocity[..m]);
-                lanes.in_its_lanes(
+                kernel.in_its_lanes(
                     #[inline(always)]
                     || {
                         for j in 0..m {
@@ -93,7 +93,7 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
                 let m = x.len();
                 let (sum_position, sum_velocity) = (&mut sum_position[..m], &mut sum_velocity[..m]);
                 let (stage_position, stage_velocity) = (&mut stage_position[..m], &mut stage_velocity[..m]);
-                lanes.in_its_lanes(
+                kernel.in_its_lanes(
                     #[inline(always)]
                     || {
                         stage_forces.for_each_in(
@@ -132,7 +132,7 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
             let (stage_velocity, im) = (&stage_velocity[bodies.clone()], &im[bodies.clone()]);
             let m = im.len();
             let (position, velocity) = (&mut position[..m], &mut velocity[..m]);
-            lanes.in_its_lanes(
+            kernel.in_its_lanes(
                 #[inline(always)]
                 || {
                     stage_forces.for_each_in(
