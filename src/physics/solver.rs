@@ -196,6 +196,21 @@ impl StageForces {
         self.len() == 0
     }
 
+    /// [`StageForces::for_each_in`] compiled for AVX2 wherever `kernel` is a vector one
+    /// ([`SpringKernel::in_its_lanes`]); `body` should be an `#[inline(always)]` closure.
+    #[inline(always)]
+    pub fn for_each_in_lanes_of(
+        &self,
+        kernel: SpringKernel,
+        bodies: std::ops::Range<usize>,
+        body: impl FnMut(usize, DVec3),
+    ) {
+        kernel.in_its_lanes(
+            #[inline(always)]
+            || self.for_each_in(bodies, body),
+        );
+    }
+
     /// Calls `body(j, force)` with the total force of body `bodies.start + j`, for every body in
     /// `bodies`, in body order: `j` indexes the range's own slices of the other arrays.
     #[inline(always)]

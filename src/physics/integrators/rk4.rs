@@ -93,20 +93,16 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
                 let m = x.len();
                 let (sum_position, sum_velocity) = (&mut sum_position[..m], &mut sum_velocity[..m]);
                 let (stage_position, stage_velocity) = (&mut stage_position[..m], &mut stage_velocity[..m]);
-                kernel.in_its_lanes(
+                stage_forces.for_each_in_lanes_of(
+                    kernel,
+                    bodies,
                     #[inline(always)]
-                    || {
-                        stage_forces.for_each_in(
-                            bodies,
-                            #[inline(always)]
-                            |j, stage_force| {
-                                let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
-                                sum_position[j] += kx * 2.0;
-                                sum_velocity[j] += kv * 2.0;
-                                stage_position[j] = x[j] + kx * (next_stage_fraction * dt);
-                                stage_velocity[j] = v[j] + kv * (next_stage_fraction * dt);
-                            },
-                        )
+                    |j, stage_force| {
+                        let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
+                        sum_position[j] += kx * 2.0;
+                        sum_velocity[j] += kv * 2.0;
+                        stage_position[j] = x[j] + kx * (next_stage_fraction * dt);
+                        stage_velocity[j] = v[j] + kv * (next_stage_fraction * dt);
                     },
                 );
             },
@@ -132,18 +128,14 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
             let (stage_velocity, im) = (&stage_velocity[bodies.clone()], &im[bodies.clone()]);
             let m = im.len();
             let (position, velocity) = (&mut position[..m], &mut velocity[..m]);
-            kernel.in_its_lanes(
+            stage_forces.for_each_in_lanes_of(
+                kernel,
+                bodies,
                 #[inline(always)]
-                || {
-                    stage_forces.for_each_in(
-                        bodies,
-                        #[inline(always)]
-                        |j, stage_force| {
-                            let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
-                            position[j] += (sum_position[j] + kx) * sixth;
-                            velocity[j] += (sum_velocity[j] + kv) * sixth;
-                        },
-                    )
+                |j, stage_force| {
+                    let (kx, kv) = (stage_velocity[j], stage_force * im[j]);
+                    position[j] += (sum_position[j] + kx) * sixth;
+                    velocity[j] += (sum_velocity[j] + kv) * sixth;
                 },
             );
         },
