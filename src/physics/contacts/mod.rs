@@ -39,6 +39,8 @@ pub struct ContactScratch {
     pub next_reaching_net: Vec<usize>,
     /// The balls touching a cord, with the penalty cord contact.
     pub touching_balls: Vec<u32>,
+    /// The knots near a shape that reaches the net's box, this pass: the only ones it tests.
+    pub knots_near_shapes: Vec<u32>,
 }
 
 /// Real-data defaults for the contact pairs.
@@ -389,7 +391,31 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
     for o in (0..bounds.len()).rev() {
         next_reaching_net[o] = if bounds[o].1 { o } else { next_reaching_net[o + 1] };
     }
-    for i in 0..position.len() {
+    // The knots that may touch a shape reaching the net's box: inside its box grown by the
+    // cord's radius, or for a shape without one (a plane) touching it. A knot near none of them
+    // meets nothing below (an unpushed knot tries only those shapes), so only these knots and the
+    // balls go through the tests, in their order.
+    let near = &mut scratch.knots_near_shapes;
+    near.clear();
+    for (i, &knot) in position[..particle_count].iter().enumerate() {
+        let mut o = next_reaching_net[0];
+        let mut is_near = false;
+        while o < bounds.len() && !is_near {
+            is_near = match bounds[o].0 {
+                Some(shape_bounds) => shape_bounds.may_touch_sphere(knot, settings.cord_radius),
+                None => model.obstacles[o]
+                    .shape
+                    .penetration(knot, settings.cord_radius)
+                    .is_some(),
+            };
+            o = next_reaching_net[o + 1];
+        }
+        if is_near {
+            near.push(i as u32);
+        }
+    }
+    let knots_then_balls = near.iter().map(|&i| i as usize).chain(particle_count..position.len());
+    for i in knots_then_balls {
         let w = model.inverse_mass[i];
         if w == 0.0 {
             continue;
@@ -675,6 +701,31 @@ mod tests {
                 x.y
             );
         }
+    }
+
+    /// A knot outside a shape's box but within the cord's radius of it touches the shape: the
+    /// knots that the pass tests are those within that radius of a box, not inside it. Two
+    /// knots half a cord's radius above a slab's top (its box, the net's box grown by the
+    /// radius, overlaps) are pushed to a radius above it, and one far above is left alone.
+    #[test]
+    fn a_knot_within_its_radius_outside_a_box_is_pushed_out() {
+        let mut solver = Solver::new(DVec3::ZERO);
+        let r = solver.model.contacts.cord_radius;
+        let top = 0.03 + 0.02;
+        for x in [0.0, 0.1] {
+            solver.add_particle(DVec3::new(x, top + 0.5 * r, 0.0), DVec3::ZERO, 0.1, false);
+        }
+        solver.add_particle(DVec3::new(0.2, top + 0.5, 0.0), DVec3::ZERO, 0.1, false);
+        solver.model.obstacles = vec![slab(0.03, 0.02)];
+        resolve_all(&mut solver, &mut ContactScratch::default(), 0.001);
+        for knot in 0..2 {
+            let y = solver.position[knot].y;
+            assert!(
+                (y - (top + r)).abs() < 1e-12,
+                "knot {knot} a cord's radius above the slab, at y = {y}"
+            );
+        }
+        assert_eq!(solver.position[2].y, top + 0.5, "the far knot left where it was");
     }
 
     /// A knot not pushed by one shape that reaches the net's box still meets the next that does,
