@@ -41,6 +41,46 @@ pub struct ContactScratch {
     pub touching_balls: Vec<u32>,
     /// The knots near a shape that reaches the net's box, this pass: the only ones it tests.
     pub knots_near_shapes: Vec<u32>,
+    /// How a knot is found near each shape that reaches the net's box.
+    near_tests: Vec<NearTest>,
+}
+
+/// How the contact pass finds the knots that may touch a shape: a test as cheap as it gets and
+/// never false where the shape's own test would find a touch.
+#[derive(Debug, Clone, Copy)]
+enum NearTest {
+    /// Strictly inside the shape's box grown by the cord's radius (`Aabb::may_touch_sphere`).
+    InGrownBox { low: DVec3, high: DVec3 },
+    /// Less than the cord's radius above a plane: the plane's own touch.
+    UnderPlane { point: DVec3, normal: DVec3 },
+    /// A shape with no box: every knot.
+    Always,
+}
+
+impl NearTest {
+    fn of(shape: &Shape, bounds: Option<Aabb>, radius: f64) -> Self {
+        match (*shape, bounds) {
+            (Shape::Plane { point, normal }, _) => NearTest::UnderPlane { point, normal },
+            (_, Some(b)) => NearTest::InGrownBox {
+                low: b.low - radius,
+                high: b.high + radius,
+            },
+            (_, None) => NearTest::Always,
+        }
+    }
+
+    /// Whether a knot of `radius` (the one the test was made with) at `x` may touch the shape,
+    /// with the same arithmetic as the shape's box test or its touch, and no branch.
+    #[inline(always)]
+    fn may_touch(&self, x: DVec3, radius: f64) -> bool {
+        match *self {
+            NearTest::InGrownBox { low, high } => {
+                (x.x > low.x) & (x.y > low.y) & (x.z > low.z) & (x.x < high.x) & (x.y < high.y) & (x.z < high.z)
+            }
+            NearTest::UnderPlane { point, normal } => normal.dot(x - point) < radius,
+            NearTest::Always => true,
+        }
+    }
 }
 
 /// Real-data defaults for the contact pairs.
@@ -395,21 +435,19 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
     // cord's radius, or for a shape without one (a plane) touching it. A knot near none of them
     // meets nothing below (an unpushed knot tries only those shapes), so only these knots and the
     // balls go through the tests, in their order.
+    let tests = &mut scratch.near_tests;
+    tests.clear();
+    tests.extend(
+        (model.obstacles.iter().zip(bounds.iter()))
+            .filter(|(_, (_, reaches_net))| *reaches_net)
+            .map(|(o, (shape_bounds, _))| NearTest::of(&o.shape, *shape_bounds, settings.cord_radius)),
+    );
     let near = &mut scratch.knots_near_shapes;
     near.clear();
     for (i, &knot) in position[..particle_count].iter().enumerate() {
-        let mut o = next_reaching_net[0];
-        let mut is_near = false;
-        while o < bounds.len() && !is_near {
-            is_near = match bounds[o].0 {
-                Some(shape_bounds) => shape_bounds.may_touch_sphere(knot, settings.cord_radius),
-                None => model.obstacles[o]
-                    .shape
-                    .penetration(knot, settings.cord_radius)
-                    .is_some(),
-            };
-            o = next_reaching_net[o + 1];
-        }
+        let is_near = tests
+            .iter()
+            .fold(false, |near, test| near | test.may_touch(knot, settings.cord_radius));
         if is_near {
             near.push(i as u32);
         }
