@@ -42,44 +42,52 @@ pub struct ContactScratch {
     /// The knots near a shape that reaches the net's box, this pass: the only ones it tests.
     pub knots_near_shapes: Vec<u32>,
     /// How a knot is found near each shape that reaches the net's box.
-    near_tests: Vec<NearTest>,
+    near_tests: NearTests,
 }
 
-/// How the contact pass finds the knots that may touch a shape: a test as cheap as it gets and
-/// never false where the shape's own test would find a touch.
-#[derive(Debug, Clone, Copy)]
-enum NearTest {
-    /// Strictly inside the shape's box grown by the cord's radius (`Aabb::may_touch_sphere`).
-    InGrownBox { low: DVec3, high: DVec3 },
-    /// Less than the cord's radius above a plane: the plane's own touch.
-    UnderPlane { point: DVec3, normal: DVec3 },
-    /// A shape with no box: every knot.
-    Always,
+/// How the contact pass finds the knots that may touch the shapes reaching the net's box: tests
+/// as cheap as they get, never false where a shape's own test would find a touch, kept by kind
+/// so that a knot goes through each kind's list with no branch.
+#[derive(Debug, Clone, Default)]
+struct NearTests {
+    /// The shapes' boxes grown by the cord's radius: a knot strictly inside one may touch its
+    /// shape (`Aabb::may_touch_sphere`).
+    grown_boxes: Vec<Aabb>,
+    /// The planes, `(point, normal)`: a knot less than the cord's radius above one touches it.
+    planes: Vec<(DVec3, DVec3)>,
+    /// A shape with neither: every knot may touch it.
+    every_knot: bool,
 }
 
-impl NearTest {
-    fn of(shape: &Shape, bounds: Option<Aabb>, radius: f64) -> Self {
-        match (*shape, bounds) {
-            (Shape::Plane { point, normal }, _) => NearTest::UnderPlane { point, normal },
-            (_, Some(b)) => NearTest::InGrownBox {
-                low: b.low - radius,
-                high: b.high + radius,
-            },
-            (_, None) => NearTest::Always,
+impl NearTests {
+    /// The tests for the shapes of `shapes` that reach the net's box, each with its box.
+    fn make(&mut self, shapes: impl Iterator<Item = (Shape, Option<Aabb>)>, radius: f64) {
+        self.grown_boxes.clear();
+        self.planes.clear();
+        self.every_knot = false;
+        for (shape, bounds) in shapes {
+            match (shape, bounds) {
+                (Shape::Plane { point, normal }, _) => self.planes.push((point, normal)),
+                (_, Some(b)) => self.grown_boxes.push(Aabb {
+                    low: b.low - radius,
+                    high: b.high + radius,
+                }),
+                (_, None) => self.every_knot = true,
+            }
         }
     }
 
-    /// Whether a knot of `radius` (the one the test was made with) at `x` may touch the shape,
-    /// with the same arithmetic as the shape's box test or its touch, and no branch.
+    /// Whether a knot of `radius` (the one the tests were made with) at `x` may touch any of the
+    /// shapes, with the same arithmetic as their box tests or touches.
     #[inline(always)]
     fn may_touch(&self, x: DVec3, radius: f64) -> bool {
-        match *self {
-            NearTest::InGrownBox { low, high } => {
-                (x.x > low.x) & (x.y > low.y) & (x.z > low.z) & (x.x < high.x) & (x.y < high.y) & (x.z < high.z)
-            }
-            NearTest::UnderPlane { point, normal } => normal.dot(x - point) < radius,
-            NearTest::Always => true,
-        }
+        let in_a_box = self.grown_boxes.iter().fold(false, |near, b| {
+            near | ((x.x > b.low.x) & (x.y > b.low.y) & (x.z > b.low.z))
+                & ((x.x < b.high.x) & (x.y < b.high.y) & (x.z < b.high.z))
+        });
+        let on_a_plane =
+            (self.planes.iter()).fold(false, |near, (point, normal)| near | (normal.dot(x - *point) < radius));
+        self.every_knot | in_a_box | on_a_plane
     }
 }
 
@@ -436,19 +444,12 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
     // meets nothing below (an unpushed knot tries only those shapes), so only these knots and the
     // balls go through the tests, in their order.
     let tests = &mut scratch.near_tests;
-    tests.clear();
-    tests.extend(
-        (model.obstacles.iter().zip(bounds.iter()))
-            .filter(|(_, (_, reaches_net))| *reaches_net)
-            .map(|(o, (shape_bounds, _))| NearTest::of(&o.shape, *shape_bounds, settings.cord_radius)),
-    );
+    let reaching = (model.obstacles.iter().zip(bounds.iter())).filter(|(_, (_, reaches_net))| *reaches_net);
+    tests.make(reaching.map(|(o, (b, _))| (o.shape, *b)), settings.cord_radius);
     let near = &mut scratch.knots_near_shapes;
     near.clear();
     for (i, &knot) in position[..particle_count].iter().enumerate() {
-        let is_near = tests
-            .iter()
-            .fold(false, |near, test| near | test.may_touch(knot, settings.cord_radius));
-        if is_near {
+        if tests.may_touch(knot, settings.cord_radius) {
             near.push(i as u32);
         }
     }
