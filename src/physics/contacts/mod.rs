@@ -40,7 +40,7 @@ pub struct ContactScratch {
     /// The balls touching a cord, with the penalty cord contact.
     pub touching_balls: Vec<u32>,
     /// The knots near a shape that reaches the net's box, this pass: the only ones it tests.
-    pub knots_near_shapes: Vec<u32>,
+    knots_near_shapes: Vec<u32>,
     /// How a knot is found near each shape that reaches the net's box.
     near_tests: NearTests,
 }
@@ -57,6 +57,8 @@ struct NearTests {
     planes: Vec<(DVec3, DVec3)>,
     /// A shape with neither: every knot may touch it.
     every_knot: bool,
+    /// The knots' radius the tests are made for.
+    radius: f64,
 }
 
 impl NearTests {
@@ -65,6 +67,7 @@ impl NearTests {
         self.grown_boxes.clear();
         self.planes.clear();
         self.every_knot = false;
+        self.radius = radius;
         for (shape, bounds) in shapes {
             match (shape, bounds) {
                 (Shape::Plane { point, normal }, _) => self.planes.push((point, normal)),
@@ -77,16 +80,19 @@ impl NearTests {
         }
     }
 
-    /// Whether a knot of `radius` (the one the tests were made with) at `x` may touch any of the
-    /// shapes, with the same arithmetic as their box tests or touches.
+    /// Whether a knot at `x` may touch any of the shapes, with the same arithmetic as their box
+    /// tests (`Aabb::may_touch_sphere`) or, for a plane, its touch (`Shape::penetration`).
     #[inline(always)]
-    fn may_touch(&self, x: DVec3, radius: f64) -> bool {
+    fn may_touch(&self, x: DVec3) -> bool {
+        let radius = self.radius;
         let in_a_box = self.grown_boxes.iter().fold(false, |near, b| {
             near | ((x.x > b.low.x) & (x.y > b.low.y) & (x.z > b.low.z))
                 & ((x.x < b.high.x) & (x.y < b.high.y) & (x.z < b.high.z))
         });
-        let on_a_plane =
-            (self.planes.iter()).fold(false, |near, (point, normal)| near | (normal.dot(x - *point) < radius));
+        let on_a_plane = self
+            .planes
+            .iter()
+            .fold(false, |near, (point, normal)| near | (normal.dot(x - *point) < radius));
         self.every_knot | in_a_box | on_a_plane
     }
 }
@@ -444,12 +450,16 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
     // meets nothing below (an unpushed knot tries only those shapes), so only these knots and the
     // balls go through the tests, in their order.
     let tests = &mut scratch.near_tests;
-    let reaching = (model.obstacles.iter().zip(bounds.iter())).filter(|(_, (_, reaches_net))| *reaches_net);
+    let reaching = model
+        .obstacles
+        .iter()
+        .zip(bounds.iter())
+        .filter(|(_, (_, reaches_net))| *reaches_net);
     tests.make(reaching.map(|(o, (b, _))| (o.shape, *b)), settings.cord_radius);
     let near = &mut scratch.knots_near_shapes;
     near.clear();
     for (i, &knot) in position[..particle_count].iter().enumerate() {
-        if tests.may_touch(knot, settings.cord_radius) {
+        if tests.may_touch(knot) {
             near.push(i as u32);
         }
     }
@@ -743,28 +753,39 @@ mod tests {
     }
 
     /// A knot outside a shape's box but within the cord's radius of it touches the shape: the
-    /// knots that the pass tests are those within that radius of a box, not inside it. Two
-    /// knots half a cord's radius above a slab's top (its box, the net's box grown by the
-    /// radius, overlaps) are pushed to a radius above it, and one far above is left alone.
+    /// knots that the pass tests are those within that radius of a box, not inside it, on each of
+    /// its six sides. Two knots half a cord's radius above a slab's top and one past each of two
+    /// opposite corners (outside the box on every axis, within the radius of the corner) are
+    /// pushed to a radius from the slab; one far above is left alone.
     #[test]
     fn a_knot_within_its_radius_outside_a_box_is_pushed_out() {
         let mut solver = Solver::new(DVec3::ZERO);
         let r = solver.model.contacts.cord_radius;
-        let top = 0.03 + 0.02;
+        let (low, high) = (DVec3::new(-0.5, 0.01, -0.5), DVec3::new(0.5, 0.05, 0.5));
         for x in [0.0, 0.1] {
-            solver.add_particle(DVec3::new(x, top + 0.5 * r, 0.0), DVec3::ZERO, 0.1, false);
+            solver.add_particle(DVec3::new(x, high.y + 0.5 * r, 0.0), DVec3::ZERO, 0.1, false);
         }
-        solver.add_particle(DVec3::new(0.2, top + 0.5, 0.0), DVec3::ZERO, 0.1, false);
+        for (corner, outwards) in [(low, -1.0), (high, 1.0)] {
+            solver.add_particle(corner + DVec3::splat(outwards * 0.5 * r), DVec3::ZERO, 0.1, false);
+        }
+        solver.add_particle(DVec3::new(0.2, high.y + 0.5, 0.0), DVec3::ZERO, 0.1, false);
         solver.model.obstacles = vec![slab(0.03, 0.02)];
         resolve_all(&mut solver, &mut ContactScratch::default(), 0.001);
         for knot in 0..2 {
             let y = solver.position[knot].y;
             assert!(
-                (y - (top + r)).abs() < 1e-12,
+                (y - (high.y + r)).abs() < 1e-12,
                 "knot {knot} a cord's radius above the slab, at y = {y}"
             );
         }
-        assert_eq!(solver.position[2].y, top + 0.5, "the far knot left where it was");
+        for (knot, corner) in [(2, low), (3, high)] {
+            let distance = (solver.position[knot] - corner).length();
+            assert!(
+                (distance - r).abs() < 1e-12,
+                "knot {knot} a cord's radius from its corner, at {distance}"
+            );
+        }
+        assert_eq!(solver.position[4].y, high.y + 0.5, "the far knot left where it was");
     }
 
     /// A knot not pushed by one shape that reaches the net's box still meets the next that does,

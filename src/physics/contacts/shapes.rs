@@ -40,11 +40,10 @@ impl Aabb {
     }
 
     /// Whether a sphere at `center` of `radius` can touch anything inside the box: false when its
-    /// centre is `radius` or more outside it on some axis. The six compares are all made (no
-    /// early out): a branch on each mispredicts as often as not over a net's knots.
+    /// centre is `radius` or more outside it on some axis.
     #[inline]
     pub fn may_touch_sphere(&self, center: DVec3, radius: f64) -> bool {
-        (center.cmpgt(self.low - radius) & center.cmplt(self.high + radius)).all()
+        center.cmpgt(self.low - radius).all() && center.cmplt(self.high + radius).all()
     }
 
     /// Whether this box, grown by `margin` on every side, overlaps `other`.
