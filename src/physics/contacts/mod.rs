@@ -51,7 +51,7 @@ pub struct ContactScratch {
 #[derive(Debug, Clone, Default)]
 struct NearTests {
     /// The shapes' boxes grown by the cord's radius: a knot strictly inside one may touch its
-    /// shape (`Aabb::may_touch_sphere`).
+    /// shape (the test of `Aabb::may_touch_sphere`, without its early out).
     grown_boxes: Vec<Aabb>,
     /// The planes, `(point, normal)`: a knot less than the cord's radius above one touches it.
     planes: Vec<(DVec3, DVec3)>,
@@ -71,10 +71,7 @@ impl NearTests {
         for (shape, bounds) in shapes {
             match (shape, bounds) {
                 (Shape::Plane { point, normal }, _) => self.planes.push((point, normal)),
-                (_, Some(b)) => self.grown_boxes.push(Aabb {
-                    low: b.low - radius,
-                    high: b.high + radius,
-                }),
+                (_, Some(b)) => self.grown_boxes.push(b.grown(radius)),
                 (_, None) => self.every_knot = true,
             }
         }

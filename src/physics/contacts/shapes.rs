@@ -40,10 +40,21 @@ impl Aabb {
     }
 
     /// Whether a sphere at `center` of `radius` can touch anything inside the box: false when its
-    /// centre is `radius` or more outside it on some axis.
+    /// centre is `radius` or more outside it on some axis, that is unless the centre is strictly
+    /// inside the box [`Self::grown`] by the radius.
     #[inline]
     pub fn may_touch_sphere(&self, center: DVec3, radius: f64) -> bool {
-        center.cmpgt(self.low - radius).all() && center.cmplt(self.high + radius).all()
+        let grown = self.grown(radius);
+        center.cmpgt(grown.low).all() && center.cmplt(grown.high).all()
+    }
+
+    /// This box grown by `margin` on every side.
+    #[inline]
+    pub fn grown(&self, margin: f64) -> Aabb {
+        Aabb {
+            low: self.low - margin,
+            high: self.high + margin,
+        }
     }
 
     /// Whether this box, grown by `margin` on every side, overlaps `other`.
