@@ -45,14 +45,15 @@ fn count(done: &'static std::thread::LocalKey<std::cell::Cell<u64>>) {
     done.set(done.get() + 1);
 }
 
-/// Joins with the worker in one of a caller's timed windows ([`Pace`]): about 4 ms of the goal
-/// net's RK4.
+/// Joins in one of a caller's timed windows ([`Pace`]): about 4 ms of the goal net's RK4, 32 of
+/// its steps (8 joins each: 4 force evaluations, 4 stage updates), so that any window holds the
+/// same mix of jobs as any other and their times compare.
 const PACE_WINDOW: u32 = 256;
 
-/// Joins a window runs before it may be judged early: one whose joins have taken more than
-/// twice what both halves would have cost alone is lost at once (a worker pre-empted mid-job
-/// keeps its caller waiting for a whole time slice of the other process: a window of such joins
-/// costs many times what it saves).
+/// Joins a window with the worker runs before it may be judged early: one whose joins have
+/// taken more than twice what as many joins took alone is lost at once (a worker pre-empted
+/// mid-job keeps its caller waiting for a whole time slice of the other process: a window of
+/// such joins costs many times what it saves).
 const EARLIEST_VERDICT: u32 = 16;
 
 /// Windows with the worker in a row that must lose before the caller leaves it: one slow window
@@ -71,29 +72,40 @@ const ALONE_WINDOWS: u32 = 16;
 /// the worker wins brings the stretch back to [`ALONE_WINDOWS`].
 const MOST_ALONE_WINDOWS: u32 = 128;
 
-/// A caller's choice between the worker and running both halves itself, timed as it goes. Each
-/// join with the worker is timed whole, posting included, against what both halves would have
-/// cost the caller alone (twice its own half, the halves being about even; a half taken back
-/// unstarted is timed as it runs, so that such a join always counts as a loss); when a window of
-/// [`PACE_WINDOW`] such joins took longer than that (or, from [`EARLIEST_VERDICT`] joins on,
-/// more than twice as long: the window ends there), [`LOSSES_TO_LEAVE`] windows in a row (the
-/// worker came late: its core busy with another process, or the system slow to run it), the
-/// caller runs both halves itself for [`ALONE_WINDOWS`] windows and then tries the worker again
-/// (for twice as long each time it loses again before it wins a window, up to
-/// [`MOST_ALONE_WINDOWS`]).
-/// Each join is measured against itself, so a change of system or kernel between joins does not
-/// confuse it. Only the timing changes: the halves and their order are the same whoever runs
-/// them.
+/// Windows with the worker between two windows alone that keep the measure of what a window
+/// costs alone fresh (the machine's speed drifts; about 130 ms of the goal net's RK4 flat out):
+/// the window alone costs about 1/33 of what the worker saves.
+const WINDOWS_BETWEEN_ALONE: u32 = 32;
+
+/// A caller's choice between the worker and running both halves itself, timed as it goes. Every
+/// join is timed whole, posting included, and summed in windows of [`PACE_WINDOW`] joins; a
+/// window with the worker is weighed against the last window the caller ran alone (the same mix
+/// of jobs). A new caller first runs a window alone, to have that measure, and runs one alone
+/// again after every [`WINDOWS_BETWEEN_ALONE`] with the worker, to keep it fresh. When a window
+/// with the worker took longer than the last one alone (or, from [`EARLIEST_VERDICT`] joins on,
+/// more than twice as long as as many joins alone: the window ends there), [`LOSSES_TO_LEAVE`]
+/// windows in a row (the worker came late: its core busy with another process, or the two
+/// threads slower together than one, sharing a core's units or the memory), the caller runs both
+/// halves itself for [`ALONE_WINDOWS`] windows and then tries the worker again (for twice as
+/// long each time it loses again before it wins a window, up to [`MOST_ALONE_WINDOWS`]).
+/// The caller's own half is no measure of what the join would cost alone: a second thread
+/// sharing its core's units or the memory slows it too. Only the timing changes: the halves and
+/// their order are the same whoever runs them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Pace {
+    /// Joins in the window so far, and their time.
     joins: u32,
     spent_ns: u64,
-    alone_ns: u64,
+    /// The last whole window run alone.
+    alone_window_ns: u64,
+    /// Windows with the worker lost in a row.
     losses: u32,
     /// Windows left to run alone (0: with the worker).
     alone_windows: u32,
     /// Windows the next stretch alone lasts.
     next_stretch: u32,
+    /// Windows with the worker since the last window alone.
+    windows_with_worker: u32,
 }
 
 impl Pace {
@@ -101,10 +113,12 @@ impl Pace {
         Self {
             joins: 0,
             spent_ns: 0,
-            alone_ns: 0,
+            alone_window_ns: 0,
             losses: 0,
-            alone_windows: 0,
+            // The first window alone: the measure the windows with the worker are weighed against.
+            alone_windows: 1,
             next_stretch: ALONE_WINDOWS,
+            windows_with_worker: 0,
         }
     }
 
@@ -113,34 +127,44 @@ impl Pace {
         self.alone_windows == 0
     }
 
-    /// Counts a join with the worker that took `spent_ns` where both halves alone would have
-    /// taken about `alone_ns`; at a window's end, leaves the worker if it lost too often.
-    fn record_with_worker(&mut self, spent_ns: u64, alone_ns: u64) {
+    /// Counts a join with the worker that took `spent_ns`; at a window's end, leaves the worker
+    /// if it lost too often.
+    fn record_with_worker(&mut self, spent_ns: u64) {
         self.joins += 1;
         self.spent_ns = self.spent_ns.saturating_add(spent_ns);
-        self.alone_ns = self.alone_ns.saturating_add(alone_ns);
-        let clearly_lost = self.joins >= EARLIEST_VERDICT && self.spent_ns / 2 > self.alone_ns;
+        // What as many joins took alone, in the last window alone.
+        let alone_ns = self.alone_window_ns.saturating_mul(u64::from(self.joins)) / u64::from(PACE_WINDOW);
+        let clearly_lost = self.joins >= EARLIEST_VERDICT && self.spent_ns / 2 > alone_ns;
         if self.joins < PACE_WINDOW && !clearly_lost {
             return;
         }
-        let lost = self.spent_ns > self.alone_ns;
-        (self.joins, self.spent_ns, self.alone_ns) = (0, 0, 0);
+        let lost = self.spent_ns > alone_ns;
+        (self.joins, self.spent_ns) = (0, 0);
         self.losses = if lost { self.losses + 1 } else { 0 };
         if !lost {
             self.next_stretch = ALONE_WINDOWS;
         }
+        self.windows_with_worker += 1;
         if self.losses >= LOSSES_TO_LEAVE {
             self.losses = 0;
             self.alone_windows = self.next_stretch;
             self.next_stretch = (2 * self.next_stretch).min(MOST_ALONE_WINDOWS);
+        } else if self.windows_with_worker >= WINDOWS_BETWEEN_ALONE {
+            self.alone_windows = 1;
+        }
+        if !self.uses_worker() {
+            self.windows_with_worker = 0;
         }
     }
 
-    /// Counts a join run alone by choice; after the last window alone, the worker is tried again.
-    fn record_alone(&mut self) {
+    /// Counts a join run alone by choice that took `spent_ns`; after the last window alone, the
+    /// worker is tried again.
+    fn record_alone(&mut self, spent_ns: u64) {
         self.joins += 1;
+        self.spent_ns = self.spent_ns.saturating_add(spent_ns);
         if self.joins == PACE_WINDOW {
-            self.joins = 0;
+            self.alone_window_ns = self.spent_ns;
+            (self.joins, self.spent_ns) = (0, 0);
             self.alone_windows = self.alone_windows.saturating_sub(1);
         }
     }
@@ -328,14 +352,18 @@ pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() 
         Some((w, in_use, posted))
     });
     let Some((worker, _in_use, mut posted)) = free else {
+        // Timed only when run alone by choice (not for a join that never had the worker: every
+        // small net's step).
+        let start = alone_by_choice.then(std::time::Instant::now);
         here();
         there();
-        if alone_by_choice {
-            with_pace(Pace::record_alone);
+        if let Some(start) = start {
+            let spent_ns = nanos_since(start);
+            with_pace(|pace| pace.record_alone(spent_ns));
         }
         return false;
     };
-    // Timed from here (not for a join that never had the worker: every small net's step).
+    // Timed whole, posting included.
     let start = std::time::Instant::now();
     let mut there = Some(there);
     let awaited = AwaitJob(&worker.shared);
@@ -346,29 +374,24 @@ pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() 
     drop(posted);
     worker.shared.state.store(POSTED, Ordering::Release);
     worker.thread.unpark();
-    let here_start = std::time::Instant::now();
     here();
-    let own_half_ns = nanos_since(here_start);
-    // What the two halves would have cost alone: twice the caller's own (the halves are about
-    // even), or, taken back, the caller's half and the other as it ran here. The join's whole
-    // time, posting included, is weighed against that.
-    let (on_the_worker, alone_ns) = if awaited.taken_back() {
-        let there_start = std::time::Instant::now();
+    let on_the_worker = if awaited.taken_back() {
         if let Some(there) = there.take() {
             there();
         }
-        (false, own_half_ns.saturating_add(nanos_since(there_start)))
+        false
     } else {
         assert!(awaited.finished(), "the spring worker's job panicked");
-        (true, own_half_ns.saturating_mul(2))
+        true
     };
     let spent_ns = nanos_since(start);
-    with_pace(|pace| pace.record_with_worker(spent_ns, alone_ns));
+    with_pace(|pace| pace.record_with_worker(spent_ns));
     on_the_worker
 }
 
-/// Forgets this thread's [`Pace`], so that its next join starts as a new caller's: for a timed
-/// run (`swish bench`) that should not inherit a stretch alone from the loop before it.
+/// Forgets this thread's [`Pace`], so that its next join starts as a new caller's (with a window
+/// alone, its measure): for a timed run (`swish bench`) that should not inherit a stretch alone,
+/// or a measure alone, from the loop before it.
 pub fn start_a_new_pace() {
     PACE.set(Pace::new());
 }
@@ -458,95 +481,143 @@ mod tests {
         }
     }
 
-    /// Records a window of joins with the worker of `spent_ns` each, `own_half_ns` of it the
-    /// caller's, and returns whether the next join uses the worker.
-    fn window_with_worker(pace: &mut Pace, spent_ns: u64, own_half_ns: u64) -> bool {
+    /// Sets this thread's pace to use the worker from its next join on and never leave it: for
+    /// tests of the joins themselves, whose halves' timing is theirs.
+    fn use_the_worker_from_now() {
+        PACE.set(Pace {
+            alone_windows: 0,
+            alone_window_ns: u64::MAX,
+            ..Pace::new()
+        });
+    }
+
+    /// Records a window of joins with the worker of `spent_ns` each, and returns whether the
+    /// next join uses the worker.
+    fn window_with_worker(pace: &mut Pace, spent_ns: u64) -> bool {
+        assert!(pace.uses_worker(), "a window with the worker");
         for _ in 0..PACE_WINDOW {
-            pace.record_with_worker(spent_ns, 2 * own_half_ns);
+            pace.record_with_worker(spent_ns);
         }
         pace.uses_worker()
     }
 
-    /// Runs a caller's stretch alone to its end and returns how many windows it lasted.
-    fn windows_alone(pace: &mut Pace) -> u32 {
+    /// Runs a caller's stretch alone to its end, each join taking `spent_ns`, and returns how
+    /// many windows it lasted.
+    fn windows_alone(pace: &mut Pace, spent_ns: u64) -> u32 {
         let mut joins = 0;
         while !pace.uses_worker() {
-            pace.record_alone();
+            pace.record_alone(spent_ns);
             joins += 1;
         }
         assert_eq!(joins % PACE_WINDOW, 0, "whole windows");
         joins / PACE_WINDOW
     }
 
-    /// A caller stays with the worker while its joins take less than twice its own half; one
-    /// slow window does not make it leave, two in a row do; it then runs `ALONE_WINDOWS`
-    /// windows alone and tries the worker again; losing again at once, it stays away twice as
-    /// long each time (up to `MOST_ALONE_WINDOWS`), until a window it wins.
+    /// A new caller first runs a window alone, the measure its windows with the worker are
+    /// weighed against; it stays with the worker while a window takes less than that; one slow
+    /// window does not make it leave, two in a row do; it then runs `ALONE_WINDOWS` windows
+    /// alone and tries the worker again; losing again at once, it stays away twice as long each
+    /// time (up to `MOST_ALONE_WINDOWS`), until a window it wins.
     #[test]
-    fn a_caller_keeps_the_worker_while_it_pays_and_leaves_it_for_a_while_when_it_does_not() {
+    fn a_caller_keeps_the_worker_while_it_beats_running_alone_and_leaves_it_for_a_while_when_not() {
         let mut pace = Pace::new();
-        assert!(pace.uses_worker(), "a new caller starts with the worker");
-        assert!(window_with_worker(&mut pace, 12, 10), "faster than alone: stays");
-        assert!(window_with_worker(&mut pace, 25, 10), "one slow window: stays");
-        assert!(window_with_worker(&mut pace, 12, 10));
-        assert!(window_with_worker(&mut pace, 25, 10), "losses must come in a row");
-        assert!(!window_with_worker(&mut pace, 25, 10), "two in a row: alone");
+        assert!(!pace.uses_worker(), "a new caller starts alone");
+        assert_eq!(windows_alone(&mut pace, 20), 1, "for one window");
+        assert!(window_with_worker(&mut pace, 12), "faster than alone: stays");
+        assert!(window_with_worker(&mut pace, 21), "one slow window: stays");
+        assert!(window_with_worker(&mut pace, 12));
+        assert!(window_with_worker(&mut pace, 21), "losses must come in a row");
+        assert!(!window_with_worker(&mut pace, 21), "two in a row: alone");
         for _ in 1..ALONE_WINDOWS * PACE_WINDOW {
-            pace.record_alone();
+            pace.record_alone(20);
             assert!(!pace.uses_worker(), "alone for its windows");
         }
-        pace.record_alone();
+        pace.record_alone(20);
         assert!(pace.uses_worker(), "then tries the worker again");
-        assert!(window_with_worker(&mut pace, 25, 10), "and counts its losses afresh");
+        assert!(window_with_worker(&mut pace, 21), "and counts its losses afresh");
         // Losing again straight away: each stretch alone twice the one before, up to the most.
         let mut stretch = ALONE_WINDOWS;
         for _ in 0..6 {
-            assert!(!window_with_worker(&mut pace, 25, 10), "lost again: alone");
+            assert!(!window_with_worker(&mut pace, 21), "lost again: alone");
             stretch = (2 * stretch).min(MOST_ALONE_WINDOWS);
-            assert_eq!(windows_alone(&mut pace), stretch, "twice as long, up to the most");
-            assert!(window_with_worker(&mut pace, 25, 10), "one slow window: stays");
+            assert_eq!(windows_alone(&mut pace, 20), stretch, "twice as long, up to the most");
+            assert!(window_with_worker(&mut pace, 21), "one slow window: stays");
         }
         assert_eq!(stretch, MOST_ALONE_WINDOWS, "the stretches reached the longest");
         // A window the worker wins brings the stretch back.
-        assert!(window_with_worker(&mut pace, 12, 10), "faster than alone: stays");
-        assert!(window_with_worker(&mut pace, 25, 10), "one slow window: stays");
-        assert!(!window_with_worker(&mut pace, 25, 10), "two in a row: alone");
+        assert!(window_with_worker(&mut pace, 12), "faster than alone: stays");
+        assert!(window_with_worker(&mut pace, 21), "one slow window: stays");
+        assert!(!window_with_worker(&mut pace, 21), "two in a row: alone");
         assert_eq!(
-            windows_alone(&mut pace),
+            windows_alone(&mut pace, 20),
             ALONE_WINDOWS,
             "after a win, the first stretch again"
         );
-        // A window whose joins cost more than twice what they would alone is lost early.
-        let mut stalled = Pace::new();
+    }
+
+    /// The measure alone is the last window run alone: the machine slowing down (each join
+    /// alone now 40 instead of 20) moves it, so that the worker's 30 is a win again after a
+    /// stretch alone; and after `WINDOWS_BETWEEN_ALONE` windows with the worker one window runs
+    /// alone to take it afresh, which a worker that has become slower than that then loses to.
+    #[test]
+    fn windows_are_weighed_against_the_last_window_alone_taken_afresh_now_and_then() {
+        let mut pace = Pace::new();
+        windows_alone(&mut pace, 20);
+        assert!(window_with_worker(&mut pace, 30), "one slower window: stays");
+        assert!(!window_with_worker(&mut pace, 30), "slower than 20 alone: leaves");
+        assert_eq!(windows_alone(&mut pace, 40), ALONE_WINDOWS);
+        for window in 1..WINDOWS_BETWEEN_ALONE {
+            assert!(
+                window_with_worker(&mut pace, 30),
+                "faster than 40 alone: stays ({window})"
+            );
+        }
+        assert!(!window_with_worker(&mut pace, 30), "after its windows, one alone");
+        assert_eq!(windows_alone(&mut pace, 25), 1, "one window");
+        assert!(window_with_worker(&mut pace, 30), "one slower window: stays");
+        assert!(!window_with_worker(&mut pace, 30), "slower than 25 alone: leaves");
+    }
+
+    /// A window whose joins cost more than twice what as many joins cost alone is lost early,
+    /// from its `EARLIEST_VERDICT`th join; one under twice is judged at its end; and a window is
+    /// judged on its sum, not join by join.
+    #[test]
+    fn a_window_twice_as_slow_as_alone_is_lost_early() {
+        let after_a_window_alone = || {
+            let mut pace = Pace::new();
+            windows_alone(&mut pace, 10);
+            pace
+        };
+        let mut stalled = after_a_window_alone();
         for _ in 0..EARLIEST_VERDICT - 1 {
-            stalled.record_with_worker(30, 10);
+            stalled.record_with_worker(30);
         }
         assert_eq!(stalled.losses, 0, "not judged before its earliest verdict");
-        stalled.record_with_worker(30, 10);
+        stalled.record_with_worker(30);
         assert_eq!((stalled.losses, stalled.joins), (1, 0), "lost early: the window ends");
         for _ in 0..EARLIEST_VERDICT {
-            stalled.record_with_worker(30, 10);
+            stalled.record_with_worker(30);
         }
         assert!(!stalled.uses_worker(), "two early losses in a row: alone");
-        let mut slow = Pace::new();
+        let mut slow = after_a_window_alone();
         for _ in 0..PACE_WINDOW - 1 {
-            slow.record_with_worker(19, 10);
+            slow.record_with_worker(19);
         }
         assert_eq!(
             (slow.losses, slow.joins),
             (0, PACE_WINDOW - 1),
             "under twice: judged at the window's end"
         );
-        slow.record_with_worker(19, 10);
+        slow.record_with_worker(19);
         assert_eq!((slow.losses, slow.joins), (1, 0), "and lost there");
-        let mut mixed = Pace::new();
+        let mut mixed = after_a_window_alone();
         for _ in 0..PACE_WINDOW / 2 {
-            mixed.record_with_worker(30, 20);
-            mixed.record_with_worker(10, 20);
+            mixed.record_with_worker(15);
+            mixed.record_with_worker(5);
         }
         assert_eq!(
             mixed.losses, 0,
-            "a window is judged on its sum: 40 against 40 is no loss"
+            "a window is judged on its sum: 20 against 20 alone is no loss"
         );
     }
 
@@ -582,6 +653,7 @@ mod tests {
     #[test]
     fn a_panic_on_either_side_waits_for_the_other_and_leaves_the_worker_usable() {
         use std::sync::atomic::{AtomicBool, AtomicU32};
+        use_the_worker_from_now();
         let (started, finished) = (AtomicU32::new(0), AtomicU32::new(0));
         // Until the worker has taken the other side a few times (a test beside this one may hold
         // it for a while, and then this thread runs `here` alone and panics first).
@@ -653,6 +725,7 @@ mod tests {
     #[test]
     fn body_halves_update_every_body_once_the_second_half_on_the_worker() {
         use std::sync::atomic::AtomicBool;
+        use_the_worker_from_now();
         let (n, split) = (1000, 300);
         let (mut counts, mut indices) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n]);
         let here = std::thread::current().id();
