@@ -50,11 +50,18 @@ fn count(done: &'static std::thread::LocalKey<std::cell::Cell<u64>>) {
 /// same mix of jobs as any other and their times compare.
 const PACE_WINDOW: u32 = 256;
 
-/// Joins a window with the worker runs before it may be judged early: one whose joins have
-/// taken more than twice what as many joins took alone is lost at once (a worker pre-empted
-/// mid-job keeps its caller waiting for a whole time slice of the other process: a window of
-/// such joins costs many times what it saves).
-const EARLIEST_VERDICT: u32 = 16;
+/// The most a window with the worker may lose, in windows alone, before it is judged lost at
+/// once, whatever join it has reached: an eighth (about half a millisecond of the goal net). A
+/// worker pre-empted mid-job keeps its caller waiting for a time slice of the other process,
+/// more than a whole window with the worker saves, and a worker sharing its core with another
+/// busy process loses a little on most joins; either way the loss stops there, while a window
+/// the worker wins never loses that much.
+const MOST_LOST_IN_A_WINDOW: f64 = 0.125;
+
+/// Windows a new caller runs alone before it tries the worker: the last of them is the measure
+/// the windows with the worker are weighed against; the first warms the caches (a run's first
+/// steps bring its arrays in) and is often slower.
+const FIRST_WINDOWS_ALONE: u32 = 2;
 
 /// Windows with the worker in a row that must lose before the caller leaves it: one slow window
 /// alone is often the worker's core waking from idle (the first window after a stretch alone).
@@ -80,10 +87,11 @@ const WINDOWS_BETWEEN_ALONE: u32 = 32;
 /// A caller's choice between the worker and running both halves itself, timed as it goes. Every
 /// join is timed whole, posting included, and summed in windows of [`PACE_WINDOW`] joins; a
 /// window with the worker is weighed against the last window the caller ran alone (the same mix
-/// of jobs). A new caller first runs a window alone, to have that measure, and runs one alone
-/// again after every [`WINDOWS_BETWEEN_ALONE`] with the worker, to keep it fresh. When a window
-/// with the worker took longer than the last one alone (or, from [`EARLIEST_VERDICT`] joins on,
-/// more than twice as long as as many joins alone: the window ends there), [`LOSSES_TO_LEAVE`]
+/// of jobs). A new caller first runs [`FIRST_WINDOWS_ALONE`] windows alone, to have that
+/// measure, and runs one alone again after every [`WINDOWS_BETWEEN_ALONE`] with the worker, to
+/// keep it fresh. When a window with the worker took longer than the last one alone (or, at any
+/// join, its joins so far have cost [`MOST_LOST_IN_A_WINDOW`] of a window more than as many
+/// alone: the window ends there), [`LOSSES_TO_LEAVE`]
 /// windows in a row (the worker came late: its core busy with another process, or the two
 /// threads slower together than one, sharing a core's units or the memory), the caller runs both
 /// halves itself for [`ALONE_WINDOWS`] windows and then tries the worker again (for twice as
@@ -115,8 +123,7 @@ impl Pace {
             spent_ns: 0,
             alone_window_ns: 0,
             losses: 0,
-            // The first window alone: the measure the windows with the worker are weighed against.
-            alone_windows: 1,
+            alone_windows: FIRST_WINDOWS_ALONE,
             next_stretch: ALONE_WINDOWS,
             windows_with_worker: 0,
         }
@@ -134,7 +141,8 @@ impl Pace {
         self.spent_ns = self.spent_ns.saturating_add(spent_ns);
         // What as many joins took alone, in the last window alone.
         let alone_ns = self.alone_window_ns.saturating_mul(u64::from(self.joins)) / u64::from(PACE_WINDOW);
-        let clearly_lost = self.joins >= EARLIEST_VERDICT && self.spent_ns / 2 > alone_ns;
+        let most_lost_ns = (self.alone_window_ns as f64 * MOST_LOST_IN_A_WINDOW) as u64;
+        let clearly_lost = self.spent_ns > alone_ns.saturating_add(most_lost_ns);
         if self.joins < PACE_WINDOW && !clearly_lost {
             return;
         }
@@ -491,11 +499,12 @@ mod tests {
         });
     }
 
-    /// Records a window of joins with the worker of `spent_ns` each, and returns whether the
-    /// next join uses the worker.
+    /// Records a window of joins with the worker of `spent_ns` each, to its verdict (at its end,
+    /// or earlier when it is lost early), and returns whether the next join uses the worker.
     fn window_with_worker(pace: &mut Pace, spent_ns: u64) -> bool {
-        assert!(pace.uses_worker(), "a window with the worker");
-        for _ in 0..PACE_WINDOW {
+        assert!(pace.uses_worker() && pace.joins == 0, "a window with the worker starts");
+        pace.record_with_worker(spent_ns);
+        while pace.joins != 0 {
             pace.record_with_worker(spent_ns);
         }
         pace.uses_worker()
@@ -513,8 +522,8 @@ mod tests {
         joins / PACE_WINDOW
     }
 
-    /// A new caller first runs a window alone, the measure its windows with the worker are
-    /// weighed against; it stays with the worker while a window takes less than that; one slow
+    /// A new caller first runs `FIRST_WINDOWS_ALONE` windows alone, the measure its windows with
+    /// the worker are weighed against; it stays with the worker while a window takes less than that; one slow
     /// window does not make it leave, two in a row do; it then runs `ALONE_WINDOWS` windows
     /// alone and tries the worker again; losing again at once, it stays away twice as long each
     /// time (up to `MOST_ALONE_WINDOWS`), until a window it wins.
@@ -522,7 +531,11 @@ mod tests {
     fn a_caller_keeps_the_worker_while_it_beats_running_alone_and_leaves_it_for_a_while_when_not() {
         let mut pace = Pace::new();
         assert!(!pace.uses_worker(), "a new caller starts alone");
-        assert_eq!(windows_alone(&mut pace, 20), 1, "for one window");
+        assert_eq!(
+            windows_alone(&mut pace, 20),
+            FIRST_WINDOWS_ALONE,
+            "for its first windows"
+        );
         assert!(window_with_worker(&mut pace, 12), "faster than alone: stays");
         assert!(window_with_worker(&mut pace, 21), "one slow window: stays");
         assert!(window_with_worker(&mut pace, 12));
@@ -578,46 +591,73 @@ mod tests {
         assert!(!window_with_worker(&mut pace, 30), "slower than 25 alone: leaves");
     }
 
-    /// A window whose joins cost more than twice what as many joins cost alone is lost early,
-    /// from its `EARLIEST_VERDICT`th join; one under twice is judged at its end; and a window is
-    /// judged on its sum, not join by join.
+    /// A window with the worker is lost as soon as its joins so far have cost more than as many
+    /// alone by `MOST_LOST_IN_A_WINDOW` of a window: at once for one join stalled that long,
+    /// after as many joins as it takes for a loss on every join; a window that loses less is
+    /// judged at its end; a window is judged on its sum, not join by join; and the measure is the
+    /// last of the first windows alone, not the first (a run's first steps are often slower).
     #[test]
-    fn a_window_twice_as_slow_as_alone_is_lost_early() {
-        let after_a_window_alone = || {
+    fn a_window_is_lost_as_soon_as_it_has_lost_an_eighth_of_a_window_alone() {
+        let after_windows_alone = || {
             let mut pace = Pace::new();
             windows_alone(&mut pace, 10);
             pace
         };
-        let mut stalled = after_a_window_alone();
-        for _ in 0..EARLIEST_VERDICT - 1 {
-            stalled.record_with_worker(30);
+        let most_lost = (10.0 * f64::from(PACE_WINDOW) * MOST_LOST_IN_A_WINDOW) as u64;
+        let mut stalled = after_windows_alone();
+        stalled.record_with_worker(10 + most_lost);
+        assert_eq!((stalled.losses, stalled.joins), (0, 1), "up to the most: not yet lost");
+        stalled.record_with_worker(11);
+        assert_eq!(
+            (stalled.losses, stalled.joins),
+            (1, 0),
+            "past it: lost at once, the window ends"
+        );
+        stalled.record_with_worker(11 + most_lost);
+        assert!(!stalled.uses_worker(), "two such losses in a row: alone");
+        let mut slower = after_windows_alone();
+        let joins_to_lose = most_lost / 20 + 1;
+        for _ in 1..joins_to_lose {
+            slower.record_with_worker(30);
         }
-        assert_eq!(stalled.losses, 0, "not judged before its earliest verdict");
-        stalled.record_with_worker(30);
-        assert_eq!((stalled.losses, stalled.joins), (1, 0), "lost early: the window ends");
-        for _ in 0..EARLIEST_VERDICT {
-            stalled.record_with_worker(30);
-        }
-        assert!(!stalled.uses_worker(), "two early losses in a row: alone");
-        let mut slow = after_a_window_alone();
+        assert_eq!(slower.losses, 0, "20 lost a join: not yet");
+        slower.record_with_worker(30);
+        assert_eq!(
+            (slower.losses, slower.joins),
+            (1, 0),
+            "lost at its {joins_to_lose}th join"
+        );
+        let mut slightly = after_windows_alone();
         for _ in 0..PACE_WINDOW - 1 {
-            slow.record_with_worker(19);
+            slightly.record_with_worker(11);
         }
         assert_eq!(
-            (slow.losses, slow.joins),
+            (slightly.losses, slightly.joins),
             (0, PACE_WINDOW - 1),
-            "under twice: judged at the window's end"
+            "1 lost a join: judged at the window's end"
         );
-        slow.record_with_worker(19);
-        assert_eq!((slow.losses, slow.joins), (1, 0), "and lost there");
-        let mut mixed = after_a_window_alone();
+        slightly.record_with_worker(11);
+        assert_eq!((slightly.losses, slightly.joins), (1, 0), "and lost there");
+        let mut mixed = after_windows_alone();
         for _ in 0..PACE_WINDOW / 2 {
             mixed.record_with_worker(15);
             mixed.record_with_worker(5);
         }
         assert_eq!(
             mixed.losses, 0,
-            "a window is judged on its sum: 20 against 20 alone is no loss"
+            "a window is judged on its sum: 10 a join against 10 alone is no loss"
+        );
+        // The first window alone slow, the last at 10: the worker's 11 loses against the last.
+        let mut warming = Pace::new();
+        for window in 1..=FIRST_WINDOWS_ALONE {
+            for _ in 0..PACE_WINDOW {
+                warming.record_alone(if window == 1 { 30 } else { 10 });
+            }
+        }
+        assert!(window_with_worker(&mut warming, 11), "one slower window: stays");
+        assert!(
+            !window_with_worker(&mut warming, 11),
+            "slower than the last window alone: leaves"
         );
     }
 
