@@ -63,20 +63,16 @@ const MOST_LOST_IN_A_WINDOW: f64 = 0.125;
 /// steps bring its arrays in) and is often slower.
 const FIRST_WINDOWS_ALONE: u32 = 2;
 
-/// Windows with the worker in a row that must lose before the caller leaves it: one slow window
-/// alone is often the worker's core waking from idle (the first window after a stretch alone).
-const LOSSES_TO_LEAVE: u32 = 2;
-
 /// Windows of joins a caller runs alone after the worker lost, before it tries the worker again:
 /// long enough that the losing windows cost little beside them (about 60 ms of the goal net's
 /// RK4), short enough that the worker is soon tried again.
 const ALONE_WINDOWS: u32 = 16;
 
-/// The longest stretch alone: each time the worker loses again straight after a stretch alone,
-/// the next stretch is twice as long, up to this (about half a second of the goal net's RK4 run
-/// flat out, as in `swish simulate`; in the game, at real time, about 4 s), so
-/// that on a second core kept busy by another process the tries cost less and less; a window
-/// the worker wins brings the stretch back to [`ALONE_WINDOWS`].
+/// The longest stretch alone: each time the worker is left again before it has kept up for
+/// [`WINDOWS_BETWEEN_ALONE`] windows, the next stretch is twice as long, up to this (about half
+/// a second of the goal net's RK4 run flat out, as in `swish simulate`; in the game, at real
+/// time, about 4 s), so that on a second core kept busy by another process the tries cost less
+/// and less; a worker that keeps up that long brings the stretch back to [`ALONE_WINDOWS`].
 const MOST_ALONE_WINDOWS: u32 = 128;
 
 /// Windows with the worker between two windows alone that keep the measure of what a window
@@ -89,13 +85,16 @@ const WINDOWS_BETWEEN_ALONE: u32 = 32;
 /// window with the worker is weighed against the last window the caller ran alone (the same mix
 /// of jobs). A new caller first runs [`FIRST_WINDOWS_ALONE`] windows alone, to have that
 /// measure, and runs one alone again after every [`WINDOWS_BETWEEN_ALONE`] with the worker, to
-/// keep it fresh. When a window with the worker took longer than the last one alone (or, at any
-/// join, its joins so far have cost [`MOST_LOST_IN_A_WINDOW`] of a window more than as many
-/// alone: the window ends there), [`LOSSES_TO_LEAVE`]
-/// windows in a row (the worker came late: its core busy with another process, or the two
-/// threads slower together than one, sharing a core's units or the memory), the caller runs both
-/// halves itself for [`ALONE_WINDOWS`] windows and then tries the worker again (for twice as
-/// long each time it loses again before it wins a window, up to [`MOST_ALONE_WINDOWS`]).
+/// keep it fresh. A window ends after its joins, or as soon as they have cost
+/// [`MOST_LOST_IN_A_WINDOW`] of a window more than as many alone. When the last two windows
+/// with the worker together took longer than as many joins alone (the worker came late: its
+/// core busy with another process, or the two threads slower together than one, sharing a
+/// core's units or the memory), the caller runs both halves itself for [`ALONE_WINDOWS`] windows
+/// and then tries the worker again (for twice as long each time it leaves the worker again soon,
+/// up to [`MOST_ALONE_WINDOWS`]). Two windows, not one: the first after a stretch alone is often
+/// slow (the worker's core waking from idle), and a worker sharing its core with another busy
+/// process wins and loses windows in turn, as the system gives that core to one and the other
+/// (the pair then weighs what the worker saved against what it cost).
 /// The caller's own half is no measure of what the join would cost alone: a second thread
 /// sharing its core's units or the memory slows it too. Only the timing changes: the halves and
 /// their order are the same whoever runs them.
@@ -106,8 +105,9 @@ pub(crate) struct Pace {
     spent_ns: u64,
     /// The last whole window run alone.
     alone_window_ns: u64,
-    /// Windows with the worker lost in a row.
-    losses: u32,
+    /// What the last window with the worker since the last window alone saved against as many
+    /// joins alone (negative: what it lost).
+    last_saved_ns: Option<i64>,
     /// Windows left to run alone (0: with the worker).
     alone_windows: u32,
     /// Windows the next stretch alone lasts.
@@ -122,7 +122,7 @@ impl Pace {
             joins: 0,
             spent_ns: 0,
             alone_window_ns: 0,
-            losses: 0,
+            last_saved_ns: None,
             alone_windows: FIRST_WINDOWS_ALONE,
             next_stretch: ALONE_WINDOWS,
             windows_with_worker: 0,
@@ -135,7 +135,7 @@ impl Pace {
     }
 
     /// Counts a join with the worker that took `spent_ns`; at a window's end, leaves the worker
-    /// if it lost too often.
+    /// if it and the window before lost.
     fn record_with_worker(&mut self, spent_ns: u64) {
         self.joins += 1;
         self.spent_ns = self.spent_ns.saturating_add(spent_ns);
@@ -146,22 +146,21 @@ impl Pace {
         if self.joins < PACE_WINDOW && !clearly_lost {
             return;
         }
-        let lost = self.spent_ns > alone_ns;
+        let saved_ns = i64::try_from(alone_ns).unwrap_or(i64::MAX) - i64::try_from(self.spent_ns).unwrap_or(i64::MAX);
         (self.joins, self.spent_ns) = (0, 0);
-        self.losses = if lost { self.losses + 1 } else { 0 };
-        if !lost {
-            self.next_stretch = ALONE_WINDOWS;
-        }
+        let leave = self.last_saved_ns.is_some_and(|last| last.saturating_add(saved_ns) < 0);
+        self.last_saved_ns = Some(saved_ns);
         self.windows_with_worker += 1;
-        if self.losses >= LOSSES_TO_LEAVE {
-            self.losses = 0;
+        if leave {
             self.alone_windows = self.next_stretch;
             self.next_stretch = (2 * self.next_stretch).min(MOST_ALONE_WINDOWS);
         } else if self.windows_with_worker >= WINDOWS_BETWEEN_ALONE {
+            // Kept up: the next stretch alone, when one comes, is short again.
+            self.next_stretch = ALONE_WINDOWS;
             self.alone_windows = 1;
         }
         if !self.uses_worker() {
-            self.windows_with_worker = 0;
+            (self.windows_with_worker, self.last_saved_ns) = (0, None);
         }
     }
 
@@ -523,10 +522,11 @@ mod tests {
     }
 
     /// A new caller first runs `FIRST_WINDOWS_ALONE` windows alone, the measure its windows with
-    /// the worker are weighed against; it stays with the worker while a window takes less than that; one slow
-    /// window does not make it leave, two in a row do; it then runs `ALONE_WINDOWS` windows
-    /// alone and tries the worker again; losing again at once, it stays away twice as long each
-    /// time (up to `MOST_ALONE_WINDOWS`), until a window it wins.
+    /// the worker are weighed against; it stays with the worker while its windows take less
+    /// than that; one slow window does not make it leave, two slow in a row do; it then runs
+    /// `ALONE_WINDOWS` windows alone and tries the worker again; leaving it again soon, it stays
+    /// away twice as long each time (up to `MOST_ALONE_WINDOWS`), until the worker keeps up to
+    /// its next window alone.
     #[test]
     fn a_caller_keeps_the_worker_while_it_beats_running_alone_and_leaves_it_for_a_while_when_not() {
         let mut pace = Pace::new();
@@ -539,7 +539,7 @@ mod tests {
         assert!(window_with_worker(&mut pace, 12), "faster than alone: stays");
         assert!(window_with_worker(&mut pace, 21), "one slow window: stays");
         assert!(window_with_worker(&mut pace, 12));
-        assert!(window_with_worker(&mut pace, 21), "losses must come in a row");
+        assert!(window_with_worker(&mut pace, 21), "slow windows must come in a row");
         assert!(!window_with_worker(&mut pace, 21), "two in a row: alone");
         for _ in 1..ALONE_WINDOWS * PACE_WINDOW {
             pace.record_alone(20);
@@ -547,25 +547,59 @@ mod tests {
         }
         pace.record_alone(20);
         assert!(pace.uses_worker(), "then tries the worker again");
-        assert!(window_with_worker(&mut pace, 21), "and counts its losses afresh");
-        // Losing again straight away: each stretch alone twice the one before, up to the most.
+        assert!(
+            window_with_worker(&mut pace, 21),
+            "and weighs the first window after it alone (not with the one before the stretch)"
+        );
+        // Leaving again soon: each stretch alone twice the one before, up to the most.
         let mut stretch = ALONE_WINDOWS;
         for _ in 0..6 {
-            assert!(!window_with_worker(&mut pace, 21), "lost again: alone");
+            assert!(!window_with_worker(&mut pace, 21), "slow again: alone");
             stretch = (2 * stretch).min(MOST_ALONE_WINDOWS);
             assert_eq!(windows_alone(&mut pace, 20), stretch, "twice as long, up to the most");
             assert!(window_with_worker(&mut pace, 21), "one slow window: stays");
         }
         assert_eq!(stretch, MOST_ALONE_WINDOWS, "the stretches reached the longest");
-        // A window the worker wins brings the stretch back.
-        assert!(window_with_worker(&mut pace, 12), "faster than alone: stays");
+        // A worker that keeps up to its next window alone brings the stretch back.
+        for window in 2..WINDOWS_BETWEEN_ALONE {
+            assert!(window_with_worker(&mut pace, 12), "faster than alone: stays ({window})");
+        }
+        assert!(!window_with_worker(&mut pace, 12), "kept up to its window alone");
+        assert_eq!(windows_alone(&mut pace, 20), 1);
         assert!(window_with_worker(&mut pace, 21), "one slow window: stays");
         assert!(!window_with_worker(&mut pace, 21), "two in a row: alone");
         assert_eq!(
             windows_alone(&mut pace, 20),
             ALONE_WINDOWS,
-            "after a win, the first stretch again"
+            "after keeping up, the first stretch again"
         );
+    }
+
+    /// A worker that wins and loses windows in turn (its core shared with another busy process,
+    /// which the system runs in turn with it) is weighed a pair of windows at a time: left when
+    /// the pair lost, kept when it saved.
+    #[test]
+    fn windows_won_and_lost_in_turn_are_weighed_as_pairs() {
+        let after_windows_alone = || {
+            let mut pace = Pace::new();
+            windows_alone(&mut pace, 20);
+            pace
+        };
+        // A window at 15 a join saves 5 x 256 = 1280; one join stalled 3000 ends its window at
+        // once, 3000 lost; one stalled 1000 loses 1000.
+        let stalled_window = |pace: &mut Pace, stall_ns: u64| {
+            pace.record_with_worker(20 + stall_ns);
+            assert_eq!(pace.joins, 0, "a stall past the most lost ends the window at once");
+            pace.uses_worker()
+        };
+        let mut losing = after_windows_alone();
+        assert!(window_with_worker(&mut losing, 15));
+        assert!(!stalled_window(&mut losing, 3000), "1280 saved, 3000 lost: alone");
+        let mut saving = after_windows_alone();
+        for _ in 0..(WINDOWS_BETWEEN_ALONE - 1) / 2 {
+            assert!(window_with_worker(&mut saving, 15));
+            assert!(stalled_window(&mut saving, 1000), "1280 saved, 1000 lost: stays");
+        }
     }
 
     /// The measure alone is the last window run alone: the machine slowing down (each join
@@ -591,61 +625,63 @@ mod tests {
         assert!(!window_with_worker(&mut pace, 30), "slower than 25 alone: leaves");
     }
 
-    /// A window with the worker is lost as soon as its joins so far have cost more than as many
+    /// A window with the worker ends as soon as its joins so far have cost more than as many
     /// alone by `MOST_LOST_IN_A_WINDOW` of a window: at once for one join stalled that long,
     /// after as many joins as it takes for a loss on every join; a window that loses less is
     /// judged at its end; a window is judged on its sum, not join by join; and the measure is the
     /// last of the first windows alone, not the first (a run's first steps are often slower).
     #[test]
-    fn a_window_is_lost_as_soon_as_it_has_lost_an_eighth_of_a_window_alone() {
+    fn a_window_ends_as_soon_as_it_has_lost_an_eighth_of_a_window_alone() {
         let after_windows_alone = || {
             let mut pace = Pace::new();
             windows_alone(&mut pace, 10);
             pace
         };
+        let lost = |pace: &Pace| pace.last_saved_ns.is_some_and(|saved| saved < 0);
         let most_lost = (10.0 * f64::from(PACE_WINDOW) * MOST_LOST_IN_A_WINDOW) as u64;
         let mut stalled = after_windows_alone();
         stalled.record_with_worker(10 + most_lost);
-        assert_eq!((stalled.losses, stalled.joins), (0, 1), "up to the most: not yet lost");
-        stalled.record_with_worker(11);
         assert_eq!(
-            (stalled.losses, stalled.joins),
-            (1, 0),
-            "past it: lost at once, the window ends"
+            (stalled.joins, stalled.last_saved_ns),
+            (1, None),
+            "up to the most: goes on"
         );
+        stalled.record_with_worker(11);
+        assert!(stalled.joins == 0 && lost(&stalled), "past it: the window ends, lost");
         stalled.record_with_worker(11 + most_lost);
-        assert!(!stalled.uses_worker(), "two such losses in a row: alone");
+        assert!(!stalled.uses_worker(), "two such windows in a row: alone");
         let mut slower = after_windows_alone();
         let joins_to_lose = most_lost / 20 + 1;
         for _ in 1..joins_to_lose {
             slower.record_with_worker(30);
         }
-        assert_eq!(slower.losses, 0, "20 lost a join: not yet");
+        assert_eq!(slower.last_saved_ns, None, "20 lost a join: not yet");
         slower.record_with_worker(30);
-        assert_eq!(
-            (slower.losses, slower.joins),
-            (1, 0),
-            "lost at its {joins_to_lose}th join"
-        );
+        assert!(slower.joins == 0 && lost(&slower), "lost at its {joins_to_lose}th join");
         let mut slightly = after_windows_alone();
         for _ in 0..PACE_WINDOW - 1 {
             slightly.record_with_worker(11);
         }
         assert_eq!(
-            (slightly.losses, slightly.joins),
-            (0, PACE_WINDOW - 1),
+            (slightly.joins, slightly.last_saved_ns),
+            (PACE_WINDOW - 1, None),
             "1 lost a join: judged at the window's end"
         );
         slightly.record_with_worker(11);
-        assert_eq!((slightly.losses, slightly.joins), (1, 0), "and lost there");
+        assert_eq!(
+            (slightly.joins, slightly.last_saved_ns),
+            (0, Some(-i64::from(PACE_WINDOW))),
+            "and lost there"
+        );
         let mut mixed = after_windows_alone();
         for _ in 0..PACE_WINDOW / 2 {
             mixed.record_with_worker(15);
             mixed.record_with_worker(5);
         }
         assert_eq!(
-            mixed.losses, 0,
-            "a window is judged on its sum: 10 a join against 10 alone is no loss"
+            mixed.last_saved_ns,
+            Some(0),
+            "a window is judged on its sum: 10 a join against 10 alone"
         );
         // The first window alone slow, the last at 10: the worker's 11 loses against the last.
         let mut warming = Pace::new();
