@@ -245,7 +245,8 @@ pub fn ball_field(n: usize) -> SceneDescription {
 }
 
 /// Times `integrator` on `scene` at `dt` with `threads` for the spring loop: `repeats` runs of
-/// `ticks` ticks of 16 steps each.
+/// `ticks` ticks of 16 steps each, after a tick of warm-up (on two threads, as many ticks as the
+/// spring worker's pace takes with RK4 to be steady, so that the rounds time its steady pace).
 pub fn time_method(
     scene: &SceneDescription,
     integrator: Integrator,
@@ -258,6 +259,12 @@ pub fn time_method(
     run.integrator = integrator;
     run.dt = dt;
     let steps = ticks * STEPS_PER_TICK;
+    // RK4 joins the worker 8 times a step (4 force evaluations, 4 stage updates).
+    let warm_up_ticks = if threads > 1 {
+        crate::physics::spring_worker::joins_before_a_steady_pace().div_ceil(8 * STEPS_PER_TICK)
+    } else {
+        1
+    };
     let (mut ecs_samples, mut app_samples) = (Vec::new(), Vec::new());
     let (mut plain_samples, mut portable_samples) = (Vec::new(), Vec::new());
     let mut evaluations = 0.0;
@@ -266,7 +273,8 @@ pub fn time_method(
         crate::physics::spring_worker::start_a_new_pace();
         let mut sim = HeadlessSim::new(&run);
         sim.settings_mut().force_threads = threads;
-        sim.run_steps(STEPS_PER_TICK); // warm: first tick lays out the arrays and fills the caches
+        // Warm: the first tick lays out the arrays and fills the caches.
+        sim.run_steps(warm_up_ticks * STEPS_PER_TICK);
         kernel = sim.solver().model.spring_kernel;
         let (mut plain, mut stepper) = (sim.solver().clone(), Stepper::default());
         let (mut portable, mut portable_stepper) = (sim.solver().clone(), Stepper::default());

@@ -58,10 +58,17 @@ const PACE_WINDOW: u32 = 256;
 /// the worker wins never loses that much.
 const MOST_LOST_IN_A_WINDOW: f64 = 0.125;
 
-/// Windows a new caller runs alone before it tries the worker: the last of them is the measure
-/// the windows with the worker are weighed against; the first warms the caches (a run's first
-/// steps bring its arrays in) and is often slower.
-const FIRST_WINDOWS_ALONE: u32 = 2;
+/// Windows a new caller runs with the worker before its first measure alone, not judged for want
+/// of one: the worker's first jobs bring the arrays it writes into its own core's cache and,
+/// first touched there, into the memory nearest it (where the caller ran both halves first, the
+/// worker stayed slower on them for the whole run: `swish bench`'s goal net 1.0x to 1.06x on two
+/// threads in three runs out of four, against 1.5x to 1.6x).
+const FIRST_WINDOWS_WITH_WORKER: u32 = 2;
+
+/// Windows a caller runs alone to measure what a window costs alone: the last is the measure;
+/// the first after windows with the worker is often slower (the worker's half of the arrays
+/// comes back to the caller's cache).
+const WINDOWS_TO_MEASURE: u32 = 2;
 
 /// Windows of joins a caller runs alone after the worker lost, before it tries the worker again:
 /// long enough that the losing windows cost little beside them (about 60 ms of the goal net's
@@ -75,17 +82,20 @@ const ALONE_WINDOWS: u32 = 16;
 /// and less; a worker that keeps up that long brings the stretch back to [`ALONE_WINDOWS`].
 const MOST_ALONE_WINDOWS: u32 = 128;
 
-/// Windows with the worker between two windows alone that keep the measure of what a window
-/// costs alone fresh (the machine's speed drifts; about 130 ms of the goal net's RK4 flat out):
-/// the window alone costs about 1/33 of what the worker saves.
-const WINDOWS_BETWEEN_ALONE: u32 = 32;
+/// Windows with the worker between two measures alone that keep the measure fresh (the
+/// machine's speed drifts; about half a second of the goal net's RK4 flat out, 4 s in the game
+/// at real time): the windows alone cost about a sixty-fifth of what the worker saves (when it
+/// halves a window, each window alone costs a window more; with a measure every 32 windows,
+/// eight rounds of `swish simulate` on the goal net ran 4% slower at the median than with the
+/// pace that had no measure).
+const WINDOWS_BETWEEN_ALONE: u32 = 128;
 
 /// A caller's choice between the worker and running both halves itself, timed as it goes. Every
 /// join is timed whole, posting included, and summed in windows of [`PACE_WINDOW`] joins; a
 /// window with the worker is weighed against the last window the caller ran alone (the same mix
-/// of jobs). A new caller first runs [`FIRST_WINDOWS_ALONE`] windows alone, to have that
-/// measure, and runs one alone again after every [`WINDOWS_BETWEEN_ALONE`] with the worker, to
-/// keep it fresh. A window ends after its joins, or as soon as they have cost
+/// of jobs), measured in [`WINDOWS_TO_MEASURE`] windows alone after a new caller's first
+/// [`FIRST_WINDOWS_WITH_WORKER`] windows with the worker and again after every
+/// [`WINDOWS_BETWEEN_ALONE`] with the worker, to keep it fresh. A window ends after its joins, or as soon as they have cost
 /// [`MOST_LOST_IN_A_WINDOW`] of a window more than as many alone. When the last two windows
 /// with the worker together took longer than as many joins alone (the worker came late: its
 /// core busy with another process, or the two threads slower together than one, sharing a
@@ -103,7 +113,7 @@ pub(crate) struct Pace {
     /// Joins in the window so far, and their time.
     joins: u32,
     spent_ns: u64,
-    /// The last whole window run alone.
+    /// The last whole window run alone (0: none yet).
     alone_window_ns: u64,
     /// What the last window with the worker since the last window alone saved against as many
     /// joins alone (negative: what it lost).
@@ -123,7 +133,7 @@ impl Pace {
             spent_ns: 0,
             alone_window_ns: 0,
             last_saved_ns: None,
-            alone_windows: FIRST_WINDOWS_ALONE,
+            alone_windows: 0,
             next_stretch: ALONE_WINDOWS,
             windows_with_worker: 0,
         }
@@ -139,6 +149,17 @@ impl Pace {
     fn record_with_worker(&mut self, spent_ns: u64) {
         self.joins += 1;
         self.spent_ns = self.spent_ns.saturating_add(spent_ns);
+        if self.alone_window_ns == 0 {
+            // A new caller's first windows: nothing to weigh them against yet.
+            if self.joins == PACE_WINDOW {
+                (self.joins, self.spent_ns) = (0, 0);
+                self.windows_with_worker += 1;
+                if self.windows_with_worker == FIRST_WINDOWS_WITH_WORKER {
+                    (self.windows_with_worker, self.alone_windows) = (0, WINDOWS_TO_MEASURE);
+                }
+            }
+            return;
+        }
         // What as many joins took alone, in the last window alone.
         let alone_ns = self.alone_window_ns.saturating_mul(u64::from(self.joins)) / u64::from(PACE_WINDOW);
         let most_lost_ns = (self.alone_window_ns as f64 * MOST_LOST_IN_A_WINDOW) as u64;
@@ -157,7 +178,7 @@ impl Pace {
         } else if self.windows_with_worker >= WINDOWS_BETWEEN_ALONE {
             // Kept up: the next stretch alone, when one comes, is short again.
             self.next_stretch = ALONE_WINDOWS;
-            self.alone_windows = 1;
+            self.alone_windows = WINDOWS_TO_MEASURE;
         }
         if !self.uses_worker() {
             (self.windows_with_worker, self.last_saved_ns) = (0, None);
@@ -396,9 +417,16 @@ pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() 
     on_the_worker
 }
 
-/// Forgets this thread's [`Pace`], so that its next join starts as a new caller's (with a window
-/// alone, its measure): for a timed run (`swish bench`) that should not inherit a stretch alone,
-/// or a measure alone, from the loop before it.
+/// How many joins a new caller runs before its pace is steady ([`Pace`]: its first windows with
+/// the worker and its first measure alone): a timed run of the worker's steady pace waits them
+/// out.
+pub fn joins_before_a_steady_pace() -> u64 {
+    u64::from((FIRST_WINDOWS_WITH_WORKER + WINDOWS_TO_MEASURE) * PACE_WINDOW)
+}
+
+/// Forgets this thread's [`Pace`], so that its next join starts as a new caller's: for a timed
+/// run (`swish bench`) that should not inherit a stretch alone, or a measure alone, from the
+/// loop before it.
 pub fn start_a_new_pace() {
     PACE.set(Pace::new());
 }
@@ -509,6 +537,22 @@ mod tests {
         pace.uses_worker()
     }
 
+    /// A new caller past its first windows with the worker (at any cost: they are not judged)
+    /// and its first measure alone, each join alone taking `alone_ns`.
+    fn measured_at(alone_ns: u64) -> Pace {
+        let mut pace = Pace::new();
+        for window in 1..=FIRST_WINDOWS_WITH_WORKER {
+            let stays = window_with_worker(&mut pace, 1000 * alone_ns);
+            assert_eq!(
+                stays,
+                window < FIRST_WINDOWS_WITH_WORKER,
+                "not judged, then a measure alone"
+            );
+        }
+        assert_eq!(windows_alone(&mut pace, alone_ns), WINDOWS_TO_MEASURE);
+        pace
+    }
+
     /// Runs a caller's stretch alone to its end, each join taking `spent_ns`, and returns how
     /// many windows it lasted.
     fn windows_alone(pace: &mut Pace, spent_ns: u64) -> u32 {
@@ -521,21 +565,16 @@ mod tests {
         joins / PACE_WINDOW
     }
 
-    /// A new caller first runs `FIRST_WINDOWS_ALONE` windows alone, the measure its windows with
-    /// the worker are weighed against; it stays with the worker while its windows take less
-    /// than that; one slow window does not make it leave, two slow in a row do; it then runs
+    /// A new caller first runs `FIRST_WINDOWS_WITH_WORKER` windows with the worker, unjudged, and
+    /// then `WINDOWS_TO_MEASURE` alone, the measure its windows with the worker are weighed
+    /// against; it stays with the worker while its windows take less than that; one slow window does not make it leave, two slow in a row do; it then runs
     /// `ALONE_WINDOWS` windows alone and tries the worker again; leaving it again soon, it stays
     /// away twice as long each time (up to `MOST_ALONE_WINDOWS`), until the worker keeps up to
     /// its next window alone.
     #[test]
     fn a_caller_keeps_the_worker_while_it_beats_running_alone_and_leaves_it_for_a_while_when_not() {
-        let mut pace = Pace::new();
-        assert!(!pace.uses_worker(), "a new caller starts alone");
-        assert_eq!(
-            windows_alone(&mut pace, 20),
-            FIRST_WINDOWS_ALONE,
-            "for its first windows"
-        );
+        assert!(Pace::new().uses_worker(), "a new caller starts with the worker");
+        let mut pace = measured_at(20);
         assert!(window_with_worker(&mut pace, 12), "faster than alone: stays");
         assert!(window_with_worker(&mut pace, 21), "one slow window: stays");
         assert!(window_with_worker(&mut pace, 12));
@@ -565,7 +604,7 @@ mod tests {
             assert!(window_with_worker(&mut pace, 12), "faster than alone: stays ({window})");
         }
         assert!(!window_with_worker(&mut pace, 12), "kept up to its window alone");
-        assert_eq!(windows_alone(&mut pace, 20), 1);
+        assert_eq!(windows_alone(&mut pace, 20), WINDOWS_TO_MEASURE);
         assert!(window_with_worker(&mut pace, 21), "one slow window: stays");
         assert!(!window_with_worker(&mut pace, 21), "two in a row: alone");
         assert_eq!(
@@ -580,11 +619,7 @@ mod tests {
     /// the pair lost, kept when it saved.
     #[test]
     fn windows_won_and_lost_in_turn_are_weighed_as_pairs() {
-        let after_windows_alone = || {
-            let mut pace = Pace::new();
-            windows_alone(&mut pace, 20);
-            pace
-        };
+        let after_windows_alone = || measured_at(20);
         // A window at 15 a join saves 5 x 256 = 1280; one join stalled 3000 ends its window at
         // once, 3000 lost; one stalled 1000 loses 1000.
         let stalled_window = |pace: &mut Pace, stall_ns: u64| {
@@ -604,12 +639,11 @@ mod tests {
 
     /// The measure alone is the last window run alone: the machine slowing down (each join
     /// alone now 40 instead of 20) moves it, so that the worker's 30 is a win again after a
-    /// stretch alone; and after `WINDOWS_BETWEEN_ALONE` windows with the worker one window runs
-    /// alone to take it afresh, which a worker that has become slower than that then loses to.
+    /// stretch alone; and after `WINDOWS_BETWEEN_ALONE` windows with the worker a measure alone
+    /// takes it afresh, which a worker that has become slower than that then loses to.
     #[test]
     fn windows_are_weighed_against_the_last_window_alone_taken_afresh_now_and_then() {
-        let mut pace = Pace::new();
-        windows_alone(&mut pace, 20);
+        let mut pace = measured_at(20);
         assert!(window_with_worker(&mut pace, 30), "one slower window: stays");
         assert!(!window_with_worker(&mut pace, 30), "slower than 20 alone: leaves");
         assert_eq!(windows_alone(&mut pace, 40), ALONE_WINDOWS);
@@ -620,7 +654,7 @@ mod tests {
             );
         }
         assert!(!window_with_worker(&mut pace, 30), "after its windows, one alone");
-        assert_eq!(windows_alone(&mut pace, 25), 1, "one window");
+        assert_eq!(windows_alone(&mut pace, 25), WINDOWS_TO_MEASURE, "a measure");
         assert!(window_with_worker(&mut pace, 30), "one slower window: stays");
         assert!(!window_with_worker(&mut pace, 30), "slower than 25 alone: leaves");
     }
@@ -629,14 +663,11 @@ mod tests {
     /// alone by `MOST_LOST_IN_A_WINDOW` of a window: at once for one join stalled that long,
     /// after as many joins as it takes for a loss on every join; a window that loses less is
     /// judged at its end; a window is judged on its sum, not join by join; and the measure is the
-    /// last of the first windows alone, not the first (a run's first steps are often slower).
+    /// last window of a measure alone, not the first (often slower, the worker's half of the
+    /// arrays coming back to the caller's cache).
     #[test]
     fn a_window_ends_as_soon_as_it_has_lost_an_eighth_of_a_window_alone() {
-        let after_windows_alone = || {
-            let mut pace = Pace::new();
-            windows_alone(&mut pace, 10);
-            pace
-        };
+        let after_windows_alone = || measured_at(10);
         let lost = |pace: &Pace| pace.last_saved_ns.is_some_and(|saved| saved < 0);
         let most_lost = (10.0 * f64::from(PACE_WINDOW) * MOST_LOST_IN_A_WINDOW) as u64;
         let mut stalled = after_windows_alone();
@@ -683,9 +714,13 @@ mod tests {
             Some(0),
             "a window is judged on its sum: 10 a join against 10 alone"
         );
-        // The first window alone slow, the last at 10: the worker's 11 loses against the last.
+        // The first window of a measure slow, the last at 10: the worker's 11 loses against the
+        // last.
         let mut warming = Pace::new();
-        for window in 1..=FIRST_WINDOWS_ALONE {
+        for _ in 0..FIRST_WINDOWS_WITH_WORKER {
+            window_with_worker(&mut warming, 10);
+        }
+        for window in 1..=WINDOWS_TO_MEASURE {
             for _ in 0..PACE_WINDOW {
                 warming.record_alone(if window == 1 { 30 } else { 10 });
             }
