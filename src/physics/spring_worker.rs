@@ -59,10 +59,12 @@ const PACE_WINDOW: u32 = 256;
 const MOST_LOST_IN_A_WINDOW: f64 = 0.125;
 
 /// Windows a new caller runs with the worker before its first measure alone, not judged for want
-/// of one: the worker's first jobs bring the arrays it writes into its own core's cache and,
-/// first touched there, into the memory nearest it (where the caller ran both halves first, the
-/// worker stayed slower on them for the whole run: `swish bench`'s goal net 1.0x to 1.06x on two
-/// threads in three runs out of four, against 1.5x to 1.6x).
+/// of one: the worker's first jobs bring the arrays it writes into its own core's cache (and,
+/// first touched there, perhaps into the memory nearest it). Where the caller ran both halves
+/// first, the worker stayed slower for the whole run: on the 2-core AMD EPYC, `swish bench`'s
+/// goal net's two-thread step was only 0.97x to 1.06x as fast as one thread's in 8 runs of 12,
+/// against 1.48x to 1.60x in 6 runs of 7 starting with the worker (the seventh 0.99x; the pace
+/// before, which started with the worker too, had 1.03x and 1.09x in 2 runs of 13).
 const FIRST_WINDOWS_WITH_WORKER: u32 = 2;
 
 /// Windows a caller runs alone to measure what a window costs alone: the last is the measure;
