@@ -245,8 +245,9 @@ pub fn ball_field(n: usize) -> SceneDescription {
 }
 
 /// Times `integrator` on `scene` at `dt` with `threads` for the spring loop: `repeats` runs of
-/// `ticks` ticks of 16 steps each, after a tick of warm-up (on two threads, as many ticks as the
-/// spring worker's pace takes with RK4 to be steady, so that the rounds time its steady pace).
+/// `ticks` ticks of 16 steps each, after a tick of warm-up (on two threads, each loop first runs
+/// as many steps as the spring worker's pace takes with RK4 to be steady, so that the rounds
+/// time its steady pace).
 pub fn time_method(
     scene: &SceneDescription,
     integrator: Integrator,
@@ -259,12 +260,14 @@ pub fn time_method(
     run.integrator = integrator;
     run.dt = dt;
     let steps = ticks * STEPS_PER_TICK;
-    // RK4 joins the worker 8 times a step (4 force evaluations, 4 stage updates).
-    let warm_up_ticks = if threads > 1 {
-        crate::physics::spring_worker::joins_before_a_steady_pace().div_ceil(8 * STEPS_PER_TICK)
+    // Steps before the spring worker's pace is steady, each loop's own (RK4 joins the worker 8
+    // times a step: 4 force evaluations, 4 stage updates).
+    let pace_warm_up_steps = if threads > 1 {
+        crate::physics::spring_worker::joins_before_a_steady_pace().div_ceil(8)
     } else {
-        1
+        0
     };
+    let warm_up_ticks = pace_warm_up_steps.div_ceil(STEPS_PER_TICK).max(1);
     let (mut ecs_samples, mut app_samples) = (Vec::new(), Vec::new());
     let (mut plain_samples, mut portable_samples) = (Vec::new(), Vec::new());
     let mut evaluations = 0.0;
@@ -290,12 +293,18 @@ pub fn time_method(
         ecs_samples.push(in_pipeline / steps as f64);
         evaluations = (sim.solver().force_evaluations - before) as f64 / steps as f64;
         crate::physics::spring_worker::start_a_new_pace();
+        for _ in 0..pace_warm_up_steps {
+            stepper.step(&mut plain, integrator, dt);
+        }
         let start = Instant::now();
         for _ in 0..steps {
             stepper.step(&mut plain, integrator, dt);
         }
         plain_samples.push(start.elapsed().as_secs_f64() / steps as f64);
         crate::physics::spring_worker::start_a_new_pace();
+        for _ in 0..pace_warm_up_steps {
+            portable_stepper.step(&mut portable, integrator, dt);
+        }
         let start = Instant::now();
         for _ in 0..steps {
             portable_stepper.step(&mut portable, integrator, dt);

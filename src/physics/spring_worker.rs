@@ -97,16 +97,17 @@ const WINDOWS_BETWEEN_ALONE: u32 = 128;
 /// window with the worker is weighed against the last window the caller ran alone (the same mix
 /// of jobs), measured in [`WINDOWS_TO_MEASURE`] windows alone after a new caller's first
 /// [`FIRST_WINDOWS_WITH_WORKER`] windows with the worker and again after every
-/// [`WINDOWS_BETWEEN_ALONE`] with the worker, to keep it fresh. A window ends after its joins, or as soon as they have cost
-/// [`MOST_LOST_IN_A_WINDOW`] of a window more than as many alone. When the last two windows
-/// with the worker together took longer than as many joins alone (the worker came late: its
-/// core busy with another process, or the two threads slower together than one, sharing a
-/// core's units or the memory), the caller runs both halves itself for [`ALONE_WINDOWS`] windows
-/// and then tries the worker again (for twice as long each time it leaves the worker again soon,
-/// up to [`MOST_ALONE_WINDOWS`]). Two windows, not one: the first after a stretch alone is often
-/// slow (the worker's core waking from idle), and a worker sharing its core with another busy
-/// process wins and loses windows in turn, as the system gives that core to one and the other
-/// (the pair then weighs what the worker saved against what it cost).
+/// [`WINDOWS_BETWEEN_ALONE`] with the worker, to keep it fresh. A window ends after its joins,
+/// or as soon as they have cost [`MOST_LOST_IN_A_WINDOW`] of a window more than as many alone.
+/// When the last two windows with the worker since the last window alone together took longer
+/// than as many joins alone (the worker came late: its core busy with another process, or the
+/// two threads slower together than one, sharing a core's units or the memory), the caller runs
+/// both halves itself for [`ALONE_WINDOWS`] windows and then tries the worker again (for twice
+/// as long each time it leaves the worker again before the worker has kept up to its next
+/// measure, up to [`MOST_ALONE_WINDOWS`]). Two windows, not one: the first after windows alone
+/// is often slow (the worker's core waking from idle), and a worker sharing its core with
+/// another busy process wins and loses windows in turn, as the system gives that core to one
+/// and the other (the pair then weighs what the worker saved against what it cost).
 /// The caller's own half is no measure of what the join would cost alone: a second thread
 /// sharing its core's units or the memory slows it too. Only the timing changes: the halves and
 /// their order are the same whoever runs them.
@@ -146,8 +147,9 @@ impl Pace {
         self.alone_windows == 0
     }
 
-    /// Counts a join with the worker that took `spent_ns`; at a window's end, leaves the worker
-    /// if it and the window before lost.
+    /// Counts a join with the worker that took `spent_ns`; at a window's end (or an early one),
+    /// leaves the worker when this window and the one before together lost, or else goes to
+    /// measure alone when it is time; a new caller's first windows are only counted.
     fn record_with_worker(&mut self, spent_ns: u64) {
         self.joins += 1;
         self.spent_ns = self.spent_ns.saturating_add(spent_ns);
@@ -187,8 +189,8 @@ impl Pace {
         }
     }
 
-    /// Counts a join run alone by choice that took `spent_ns`; after the last window alone, the
-    /// worker is tried again.
+    /// Counts a join run alone by choice that took `spent_ns`; each window alone becomes the
+    /// measure, and after the last, the worker is tried again.
     fn record_alone(&mut self, spent_ns: u64) {
         self.joins += 1;
         self.spent_ns = self.spent_ns.saturating_add(spent_ns);
@@ -358,7 +360,8 @@ impl Drop for AwaitJob<'_> {
 
 /// Runs `here` on this thread and `there` on the worker at the same time, when `two_threads`,
 /// the process has a second CPU and the worker is free; else `here` and then `there`, both on
-/// this one; and on this one too while the worker has not paid off lately ([`Pace`]). When
+/// this one; and on this one too while the worker has not paid off lately, or while the caller
+/// measures what its joins cost alone ([`Pace`]). When
 /// `here` is done before the worker has started `there`, this thread takes `there` back and
 /// runs it too. Returns once both are done, and whether `there` ran on the worker. A panic in
 /// `there` on the worker panics here; a panic in `here` takes `there` back if the worker has not
@@ -518,11 +521,11 @@ mod tests {
         }
     }
 
-    /// Sets this thread's pace to use the worker from its next join on and never leave it: for
-    /// tests of the joins themselves, whose halves' timing is theirs.
+    /// Sets this thread's pace to use the worker from its next join on and never lose with it
+    /// (until its first measure alone, `WINDOWS_BETWEEN_ALONE` windows on: more joins than these
+    /// tests run): for tests of the joins themselves, whose halves' timing is theirs.
     fn use_the_worker_from_now() {
         PACE.set(Pace {
-            alone_windows: 0,
             alone_window_ns: u64::MAX,
             ..Pace::new()
         });
@@ -580,7 +583,10 @@ mod tests {
         assert!(window_with_worker(&mut pace, 12), "faster than alone: stays");
         assert!(window_with_worker(&mut pace, 21), "one slow window: stays");
         assert!(window_with_worker(&mut pace, 12));
-        assert!(window_with_worker(&mut pace, 21), "slow windows must come in a row");
+        assert!(
+            window_with_worker(&mut pace, 21),
+            "slow windows must come one after the other"
+        );
         assert!(!window_with_worker(&mut pace, 21), "two in a row: alone");
         for _ in 1..ALONE_WINDOWS * PACE_WINDOW {
             pace.record_alone(20);
@@ -637,6 +643,42 @@ mod tests {
             assert!(window_with_worker(&mut saving, 15));
             assert!(stalled_window(&mut saving, 1000), "1280 saved, 1000 lost: stays");
         }
+    }
+
+    /// A window the worker wins between two leaves does not bring the stretch alone back to its
+    /// shortest (only keeping up to a measure does), and the windows after a measure alone are
+    /// weighed afresh, not paired with the window before it.
+    #[test]
+    fn only_keeping_up_shortens_the_stretches_and_a_measure_starts_the_pairs_afresh() {
+        let mut pace = measured_at(20);
+        assert!(window_with_worker(&mut pace, 21));
+        assert!(!window_with_worker(&mut pace, 21), "two slow windows: alone");
+        assert_eq!(windows_alone(&mut pace, 20), ALONE_WINDOWS);
+        assert!(window_with_worker(&mut pace, 12), "a window won");
+        assert!(window_with_worker(&mut pace, 21));
+        assert!(!window_with_worker(&mut pace, 21), "two slow windows: alone");
+        assert_eq!(
+            windows_alone(&mut pace, 20),
+            2 * ALONE_WINDOWS,
+            "left again before keeping up: twice as long, the won window notwithstanding"
+        );
+        let mut measured_again = measured_at(20);
+        for window in 1..WINDOWS_BETWEEN_ALONE {
+            assert!(
+                window_with_worker(&mut measured_again, 12),
+                "faster than alone ({window})"
+            );
+        }
+        assert!(
+            !window_with_worker(&mut measured_again, 21),
+            "a slow last window, then a measure"
+        );
+        assert_eq!(windows_alone(&mut measured_again, 20), WINDOWS_TO_MEASURE);
+        assert!(
+            window_with_worker(&mut measured_again, 21),
+            "the first slow window after the measure is not paired with the one before it"
+        );
+        assert!(!window_with_worker(&mut measured_again, 21), "the second is");
     }
 
     /// The measure alone is the last window run alone: the machine slowing down (each join
