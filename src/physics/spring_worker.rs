@@ -646,8 +646,9 @@ mod tests {
     }
 
     /// A window the worker wins between two leaves does not bring the stretch alone back to its
-    /// shortest (only keeping up to a measure does), and the windows after a measure alone are
-    /// weighed afresh, not paired with the window before it.
+    /// shortest (only keeping up to a measure does); the windows after a measure alone are
+    /// weighed afresh, not paired with the window before it; and a leave at the window that
+    /// would have brought a measure wins over it.
     #[test]
     fn only_keeping_up_shortens_the_stretches_and_a_measure_starts_the_pairs_afresh() {
         let mut pace = measured_at(20);
@@ -679,6 +680,28 @@ mod tests {
             "the first slow window after the measure is not paired with the one before it"
         );
         assert!(!window_with_worker(&mut measured_again, 21), "the second is");
+        // Leaving wins over keeping up: two slow windows ending at the 128th leave the worker
+        // for a stretch, doubled (it never reached its measure), not for a measure.
+        let mut leaving_at_the_last = measured_at(20);
+        assert!(window_with_worker(&mut leaving_at_the_last, 21));
+        assert!(!window_with_worker(&mut leaving_at_the_last, 21));
+        assert_eq!(windows_alone(&mut leaving_at_the_last, 20), ALONE_WINDOWS);
+        for window in 1..WINDOWS_BETWEEN_ALONE - 1 {
+            assert!(
+                window_with_worker(&mut leaving_at_the_last, 12),
+                "faster than alone ({window})"
+            );
+        }
+        assert!(window_with_worker(&mut leaving_at_the_last, 21));
+        assert!(
+            !window_with_worker(&mut leaving_at_the_last, 21),
+            "the 128th: two slow in a row"
+        );
+        assert_eq!(
+            windows_alone(&mut leaving_at_the_last, 20),
+            2 * ALONE_WINDOWS,
+            "a doubled stretch, not a measure"
+        );
     }
 
     /// The measure alone is the last window run alone: the machine slowing down (each join
