@@ -572,10 +572,10 @@ mod tests {
 
     /// A new caller first runs `FIRST_WINDOWS_WITH_WORKER` windows with the worker, unjudged, and
     /// then `WINDOWS_TO_MEASURE` alone, the measure its windows with the worker are weighed
-    /// against; it stays with the worker while its windows take less than that; one slow window does not make it leave, two slow in a row do; it then runs
-    /// `ALONE_WINDOWS` windows alone and tries the worker again; leaving it again soon, it stays
-    /// away twice as long each time (up to `MOST_ALONE_WINDOWS`), until the worker keeps up to
-    /// its next window alone.
+    /// against; it stays with the worker while its windows take less than that; one slow window
+    /// does not make it leave, two slow in a row do; it then runs `ALONE_WINDOWS` windows alone
+    /// and tries the worker again; leaving it again soon, it stays away twice as long each time
+    /// (up to `MOST_ALONE_WINDOWS`), until the worker keeps up to its next window alone.
     #[test]
     fn a_caller_keeps_the_worker_while_it_beats_running_alone_and_leaves_it_for_a_while_when_not() {
         assert!(Pace::new().uses_worker(), "a new caller starts with the worker");
@@ -627,7 +627,6 @@ mod tests {
     /// the pair lost, kept when it saved.
     #[test]
     fn windows_won_and_lost_in_turn_are_weighed_as_pairs() {
-        let after_windows_alone = || measured_at(20);
         // A window at 15 a join saves 5 x 256 = 1280; one join stalled 3000 ends its window at
         // once, 3000 lost; one stalled 1000 loses 1000.
         let stalled_window = |pace: &mut Pace, stall_ns: u64| {
@@ -635,10 +634,10 @@ mod tests {
             assert_eq!(pace.joins, 0, "a stall past the most lost ends the window at once");
             pace.uses_worker()
         };
-        let mut losing = after_windows_alone();
+        let mut losing = measured_at(20);
         assert!(window_with_worker(&mut losing, 15));
         assert!(!stalled_window(&mut losing, 3000), "1280 saved, 3000 lost: alone");
-        let mut saving = after_windows_alone();
+        let mut saving = measured_at(20);
         for _ in 0..(WINDOWS_BETWEEN_ALONE - 1) / 2 {
             assert!(window_with_worker(&mut saving, 15));
             assert!(stalled_window(&mut saving, 1000), "1280 saved, 1000 lost: stays");
@@ -734,10 +733,9 @@ mod tests {
     /// arrays coming back to the caller's cache).
     #[test]
     fn a_window_ends_as_soon_as_it_has_lost_an_eighth_of_a_window_alone() {
-        let after_windows_alone = || measured_at(10);
         let lost = |pace: &Pace| pace.last_saved_ns.is_some_and(|saved| saved < 0);
         let most_lost = (10.0 * f64::from(PACE_WINDOW) * MOST_LOST_IN_A_WINDOW) as u64;
-        let mut stalled = after_windows_alone();
+        let mut stalled = measured_at(10);
         stalled.record_with_worker(10 + most_lost);
         assert_eq!(
             (stalled.joins, stalled.last_saved_ns),
@@ -748,7 +746,7 @@ mod tests {
         assert!(stalled.joins == 0 && lost(&stalled), "past it: the window ends, lost");
         stalled.record_with_worker(11 + most_lost);
         assert!(!stalled.uses_worker(), "two such windows in a row: alone");
-        let mut slower = after_windows_alone();
+        let mut slower = measured_at(10);
         let joins_to_lose = most_lost / 20 + 1;
         for _ in 1..joins_to_lose {
             slower.record_with_worker(30);
@@ -756,7 +754,7 @@ mod tests {
         assert_eq!(slower.last_saved_ns, None, "20 lost a join: not yet");
         slower.record_with_worker(30);
         assert!(slower.joins == 0 && lost(&slower), "lost at its {joins_to_lose}th join");
-        let mut slightly = after_windows_alone();
+        let mut slightly = measured_at(10);
         for _ in 0..PACE_WINDOW - 1 {
             slightly.record_with_worker(11);
         }
@@ -771,7 +769,7 @@ mod tests {
             (0, Some(-i64::from(PACE_WINDOW))),
             "and lost there"
         );
-        let mut mixed = after_windows_alone();
+        let mut mixed = measured_at(10);
         for _ in 0..PACE_WINDOW / 2 {
             mixed.record_with_worker(15);
             mixed.record_with_worker(5);
