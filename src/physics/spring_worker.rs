@@ -113,6 +113,9 @@ const WINDOWS_BETWEEN_ALONE: u32 = 128;
 /// their order are the same whoever runs them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Pace {
+    /// The bodies of the system whose joins these windows timed (0: none yet): joins of a system
+    /// of another size (another scene stepped on the same thread) start a new pace.
+    bodies: usize,
     /// Joins in the window so far, and their time.
     joins: u32,
     spent_ns: u64,
@@ -132,6 +135,7 @@ pub(crate) struct Pace {
 impl Pace {
     const fn new() -> Self {
         Self {
+            bodies: 0,
             joins: 0,
             spent_ns: 0,
             alone_window_ns: 0,
@@ -139,6 +143,16 @@ impl Pace {
             alone_windows: 0,
             next_stretch: ALONE_WINDOWS,
             windows_with_worker: 0,
+        }
+    }
+
+    /// Starts afresh, as a new caller's, when the next join is of a system of `bodies` bodies
+    /// and the windows so far were of a system of another size: what those cost says nothing of
+    /// what this one's joins cost, alone or with the worker (a smaller system's windows would all
+    /// look won against a larger one's measure, up to its next measure, 128 windows on).
+    fn for_system_of(&mut self, bodies: usize) {
+        if self.bodies != bodies {
+            *self = Self { bodies, ..Self::new() };
         }
     }
 
@@ -361,17 +375,22 @@ impl Drop for AwaitJob<'_> {
 /// Runs `here` on this thread and `there` on the worker at the same time, when `two_threads`,
 /// the process has a second CPU and the worker is free; else `here` and then `there`, both on
 /// this one; and on this one too while the worker has not paid off lately, or while the caller
-/// measures what its joins cost alone ([`Pace`]). When
+/// measures what its joins cost alone ([`Pace`], of the system of `bodies` bodies the halves
+/// are of: one of another size starts a new pace). When
 /// `here` is done before the worker has started `there`, this thread takes `there` back and
 /// runs it too. Returns once both are done, and whether `there` ran on the worker. A panic in
 /// `there` on the worker panics here; a panic in `here` takes `there` back if the worker has not
 /// started it (then it never runs), else waits for it to finish before it unwinds further (a
 /// panic of `there` meanwhile is then dropped), so that nothing `there` borrows goes away under
 /// it. A panic leaves the worker usable.
-pub(crate) fn join(two_threads: bool, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
+pub(crate) fn join(two_threads: bool, bodies: usize, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
     let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
-    // A caller that could use the worker times its joins, and uses it while that pays off; a
-    // join that finds the worker busy with another caller's job is not counted.
+    // A caller that could use the worker times its joins (of a system of `bodies` bodies), and
+    // uses it while that pays off; a join that finds the worker busy with another caller's job
+    // is not counted.
+    if worker.is_some() {
+        with_pace(|pace| pace.for_system_of(bodies));
+    }
     let alone_by_choice = worker.is_some() && !PACE.get().uses_worker();
     let worker = worker.filter(|_| !alone_by_choice);
     let free = worker.and_then(|w| {
@@ -463,6 +482,7 @@ pub(crate) fn add_halves<T: ForceBuffer>(
 ) {
     let on_the_worker = join(
         two_threads,
+        x.len(),
         || {
             before_first(f);
             first.add_into(kernel, x, v, f);
@@ -496,6 +516,7 @@ pub(crate) fn in_body_halves<const K: usize>(
     let update = &update;
     if join(
         two_threads,
+        bodies,
         || update(0..split, first),
         || update(split..bodies, second),
     ) {
@@ -521,11 +542,15 @@ mod tests {
         }
     }
 
-    /// Sets this thread's pace to use the worker from its next join on and never lose with it
+    /// The system size the tests of `join` itself give.
+    const JOIN_TEST_BODIES: usize = 1;
+
+    /// Sets this thread's pace (of a system of `bodies` bodies) to use the worker from its next join on and never lose with it
     /// (until its first measure alone, `WINDOWS_BETWEEN_ALONE` windows on: more joins than these
     /// tests run): for tests of the joins themselves, whose halves' timing is theirs.
-    fn use_the_worker_from_now() {
+    fn use_the_worker_from_now(bodies: usize) {
         PACE.set(Pace {
+            bodies,
             alone_window_ns: u64::MAX,
             ..Pace::new()
         });
@@ -568,6 +593,71 @@ mod tests {
         }
         assert_eq!(joins % PACE_WINDOW, 0, "whole windows");
         joins / PACE_WINDOW
+    }
+
+    /// A pace is of one system: the joins of a system of another size start afresh, as a new
+    /// caller's (with the worker, unjudged, then a measure of its own), whatever the windows
+    /// before found; the joins of the same system keep it.
+    #[test]
+    fn the_joins_of_a_system_of_another_size_start_a_new_pace() {
+        let mut pace = Pace {
+            bodies: 100,
+            ..measured_at(20)
+        };
+        assert!(window_with_worker(&mut pace, 30));
+        assert!(!window_with_worker(&mut pace, 30), "two lost windows: alone");
+        let alone = pace;
+        pace.for_system_of(100);
+        assert_eq!(pace, alone, "the same system keeps its pace");
+        pace.for_system_of(200);
+        assert_eq!(
+            pace,
+            Pace {
+                bodies: 200,
+                ..Pace::new()
+            },
+            "another system starts afresh"
+        );
+        assert!(pace.uses_worker());
+        // In `join` itself: the thread's pace, alone on a system of 100 bodies, starts afresh
+        // at the first join of 200 (a machine with one CPU never times its joins).
+        PACE.set(alone);
+        join(true, 100, || {}, || {});
+        assert_eq!(PACE.get().bodies, 100);
+        join(true, 200, || {}, || {});
+        let after = PACE.get();
+        if has_a_second_cpu() {
+            assert!(
+                after.bodies == 200 && after.uses_worker() && after.alone_window_ns == 0,
+                "a new pace for the new system: {after:?}"
+            );
+        }
+    }
+
+    /// A large system's force evaluations and RK4's stage updates are joins of the same system
+    /// (they give `join` the same size), so that its windows, which hold both, are weighed at
+    /// all: stepped long enough, the caller's pace reaches its first measure alone.
+    #[test]
+    fn a_systems_force_evaluations_and_stage_updates_share_one_pace() {
+        use crate::physics::{Integrator, Stepper};
+        let sim = crate::headless::HeadlessSim::new(&crate::lab::bench::sheet(36));
+        let mut solver = sim.solver().clone();
+        assert!(solver.model.sums_on_two_threads(), "a sheet big enough for the worker");
+        start_a_new_pace();
+        let mut stepper = Stepper::default();
+        // 4 windows of 256 joins are 128 RK4 steps; more, in case another test holds the worker
+        // for a while (those joins are not counted).
+        for _ in 0..2000 {
+            if PACE.get().alone_window_ns > 0 {
+                break;
+            }
+            stepper.step(&mut solver, Integrator::Rk4, 0.001);
+        }
+        let pace = PACE.get();
+        if has_a_second_cpu() {
+            assert_eq!(pace.bodies, solver.position.len(), "the system's bodies");
+            assert!(pace.alone_window_ns > 0, "a measure alone was taken: {pace:?}");
+        }
     }
 
     /// A new caller first runs `FIRST_WINDOWS_WITH_WORKER` windows with the worker, unjudged, and
@@ -829,7 +919,7 @@ mod tests {
     #[test]
     fn a_panic_on_either_side_waits_for_the_other_and_leaves_the_worker_usable() {
         use std::sync::atomic::{AtomicBool, AtomicU32};
-        use_the_worker_from_now();
+        use_the_worker_from_now(JOIN_TEST_BODIES);
         let (started, finished) = (AtomicU32::new(0), AtomicU32::new(0));
         // Until the worker has taken the other side a few times (a test beside this one may hold
         // it for a while, and then this thread runs `here` alone and panics first).
@@ -841,6 +931,7 @@ mod tests {
             let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                 join(
                     true,
+                    JOIN_TEST_BODIES,
                     || {
                         // So that the panic meets a running job rather than taking it back.
                         spin_until(10, || started.load(Ordering::SeqCst) != before);
@@ -868,6 +959,7 @@ mod tests {
         let worker_panicked = std::panic::catch_unwind(|| {
             join(
                 true,
+                JOIN_TEST_BODIES,
                 || until_started(&worker_started),
                 || {
                     worker_started.store(true, Ordering::SeqCst);
@@ -881,6 +973,7 @@ mod tests {
             ran_there.store(false, Ordering::SeqCst);
             join(
                 true,
+                JOIN_TEST_BODIES,
                 || until_started(&ran_there),
                 || ran_there.store(true, Ordering::SeqCst),
             )
@@ -901,8 +994,8 @@ mod tests {
     #[test]
     fn body_halves_update_every_body_once_the_second_half_on_the_worker() {
         use std::sync::atomic::AtomicBool;
-        use_the_worker_from_now();
         let (n, split) = (1000, 300);
+        use_the_worker_from_now(n);
         let (mut counts, mut indices) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n]);
         let here = std::thread::current().id();
         for two_threads in [false, true] {
