@@ -2,8 +2,8 @@
 //! evaluation instead of an impulse after the step, for the lab's accuracy studies.
 //!
 //! The impulse contact of the game acts once per step, so its effect depends on where the steps
-//! fall, and no step is small enough to make a run converge (see README, "Speed against
-//! accuracy"). Here each cord is a row of `samples` contact points at fixed places along it
+//! fall, and no step is small enough to make a run converge (see docs/lab.md, "Work against
+//! precision"). Here each cord is a row of `samples` contact points at fixed places along it
 //! (`s = (k + 1/2) / samples`), and a ball whose surface is `depth` into one (within
 //! `ball radius + cord radius` of it) is pushed out by `stiffness * depth^3`, the opposite force
 //! shared by the cord's two knots as `(1 - s, s)`. Every part of that is a smooth function of the
