@@ -634,6 +634,45 @@ mod tests {
         }
     }
 
+    /// A join that finds the worker busy with another caller's job runs both halves itself and
+    /// is not counted in the caller's window (its time says nothing of what the worker saves or
+    /// costs); a join run alone by choice is.
+    #[test]
+    fn a_join_that_finds_the_worker_busy_is_not_counted_and_one_alone_by_choice_is() {
+        let Some(worker) = worker().filter(|_| has_a_second_cpu()) else {
+            return; // one CPU: no worker, and no join is timed
+        };
+        let with_worker = Pace {
+            bodies: JOIN_TEST_BODIES,
+            ..measured_at(20)
+        };
+        assert!(with_worker.uses_worker() && with_worker.joins == 0);
+        PACE.set(with_worker);
+        let ran = {
+            // Held here, as another caller's job in flight holds it.
+            let _another_caller = worker.in_use.lock().unwrap_or_else(PoisonError::into_inner);
+            let here = std::thread::current().id();
+            let ran_here = std::sync::atomic::AtomicU32::new(0);
+            let half = || {
+                if std::thread::current().id() == here {
+                    ran_here.fetch_add(1, Ordering::SeqCst);
+                }
+            };
+            let ran = join(true, JOIN_TEST_BODIES, half, half);
+            assert_eq!(ran_here.load(Ordering::SeqCst), 2, "both halves ran here");
+            ran
+        };
+        assert!(!ran, "not on the worker");
+        assert_eq!(PACE.get(), with_worker, "not counted");
+        let alone = Pace {
+            alone_windows: 1,
+            ..with_worker
+        };
+        PACE.set(alone);
+        assert!(!join(true, JOIN_TEST_BODIES, || {}, || {}));
+        assert_eq!(PACE.get().joins, 1, "a join alone by choice is counted");
+    }
+
     /// A large system's force evaluations and RK4's stage updates are joins of the same system
     /// (they give `join` the same size), so that its windows, which hold both, are weighed at
     /// all: stepped long enough, the caller's pace reaches its first measure alone.
