@@ -72,6 +72,8 @@ pub struct LaidOutSprings {
     span: (usize, usize),
     /// The bodies any of the springs touches: `touched.0..touched.1`.
     touched: (usize, usize),
+    /// How many springs there are, in runs and not.
+    springs: usize,
 }
 
 impl LaidOutSprings {
@@ -86,6 +88,7 @@ impl LaidOutSprings {
         let mut in_run = vec![false; springs.len()];
         let mut laid_out = LaidOutSprings {
             span: (usize::MAX, 0),
+            springs: springs.len(),
             ..Default::default()
         };
         let mut start = 0;
@@ -149,6 +152,11 @@ impl LaidOutSprings {
     /// was.
     pub(crate) fn touched(&self, bodies: usize) -> std::ops::Range<usize> {
         self.touched.0.min(bodies)..self.touched.1.min(bodies)
+    }
+
+    /// How many springs this half has, in runs and left over.
+    pub fn spring_count(&self) -> usize {
+        self.springs
     }
 
     /// How many springs are in runs.
@@ -601,6 +609,7 @@ mod tests {
             rows.len(),
             "every spring in a run or left over"
         );
+        assert_eq!(laid_out.spring_count(), rows.len());
         let mut every: Vec<(u32, u32, u64)> = laid_out
             .leftovers
             .iter()

@@ -113,9 +113,10 @@ const WINDOWS_BETWEEN_ALONE: u32 = 128;
 /// their order are the same whoever runs them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Pace {
-    /// The bodies of the system whose joins these windows timed (0: none yet): joins of a system
-    /// of another size (another scene stepped on the same thread) start a new pace.
-    bodies: usize,
+    /// The springs of the system whose joins these windows timed (0: none yet): the joins of a
+    /// system of another number of springs (another scene stepped on the same thread) start a
+    /// new pace; a ball thrown in or cleared away leaves it.
+    springs: usize,
     /// Joins in the window so far, and their time.
     joins: u32,
     spent_ns: u64,
@@ -135,7 +136,7 @@ pub(crate) struct Pace {
 impl Pace {
     const fn new() -> Self {
         Self {
-            bodies: 0,
+            springs: 0,
             joins: 0,
             spent_ns: 0,
             alone_window_ns: 0,
@@ -146,13 +147,14 @@ impl Pace {
         }
     }
 
-    /// Starts afresh, as a new caller's, when the next join is of a system of `bodies` bodies
-    /// and the windows so far were of a system of another size: what those cost says nothing of
-    /// what this one's joins cost, alone or with the worker (a smaller system's windows would all
-    /// look won against a larger one's measure, up to its next measure, 128 windows on).
-    fn for_system_of(&mut self, bodies: usize) {
-        if self.bodies != bodies {
-            *self = Self { bodies, ..Self::new() };
+    /// Starts afresh, as a new caller's, when the next join is of a system of `springs` springs
+    /// and the windows so far were of a system of another number: what those cost says nothing
+    /// of what this one's joins cost, alone or with the worker (a smaller system's windows would
+    /// all look won against a larger one's measure, up to its next measure, 128 windows on). The
+    /// springs, not the bodies: a ball thrown in changes the bodies, hardly the cost.
+    fn for_system_of(&mut self, springs: usize) {
+        if self.springs != springs {
+            *self = Self { springs, ..Self::new() };
         }
     }
 
@@ -375,21 +377,20 @@ impl Drop for AwaitJob<'_> {
 /// Runs `here` on this thread and `there` on the worker at the same time, when `two_threads`,
 /// the process has a second CPU and the worker is free; else `here` and then `there`, both on
 /// this one; and on this one too while the worker has not paid off lately, or while the caller
-/// measures what its joins cost alone ([`Pace`], of the system of `bodies` bodies the halves
-/// are of: one of another size starts a new pace). When
-/// `here` is done before the worker has started `there`, this thread takes `there` back and
-/// runs it too. Returns once both are done, and whether `there` ran on the worker. A panic in
+/// measures what its joins cost alone ([`Pace`], of the system of `springs` springs the halves
+/// are of: one of another number starts a new pace). When `here` is done before the worker has
+/// started `there`, this thread takes `there` back and runs it too. Returns once both are done, and whether `there` ran on the worker. A panic in
 /// `there` on the worker panics here; a panic in `here` takes `there` back if the worker has not
 /// started it (then it never runs), else waits for it to finish before it unwinds further (a
 /// panic of `there` meanwhile is then dropped), so that nothing `there` borrows goes away under
 /// it. A panic leaves the worker usable.
-pub(crate) fn join(two_threads: bool, bodies: usize, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
+pub(crate) fn join(two_threads: bool, springs: usize, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
     let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
-    // A caller that could use the worker times its joins (of a system of `bodies` bodies), and
+    // A caller that could use the worker times its joins (of a system of `springs` springs), and
     // uses it while that pays off; a join that finds the worker busy with another caller's job
     // is not counted.
     if worker.is_some() {
-        with_pace(|pace| pace.for_system_of(bodies));
+        with_pace(|pace| pace.for_system_of(springs));
     }
     let alone_by_choice = worker.is_some() && !PACE.get().uses_worker();
     let worker = worker.filter(|_| !alone_by_choice);
@@ -482,7 +483,7 @@ pub(crate) fn add_halves<T: ForceBuffer>(
 ) {
     let on_the_worker = join(
         two_threads,
-        x.len(),
+        first.spring_count() + second.spring_count(),
         || {
             before_first(f);
             first.add_into(kernel, x, v, f);
@@ -496,11 +497,12 @@ pub(crate) fn add_halves<T: ForceBuffer>(
 
 /// Runs `update` over every body of `parts` (slices of one element per body) in two halves cut at
 /// body `split`, the second on the worker when [`join`] can: for a step's per-body work, which
-/// gives the same result whichever thread does a body. Each call gets its bodies' range in
-/// body numbers and the parts cut to that range, so that body `i` is element
-/// `i - range.start` of each part.
+/// gives the same result whichever thread does a body, in a system of `springs` springs (its
+/// [`Pace`]'s). Each call gets its bodies' range in body numbers and the parts cut to that
+/// range, so that body `i` is element `i - range.start` of each part.
 pub(crate) fn in_body_halves<const K: usize>(
     two_threads: bool,
+    springs: usize,
     split: usize,
     parts: [&mut [DVec3]; K],
     update: impl Fn(std::ops::Range<usize>, [&mut [DVec3]; K]) + Sync,
@@ -516,7 +518,7 @@ pub(crate) fn in_body_halves<const K: usize>(
     let update = &update;
     if join(
         two_threads,
-        bodies,
+        springs,
         || update(0..split, first),
         || update(split..bodies, second),
     ) {
@@ -542,15 +544,16 @@ mod tests {
         }
     }
 
-    /// The system size the tests of `join` itself give.
-    const JOIN_TEST_BODIES: usize = 1;
+    /// The system's springs the tests of `join` itself give.
+    const JOIN_TEST_SPRINGS: usize = 1;
 
-    /// Sets this thread's pace (of a system of `bodies` bodies) to use the worker from its next join on and never lose with it
+    /// Sets this thread's pace (of a system of `springs` springs) to use the worker from its next
+    /// join on and never lose with it
     /// (until its first measure alone, `WINDOWS_BETWEEN_ALONE` windows on: more joins than these
     /// tests run): for tests of the joins themselves, whose halves' timing is theirs.
-    fn use_the_worker_from_now(bodies: usize) {
+    fn use_the_worker_from_now(springs: usize) {
         PACE.set(Pace {
-            bodies,
+            springs,
             alone_window_ns: u64::MAX,
             ..Pace::new()
         });
@@ -595,13 +598,13 @@ mod tests {
         joins / PACE_WINDOW
     }
 
-    /// A pace is of one system: the joins of a system of another size start afresh, as a new
-    /// caller's (with the worker, unjudged, then a measure of its own), whatever the windows
-    /// before found; the joins of the same system keep it.
+    /// A pace is of one system: the joins of a system of another number of springs start afresh,
+    /// as a new caller's (with the worker, unjudged, then a measure of its own), whatever the
+    /// windows before found; the joins of the same system keep it.
     #[test]
     fn the_joins_of_a_system_of_another_size_start_a_new_pace() {
         let mut pace = Pace {
-            bodies: 100,
+            springs: 100,
             ..measured_at(20)
         };
         assert!(window_with_worker(&mut pace, 30));
@@ -613,25 +616,37 @@ mod tests {
         assert_eq!(
             pace,
             Pace {
-                bodies: 200,
+                springs: 200,
                 ..Pace::new()
             },
             "another system starts afresh"
         );
         assert!(pace.uses_worker());
-        // In `join` itself: the thread's pace, alone on a system of 100 bodies, starts afresh
-        // at the first join of 200 (a machine with one CPU never times its joins).
-        PACE.set(alone);
-        join(true, 100, || {}, || {});
-        assert_eq!(PACE.get().bodies, 100);
-        join(true, 200, || {}, || {});
-        let after = PACE.get();
-        if has_a_second_cpu() {
-            assert!(
-                after.bodies == 200 && after.uses_worker() && after.alone_window_ns == 0,
-                "a new pace for the new system: {after:?}"
-            );
+        // In `join` itself: a thread whose pace runs alone on a system of 100 springs hands the
+        // very first join of a system of 200 to the worker (at least once in 200 tries: a test
+        // beside this one may hold the worker for a while), and its pace is then the new one's.
+        if !has_a_second_cpu() {
+            return; // one CPU: no worker, and no join is timed
         }
+        PACE.set(alone);
+        assert!(!join(true, 100, || {}, || {}), "alone on the old system");
+        assert_eq!(PACE.get().springs, 100);
+        let on_the_worker = (0..200).any(|_| {
+            PACE.set(alone);
+            let started = std::sync::atomic::AtomicBool::new(false);
+            join(
+                true,
+                200,
+                || spin_until(10, || started.load(Ordering::SeqCst)),
+                || started.store(true, Ordering::SeqCst),
+            )
+        });
+        assert!(on_the_worker, "the new system's first join went to the worker");
+        let after = PACE.get();
+        assert!(
+            after.springs == 200 && after.uses_worker() && after.alone_window_ns == 0,
+            "a new pace for the new system: {after:?}"
+        );
     }
 
     /// A join that finds the worker busy with another caller's job runs both halves itself and
@@ -643,7 +658,7 @@ mod tests {
             return; // one CPU: no worker, and no join is timed
         };
         let with_worker = Pace {
-            bodies: JOIN_TEST_BODIES,
+            springs: JOIN_TEST_SPRINGS,
             ..measured_at(20)
         };
         assert!(with_worker.uses_worker() && with_worker.joins == 0);
@@ -658,7 +673,7 @@ mod tests {
                     ran_here.fetch_add(1, Ordering::SeqCst);
                 }
             };
-            let ran = join(true, JOIN_TEST_BODIES, half, half);
+            let ran = join(true, JOIN_TEST_SPRINGS, half, half);
             assert_eq!(ran_here.load(Ordering::SeqCst), 2, "both halves ran here");
             ran
         };
@@ -669,23 +684,27 @@ mod tests {
             ..with_worker
         };
         PACE.set(alone);
-        assert!(!join(true, JOIN_TEST_BODIES, || {}, || {}));
+        assert!(!join(true, JOIN_TEST_SPRINGS, || {}, || {}));
         assert_eq!(PACE.get().joins, 1, "a join alone by choice is counted");
     }
 
     /// A large system's force evaluations and RK4's stage updates are joins of the same system
-    /// (they give `join` the same size), so that its windows, which hold both, are weighed at
-    /// all: stepped long enough, the caller's pace reaches its first measure alone.
+    /// (they give `join` the same number of springs), so that its windows, which hold both, are
+    /// weighed at all: stepped long enough, the caller's pace reaches its first measure alone.
+    /// And a ball thrown in (one more body, the same springs) keeps that pace.
     #[test]
-    fn a_systems_force_evaluations_and_stage_updates_share_one_pace() {
+    fn a_systems_force_evaluations_and_stage_updates_share_one_pace_which_a_new_ball_keeps() {
         use crate::physics::{Integrator, Stepper};
+        if !has_a_second_cpu() {
+            return; // one CPU: no worker, and no join is timed
+        }
         let sim = crate::headless::HeadlessSim::new(&crate::lab::bench::sheet(36));
         let mut solver = sim.solver().clone();
         assert!(solver.model.sums_on_two_threads(), "a sheet big enough for the worker");
         start_a_new_pace();
         let mut stepper = Stepper::default();
-        // 4 windows of 256 joins are 128 RK4 steps; more, in case another test holds the worker
-        // for a while (those joins are not counted).
+        // The first measure comes after 3 windows of 256 joins, 96 RK4 steps; the limit leaves
+        // room for joins not counted while a test beside this one holds the worker.
         for _ in 0..2000 {
             if PACE.get().alone_window_ns > 0 {
                 break;
@@ -693,10 +712,15 @@ mod tests {
             stepper.step(&mut solver, Integrator::Rk4, 0.001);
         }
         let pace = PACE.get();
-        if has_a_second_cpu() {
-            assert_eq!(pace.bodies, solver.position.len(), "the system's bodies");
-            assert!(pace.alone_window_ns > 0, "a measure alone was taken: {pace:?}");
-        }
+        assert_eq!(pace.springs, solver.model.springs.len(), "the system's springs");
+        assert!(pace.alone_window_ns > 0, "a measure alone was taken: {pace:?}");
+        solver.add_ball(DVec3::new(0.0, 5.0, 0.0), DVec3::ZERO, 0.6, 0.12);
+        stepper.step(&mut solver, Integrator::Rk4, 0.001);
+        let with_ball = PACE.get();
+        assert!(
+            with_ball.springs == pace.springs && with_ball.alone_window_ns > 0,
+            "the same pace with a ball: {with_ball:?}"
+        );
     }
 
     /// A new caller first runs `FIRST_WINDOWS_WITH_WORKER` windows with the worker, unjudged, and
@@ -958,7 +982,7 @@ mod tests {
     #[test]
     fn a_panic_on_either_side_waits_for_the_other_and_leaves_the_worker_usable() {
         use std::sync::atomic::{AtomicBool, AtomicU32};
-        use_the_worker_from_now(JOIN_TEST_BODIES);
+        use_the_worker_from_now(JOIN_TEST_SPRINGS);
         let (started, finished) = (AtomicU32::new(0), AtomicU32::new(0));
         // Until the worker has taken the other side a few times (a test beside this one may hold
         // it for a while, and then this thread runs `here` alone and panics first).
@@ -970,7 +994,7 @@ mod tests {
             let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                 join(
                     true,
-                    JOIN_TEST_BODIES,
+                    JOIN_TEST_SPRINGS,
                     || {
                         // So that the panic meets a running job rather than taking it back.
                         spin_until(10, || started.load(Ordering::SeqCst) != before);
@@ -998,7 +1022,7 @@ mod tests {
         let worker_panicked = std::panic::catch_unwind(|| {
             join(
                 true,
-                JOIN_TEST_BODIES,
+                JOIN_TEST_SPRINGS,
                 || until_started(&worker_started),
                 || {
                     worker_started.store(true, Ordering::SeqCst);
@@ -1012,7 +1036,7 @@ mod tests {
             ran_there.store(false, Ordering::SeqCst);
             join(
                 true,
-                JOIN_TEST_BODIES,
+                JOIN_TEST_SPRINGS,
                 || until_started(&ran_there),
                 || ran_there.store(true, Ordering::SeqCst),
             )
@@ -1044,6 +1068,7 @@ mod tests {
                 let second_started = AtomicBool::new(false);
                 in_body_halves(
                     two_threads,
+                    n,
                     split,
                     [&mut counts, &mut indices],
                     |bodies, [counts, indices]| {

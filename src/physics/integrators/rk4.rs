@@ -40,6 +40,7 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
         let (stage_position, stage_velocity) = (&mut scratch.stage_position[..n], &mut scratch.stage_velocity[..n]);
         in_body_halves(
             two_threads,
+            model.springs.len(),
             split,
             [&mut *sum_position, &mut *sum_velocity, stage_position, stage_velocity],
             |bodies, [sum_position, sum_velocity, stage_position, stage_velocity]| {
@@ -82,6 +83,7 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
         let (stage_position, stage_velocity) = (&mut scratch.stage_position[..n], &mut scratch.stage_velocity[..n]);
         in_body_halves(
             two_threads,
+            model.springs.len(),
             split,
             [&mut *sum_position, &mut *sum_velocity, stage_position, stage_velocity],
             |bodies, [sum_position, sum_velocity, stage_position, stage_velocity]| {
@@ -121,6 +123,7 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     let sixth = dt / 6.0;
     in_body_halves(
         two_threads,
+        model.springs.len(),
         split,
         [position, velocity],
         |bodies, [position, velocity]| {
