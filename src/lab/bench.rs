@@ -260,12 +260,24 @@ pub fn time_method(
     run.integrator = integrator;
     run.dt = dt;
     let steps = ticks * STEPS_PER_TICK;
-    // Steps before the spring worker's pace is steady, each loop's own (RK4 joins the worker 8
-    // times a step: 4 force evaluations, 4 stage updates).
+    // Steps before the spring worker's pace is steady, each loop's own.
     let pace_warm_up_steps = if threads > 1 {
-        crate::physics::spring_worker::joins_before_a_steady_pace().div_ceil(8)
+        crate::physics::spring_worker::joins_before_a_steady_pace()
+            .div_ceil(crate::physics::integrators::rk4::JOINS_PER_STEP)
     } else {
         0
+    };
+    // The plain-array loop: a new pace warmed up past its start, then `steps` steps timed.
+    let time_plain_steps = |solver: &mut Solver, stepper: &mut Stepper| {
+        crate::physics::spring_worker::start_a_new_pace();
+        for _ in 0..pace_warm_up_steps {
+            stepper.step(solver, integrator, dt);
+        }
+        let start = Instant::now();
+        for _ in 0..steps {
+            stepper.step(solver, integrator, dt);
+        }
+        start.elapsed().as_secs_f64() / steps as f64
     };
     let warm_up_ticks = pace_warm_up_steps.div_ceil(STEPS_PER_TICK).max(1);
     let (mut ecs_samples, mut app_samples) = (Vec::new(), Vec::new());
@@ -292,24 +304,8 @@ pub fn time_method(
         app_samples.push(start.elapsed().as_secs_f64() / steps as f64);
         ecs_samples.push(in_pipeline / steps as f64);
         evaluations = (sim.solver().force_evaluations - before) as f64 / steps as f64;
-        crate::physics::spring_worker::start_a_new_pace();
-        for _ in 0..pace_warm_up_steps {
-            stepper.step(&mut plain, integrator, dt);
-        }
-        let start = Instant::now();
-        for _ in 0..steps {
-            stepper.step(&mut plain, integrator, dt);
-        }
-        plain_samples.push(start.elapsed().as_secs_f64() / steps as f64);
-        crate::physics::spring_worker::start_a_new_pace();
-        for _ in 0..pace_warm_up_steps {
-            portable_stepper.step(&mut portable, integrator, dt);
-        }
-        let start = Instant::now();
-        for _ in 0..steps {
-            portable_stepper.step(&mut portable, integrator, dt);
-        }
-        portable_samples.push(start.elapsed().as_secs_f64() / steps as f64);
+        plain_samples.push(time_plain_steps(&mut plain, &mut stepper));
+        portable_samples.push(time_plain_steps(&mut portable, &mut portable_stepper));
     }
     let (ecs, app, plain) = (median(ecs_samples), median(app_samples), median(plain_samples));
     let portable = median(portable_samples);
