@@ -72,8 +72,6 @@ pub struct LaidOutSprings {
     span: (usize, usize),
     /// The bodies any of the springs touches: `touched.0..touched.1`.
     touched: (usize, usize),
-    /// How many springs there are, in runs and not.
-    springs: usize,
 }
 
 impl LaidOutSprings {
@@ -88,7 +86,6 @@ impl LaidOutSprings {
         let mut in_run = vec![false; springs.len()];
         let mut laid_out = LaidOutSprings {
             span: (usize::MAX, 0),
-            springs: springs.len(),
             ..Default::default()
         };
         let mut start = 0;
@@ -156,7 +153,7 @@ impl LaidOutSprings {
 
     /// How many springs this half has, in runs and left over.
     pub fn spring_count(&self) -> usize {
-        self.springs
+        self.in_runs() + self.leftovers.len()
     }
 
     /// How many springs are in runs.
@@ -605,11 +602,10 @@ mod tests {
         let (rows, _, _) = sheet(12);
         let laid_out = LaidOutSprings::new(&rows);
         assert_eq!(
-            laid_out.in_runs() + laid_out.leftovers.len(),
+            laid_out.spring_count(),
             rows.len(),
             "every spring in a run or left over"
         );
-        assert_eq!(laid_out.spring_count(), rows.len());
         let mut every: Vec<(u32, u32, u64)> = laid_out
             .leftovers
             .iter()

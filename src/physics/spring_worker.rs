@@ -379,11 +379,12 @@ impl Drop for AwaitJob<'_> {
 /// this one; and on this one too while the worker has not paid off lately, or while the caller
 /// measures what its joins cost alone ([`Pace`], of the system of `springs` springs the halves
 /// are of: one of another number starts a new pace). When `here` is done before the worker has
-/// started `there`, this thread takes `there` back and runs it too. Returns once both are done, and whether `there` ran on the worker. A panic in
-/// `there` on the worker panics here; a panic in `here` takes `there` back if the worker has not
-/// started it (then it never runs), else waits for it to finish before it unwinds further (a
-/// panic of `there` meanwhile is then dropped), so that nothing `there` borrows goes away under
-/// it. A panic leaves the worker usable.
+/// started `there`, this thread takes `there` back and runs it too. Returns once both are done,
+/// and whether `there` ran on the worker. A panic in `there` on the worker panics here; a panic
+/// in `here` takes `there` back if the worker has not started it (then it never runs), else
+/// waits for it to finish before it unwinds further (a panic of `there` meanwhile is then
+/// dropped), so that nothing `there` borrows goes away under it. A panic leaves the worker
+/// usable.
 pub(crate) fn join(two_threads: bool, springs: usize, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
     let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
     // A caller that could use the worker times its joins (of a system of `springs` springs), and
@@ -548,9 +549,9 @@ mod tests {
     const JOIN_TEST_SPRINGS: usize = 1;
 
     /// Sets this thread's pace (of a system of `springs` springs) to use the worker from its next
-    /// join on and never lose with it
-    /// (until its first measure alone, `WINDOWS_BETWEEN_ALONE` windows on: more joins than these
-    /// tests run): for tests of the joins themselves, whose halves' timing is theirs.
+    /// join on and never lose with it (until its first measure alone, `WINDOWS_BETWEEN_ALONE`
+    /// windows on: more joins than these tests run): for tests of the joins themselves, whose
+    /// halves' timing is theirs.
     fn use_the_worker_from_now(springs: usize) {
         PACE.set(Pace {
             springs,

@@ -2,12 +2,12 @@
 //! once), each stage re-evaluating every spring and damper, as in the seed.
 
 use super::{IntegratorScratch, fit_to_overwrite};
+use crate::physics::solver::Solver;
+use crate::physics::spring_worker::in_body_halves;
 
 /// Joins of the spring worker a step makes on a system large enough for it: 4 force
 /// evaluations and 4 stage updates (the k1 update, k2 and k3's, and the final average).
 pub const JOINS_PER_STEP: u64 = 8;
-use crate::physics::solver::Solver;
-use crate::physics::spring_worker::in_body_halves;
 
 pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     let Solver {
