@@ -50,13 +50,12 @@ pub struct ContactScratch {
 /// so that a knot goes through each kind's list with no branch.
 #[derive(Debug, Clone, Default)]
 struct NearTests {
-    /// The shapes' boxes grown by the cord's radius: a knot strictly inside one may touch its
-    /// shape (the test of `Aabb::may_touch_sphere`, without its early out).
+    /// The bounded shapes' boxes grown by the cord's radius: a knot strictly inside one may
+    /// touch its shape (`Aabb::may_touch_sphere`).
     grown_boxes: Vec<Aabb>,
-    /// The planes, `(point, normal)`: a knot less than the cord's radius above one touches it.
+    /// The planes (the one shape with no box), `(point, normal)`: a knot less than the cord's
+    /// radius above one touches it.
     planes: Vec<(DVec3, DVec3)>,
-    /// A shape with neither: every knot may touch it.
-    every_knot: bool,
     /// The knots' radius the tests are made for.
     radius: f64,
 }
@@ -66,31 +65,29 @@ impl NearTests {
     fn make(&mut self, shapes: impl Iterator<Item = (Shape, Option<Aabb>)>, radius: f64) {
         self.grown_boxes.clear();
         self.planes.clear();
-        self.every_knot = false;
         self.radius = radius;
         for (shape, bounds) in shapes {
             match (shape, bounds) {
                 (Shape::Plane { point, normal }, _) => self.planes.push((point, normal)),
                 (_, Some(b)) => self.grown_boxes.push(b.grown(radius)),
-                (_, None) => self.every_knot = true,
+                (_, None) => unreachable!("every shape but the plane has a box (`Shape::bounds`)"),
             }
         }
     }
 
-    /// Whether a knot at `x` may touch any of the shapes, with the same arithmetic as their box
-    /// tests (`Aabb::may_touch_sphere`) or, for a plane, its touch (`Shape::penetration`).
+    /// Whether a knot at `x` may touch any of the shapes, with the arithmetic of their box tests
+    /// (`Aabb::may_touch_sphere`) or, for a plane, of its touch (`Shape::penetration`), each
+    /// shape tried with no branch.
     #[inline(always)]
     fn may_touch(&self, x: DVec3) -> bool {
-        let radius = self.radius;
-        let in_a_box = self.grown_boxes.iter().fold(false, |near, b| {
-            near | ((x.x > b.low.x) & (x.y > b.low.y) & (x.z > b.low.z))
-                & ((x.x < b.high.x) & (x.y < b.high.y) & (x.z < b.high.z))
-        });
-        let on_a_plane = self
-            .planes
+        let in_a_box = self
+            .grown_boxes
             .iter()
-            .fold(false, |near, (point, normal)| near | (normal.dot(x - *point) < radius));
-        self.every_knot | in_a_box | on_a_plane
+            .fold(false, |near, b| near | b.strictly_contains(x));
+        let on_a_plane = self.planes.iter().fold(false, |near, &(point, normal)| {
+            near | (shapes::height_above_plane(point, normal, x) < self.radius)
+        });
+        in_a_box | on_a_plane
     }
 }
 

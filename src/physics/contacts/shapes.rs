@@ -44,8 +44,19 @@ impl Aabb {
     /// inside the box [`Self::grown`] by the radius.
     #[inline]
     pub fn may_touch_sphere(&self, center: DVec3, radius: f64) -> bool {
-        let grown = self.grown(radius);
-        center.cmpgt(grown.low).all() && center.cmplt(grown.high).all()
+        self.grown(radius).strictly_contains(center)
+    }
+
+    /// Whether `point` is strictly inside the box, on every axis (six compares, no branch).
+    #[inline(always)]
+    pub fn strictly_contains(&self, point: DVec3) -> bool {
+        let (low, high) = (self.low, self.high);
+        (point.x > low.x)
+            & (point.y > low.y)
+            & (point.z > low.z)
+            & (point.x < high.x)
+            & (point.y < high.y)
+            & (point.z < high.z)
     }
 
     /// This box grown by `margin` on every side.
@@ -119,7 +130,7 @@ impl Shape {
     pub fn penetration(&self, center: DVec3, radius: f64) -> Option<Penetration> {
         match *self {
             Shape::Plane { point, normal } => {
-                let distance = normal.dot(center - point);
+                let distance = height_above_plane(point, normal, center);
                 (distance < radius).then_some(Penetration {
                     normal,
                     depth: radius - distance,
@@ -153,6 +164,13 @@ impl Shape {
             }
         }
     }
+}
+
+/// How far `x` is above the plane through `point` with unit `normal` (negative below it): a
+/// sphere of radius r touches the floor's half-space when this is less than r.
+#[inline(always)]
+pub fn height_above_plane(point: DVec3, normal: DVec3, x: DVec3) -> f64 {
+    normal.dot(x - point)
 }
 
 fn sphere_point(center: DVec3, point: DVec3, reach: f64) -> Option<Penetration> {
@@ -327,6 +345,32 @@ mod tests {
         // The corner (-1, 0.5, z) of region(0.5) is at height (-1 + 0.5)/sqrt(2) below zero.
         assert!(tilted.may_touch_region(&region(0.5), 0.01));
         assert!(!tilted.may_touch_region(&region(2.5), 0.01));
+    }
+
+    /// On each of a box's six faces, a sphere a hair less than its radius out touches the box and
+    /// passes the box test; one exactly its radius out touches nothing and is turned away.
+    #[test]
+    fn the_box_test_lets_through_a_sphere_touching_any_face_and_no_farther() {
+        let half = DVec3::splat(0.5);
+        let shape = Shape::Box {
+            center: DVec3::ZERO,
+            half_extents: half,
+        };
+        let bounds = shape.bounds().unwrap();
+        let radius = 0.25;
+        let hair = 1.0 / (1u64 << 20) as f64;
+        for axis in 0..3 {
+            for side in [-1.0, 1.0] {
+                let mut touching = DVec3::ZERO;
+                touching[axis] = side * (0.75 - hair);
+                assert!(shape.penetration(touching, radius).is_some(), "at {touching}");
+                assert!(bounds.may_touch_sphere(touching, radius), "at {touching}");
+                let mut clear = DVec3::ZERO;
+                clear[axis] = side * 0.75;
+                assert!(shape.penetration(clear, radius).is_none(), "at {clear}");
+                assert!(!bounds.may_touch_sphere(clear, radius), "at {clear}");
+            }
+        }
     }
 
     #[test]
