@@ -615,9 +615,10 @@ impl Solver {
         debug_assert_eq!(balls.len(), self.model.ball_radius.len(), "every body a knot or a ball");
         let (finite, fastest_knot_sq) = self.model.spring_kernel.in_its_lanes(
             #[inline(always)]
-            || state_pass(&self.position, &self.velocity, knots),
+            || state_pass(&self.position, knots),
         );
         let limit_sq = BLOW_UP_SPEED * BLOW_UP_SPEED;
+        // A ball's NaN fails its compare, so this checks the balls' velocities are finite too.
         let balls_slow = balls.iter().fold(true, |all, v| all & (v.length_squared() <= limit_sq));
         Motion {
             in_bounds: finite & (fastest_knot_sq <= limit_sq) & balls_slow,
@@ -635,11 +636,15 @@ fn coordinates(vectors: &[DVec3]) -> &[f64] {
     unsafe { std::slice::from_raw_parts(vectors.as_ptr().cast::<f64>(), vectors.len() * 3) }
 }
 
-/// Whether every position and velocity is finite, and the knots' largest squared speed (the
-/// [`Solver::motion`] pass), run through `SpringKernel::in_its_lanes`.
+/// Whether every position and every knot's squared speed is finite, and the knots' largest
+/// squared speed (the [`Solver::motion`] pass), run through `SpringKernel::in_its_lanes`. A
+/// velocity with a NaN or an infinity has a squared speed that is no finite number, so the knots'
+/// velocities need no pass of their own; one finite but too large to square (past 1e154 m/s) is
+/// past [`BLOW_UP_SPEED`] too, so the state is out of bounds either way.
 #[inline(always)]
-fn state_pass(position: &[DVec3], velocity: &[DVec3], knots: &[DVec3]) -> (bool, f64) {
-    (all_finite(position) & all_finite(velocity), fastest_speed_sq(knots))
+fn state_pass(position: &[DVec3], knots: &[DVec3]) -> (bool, f64) {
+    let (fastest, speeds_finite) = fastest_speed_sq(knots);
+    (all_finite(position) & speeds_finite, fastest)
 }
 
 /// Whether every coordinate is finite: sixteen running sums of each times zero, which stay zero
@@ -662,30 +667,34 @@ fn all_finite(vectors: &[DVec3]) -> bool {
 }
 
 /// The largest squared speed of `velocities`, four at a time in four running maxima so that the
-/// compares and selects fill vector lanes. Each squared speed is `(x x + y y) + z z`, as
-/// `DVec3::length_squared`; the select, like `f64::max`, never takes a NaN for the maximum (the
-/// finite check catches it), so a NaN hides no other speed.
+/// compares and selects fill vector lanes, and whether every squared speed is finite (four
+/// running sums of each times zero, as in [`all_finite`]). Each squared speed is
+/// `(x x + y y) + z z`, as `DVec3::length_squared`; the select, like `f64::max`, never takes a
+/// NaN for the maximum (the finite sums catch it), so a NaN hides no other speed.
 #[inline(always)]
-fn fastest_speed_sq(velocities: &[DVec3]) -> f64 {
-    let mut fastest = [0.0f64; 4];
+fn fastest_speed_sq(velocities: &[DVec3]) -> (f64, bool) {
+    let (mut fastest, mut zero) = ([0.0f64; 4], [0.0f64; 4]);
     let four_at_a_time = coordinates(velocities).chunks_exact(12);
     let rest = four_at_a_time.remainder();
     for four in four_at_a_time {
         for l in 0..4 {
-            take_speed(&mut fastest[l], &four[3 * l..3 * l + 3]);
+            take_speed(&mut fastest[l], &mut zero[l], &four[3 * l..3 * l + 3]);
         }
     }
     for (l, v) in rest.chunks_exact(3).enumerate() {
-        take_speed(&mut fastest[l], v);
+        take_speed(&mut fastest[l], &mut zero[l], v);
     }
-    fastest.into_iter().fold(0.0f64, f64::max)
+    let finite = zero.iter().sum::<f64>() == 0.0;
+    (fastest.into_iter().fold(0.0f64, f64::max), finite)
 }
 
-/// One velocity `v` (three coordinates) into a running maximum of [`fastest_speed_sq`].
+/// One velocity `v` (three coordinates) into a running maximum and a running finite check of
+/// [`fastest_speed_sq`].
 #[inline(always)]
-fn take_speed(fastest: &mut f64, v: &[f64]) {
+fn take_speed(fastest: &mut f64, zero: &mut f64, v: &[f64]) {
     let speed_sq = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     *fastest = if speed_sq > *fastest { speed_sq } else { *fastest };
+    *zero += speed_sq * 0.0;
 }
 
 /// What one pass over a state says ([`Solver::motion`]).

@@ -198,57 +198,93 @@ pub(super) fn run_physics_steps(world: &mut World) {
         clock.last_tick_steps = steps;
         return;
     }
+    let mut tick = TickSteps::starting_from(world.resource::<PhysicsClock>());
     world.schedule_scope(PhysicsStep, |world, schedule| match settings.on_blow_up {
         BlowUpPolicy::Stop => {
-            // Each step's substeps from the motion the step before it left (measured in the same
+            // Each step's substeps from the state the step before it left (measured in the same
             // pass as its blow-up check); the tick's first from the state as it came in.
-            let mut motion = world.resource::<Solver>().motion();
+            let mut parts = substeps_for_speed(world.resource::<Solver>(), settings.dt);
             for _ in 0..steps {
-                let parts = substeps_for_motion(world.resource::<Solver>(), &motion, settings.dt);
-                let after = step_in_parts(world, schedule, &settings, settings.integrator, parts);
-                let mut clock = world.resource_mut::<PhysicsClock>();
-                clock.steps += 1;
-                clock.time += settings.dt;
-                let Some(after) = after else {
-                    clock.blown_up_at_step = Some(clock.steps);
-                    warn!(
-                        "the simulation blew up at step {} (t = {:.4} s)",
-                        clock.steps, clock.time
-                    );
+                let after = step_in_parts(world, schedule, &mut tick, &settings, settings.integrator, parts);
+                tick.count_step(settings.dt);
+                let Some(next_parts) = after else {
+                    world.resource_mut::<PhysicsClock>().blown_up_at_step = Some(tick.steps);
+                    warn!("the simulation blew up at step {} (t = {:.4} s)", tick.steps, tick.time);
                     break;
                 };
-                motion = after;
+                parts = next_parts;
             }
         }
-        BlowUpPolicy::Recover => run_recovering(world, schedule, steps, &settings),
+        BlowUpPolicy::Recover => run_recovering(world, schedule, &mut tick, steps, &settings),
     });
     let capped = world.resource::<IntegratorScratch>().implicit.capped_steps - capped_before;
     let mut clock = world.resource_mut::<PhysicsClock>();
+    (clock.steps, clock.time) = (tick.steps, tick.time);
     clock.implicit_capped_steps += capped;
     clock.last_tick_step_seconds = started.elapsed().as_secs_f64();
     clock.last_tick_steps = clock.steps - steps_before;
 }
 
+/// A tick's steps as they run: the clock's step count and time, written back to `PhysicsClock`
+/// once the tick's steps are done (no stage of a step reads them), and the (sub)step last handed
+/// to the step schedule, written to `CurrentStep` only when it changes.
+struct TickSteps {
+    steps: u64,
+    time: f64,
+    handed: Option<CurrentStep>,
+}
+
+impl TickSteps {
+    fn starting_from(clock: &PhysicsClock) -> Self {
+        Self {
+            steps: clock.steps,
+            time: clock.time,
+            handed: None,
+        }
+    }
+
+    /// One more whole step of `dt` taken (the time summed step by step, as the clock always was).
+    fn count_step(&mut self, dt: f64) {
+        self.steps += 1;
+        self.time += dt;
+    }
+
+    /// Makes `step` the schedule's `CurrentStep`.
+    fn hand(&mut self, world: &mut World, step: CurrentStep) {
+        if self.handed != Some(step) {
+            *world.resource_mut::<CurrentStep>() = step;
+            self.handed = Some(step);
+        }
+    }
+}
+
 /// Runs `steps` steps of `settings.dt` with `settings.integrator`, rolling back any that blows up
 /// and retrying it in 2, 4, 8 and then 16 substeps (never fewer than a fast ball needs), and then
 /// with implicit Euler.
-fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, settings: &PhysicsSettings) {
+fn run_recovering(
+    world: &mut World,
+    schedule: &mut Schedule,
+    tick: &mut TickSteps,
+    steps: u64,
+    settings: &PhysicsSettings,
+) {
     let (dt, integrator) = (settings.dt, settings.integrator);
     let mut substeps = 1u32;
     let mut implicit = false;
     let mut good = StepSnapshot::default();
-    let mut good_motion = world.resource::<Solver>().motion();
+    // The substeps the last good state needs (a fast ball's or knot's).
+    let mut good_parts = substeps_for_speed(world.resource::<Solver>(), dt);
     for _ in 0..steps {
         good.save(world.resource::<Solver>());
         loop {
-            let parts = substeps.max(substeps_for_motion(world.resource::<Solver>(), &good_motion, dt));
+            let parts = substeps.max(good_parts);
             let method = if implicit {
                 Integrator::ImplicitEuler
             } else {
                 integrator
             };
-            if let Some(after) = step_in_parts(world, schedule, settings, method, parts) {
-                good_motion = after;
+            if let Some(next_parts) = step_in_parts(world, schedule, tick, settings, method, parts) {
+                good_parts = next_parts;
                 break;
             }
             // Roll back to the state before this step, who sleeps included, and take it smaller;
@@ -275,37 +311,39 @@ fn run_recovering(world: &mut World, schedule: &mut Schedule, steps: u64, settin
                 substeps = 1;
             }
         }
-        let mut clock = world.resource_mut::<PhysicsClock>();
-        clock.steps += 1;
-        clock.time += dt;
+        tick.count_step(dt);
     }
 }
 
-/// One step of `settings.dt` with `integrator` as `parts` substeps: the state's [`Motion`] after
-/// it, or `None` if any substep blew up.
+/// One step of `settings.dt` with `integrator` as `parts` substeps: the substeps the state after
+/// it needs for the next step ([`substeps_for_motion`], from the same pass as the blow-up check),
+/// or `None` if any substep blew up.
 fn step_in_parts(
     world: &mut World,
     schedule: &mut Schedule,
+    tick: &mut TickSteps,
     settings: &PhysicsSettings,
     integrator: Integrator,
     parts: u32,
-) -> Option<Motion> {
+) -> Option<u32> {
     debug_assert!(parts > 0, "a step is at least one substep");
-    *world.resource_mut::<CurrentStep>() = CurrentStep {
+    let step = CurrentStep {
         dt: settings.dt / parts as f64,
         integrator,
         xpbd_substeps: settings.xpbd_substeps,
     };
-    let mut motion = None;
+    tick.hand(world, step);
+    let mut next_parts = None;
     for _ in 0..parts {
         schedule.run(world);
-        let after = world.resource::<Solver>().motion();
+        let solver = world.resource::<Solver>();
+        let after = solver.motion();
         if !after.in_bounds {
             return None;
         }
-        motion = Some(after);
+        next_parts = Some(substeps_for_motion(solver, &after, settings.dt));
     }
-    motion
+    next_parts
 }
 
 #[cfg(test)]
