@@ -173,5 +173,29 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         "  ECS app:      {:.2} us awake, {:.3} us asleep: {:.1}x less (the app's per-tick cost stays)",
         idle.ecs_awake_step_us, idle.ecs_asleep_step_us, idle.ecs_drop
     );
+    for parts in &report.ecs_parts {
+        println!();
+        println!(
+            "the ECS step timed apart ({}, {} at {:.3} ms), the same steps from the same state{}:",
+            parts.scene,
+            parts.integrator,
+            parts.dt * 1e3,
+            if parts.same_end_state {
+                ""
+            } else {
+                " (NOT the same end state: the ways took different steps)"
+            }
+        );
+        let rows = [
+            ("plain arrays", parts.plain_us),
+            ("+ the check after each step", parts.plain_checked_us),
+            ("the step schedule alone", parts.schedule_us),
+            ("the tick's steps", parts.steps_us),
+            ("the whole pipeline", parts.pipeline_us),
+        ];
+        for (what, us) in rows {
+            println!("  {what:<28} {us:>7.2} us  {:>5.3}x plain", us / parts.plain_us);
+        }
+    }
     Ok(())
 }

@@ -143,6 +143,32 @@ pub struct IdleTiming {
     pub all_asleep: bool,
 }
 
+/// Where the ECS step's time goes beyond the plain arrays' on one scene: the same steps from the
+/// same start state, timed five ways in each round (the median round of each, microseconds a
+/// step), each adding a part of the ECS path to the one before.
+#[derive(Debug, Clone, Serialize)]
+pub struct EcsParts {
+    pub scene: String,
+    pub integrator: &'static str,
+    pub dt: f64,
+    /// `Stepper::step` in a loop on the plain arrays.
+    pub plain_us: f64,
+    /// The same followed by the check the ECS loop makes after each step: the state finite and
+    /// in bounds, and the substeps the next step needs (`substeps_for_speed`).
+    pub plain_checked_us: f64,
+    /// One run of the `PhysicsStep` schedule a step, nothing around it: Bevy's executor and its
+    /// systems' resources added to the plain step.
+    pub schedule_us: f64,
+    /// The tick's steps as the plugin runs them (`PhysicsClock::last_tick_step_seconds`): the
+    /// schedule, the check and the step loop's bookkeeping.
+    pub steps_us: f64,
+    /// The whole fixed-tick pipeline (`PhysicsClock::last_tick_seconds`, the main table's ECS
+    /// column): the steps, the copies in and out and the pipeline's other systems.
+    pub pipeline_us: f64,
+    /// Whether all five ended in the same state, bit for bit (the same steps were timed).
+    pub same_end_state: bool,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {
     pub build: &'static str,
@@ -166,6 +192,9 @@ pub struct BenchReport {
     pub ball_scaling: Vec<ScalingPoint>,
     /// The hoop at rest with a ball on the floor: sleeping off and on.
     pub idle: IdleTiming,
+    /// The ECS step timed apart on the hoop's shortest steps (explicit and symplectic Euler),
+    /// where its fixed cost weighs the most.
+    pub ecs_parts: Vec<EcsParts>,
 }
 
 fn median(mut samples: Vec<f64>) -> f64 {
@@ -495,6 +524,95 @@ pub fn time_implicit(scene: &SceneDescription, dt: f64, reference_dt: f64, repea
     .collect()
 }
 
+/// [`EcsParts`] of `integrator` (explicit or symplectic Euler: methods with no state of their
+/// own between steps, so that each way can start from the same solver) on `scene` at `dt`:
+/// `repeats` rounds of `ticks` ticks of 16 steps, after a tick of warm-up.
+pub fn time_ecs_parts(
+    scene: &SceneDescription,
+    integrator: Integrator,
+    dt: f64,
+    ticks: u64,
+    repeats: usize,
+) -> EcsParts {
+    use crate::physics::{CurrentStep, PhysicsStep, substeps_for_speed};
+    let mut run = scene.clone();
+    run.integrator = integrator;
+    run.dt = dt;
+    let steps = ticks * STEPS_PER_TICK;
+    let per_step = |started: Instant| started.elapsed().as_secs_f64() / steps as f64;
+    let mut samples: [Vec<f64>; 5] = Default::default();
+    let mut same_end_state = true;
+    for _ in 0..repeats {
+        let mut sim = HeadlessSim::new(&run);
+        sim.run_steps(STEPS_PER_TICK);
+        let start = sim.solver().clone();
+        let (mut in_pipeline, mut in_steps) = (0.0, 0.0);
+        for _ in 0..ticks {
+            sim.run_steps(STEPS_PER_TICK);
+            in_pipeline += sim.clock().last_tick_seconds;
+            in_steps += sim.clock().last_tick_step_seconds;
+        }
+        let through_ecs = sim.solver().clone();
+        let (mut plain, mut stepper) = (start.clone(), Stepper::default());
+        let started = Instant::now();
+        for _ in 0..steps {
+            stepper.step(&mut plain, integrator, dt);
+        }
+        let plain_time = per_step(started);
+        let (mut checked, mut stepper) = (start.clone(), Stepper::default());
+        let started = Instant::now();
+        for _ in 0..steps {
+            stepper.step(&mut checked, integrator, dt);
+            std::hint::black_box(substeps_for_speed(&checked, dt));
+        }
+        let checked_time = per_step(started);
+        // The step schedule on the app's own solver, put back at the start.
+        let xpbd_substeps = sim.world().resource::<crate::physics::PhysicsSettings>().xpbd_substeps;
+        let world = sim.world_mut();
+        *world.resource_mut::<Solver>() = start;
+        *world.resource_mut::<CurrentStep>() = CurrentStep {
+            dt,
+            integrator,
+            xpbd_substeps,
+        };
+        let started = Instant::now();
+        world.schedule_scope(PhysicsStep, |world, schedule| {
+            for _ in 0..steps {
+                schedule.run(world);
+            }
+        });
+        let schedule_time = per_step(started);
+        let scheduled = world.resource::<Solver>();
+        same_end_state &= [&plain, &checked, scheduled].iter().all(|end| {
+            end.position == through_ecs.position
+                && end.velocity == through_ecs.velocity
+                && end.angular_velocity == through_ecs.angular_velocity
+        });
+        let times = [
+            plain_time,
+            checked_time,
+            schedule_time,
+            in_steps / steps as f64,
+            in_pipeline / steps as f64,
+        ];
+        for (sample, time) in samples.iter_mut().zip(times) {
+            sample.push(time * 1e6);
+        }
+    }
+    let [plain_us, plain_checked_us, schedule_us, steps_us, pipeline_us] = samples.map(median);
+    EcsParts {
+        scene: scene.name.clone(),
+        integrator: integrator.name(),
+        dt,
+        plain_us,
+        plain_checked_us,
+        schedule_us,
+        steps_us,
+        pipeline_us,
+        same_end_state,
+    }
+}
+
 /// The hoop at rest, a ball lying on the floor: RK4 at 1 ms, timed awake (sleeping off) and
 /// asleep, on the plain arrays and through the ECS app.
 pub fn time_idle(ticks: u64, repeats: usize) -> IdleTiming {
@@ -650,6 +768,18 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
         .collect();
     progress("the hoop at rest, awake and asleep");
     let idle = time_idle(ticks(40.0), repeats);
+    // The main table's hoop rows of explicit and symplectic Euler, timed apart.
+    let ecs_parts = methods
+        .iter()
+        .filter(|m| m.scene == scenes[0].0.name)
+        .filter_map(|m| {
+            let integrator = [Integrator::ExplicitEuler, Integrator::SymplecticEuler]
+                .into_iter()
+                .find(|i| i.name() == m.integrator)?;
+            progress(&format!("{}: the ECS step of {integrator} timed apart", m.scene));
+            Some(time_ecs_parts(&scenes[0].0, integrator, m.dt, scenes[0].1, repeats))
+        })
+        .collect();
     BenchReport {
         build: if cfg!(debug_assertions) {
             "dev profile: this crate at opt-level 3 with debug assertions, dependencies unoptimized"
@@ -665,5 +795,6 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
         particle_scaling,
         ball_scaling,
         idle,
+        ecs_parts,
     }
 }

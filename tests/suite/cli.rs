@@ -382,7 +382,7 @@ fn bench_reports_every_scene_and_the_scaling_as_json() {
 }
 
 #[test]
-fn bench_shows_the_idle_scene_dropping_by_sleeping() {
+fn bench_shows_the_idle_scene_dropping_by_sleeping_and_the_ecs_step_timed_apart() {
     let report = json(&swish(&["bench", "--quick", "--json"]));
     let idle = &report["idle"];
     assert_eq!(idle["all_asleep"], true, "{idle}");
@@ -398,6 +398,24 @@ fn bench_shows_the_idle_scene_dropping_by_sleeping() {
     for key in ["ecs_awake_step_us", "ecs_asleep_step_us"] {
         let us = idle[key].as_f64().unwrap();
         assert!(us.is_finite() && us > 0.0, "{key}: {idle}");
+    }
+    // The ECS step timed apart: the hoop's explicit and symplectic Euler, each way the same steps
+    // from the same state, and the tick's steps inside its pipeline.
+    let parts = report["ecs_parts"].as_array().unwrap();
+    let methods: Vec<&str> = parts.iter().map(|p| p["integrator"].as_str().unwrap()).collect();
+    assert_eq!(methods, ["explicit-euler", "symplectic-euler"]);
+    for p in parts {
+        assert_eq!(p["same_end_state"], true, "{p}");
+        assert_eq!(p["scene"], report["methods"][0]["scene"], "{p}");
+        for key in ["plain_us", "plain_checked_us", "schedule_us", "steps_us", "pipeline_us"] {
+            let us = p[key].as_f64().unwrap();
+            assert!(us.is_finite() && us > 0.0, "{key}: {p}");
+        }
+        let (steps, pipeline) = (p["steps_us"].as_f64().unwrap(), p["pipeline_us"].as_f64().unwrap());
+        assert!(
+            steps < pipeline,
+            "the tick's steps take longer than its whole pipeline: {p}"
+        );
     }
 }
 
