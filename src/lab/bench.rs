@@ -534,7 +534,8 @@ pub fn time_ecs_parts(
     ticks: u64,
     repeats: usize,
 ) -> EcsParts {
-    use crate::physics::{CurrentStep, PhysicsStep, substeps_for_speed};
+    use crate::physics::step::substeps_for_motion;
+    use crate::physics::{CurrentStep, PhysicsStep};
     let mut run = scene.clone();
     run.integrator = integrator;
     run.dt = dt;
@@ -544,8 +545,16 @@ pub fn time_ecs_parts(
     let mut same_end_state = true;
     for _ in 0..repeats {
         let mut sim = HeadlessSim::new(&run);
+        sim.settings_mut().force_threads = 1;
         sim.run_steps(STEPS_PER_TICK);
         let start = sim.solver().clone();
+        // The plain loops step as the app's settings say.
+        let settings = sim.world().resource::<crate::physics::PhysicsSettings>().clone();
+        let stepper = || Stepper {
+            sleeping: settings.sleeping,
+            xpbd_substeps: settings.xpbd_substeps,
+            ..Stepper::default()
+        };
         let (mut in_pipeline, mut in_steps) = (0.0, 0.0);
         for _ in 0..ticks {
             sim.run_steps(STEPS_PER_TICK);
@@ -553,27 +562,28 @@ pub fn time_ecs_parts(
             in_steps += sim.clock().last_tick_step_seconds;
         }
         let through_ecs = sim.solver().clone();
-        let (mut plain, mut stepper) = (start.clone(), Stepper::default());
+        let (mut plain, mut plain_stepper) = (start.clone(), stepper());
         let started = Instant::now();
         for _ in 0..steps {
-            stepper.step(&mut plain, integrator, dt);
+            plain_stepper.step(&mut plain, integrator, dt);
         }
         let plain_time = per_step(started);
-        let (mut checked, mut stepper) = (start.clone(), Stepper::default());
+        let (mut checked, mut checked_stepper) = (start.clone(), stepper());
         let started = Instant::now();
         for _ in 0..steps {
-            stepper.step(&mut checked, integrator, dt);
-            std::hint::black_box(substeps_for_speed(&checked, dt));
+            checked_stepper.step(&mut checked, integrator, dt);
+            let motion = checked.motion();
+            std::hint::black_box((motion.in_bounds, substeps_for_motion(&checked, &motion, dt)));
         }
         let checked_time = per_step(started);
         // The step schedule on the app's own solver, put back at the start.
-        let xpbd_substeps = sim.world().resource::<crate::physics::PhysicsSettings>().xpbd_substeps;
+        let start_evaluations = start.force_evaluations;
         let world = sim.world_mut();
         *world.resource_mut::<Solver>() = start;
         *world.resource_mut::<CurrentStep>() = CurrentStep {
             dt,
             integrator,
-            xpbd_substeps,
+            xpbd_substeps: settings.xpbd_substeps,
         };
         let started = Instant::now();
         world.schedule_scope(PhysicsStep, |world, schedule| {
@@ -583,10 +593,13 @@ pub fn time_ecs_parts(
         });
         let schedule_time = per_step(started);
         let scheduled = world.resource::<Solver>();
+        let evaluations = |solver: &Solver| solver.force_evaluations - start_evaluations;
         same_end_state &= [&plain, &checked, scheduled].iter().all(|end| {
             end.position == through_ecs.position
                 && end.velocity == through_ecs.velocity
                 && end.angular_velocity == through_ecs.angular_velocity
+                && end.orientation == through_ecs.orientation
+                && evaluations(end) == evaluations(&through_ecs)
         });
         let times = [
             plain_time,

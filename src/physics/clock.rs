@@ -23,9 +23,10 @@ pub struct PhysicsClock {
     pub pace: PhysicsPace,
     /// Time owed to the simulation that does not yet fill a whole step (`FollowClock`).
     pub unstepped_time: f64,
-    /// Physics steps taken since the start.
+    /// Physics steps taken since the start. Like `time`, it moves on once a tick, after the
+    /// tick's steps: a system in the step schedule (`PhysicsStep`) reads the tick's start.
     pub steps: u64,
-    /// Simulated seconds since the start.
+    /// Simulated seconds since the start (the steps' dt summed one at a time).
     pub time: f64,
     /// Fixed ticks the physics has seen.
     pub ticks: u64,

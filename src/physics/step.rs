@@ -41,9 +41,10 @@ pub enum StepSystems {
     Sleep,
 }
 
-/// The (sub)step the [`PhysicsStep`] schedule takes next: its dt and integrator. Set by
-/// `run_physics_steps` before each run of the schedule, from `PhysicsSettings` or smaller (a fast
-/// ball's substeps, a recovery's retries), so that the player's settings are never touched.
+/// The (sub)step the [`PhysicsStep`] schedule takes next: its dt and integrator. Written by
+/// `run_physics_steps` at a tick's first step and whenever the (sub)step changes, from
+/// `PhysicsSettings` or smaller (a fast ball's substeps, a recovery's retries), so that the
+/// player's settings are never touched.
 #[derive(Resource, Debug, Clone, Copy, PartialEq)]
 pub struct CurrentStep {
     pub dt: f64,
@@ -153,7 +154,7 @@ pub fn substeps_for_speed(solver: &Solver, dt: f64) -> u32 {
 
 /// [`substeps_for_speed`] with the knots' speed from the state's [`Motion`], already measured
 /// (the balls, a few, are read again).
-fn substeps_for_motion(solver: &Solver, motion: &Motion, dt: f64) -> u32 {
+pub fn substeps_for_motion(solver: &Solver, motion: &Motion, dt: f64) -> u32 {
     let model = &solver.model;
     let Some(smallest) = model.ball_radius.iter().copied().reduce(f64::min) else {
         return 1;
@@ -226,7 +227,8 @@ pub(super) fn run_physics_steps(world: &mut World) {
 }
 
 /// A tick's steps as they run: the clock's step count and time, written back to `PhysicsClock`
-/// once the tick's steps are done (no stage of a step reads them), and the (sub)step last handed
+/// once the tick's steps are done (so a system in the step schedule reads the tick's start, as
+/// `PhysicsClock::steps` says), and the (sub)step last handed
 /// to the step schedule, written to `CurrentStep` only when it changes.
 struct TickSteps {
     steps: u64,
@@ -333,17 +335,18 @@ fn step_in_parts(
         xpbd_substeps: settings.xpbd_substeps,
     };
     tick.hand(world, step);
-    let mut next_parts = None;
-    for _ in 0..parts {
+    for part in 1..=parts {
         schedule.run(world);
         let solver = world.resource::<Solver>();
         let after = solver.motion();
         if !after.in_bounds {
             return None;
         }
-        next_parts = Some(substeps_for_motion(solver, &after, settings.dt));
+        if part == parts {
+            return Some(substeps_for_motion(solver, &after, settings.dt));
+        }
     }
-    next_parts
+    None // no substep at all
 }
 
 #[cfg(test)]
