@@ -94,6 +94,7 @@ impl Plugin for PhysicsPlugin {
             .init_resource::<Solver>()
             .init_resource::<sync::SolverLayout>()
             .init_resource::<sync::NextBodyOrder>()
+            .init_resource::<sync::StateWrittenAt>()
             .add_observer(sync::order_new_particle)
             .add_observer(sync::order_new_ball)
             .add_plugins(step::StepPlugin);

@@ -1,6 +1,7 @@
 //! Copies between the ECS (the source of truth) and the solver arrays, once per fixed tick.
 
-use bevy::ecs::system::SystemParam;
+use bevy::ecs::change_detection::Tick;
+use bevy::ecs::system::{SystemChangeTick, SystemParam};
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 
@@ -214,12 +215,19 @@ pub(super) fn copy_settings_in(
     solver.model.air = settings.air;
 }
 
+/// The change tick at which `copy_state_out` last wrote every laid-out body's position and
+/// velocity: a body whose two still carry it was not edited since, and the solver holds its state.
+#[derive(Resource, Debug, Default)]
+pub struct StateWrittenAt(Option<Tick>);
+
 /// Copies positions and velocities (and the balls' spins and orientations) into the solver
-/// (pinned bodies keep zero velocity). A sleeping body whose state the ECS changed (an edit in
-/// the inspector) wakes its island first.
+/// (pinned bodies keep zero velocity), skipping the bodies not edited since `copy_state_out`
+/// wrote them ([`StateWrittenAt`]). A sleeping body whose state the ECS changed (an edit in the
+/// inspector) wakes its island first.
 pub(super) fn copy_state_in(
     mut solver: ResMut<Solver>,
-    bodies: Query<(&SolverIndex, &Position, &Velocity), SimulatedBodyFilter>,
+    written: Res<StateWrittenAt>,
+    bodies: Query<(&SolverIndex, Ref<Position>, Ref<Velocity>), SimulatedBodyFilter>,
     balls: Query<(&SolverIndex, &AngularVelocity, &Orientation), With<Ball>>,
 ) {
     let solver = &mut *solver;
@@ -244,7 +252,10 @@ pub(super) fn copy_state_in(
         };
     }
     for (index, position, velocity) in &bodies {
-        let Some(i) = laid_out(index, solver) else {
+        let unedited = written
+            .0
+            .is_some_and(|tick| position.last_changed() == tick && velocity.last_changed() == tick);
+        let Some(i) = laid_out(index, solver).filter(|_| !unedited) else {
             continue;
         };
         let island = Island::of(&solver.model, i);
@@ -283,7 +294,10 @@ pub(super) fn copy_state_out(
     mut impacts: MessageWriter<BallImpact>,
     mut bodies: Query<BodyStateOut, SimulatedBodyFilter>,
     mut balls: Query<(&SolverIndex, &mut AngularVelocity, &mut Orientation), With<Ball>>,
+    mut written: ResMut<StateWrittenAt>,
+    ticks: SystemChangeTick,
 ) {
+    written.0 = Some(ticks.this_run());
     let solver = &mut *solver;
     let particle_count = solver.model.particle_count;
     for (index, mut spin, mut orientation) in &mut balls {
