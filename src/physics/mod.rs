@@ -50,8 +50,8 @@ pub use step::{CurrentStep, PhysicsStep, StepSystems, Stepper, substeps_for_spee
 /// The fixed-tick pipeline, chained in this order in `FixedUpdate` (which runs before
 /// `PostUpdate`'s transform propagation):
 /// 1. `SyncIn`: rebuild the solver arrays when bodies or springs changed; hand changed settings
-///    to the solver; copy positions and velocities in every tick (so an edit in the inspector
-///    takes effect on the next step).
+///    to the solver; copy in every tick the positions and velocities edited since the last
+///    tick's `SyncOut` (so an edit in the inspector takes effect on the next step).
 /// 2. `Step`: run this tick's physics steps; each is one run of [`PhysicsStep`].
 /// 3. `SyncOut`: write positions, velocities and forces back to the components, and the balls'
 ///    impacts of the tick as `contacts::BallImpact` messages.
@@ -114,7 +114,7 @@ impl Plugin for PhysicsPlugin {
             (
                 // Rebuilding is rare (a spawn, a despawn, an edited mass or spring) and returns at
                 // once when nothing changed, as does the settings' hand-over; the state copy runs
-                // every tick.
+                // every tick, over the bodies edited since the last copy out.
                 (
                     clock::start_pipeline_timer,
                     sync::rebuild_solver,
