@@ -154,7 +154,7 @@ pub struct EcsParts {
     /// `Stepper::step` in a loop on the plain arrays.
     pub plain_us: f64,
     /// The same followed by the check the ECS loop makes after each step: the state finite and
-    /// in bounds, and the substeps the next step needs (`substeps_for_speed`).
+    /// in bounds (`Solver::motion`), and the substeps the next step needs (`substeps_for_motion`).
     pub plain_checked_us: f64,
     /// One run of the `PhysicsStep` schedule a step, nothing around it: Bevy's executor and its
     /// systems' resources added to the plain step.
@@ -285,9 +285,7 @@ pub fn time_method(
     ticks: u64,
     repeats: usize,
 ) -> MethodTiming {
-    let mut run = scene.clone();
-    run.integrator = integrator;
-    run.dt = dt;
+    let run = super::with_method(scene, integrator, dt);
     let steps = ticks * STEPS_PER_TICK;
     // Steps before the spring worker's pace is steady, each loop's own.
     let pace_warm_up_steps = if threads > 1 {
@@ -406,9 +404,7 @@ pub fn time_kernels(
     ticks: u64,
     repeats: usize,
 ) -> Vec<KernelTiming> {
-    let mut run = scene.clone();
-    run.integrator = integrator;
-    run.dt = dt;
+    let run = super::with_method(scene, integrator, dt);
     let steps = ticks * STEPS_PER_TICK;
     let kernels: Vec<(SpringKernel, bool)> = std::iter::once((SpringKernel::Portable, false))
         .chain(SpringKernel::available().into_iter().map(|kernel| (kernel, true)))
@@ -536,9 +532,7 @@ pub fn time_ecs_parts(
 ) -> EcsParts {
     use crate::physics::step::substeps_for_motion;
     use crate::physics::{CurrentStep, PhysicsStep};
-    let mut run = scene.clone();
-    run.integrator = integrator;
-    run.dt = dt;
+    let run = super::with_method(scene, integrator, dt);
     let steps = ticks * STEPS_PER_TICK;
     let per_step = |started: Instant| started.elapsed().as_secs_f64() / steps as f64;
     let mut samples: [Vec<f64>; 5] = Default::default();
@@ -782,15 +776,15 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
     progress("the hoop at rest, awake and asleep");
     let idle = time_idle(ticks(40.0), repeats);
     // The main table's hoop rows of explicit and symplectic Euler, timed apart.
-    let ecs_parts = methods
-        .iter()
-        .filter(|m| m.scene == scenes[0].0.name)
-        .filter_map(|m| {
-            let integrator = [Integrator::ExplicitEuler, Integrator::SymplecticEuler]
-                .into_iter()
-                .find(|i| i.name() == m.integrator)?;
-            progress(&format!("{}: the ECS step of {integrator} timed apart", m.scene));
-            Some(time_ecs_parts(&scenes[0].0, integrator, m.dt, scenes[0].1, repeats))
+    let (hoop, hoop_ticks) = &scenes[0];
+    let ecs_parts = [Integrator::ExplicitEuler, Integrator::SymplecticEuler]
+        .into_iter()
+        .filter_map(|integrator| {
+            let row = methods
+                .iter()
+                .find(|m| m.scene == hoop.name && m.integrator == integrator.name())?;
+            progress(&format!("{}: the ECS step of {integrator} timed apart", hoop.name));
+            Some(time_ecs_parts(hoop, integrator, row.dt, *hoop_ticks, repeats))
         })
         .collect();
     BenchReport {

@@ -18,12 +18,18 @@ pub fn predict(scene: &SceneDescription) -> StabilityPrediction {
     HeadlessSim::new(scene).solver().stability_prediction()
 }
 
+/// `scene` stepped with `integrator` at `dt` instead of its own.
+pub fn with_method(scene: &SceneDescription, integrator: Integrator, dt: f64) -> SceneDescription {
+    SceneDescription {
+        integrator,
+        dt,
+        ..scene.clone()
+    }
+}
+
 /// Runs `scene` with `integrator` at `dt` for `horizon` simulated seconds; true if it never blew up.
 pub fn stays_bounded(scene: &SceneDescription, integrator: Integrator, dt: f64, horizon: f64) -> bool {
-    let mut run = scene.clone();
-    run.integrator = integrator;
-    run.dt = dt;
-    let mut sim = HeadlessSim::new(&run);
+    let mut sim = HeadlessSim::new(&with_method(scene, integrator, dt));
     sim.run_steps((horizon / dt).ceil() as u64);
     sim.is_stable()
 }

@@ -228,8 +228,8 @@ pub(super) fn run_physics_steps(world: &mut World) {
 
 /// A tick's steps as they run: the clock's step count and time, written back to `PhysicsClock`
 /// once the tick's steps are done (so a system in the step schedule reads the tick's start, as
-/// `PhysicsClock::steps` says), and the (sub)step last handed
-/// to the step schedule, written to `CurrentStep` only when it changes.
+/// `PhysicsClock::steps` says), and the (sub)step last handed to the step schedule, written to
+/// `CurrentStep` only when it changes.
 struct TickSteps {
     steps: u64,
     time: f64,
