@@ -577,7 +577,7 @@ pub fn time_ecs_parts(
         *world.resource_mut::<CurrentStep>() = CurrentStep {
             dt,
             integrator,
-            xpbd_substeps: settings.xpbd_substeps,
+            ..CurrentStep::from_settings(&settings)
         };
         let started = Instant::now();
         world.schedule_scope(PhysicsStep, |world, schedule| {

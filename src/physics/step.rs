@@ -41,25 +41,35 @@ pub enum StepSystems {
     Sleep,
 }
 
-/// The (sub)step the [`PhysicsStep`] schedule takes next: its dt and integrator. Written by
-/// `run_physics_steps` at a tick's first step and whenever the (sub)step changes, from
-/// `PhysicsSettings` or smaller (a fast ball's substeps, a recovery's retries), so that the
-/// player's settings are never touched.
+/// The (sub)step the [`PhysicsStep`] schedule takes next: its dt, integrator and whether islands
+/// may fall asleep. Written by `run_physics_steps` at a tick's first step and whenever the
+/// (sub)step changes, from `PhysicsSettings` as the tick found them or smaller (a fast ball's
+/// substeps, a recovery's retries), so that the player's settings are never touched.
 #[derive(Resource, Debug, Clone, Copy, PartialEq)]
 pub struct CurrentStep {
     pub dt: f64,
     pub integrator: Integrator,
     /// XPBD's substeps within this (sub)step.
     pub xpbd_substeps: u32,
+    /// `PhysicsSettings::sleeping`: lets the islands at rest fall asleep.
+    pub sleeping: bool,
+}
+
+impl CurrentStep {
+    /// A whole step as `settings` say.
+    pub fn from_settings(settings: &PhysicsSettings) -> Self {
+        Self {
+            dt: settings.dt,
+            integrator: settings.integrator,
+            xpbd_substeps: settings.xpbd_substeps,
+            sleeping: settings.sleeping,
+        }
+    }
 }
 
 impl Default for CurrentStep {
     fn default() -> Self {
-        Self {
-            dt: super::DEFAULT_DT,
-            integrator: Integrator::default(),
-            xpbd_substeps: integrators::xpbd::DEFAULT_SUBSTEPS,
-        }
+        Self::from_settings(&PhysicsSettings::default())
     }
 }
 
@@ -68,12 +78,12 @@ pub struct StepPlugin;
 
 impl Plugin for StepPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<CurrentStep>()
-            .init_resource::<IntegratorScratch>()
-            .init_resource::<ContactScratch>();
+        app.init_resource::<CurrentStep>().init_resource::<IntegratorScratch>();
         let mut step = Schedule::new(PhysicsStep);
         // A handful of systems on one resource, a thousand times a simulated second: threads
-        // would only add overhead.
+        // would only add overhead. Each resource a system takes is looked up on each of its runs
+        // (tens of ns), so the stages take what they need and no more: the contacts' scratch is
+        // their system's own (`Local`), and the sleep stage reads its switch from `CurrentStep`.
         step.set_executor(SingleThreadedExecutor::new());
         step.configure_sets(
             (
@@ -102,12 +112,12 @@ fn integrate(mut solver: ResMut<Solver>, mut scratch: ResMut<IntegratorScratch>,
     integrators::integrate(step.integrator, &mut solver, &mut scratch, step.dt, step.xpbd_substeps);
 }
 
-fn resolve_contacts(mut solver: ResMut<Solver>, mut scratch: ResMut<ContactScratch>, step: Res<CurrentStep>) {
+fn resolve_contacts(mut solver: ResMut<Solver>, mut scratch: Local<ContactScratch>, step: Res<CurrentStep>) {
     contacts::resolve_all(&mut solver, &mut scratch, step.dt);
 }
 
-fn update_sleep(mut solver: ResMut<Solver>, settings: Res<PhysicsSettings>, step: Res<CurrentStep>) {
-    solver.update_sleep(step.dt, settings.sleeping);
+fn update_sleep(mut solver: ResMut<Solver>, step: Res<CurrentStep>) {
+    solver.update_sleep(step.dt, step.sleeping);
 }
 
 /// The physics step on the solver arrays alone, with the scratch of its stages: exactly what one
@@ -332,7 +342,7 @@ fn step_in_parts(
     let step = CurrentStep {
         dt: settings.dt / parts as f64,
         integrator,
-        xpbd_substeps: settings.xpbd_substeps,
+        ..CurrentStep::from_settings(settings)
     };
     tick.hand(world, step);
     for part in 1..=parts {

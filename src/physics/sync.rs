@@ -277,13 +277,19 @@ fn laid_out(index: &SolverIndex, solver: &Solver) -> Option<usize> {
     index.0.map(|i| i as usize).filter(|&i| i < solver.body_count())
 }
 
-/// What `copy_state_out` writes of each body.
-type BodyStateOut<'a> = (
+/// What `copy_state_out` writes of each particle.
+type ParticleStateOut<'a> = (&'a SolverIndex, &'a mut Position, &'a mut Velocity, &'a mut AccumulatedForce);
+
+/// What `copy_state_out` writes of each ball (a body that is a ball and not a particle, as the
+/// layout has it).
+type BallStateOut<'a> = (
     Entity,
     &'a SolverIndex,
     &'a mut Position,
     &'a mut Velocity,
     &'a mut AccumulatedForce,
+    &'a mut AngularVelocity,
+    &'a mut Orientation,
     Option<&'a mut Touches>,
 );
 
@@ -292,35 +298,40 @@ type BodyStateOut<'a> = (
 pub(super) fn copy_state_out(
     mut solver: ResMut<Solver>,
     mut impacts: MessageWriter<BallImpact>,
-    mut bodies: Query<BodyStateOut, SimulatedBodyFilter>,
-    mut balls: Query<(&SolverIndex, &mut AngularVelocity, &mut Orientation), With<Ball>>,
+    mut particles: Query<ParticleStateOut, With<Particle>>,
+    mut balls: Query<BallStateOut, (With<Ball>, Without<Particle>)>,
     mut written: ResMut<StateWrittenAt>,
     ticks: SystemChangeTick,
 ) {
     written.0 = Some(ticks.this_run());
     let solver = &mut *solver;
-    let particle_count = solver.model.particle_count;
-    for (index, mut spin, mut orientation) in &mut balls {
-        if let Some(b) = laid_out(index, solver).and_then(|i| i.checked_sub(particle_count)) {
-            spin.0 = solver.angular_velocity[b];
-            orientation.0 = solver.orientation[b];
+    // The knots, the most of the bodies, in a loop of their own: nothing but the state.
+    for (index, mut position, mut velocity, mut force) in &mut particles {
+        if let Some(i) = laid_out(index, solver) {
+            position.0 = solver.position[i];
+            velocity.0 = solver.velocity[i];
+            force.0 = solver.force[i];
         }
     }
-    for (entity, index, mut position, mut velocity, mut force, touches) in &mut bodies {
+    let particle_count = solver.model.particle_count;
+    for (entity, index, mut position, mut velocity, mut force, mut spin, mut orientation, touches) in &mut balls {
         let Some(i) = laid_out(index, solver) else {
             continue;
         };
         position.0 = solver.position[i];
         velocity.0 = solver.velocity[i];
         force.0 = solver.force[i];
-        // What a ball touched is kept until the game clears it.
-        if let (Some(mut touches), Some(new)) = (
-            touches,
-            i.checked_sub(particle_count).and_then(|b| solver.ball_touches.get(b)),
-        ) {
+        let Some(b) = i.checked_sub(particle_count) else {
+            continue;
+        };
+        spin.0 = solver.angular_velocity[b];
+        orientation.0 = solver.orientation[b];
+        // What a ball touched is kept until the game clears it. (The contact pass sizes these
+        // arrays: before its first run they are empty.)
+        if let (Some(mut touches), Some(new)) = (touches, solver.ball_touches.get(b)) {
             touches.0 |= *new;
         }
-        let struck_by_part = i.checked_sub(particle_count).and_then(|b| solver.ball_impacts.get(b));
+        let struck_by_part = solver.ball_impacts.get(b);
         for (struck, &impulse) in Struck::ALL.iter().zip(struck_by_part.into_iter().flatten()) {
             if impulse > 0.0 {
                 impacts.write(BallImpact {

@@ -26,8 +26,9 @@ use super::sleep::{Island, wake_island};
 use super::solver::{MassSpringModel, Solver};
 
 /// Reusable buffers of the contact pass, so that it allocates nothing: owned by the contact
-/// stage of the step (a resource in the app, a field of `step::Stepper` on the arrays alone).
-#[derive(Resource, Debug, Clone, Default)]
+/// stage of the step (its system's `Local` in the app, a field of `step::Stepper` on the arrays
+/// alone).
+#[derive(Debug, Clone, Default)]
 pub struct ContactScratch {
     pub ball_grid: broadphase::BallGrid,
     pub ball_pairs: Vec<(u32, u32)>,
