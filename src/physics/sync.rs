@@ -278,7 +278,12 @@ fn laid_out(index: &SolverIndex, solver: &Solver) -> Option<usize> {
 }
 
 /// What `copy_state_out` writes of each particle.
-type ParticleStateOut<'a> = (&'a SolverIndex, &'a mut Position, &'a mut Velocity, &'a mut AccumulatedForce);
+type ParticleStateOut<'a> = (
+    &'a SolverIndex,
+    &'a mut Position,
+    &'a mut Velocity,
+    &'a mut AccumulatedForce,
+);
 
 /// What `copy_state_out` writes of each ball (a body that is a ball and not a particle, as the
 /// layout has it).
