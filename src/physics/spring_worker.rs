@@ -27,6 +27,15 @@ std::thread_local! {
     static SPRING_HALVES_DONE: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
     /// Halves of the bodies the worker has updated for this thread's calls of `in_body_halves`.
     static BODY_HALVES_DONE: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+    /// Joins this thread has asked for with two threads allowed.
+    static TWO_THREAD_JOINS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// How many joins the calling thread has asked for with two threads allowed (a large system's
+/// force evaluations and stage updates, whoever then ran their halves): the unit of the pace's
+/// windows, which RK4's `JOINS_PER_STEP` counts a step.
+pub fn two_thread_joins() -> u64 {
+    TWO_THREAD_JOINS.get()
 }
 
 /// How many halves of the springs the worker thread has summed for the calling thread (other
@@ -386,6 +395,9 @@ impl Drop for AwaitJob<'_> {
 /// dropped), so that nothing `there` borrows goes away under it. A panic leaves the worker
 /// usable.
 pub(crate) fn join(two_threads: bool, springs: usize, here: impl FnOnce(), there: impl FnOnce() + Send) -> bool {
+    if two_threads {
+        count(&TWO_THREAD_JOINS);
+    }
     let worker = (two_threads && has_a_second_cpu()).then(worker).flatten();
     // A caller that could use the worker times its joins (of a system of `springs` springs), and
     // uses it while that pays off; a join that finds the worker busy with another caller's job

@@ -102,16 +102,19 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
     }
 }
 
-/// Runs `scene` on one thread and on two, `chunks` times `steps` steps each, asserts after every
-/// chunk that the two hold the same state, bit for bit, and at the end that the worker (where
-/// this machine has a second core) summed halves of the springs and updated halves of the bodies.
+/// Runs `scene` (with RK4) on one thread and on two, `chunks` times `steps` steps each, asserts
+/// after every chunk that the two hold the same state, bit for bit, and that the two-thread run
+/// asked for `rk4::JOINS_PER_STEP` joins a step (the pace's windows are counted in them) and the
+/// one-thread run none, and at the end that the worker (where this machine has a second core)
+/// summed halves of the springs and updated halves of the bodies.
 fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64) -> [HeadlessSim; 2] {
     assert!(
-        scene.springs.len() >= swish::physics::solver::TWO_THREADS_FROM,
-        "{} is big enough to run its spring loop on two threads",
+        scene.springs.len() >= swish::physics::solver::TWO_THREADS_FROM && scene.integrator == Integrator::Rk4,
+        "{} is big enough to run its spring loop on two threads, with RK4",
         scene.name
     );
-    use swish::physics::spring_worker::{body_halves_done, spring_halves_done};
+    use swish::physics::integrators::rk4::JOINS_PER_STEP;
+    use swish::physics::spring_worker::{body_halves_done, spring_halves_done, two_thread_joins};
     let worker_jobs = (spring_halves_done(), body_halves_done());
     let mut runs = [1, 2].map(|threads| {
         let mut sim = HeadlessSim::new(scene);
@@ -120,8 +123,16 @@ fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64)
     });
     for chunk in 1..=chunks {
         for (sim, threads) in runs.iter_mut().zip([1, 2]) {
+            let joins_before = two_thread_joins();
             assert_eq!(sim.run_steps(steps), steps);
             assert_eq!(sim.solver().model.force_threads, threads);
+            let per_step = if threads == 2 { JOINS_PER_STEP } else { 0 };
+            assert_eq!(
+                two_thread_joins() - joins_before,
+                steps * per_step,
+                "{} on {threads} thread(s): {per_step} joins a step",
+                scene.name
+            );
         }
         let (one, two) = (runs[0].solver(), runs[1].solver());
         assert!(
@@ -156,7 +167,8 @@ fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64)
 ///
 /// Fails when the split depends on the thread count (one thread summing in one pass), when the
 /// second thread sums no springs or updates no bodies, and when the worker's half of the stage
-/// update reads another body's state (its stage velocities not cut to its bodies).
+/// update reads another body's state (its stage velocities not cut to its bodies), and when a
+/// step asks for another number of joins than `rk4::JOINS_PER_STEP` says.
 #[test]
 fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
     let mut scene = swish::lab::bench::sheet(100);
