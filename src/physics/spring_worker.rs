@@ -32,8 +32,8 @@ std::thread_local! {
 }
 
 /// How many joins the calling thread has asked for with two threads allowed (a large system's
-/// force evaluations and stage updates, whoever then ran their halves): the unit of the pace's
-/// windows, which RK4's `JOINS_PER_STEP` counts a step.
+/// force evaluations and stage updates, whoever then ran their halves, on any machine): what
+/// RK4's `JOINS_PER_STEP` counts a step, and on a machine with a second core the pace's windows.
 pub fn two_thread_joins() -> u64 {
     TWO_THREAD_JOINS.get()
 }

@@ -32,7 +32,8 @@ pub struct PhysicsStep;
 ///    the forces again as often as its method needs.
 /// 3. `Collide`: contacts are resolved on the integrated state (after integration, whichever
 ///    integrator ran).
-/// 4. `Sleep`: islands still for long enough fall asleep (with `PhysicsSettings::sleeping`).
+/// 4. `Sleep`: islands still for long enough fall asleep (with `CurrentStep::sleeping`, from
+///    `PhysicsSettings::sleeping`).
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum StepSystems {
     Forces,

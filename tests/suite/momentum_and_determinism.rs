@@ -104,8 +104,8 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
 
 /// Runs `scene` (with RK4) on one thread and on two, `chunks` times `steps` steps each, asserts
 /// after every chunk that the two hold the same state, bit for bit, and that the two-thread run
-/// asked for `rk4::JOINS_PER_STEP` joins a step (the pace's windows are counted in them) and the
-/// one-thread run none, and at the end that the worker (where this machine has a second core)
+/// asked for `rk4::JOINS_PER_STEP` joins a step (the pace's windows are counted in them; every
+/// step here is one substep, no ball fast enough to cut it) and the one-thread run none, and at the end that the worker (where this machine has a second core)
 /// summed halves of the springs and updated halves of the bodies.
 fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64) -> [HeadlessSim; 2] {
     assert!(

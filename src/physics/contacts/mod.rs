@@ -430,8 +430,12 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
     let bounds = &mut scratch.obstacle_bounds;
     bounds.clear();
     bounds.extend(model.obstacles.iter().map(|o| {
-        let reaches_net = net_bounds.is_some_and(|net| o.shape.may_touch_region(&net, settings.cord_radius));
-        (o.shape.bounds(), reaches_net)
+        let shape_bounds = o.shape.bounds();
+        let reaches_net = net_bounds.is_some_and(|net| {
+            o.shape
+                .may_touch_region_within(shape_bounds, &net, settings.cord_radius)
+        });
+        (shape_bounds, reaches_net)
     }));
     // From each shape on, the first that reaches the net's box (past the last: none).
     let next_reaching_net = &mut scratch.next_reaching_net;

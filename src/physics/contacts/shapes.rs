@@ -115,7 +115,13 @@ impl Shape {
     /// the shape's bounding box, grown by `radius`, is clear of the region, or for a plane when the
     /// whole region is `radius` or more above it.
     pub fn may_touch_region(&self, region: &Aabb, radius: f64) -> bool {
-        match (*self, self.bounds()) {
+        self.may_touch_region_within(self.bounds(), region, radius)
+    }
+
+    /// [`Shape::may_touch_region`] with the shape's bounding box already at hand (`bounds`, what
+    /// [`Shape::bounds`] gives).
+    pub fn may_touch_region_within(&self, bounds: Option<Aabb>, region: &Aabb, radius: f64) -> bool {
+        match (*self, bounds) {
             (Shape::Plane { point, normal }, _) => {
                 // The corner of the region deepest along -normal.
                 let deepest = DVec3::select(normal.cmpge(DVec3::ZERO), region.low, region.high);
