@@ -83,12 +83,12 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
          the scheduled springs (the same results bit for bit):"
     );
     println!(
-        "{:<18} {:>8} {:<9} {:<11} {:>8} {:>11} {:>10} {:>9}",
-        "scene", "dt (ms)", "kernel", "order", "springs", "plain (us)", "ns/spring", "speed-up"
+        "{:<18} {:>8} {:<9} {:<11} {:>8} {:>11} {:>10} {:>9} {:>10}",
+        "scene", "dt (ms)", "kernel", "order", "springs", "plain (us)", "ns/spring", "speed-up", "same bits"
     );
     for k in &report.kernels {
         println!(
-            "{:<18} {:>8.3} {:<9} {:<11} {:>8} {:>11.1} {:>10.2} {:>9.2}",
+            "{:<18} {:>8.3} {:<9} {:<11} {:>8} {:>11.1} {:>10.2} {:>9.2} {:>10}",
             k.scene,
             k.dt * 1e3,
             k.kernel.name(),
@@ -96,7 +96,8 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             k.springs,
             k.step_us,
             k.ns_per_spring_evaluation,
-            k.speedup
+            k.speedup,
+            if k.same_bits { "yes" } else { "NO" }
         );
     }
     println!();
@@ -173,6 +174,41 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         "  ECS app:      {:.2} us awake, {:.3} us asleep: {:.1}x less (the app's per-tick cost stays)",
         idle.ecs_awake_step_us, idle.ecs_asleep_step_us, idle.ecs_drop
     );
+    let naive = &report.naive;
+    println!();
+    println!(
+        "RK4 at {} ms on the plain arrays against the textbook RK4 of the same net (one thread, in turns; \
+         {} m apart at the end):",
+        naive.dt * 1e3,
+        naive.end_apart_m
+    );
+    println!(
+        "  {:<18} textbook {:>8.1} us a step, swish {:>8.1} us: {:.2}x faster",
+        naive.scene, naive.naive_step_us, naive.plain_step_us, naive.speedup
+    );
+    if let Some(whole) = &report.whole_command {
+        println!();
+        println!(
+            "the whole command, {} simulated s, median of {} rounds in turns ({}):",
+            whole.simulated_s,
+            whole.rounds,
+            if whole.same_bytes {
+                "the same JSON byte for byte"
+            } else {
+                "NOT the same JSON"
+            }
+        );
+        for c in whole.commands.iter().chain([&whole.naive]) {
+            println!(
+                "  {:<78} {:>6.2} s {:>7.1}x realtime",
+                c.what, c.wall_s, c.realtime_factor
+            );
+        }
+        println!(
+            "  the last command against the textbook RK4: {:.2}x faster",
+            whole.one_core_speedup
+        );
+    }
     for parts in &report.ecs_parts {
         println!();
         println!(

@@ -43,8 +43,8 @@ pub struct SimulateArgs {
     pub every: Option<u64>,
     /// The spring loop's kernel: portable, avx2 or avx512 (the fastest this CPU has unless
     /// given; every kernel gives the same result bit for bit).
-    #[arg(long, value_name = "KERNEL", value_parser = clap::builder::ValueParser::new(|name: &str| name.parse::<crate::physics::spring_kernel::SpringKernel>()))]
-    pub spring_kernel: Option<crate::physics::spring_kernel::SpringKernel>,
+    #[arg(long, value_name = "KERNEL", value_parser = clap::builder::ValueParser::new(|name: &str| name.parse::<crate::physics::springs::SpringKernel>()))]
+    pub spring_kernel: Option<crate::physics::springs::SpringKernel>,
     /// Threads for the spring loop of a net of 6000 springs or more (the goal net): 1 or 2 (the
     /// default; the same result bit for bit).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=2))]

@@ -12,8 +12,8 @@ use bevy::math::DVec3;
 use serde::Serialize;
 
 use crate::headless::HeadlessSim;
-use crate::physics::solver::first_half_len;
-use crate::physics::spring_kernel::SpringKernel;
+use crate::physics::springs::SpringKernel;
+use crate::physics::springs::first_half_len;
 use crate::physics::{Integrator, Solver, Stepper};
 use crate::scene::nets::{Sheet, SheetPins};
 use crate::scene::{self, BallDescription, SceneDescription, builtin};
@@ -97,6 +97,8 @@ pub struct KernelTiming {
     pub ns_per_spring_evaluation: f64,
     /// The step of the portable kernel on the springs as laid out (the first row) over this one's.
     pub speedup: f64,
+    /// Whether every round ended in the first row's state, bit for bit.
+    pub same_bits: bool,
 }
 
 /// Implicit Euler at a large dt with one preconditioner: its cost and its error.
@@ -169,6 +171,51 @@ pub struct EcsParts {
     pub same_end_state: bool,
 }
 
+/// RK4 of a net on the plain arrays against the same net stepped as a textbook writes it
+/// ([`super::naive::NaiveRk4`]), one thread, in turns.
+#[derive(Debug, Clone, Serialize)]
+pub struct NaiveTiming {
+    pub scene: String,
+    pub dt: f64,
+    pub springs: usize,
+    /// The textbook RK4's median step, microseconds.
+    pub naive_step_us: f64,
+    /// `Stepper::step` on the same net, one thread, microseconds.
+    pub plain_step_us: f64,
+    /// naive / plain.
+    pub speedup: f64,
+    /// The farthest any knot of the two ended apart, m: the same motion within round-off.
+    pub end_apart_m: f64,
+}
+
+/// A whole `swish simulate` process, as a user waits for it: its wall time and its simulated
+/// seconds per wall second.
+#[derive(Debug, Clone, Serialize)]
+pub struct CommandTiming {
+    /// The command line after `swish`, or what else was timed.
+    pub what: String,
+    /// Median wall time over the rounds, seconds.
+    pub wall_s: f64,
+    /// Simulated seconds per wall second at the median.
+    pub realtime_factor: f64,
+}
+
+/// `swish simulate` on the goal net (RK4 at 1 ms) timed whole, beside the textbook RK4 of the
+/// same net for as many steps, in turns.
+#[derive(Debug, Clone, Serialize)]
+pub struct WholeCommand {
+    pub simulated_s: f64,
+    pub rounds: usize,
+    /// The defaults, `--threads 1`, and pinned to one core (`taskset -c 0`, where the machine has it).
+    pub commands: Vec<CommandTiming>,
+    /// The textbook RK4's steps in this process, one thread.
+    pub naive: CommandTiming,
+    /// The textbook RK4's time over the pinned command's (the `--threads 1` one's without taskset).
+    pub one_core_speedup: f64,
+    /// Whether every command wrote the same state, byte for byte.
+    pub same_bytes: bool,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {
     pub build: &'static str,
@@ -195,6 +242,143 @@ pub struct BenchReport {
     /// The ECS step timed apart on the hoop's shortest steps (explicit and symplectic Euler),
     /// where its fixed cost weighs the most.
     pub ecs_parts: Vec<EcsParts>,
+    /// RK4 on the goal net against the textbook RK4 of the same net.
+    pub naive: NaiveTiming,
+    /// The whole `swish simulate` command on the goal net; `None` where this process is not the
+    /// `swish` program (it runs itself).
+    pub whole_command: Option<WholeCommand>,
+}
+
+/// [`NaiveTiming`] of RK4 at `dt` on `scene` (a net that touches nothing): `repeats` rounds of
+/// `steps` steps each way from the same start.
+pub fn time_naive(scene: &SceneDescription, dt: f64, steps: u64, repeats: usize) -> NaiveTiming {
+    let start = super::work_precision::initial_solver(&super::with_method(scene, Integrator::Rk4, dt));
+    let (mut naive_samples, mut plain_samples) = (Vec::new(), Vec::new());
+    let mut end_apart_m = 0.0;
+    for _ in 0..repeats.max(1) {
+        let mut naive = super::naive::NaiveRk4::of(&start);
+        let started = Instant::now();
+        for _ in 0..steps {
+            naive.step(dt);
+        }
+        naive_samples.push(started.elapsed().as_secs_f64() / steps as f64);
+        let (mut plain, mut stepper) = (start.clone(), Stepper::default());
+        let started = Instant::now();
+        for _ in 0..steps {
+            stepper.step(&mut plain, Integrator::Rk4, dt);
+        }
+        plain_samples.push(started.elapsed().as_secs_f64() / steps as f64);
+        end_apart_m = naive
+            .position
+            .iter()
+            .zip(&plain.position)
+            .map(|(a, b)| a.distance(*b))
+            .fold(0.0, f64::max);
+    }
+    let (naive, plain) = (median(naive_samples), median(plain_samples));
+    NaiveTiming {
+        scene: scene.name.clone(),
+        dt,
+        springs: scene.springs.len(),
+        naive_step_us: naive * 1e6,
+        plain_step_us: plain * 1e6,
+        speedup: naive / plain,
+        end_apart_m,
+    }
+}
+
+/// [`WholeCommand`]: `rounds` rounds, each running `swish simulate` on the goal net for
+/// `simulated_s` with the defaults, with `--threads 1` and under `taskset -c 0`, then the textbook
+/// RK4 for as many steps; `None` unless this process is the `swish` program.
+pub fn time_whole_command(simulated_s: f64, rounds: usize) -> Option<WholeCommand> {
+    let swish = std::env::current_exe().ok()?;
+    if swish.file_stem().is_none_or(|name| name != "swish") {
+        return None;
+    }
+    let dt = 0.001;
+    let steps = (simulated_s / dt).round() as u64;
+    let time = format!("{simulated_s}");
+    let args = [
+        "simulate",
+        "--scene",
+        "goal-net",
+        "--integrator",
+        "rk4",
+        "--dt",
+        "0.001",
+        "--time",
+        &time,
+    ];
+    let pinned = std::process::Command::new("taskset")
+        .args(["-c", "0", "true"])
+        .status()
+        .is_ok_and(|s| s.success());
+    let mut ways: Vec<(String, std::process::Command)> = Vec::new();
+    let command = |program: &std::path::Path, extra: &[&str]| {
+        let mut command = std::process::Command::new(program);
+        command.args(extra).args(args).stderr(std::process::Stdio::null());
+        command
+    };
+    ways.push((args.join(" "), command(&swish, &[])));
+    let mut threads_1 = command(&swish, &[]);
+    threads_1.args(["--threads", "1"]);
+    ways.push((format!("{} --threads 1", args.join(" ")), threads_1));
+    if pinned {
+        let mut under = std::process::Command::new("taskset");
+        under
+            .args(["-c", "0"])
+            .arg(&swish)
+            .args(args)
+            .stderr(std::process::Stdio::null());
+        ways.push((format!("(taskset -c 0) {}", args.join(" ")), under));
+    }
+    let scene = scene::built_in("goal-net").expect("built in");
+    let start = super::work_precision::initial_solver(&super::with_method(&scene, Integrator::Rk4, dt));
+    let mut samples = vec![Vec::new(); ways.len() + 1];
+    let mut outputs: Vec<Vec<u8>> = Vec::new();
+    for _ in 0..rounds.max(1) {
+        for ((_, command), samples) in ways.iter_mut().zip(&mut samples) {
+            let started = Instant::now();
+            let output = command.output().ok()?;
+            samples.push(started.elapsed().as_secs_f64());
+            if !output.status.success() {
+                return None;
+            }
+            outputs.push(output.stdout);
+        }
+        let mut naive = super::naive::NaiveRk4::of(&start);
+        let started = Instant::now();
+        for _ in 0..steps {
+            naive.step(dt);
+        }
+        samples
+            .last_mut()
+            .expect("the naive run's")
+            .push(started.elapsed().as_secs_f64());
+    }
+    let timing = |what: String, samples: Vec<f64>| {
+        let wall_s = median(samples);
+        CommandTiming {
+            what,
+            wall_s,
+            realtime_factor: simulated_s / wall_s,
+        }
+    };
+    let mut samples = samples.into_iter();
+    let commands: Vec<CommandTiming> = ways
+        .into_iter()
+        .map(|(what, _)| timing(what, samples.next().expect("a way's samples")))
+        .collect();
+    let naive = timing(format!("textbook RK4 of the goal net, {steps} steps"), samples.next()?);
+    let one_core = commands.last().expect("the one-core command").wall_s;
+    Some(WholeCommand {
+        simulated_s,
+        rounds: rounds.max(1),
+        one_core_speedup: naive.wall_s / one_core,
+        commands,
+        naive,
+        same_bytes: outputs.windows(2).all(|pair| pair[0] == pair[1]),
+    })
 }
 
 fn median(mut samples: Vec<f64>) -> f64 {
@@ -274,9 +458,7 @@ pub fn ball_field(n: usize) -> SceneDescription {
 }
 
 /// Times `integrator` on `scene` at `dt` with `threads` for the spring loop: `repeats` runs of
-/// `ticks` ticks of 16 steps each, after a tick of warm-up (on two threads, each loop first runs
-/// as many steps as the spring worker's pace takes with RK4 to be steady, so that the rounds
-/// time its steady pace).
+/// `ticks` ticks of 16 steps each, after a tick of warm-up.
 pub fn time_method(
     scene: &SceneDescription,
     integrator: Integrator,
@@ -287,36 +469,22 @@ pub fn time_method(
 ) -> MethodTiming {
     let run = super::with_method(scene, integrator, dt);
     let steps = ticks * STEPS_PER_TICK;
-    // Steps before the spring worker's pace is steady, each loop's own.
-    let pace_warm_up_steps = if threads > 1 {
-        crate::physics::spring_worker::joins_before_a_steady_pace()
-            .div_ceil(crate::physics::integrators::rk4::JOINS_PER_STEP)
-    } else {
-        0
-    };
-    // The plain-array loop: a new pace warmed up past its start, then `steps` steps timed.
     let time_plain_steps = |solver: &mut Solver, stepper: &mut Stepper| {
-        crate::physics::spring_worker::start_a_new_pace();
-        for _ in 0..pace_warm_up_steps {
-            stepper.step(solver, integrator, dt);
-        }
         let start = Instant::now();
         for _ in 0..steps {
             stepper.step(solver, integrator, dt);
         }
         start.elapsed().as_secs_f64() / steps as f64
     };
-    let warm_up_ticks = pace_warm_up_steps.div_ceil(STEPS_PER_TICK).max(1);
     let (mut ecs_samples, mut app_samples) = (Vec::new(), Vec::new());
     let (mut plain_samples, mut portable_samples) = (Vec::new(), Vec::new());
     let mut evaluations = 0.0;
     let mut kernel = SpringKernel::Portable;
     for _ in 0..repeats {
-        crate::physics::spring_worker::start_a_new_pace();
         let mut sim = HeadlessSim::new(&run);
         sim.settings_mut().force_threads = threads;
         // Warm: the first tick lays out the arrays and fills the caches.
-        sim.run_steps(warm_up_ticks * STEPS_PER_TICK);
+        sim.run_steps(STEPS_PER_TICK);
         kernel = sim.solver().model.spring_kernel;
         let (mut plain, mut stepper) = (sim.solver().clone(), Stepper::default());
         let (mut portable, mut portable_stepper) = (sim.solver().clone(), Stepper::default());
@@ -410,12 +578,14 @@ pub fn time_kernels(
         .chain(SpringKernel::available().into_iter().map(|kernel| (kernel, true)))
         .collect();
     let mut samples = vec![Vec::new(); kernels.len()];
+    let mut same_bits = vec![true; kernels.len()];
     let mut evaluations = 0.0;
     for _ in 0..repeats {
+        let mut first_end: Option<Solver> = None;
         let mut sim = HeadlessSim::new(&run);
         sim.settings_mut().force_threads = 1;
         sim.run_steps(STEPS_PER_TICK);
-        for (&(kernel, scheduled), samples) in kernels.iter().zip(&mut samples) {
+        for ((&(kernel, scheduled), samples), same_bits) in kernels.iter().zip(&mut samples).zip(&mut same_bits) {
             let mut plain = if scheduled {
                 sim.solver().clone()
             } else {
@@ -430,6 +600,8 @@ pub fn time_kernels(
             }
             samples.push(start.elapsed().as_secs_f64() / steps as f64);
             evaluations = (plain.force_evaluations - before) as f64 / steps as f64;
+            let first = first_end.get_or_insert_with(|| plain.clone());
+            *same_bits &= plain.position == first.position && plain.velocity == first.velocity;
         }
     }
     let steps: Vec<f64> = samples.into_iter().map(median).collect();
@@ -437,7 +609,8 @@ pub fn time_kernels(
     kernels
         .iter()
         .zip(&steps)
-        .map(|(&(kernel, scheduled), step)| KernelTiming {
+        .zip(same_bits)
+        .map(|((&(kernel, scheduled), step), same_bits)| KernelTiming {
             scene: scene.name.clone(),
             integrator: integrator.name(),
             dt,
@@ -447,6 +620,7 @@ pub fn time_kernels(
             step_us: step * 1e6,
             ns_per_spring_evaluation: step * 1e9 / (evaluations * springs as f64),
             speedup: steps[0] / step,
+            same_bits,
         })
         .collect()
 }
@@ -749,12 +923,9 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
     // RK4 at 1 ms with the spring loop on two threads, on the scenes big enough to split it.
     let two_threads = scenes
         .iter()
-        .filter(|(scene, _)| scene.springs.len() >= crate::physics::solver::TWO_THREADS_FROM)
+        .filter(|(scene, _)| scene.springs.len() >= crate::physics::springs::TWO_THREADS_FROM)
         .map(|(scene, ticks)| {
             progress(&format!("{}: rk4 at 1 ms on one thread and on two", scene.name));
-            // Rounds of four times the scene's ticks, so that each holds many of the worker's
-            // timed windows (256 joins: 32 RK4 steps of a split net) and measures its steady
-            // pace, not the start of one.
             time_one_and_two_threads(scene, 4 * *ticks, repeats)
         })
         .collect();
@@ -787,6 +958,11 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
             Some(time_ecs_parts(hoop, integrator, row.dt, *hoop_ticks, repeats))
         })
         .collect();
+    progress("the goal net: rk4 against the textbook rk4");
+    let goal_net = scene::built_in("goal-net").expect("built in");
+    let naive = time_naive(&goal_net, 0.001, ticks(10.0) * STEPS_PER_TICK, repeats);
+    progress("the goal net: the whole swish simulate command");
+    let whole_command = time_whole_command(if quick { 0.2 } else { 4.0 }, if quick { 1 } else { 5 });
     BenchReport {
         build: if cfg!(debug_assertions) {
             "dev profile: this crate at opt-level 3 with debug assertions, dependencies unoptimized"
@@ -803,5 +979,7 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
         ball_scaling,
         idle,
         ecs_parts,
+        naive,
+        whole_command,
     }
 }

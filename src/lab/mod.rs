@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod charts;
 pub mod free_throw;
+pub mod naive;
 pub mod plot;
 pub mod resolution;
 pub mod stability_map;

@@ -10,8 +10,7 @@
 //! | `forces` | the force formulas and Jacobians, as pure functions |
 //! | `air` | drag and Magnus lift on a ball, where a scene has air |
 //! | `solver` | the compact arrays the hot loop runs on, and the force sum |
-//! | `spring_kernel` | the spring loop's kernels (portable, AVX2, AVX-512), chosen at run time |
-//! | `spring_worker` | a large net's persistent second thread (half its springs, half of RK4's stage updates, used while it pays) |
+//! | `springs/` | every spring's force at a state: the layout, the loops per CPU level, the threads |
 //! | `sync` | ECS to solver and back, once per fixed tick |
 //! | `step` | one step (forces, integrate, contacts, sleep), its substeps and its recovery |
 //! | `integrators/` | explicit and symplectic Euler, Verlet, RK4, implicit Euler |
@@ -28,9 +27,7 @@ pub mod integrators;
 pub mod settings;
 pub mod sleep;
 pub mod solver;
-pub mod spring_kernel;
-pub mod spring_runs;
-pub mod spring_worker;
+pub mod springs;
 pub mod stability;
 pub mod step;
 pub mod sync;

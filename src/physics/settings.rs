@@ -32,12 +32,12 @@ pub struct PhysicsSettings {
     /// Let the net and the balls fall asleep at rest (see `sleep.rs`). Off by default, so that
     /// the lab's measurements integrate every step; the game turns it on.
     pub sleeping: bool,
-    /// Threads for the spring loop of a system of [`super::solver::TWO_THREADS_FROM`] springs or
+    /// Threads for the spring loop of a system of [`super::springs::TWO_THREADS_FROM`] springs or
     /// more: 2 (the default) or 1. The results are the same either way, bit for bit.
     pub force_threads: u32,
-    /// Which kernel sums the springs: the fastest this CPU has unless set
-    /// (`spring_kernel::SpringKernel`). The results are the same with every kernel, bit for bit.
-    pub spring_kernel: super::spring_kernel::SpringKernel,
+    /// Which CPU level the spring loops run at: the widest this CPU has unless set
+    /// (`springs::SpringKernel`). The results are the same at every level, bit for bit.
+    pub spring_kernel: super::springs::SpringKernel,
     /// Drag and lift on the balls (`air.rs`); none unless the scene has air.
     pub air: Option<super::air::Air>,
 }
@@ -65,7 +65,7 @@ impl Default for PhysicsSettings {
             on_blow_up: BlowUpPolicy::Stop,
             sleeping: false,
             force_threads: 2,
-            spring_kernel: super::spring_kernel::SpringKernel::fastest(),
+            spring_kernel: super::springs::SpringKernel::fastest(),
             air: None,
         }
     }

@@ -12,8 +12,7 @@ use bevy::prelude::Resource;
 use super::contacts::CordContact;
 use super::contacts::penalty::{for_each_cord_contact, penalty_potential_energy};
 use super::forces::{gravity_force, is_slack, spring_damper_coefficient_from, spring_potential_energy};
-use super::spring_kernel::{ForceBuffer, Padded, SpringKernel};
-use super::spring_runs::Halves;
+use super::springs::{SpringKernel, SpringScratch, Springs, Threads, first_half_len};
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
 /// (A ball or a knot has no business near 1000 m/s.)
@@ -94,7 +93,7 @@ pub struct MassSpringModel {
     /// friction in its knots). Zero for most bodies.
     pub drag: Vec<f64>,
     /// The springs, read as rows (`Vec<SpringRow>`); their layout for the kernels rides along.
-    pub springs: super::spring_runs::Springs,
+    pub springs: Springs,
     pub gravity: DVec3,
     /// Bodies `[0, particle_count)` are net particles, the rest are balls.
     pub particle_count: usize,
@@ -110,140 +109,14 @@ pub struct MassSpringModel {
     pub contacts: crate::physics::contacts::ContactSettings,
     /// The net sleeps (see `sleep.rs`): its springs are skipped.
     pub skip_springs: bool,
-    /// Threads for the spring loop of a large system (see [`TWO_THREADS_FROM`]): 2 runs its two
-    /// halves side by side, anything else one after the other. The result is the same bit for bit.
+    /// Threads for a large system's springs (`springs::TWO_THREADS_FROM`): 2 runs its two halves
+    /// side by side, anything else one after the other. The result is the same bit for bit.
     pub force_threads: u32,
-    /// Which kernel sums the springs (`PhysicsSettings::spring_kernel`); every kernel gives the
-    /// same forces bit for bit.
-    pub spring_kernel: super::spring_kernel::SpringKernel,
+    /// Which CPU level the spring loops run at (`PhysicsSettings::spring_kernel`); every level
+    /// gives the same forces bit for bit.
+    pub spring_kernel: SpringKernel,
     /// Drag and lift on the balls, where the scene has air (`PhysicsSettings::air`).
     pub air: Option<super::air::Air>,
-}
-
-/// A system with at least this many springs sums their forces in two fixed halves (each in its
-/// own buffer, added at the end), so that the halves can run on two threads and give the same
-/// result, bit for bit, as on one.
-pub const SPLIT_SPRINGS_AT: usize = 2048;
-
-/// How many of `springs` springs make the first half: all of them below [`SPLIT_SPRINGS_AT`].
-pub fn first_half_len(springs: usize) -> usize {
-    if springs >= SPLIT_SPRINGS_AT {
-        springs / 2
-    } else {
-        springs
-    }
-}
-
-/// A split system with at least this many springs runs its second half on the spring worker
-/// (`spring_worker`) when `force_threads` is 2, and RK4's stage updates in two halves of the
-/// bodies. On a 2-core AMD EPYC (Zen 3), with this threshold lowered to 2048 for the
-/// measurement, RK4 on the plain arrays of sheets (`lab::bench::sheet`) of 2202 and 2686 springs
-/// ran 0.67x to 1.07x as fast on two threads as on one (handing the state to the other core
-/// costs about what half the springs save), 3502 and 4758 springs 0.65x to 1.67x (either way
-/// from round to round), 7002 springs 1.25x to 1.86x and the goal net's 7733 1.07x to 1.71x.
-/// The 100 x 100 sheet's 59 002 and the goal net are in `swish bench`'s two-thread table.
-pub const TWO_THREADS_FROM: usize = 6000;
-
-std::thread_local! {
-    /// The second half's force buffer, kept between evaluations so that none allocates.
-    static SECOND_HALF_FORCE: std::cell::RefCell<Vec<DVec3>> = const { std::cell::RefCell::new(Vec::new()) };
-    /// The vector kernels' forces, padded, for `accumulate_forces`.
-    static STAGE_FORCES: std::cell::RefCell<StageForces> = std::cell::RefCell::new(StageForces::default());
-}
-
-/// The force on every body at one integrator stage, in whichever buffers the spring kernel left
-/// it ([`MassSpringModel::accumulate_stage_forces`]), so that the stage's update can read each
-/// total where it lies instead of a pass copying it out first.
-#[derive(Debug, Clone, Default)]
-pub struct StageForces {
-    layout: StageLayout,
-    plain: Vec<DVec3>,
-    first: Vec<Padded>,
-    second: Vec<Padded>,
-    /// The bodies the second half of the springs reaches: only there is `second` added.
-    second_bodies: std::ops::Range<usize>,
-}
-
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-enum StageLayout {
-    /// `plain` holds the totals (the portable kernel, or the springs left out).
-    #[default]
-    Plain,
-    /// `first` holds the totals (a vector kernel, the springs in one piece).
-    Padded,
-    /// The totals are `first + second` where the second half of the springs reaches, `first`
-    /// elsewhere (a vector kernel, the springs in two halves).
-    PaddedHalves,
-}
-
-impl StageForces {
-    /// Calls `body(i, force)` with every body's total force, in body order.
-    #[inline(always)]
-    pub fn for_each(&self, body: impl FnMut(usize, DVec3)) {
-        self.for_each_in(0..self.len(), body);
-    }
-
-    /// How many bodies the forces are of.
-    pub fn len(&self) -> usize {
-        match self.layout {
-            StageLayout::Plain => self.plain.len(),
-            StageLayout::Padded | StageLayout::PaddedHalves => self.first.len(),
-        }
-    }
-
-    /// Whether there are forces on no body.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// [`StageForces::for_each_in`] compiled for AVX2 wherever `kernel` is a vector one
-    /// ([`SpringKernel::in_its_lanes`]); `body` should be an `#[inline(always)]` closure.
-    #[inline(always)]
-    pub fn for_each_in_lanes_of(
-        &self,
-        kernel: SpringKernel,
-        bodies: std::ops::Range<usize>,
-        body: impl FnMut(usize, DVec3),
-    ) {
-        kernel.in_its_lanes(
-            #[inline(always)]
-            || self.for_each_in(bodies, body),
-        );
-    }
-
-    /// Calls `body(j, force)` with the total force of body `bodies.start + j`, for every body in
-    /// `bodies`, in body order: `j` indexes the range's own slices of the other arrays.
-    #[inline(always)]
-    pub fn for_each_in(&self, bodies: std::ops::Range<usize>, mut body: impl FnMut(usize, DVec3)) {
-        match self.layout {
-            StageLayout::Plain => {
-                for (j, f) in self.plain[bodies].iter().enumerate() {
-                    body(j, *f);
-                }
-            }
-            StageLayout::Padded => {
-                for (j, f) in self.first[bodies].iter().enumerate() {
-                    body(j, f.xyz());
-                }
-            }
-            StageLayout::PaddedHalves => {
-                // The bodies the second half reaches, within `bodies`.
-                let reached = self.second_bodies.start.clamp(bodies.start, bodies.end)
-                    ..self.second_bodies.end.clamp(bodies.start, bodies.end);
-                let (before, after) = (reached.start - bodies.start, reached.end - bodies.start);
-                for (j, first) in self.first[bodies.start..reached.start].iter().enumerate() {
-                    body(j, first.xyz());
-                }
-                let halves = self.first[reached.clone()].iter().zip(&self.second[reached.clone()]);
-                for (j, (first, second)) in (before..).zip(halves) {
-                    body(j, first.xyz() + second.xyz());
-                }
-                for (j, first) in (after..).zip(&self.first[reached.end..bodies.end]) {
-                    body(j, first.xyz());
-                }
-            }
-        }
-    }
 }
 
 impl MassSpringModel {
@@ -263,10 +136,9 @@ impl MassSpringModel {
         body.checked_sub(self.particle_count)
     }
 
-    /// Whether the second half of the springs may go to the spring worker: two force threads
-    /// and at least [`TWO_THREADS_FROM`] springs.
-    pub(crate) fn sums_on_two_threads(&self) -> bool {
-        self.force_threads == 2 && self.springs.len() >= TWO_THREADS_FROM
+    /// The threads a large system's springs and RK4's stage updates may use.
+    pub fn threads(&self) -> Threads {
+        Threads::for_system(self.force_threads, self.springs.len())
     }
 
     pub fn is_pinned(&self, body: usize) -> bool {
@@ -277,93 +149,30 @@ impl MassSpringModel {
     /// ball): gravity and drag, the air on the balls, then every spring and its damper, equal and
     /// opposite on the two ends. Pinned bodies get their force too (it is shown), but their zero
     /// inverse mass keeps them still.
-    #[inline]
-    pub fn accumulate_forces(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], f: &mut [DVec3]) {
-        let kernel = self.spring_kernel.usable();
-        if !self.skip_springs && kernel != SpringKernel::Portable {
-            // The vector kernels add into padded vectors (`accumulate_stage_forces`).
-            STAGE_FORCES.with_borrow_mut(|stage| {
-                self.accumulate_stage_forces(x, v, spin, stage);
-                stage.for_each(|i, total| f[i] = total);
-            });
-            return;
-        }
+    pub fn accumulate_forces(
+        &self,
+        x: &[DVec3],
+        v: &[DVec3],
+        spin: &[DVec3],
+        f: &mut [DVec3],
+        scratch: &mut SpringScratch,
+    ) {
         self.accumulate_forces_but_springs(x, v, spin, f);
-        if self.skip_springs {
-            return;
+        if !self.skip_springs {
+            self.springs
+                .add_forces(self.spring_kernel, self.threads(), (x, v), f, scratch);
         }
-        let (first, second) = match self.springs.laid_out() {
-            Halves::Whole(whole) => {
-                whole.add_into(kernel, x, v, f);
-                return;
-            }
-            Halves::Two(first, second) => (first, second),
-        };
-        let two_threads = self.sums_on_two_threads();
-        SECOND_HALF_FORCE.with_borrow_mut(|half| {
-            half.resize(f.len(), DVec3::ZERO); // zeroed where it is read by `add_halves`
-            super::spring_worker::add_halves(kernel, (first, second), x, v, (f, half), two_threads, |_| {});
-            let reached = second.touched(f.len());
-            for (total, part) in f[reached.clone()].iter_mut().zip(&half[reached]) {
-                *total += *part;
-            }
-        });
-    }
-
-    /// [`MassSpringModel::accumulate_forces`] into `out`, the same forces bit for bit, in fewer
-    /// passes over the bodies with a vector kernel: the forces but the springs' written straight
-    /// into the padded buffers the kernel adds into, the halves left for the reader to sum
-    /// ([`StageForces::for_each`]). The portable kernel, or springs left out, take
-    /// `accumulate_forces` itself.
-    pub fn accumulate_stage_forces(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], out: &mut StageForces) {
-        let kernel = self.spring_kernel.usable();
-        if self.skip_springs || kernel == SpringKernel::Portable {
-            out.layout = StageLayout::Plain;
-            out.plain.resize(x.len(), DVec3::ZERO);
-            self.accumulate_forces(x, v, spin, &mut out.plain);
-            return;
-        }
-        let StageForces {
-            layout,
-            first,
-            second,
-            second_bodies,
-            ..
-        } = out;
-        first.resize(x.len(), Padded::default());
-        // The forces but the springs' go into the buffer the first half of the springs adds onto.
-        let others = |first: &mut [Padded]| self.forces_but_springs_into(x, v, spin, first);
-        let halves = match self.springs.laid_out() {
-            Halves::Whole(whole) => {
-                *layout = StageLayout::Padded;
-                others(first);
-                whole.add_into(kernel, x, v, first);
-                return;
-            }
-            Halves::Two(first, second) => (first, second),
-        };
-        *layout = StageLayout::PaddedHalves;
-        *second_bodies = halves.1.touched(x.len());
-        second.resize(x.len(), Padded::default()); // zeroed where it is read by `add_halves`
-        let two_threads = self.sums_on_two_threads();
-        // The other forces go in while the worker (if any) sums the second half.
-        super::spring_worker::add_halves(kernel, halves, x, v, (first, second), two_threads, others);
     }
 
     /// Every force at state `(x, v)` (the balls spinning at `spin`) but the springs': gravity,
     /// drag, the air on the balls and the penalty cord contact (what XPBD applies as forces; its
     /// springs are constraints).
     pub fn accumulate_forces_but_springs(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], f: &mut [DVec3]) {
-        self.forces_but_springs_into(x, v, spin, f);
-    }
-
-    /// [`MassSpringModel::accumulate_forces_but_springs`] into plain or padded forces.
-    fn forces_but_springs_into<T: ForceBuffer>(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], f: &mut [T]) {
         self.spring_kernel.in_its_lanes(
             #[inline(always)]
             || {
                 for (((f, mass), v), drag) in f.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
-                    *f = T::from_xyz(gravity_force(*mass, self.gravity) - *v * *drag);
+                    *f = gravity_force(*mass, self.gravity) - *v * *drag;
                 }
             },
         );
@@ -371,7 +180,7 @@ impl MassSpringModel {
             assert!(spin.len() >= self.ball_radius.len(), "one spin per ball");
             for (b, radius) in self.ball_radius.iter().enumerate() {
                 let i = self.ball_body(b);
-                f[i] = T::from_xyz(f[i].xyz() + air.force(*radius, v[i], spin[b]));
+                f[i] += air.force(*radius, v[i], spin[b]);
             }
         }
         super::contacts::penalty::add_cord_penalty_forces(self, x, f);
@@ -509,7 +318,7 @@ impl Solver {
         if spring.cord {
             self.model.cords.push(self.model.springs.len() as u32);
         }
-        self.model.springs.push(SpringRow {
+        self.model.springs.rows_mut().push(SpringRow {
             a: a as u32,
             b: b as u32,
             rest_length: spring.rest_length,
@@ -523,7 +332,8 @@ impl Solver {
         self.position.len()
     }
 
-    /// Reorders the springs for the kernels' scatter ([`super::spring_kernel::schedule`]), each
+    /// Reorders the springs for the scatter of the springs left out of runs
+    /// ([`super::springs::layout::schedule`]), each
     /// of the two halves of a split system on its own so that the halves hold the same springs:
     /// the forces, and every result, stay the same bit for bit. Returns the order, `order[k]`
     /// being the spring that is now `k`-th.
@@ -531,9 +341,9 @@ impl Solver {
         let ends: Vec<(u32, u32)> = self.model.springs.iter().map(|s| (s.a, s.b)).collect();
         let bodies = self.body_count();
         let half = first_half_len(ends.len());
-        let mut order = super::spring_kernel::schedule(&ends[..half], bodies);
+        let mut order = super::springs::layout::schedule(&ends[..half], bodies);
         order.extend(
-            super::spring_kernel::schedule(&ends[half..], bodies)
+            super::springs::layout::schedule(&ends[half..], bodies)
                 .into_iter()
                 .map(|j| j + half),
         );
@@ -574,12 +384,17 @@ impl Solver {
     }
 
     /// Evaluates the forces at the current state into `force` (the first stage of every method).
-    pub fn compute_forces(&mut self) {
+    pub fn compute_forces(&mut self, scratch: &mut SpringScratch) {
         if self.sleep.everything_asleep() {
             return;
         }
-        self.model
-            .accumulate_forces(&self.position, &self.velocity, &self.angular_velocity, &mut self.force);
+        self.model.accumulate_forces(
+            &self.position,
+            &self.velocity,
+            &self.angular_velocity,
+            &mut self.force,
+            scratch,
+        );
         self.force_evaluations += 1;
         if !self.model.obstacles.is_empty() {
             self.step_start_position.clone_from(&self.position);
@@ -772,76 +587,6 @@ mod tests {
             }
         }
         assert!(checked > 1000, "{checked} states checked");
-    }
-
-    /// `for_each_in` over any range gives the bodies of that range with the totals `for_each`
-    /// gives them, in every layout, wherever the range lies against the bodies the second half
-    /// reaches (before, across either end, inside, after, around, empty).
-    #[test]
-    fn stage_forces_over_a_range_are_the_whole_pass_cut_to_it() {
-        let n = 12;
-        let padded = |offset: f64| -> Vec<Padded> {
-            (0..n)
-                .map(|i| <Padded as ForceBuffer>::from_xyz(DVec3::splat(offset + i as f64)))
-                .collect()
-        };
-        let plain: Vec<DVec3> = (0..n).map(|i| DVec3::new(i as f64, -1.0, 2.0)).collect();
-        let layouts = [
-            StageForces {
-                layout: StageLayout::Plain,
-                plain: plain.clone(),
-                ..Default::default()
-            },
-            StageForces {
-                layout: StageLayout::Padded,
-                first: padded(0.0),
-                ..Default::default()
-            },
-            StageForces {
-                layout: StageLayout::PaddedHalves,
-                first: padded(0.0),
-                second: padded(100.0),
-                second_bodies: 4..9,
-                ..Default::default()
-            },
-        ];
-        for forces in &layouts {
-            let mut whole = Vec::new();
-            forces.for_each(|i, f| whole.push((i, f)));
-            assert_eq!(whole.len(), n);
-            for range in [
-                0..n,
-                0..3,
-                0..4,
-                0..6,
-                2..10,
-                5..7,
-                4..9,
-                6..12,
-                9..12,
-                10..11,
-                5..5,
-                0..0,
-                12..12,
-            ] {
-                let mut cut = Vec::new();
-                forces.for_each_in(range.clone(), |j, f| cut.push((range.start + j, f)));
-                assert_eq!(cut, whole[range.clone()], "{:?} over {range:?}", forces.layout);
-            }
-        }
-        // The halves' totals are where the second half reaches, the first alone elsewhere.
-        let mut totals = Vec::new();
-        layouts[2].for_each(|_, f| totals.push(f.x));
-        let expected: Vec<f64> = (0..n)
-            .map(|i| {
-                if (4..9).contains(&i) {
-                    100.0 + 2.0 * i as f64
-                } else {
-                    i as f64
-                }
-            })
-            .collect();
-        assert_eq!(totals, expected);
     }
 
     #[test]

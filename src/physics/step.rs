@@ -10,6 +10,7 @@ use super::contacts::{self, ContactScratch};
 use super::integrators::{self, Integrator, IntegratorScratch};
 use super::sleep::StepSnapshot;
 use super::solver::Motion;
+use super::springs::SpringScratch;
 use super::{BlowUpPolicy, PhysicsClock, PhysicsSettings, Solver};
 
 /// The most substeps a recovering step is cut into before implicit Euler takes over.
@@ -105,8 +106,8 @@ impl Plugin for StepPlugin {
     }
 }
 
-fn compute_forces(mut solver: ResMut<Solver>) {
-    solver.compute_forces();
+fn compute_forces(mut solver: ResMut<Solver>, mut scratch: Local<SpringScratch>) {
+    solver.compute_forces(&mut scratch);
 }
 
 fn integrate(mut solver: ResMut<Solver>, mut scratch: ResMut<IntegratorScratch>, step: Res<CurrentStep>) {
@@ -126,6 +127,8 @@ fn update_sleep(mut solver: ResMut<Solver>, step: Res<CurrentStep>) {
 /// benchmark's plain-array kernel run it).
 #[derive(Debug, Clone)]
 pub struct Stepper {
+    /// The forces stage's spring scratch.
+    pub springs: SpringScratch,
     pub integrator: IntegratorScratch,
     pub contacts: ContactScratch,
     /// Lets the islands at rest fall asleep (off: every step integrates everything).
@@ -137,6 +140,7 @@ pub struct Stepper {
 impl Default for Stepper {
     fn default() -> Self {
         Self {
+            springs: SpringScratch::default(),
             integrator: IntegratorScratch::default(),
             contacts: ContactScratch::default(),
             sleeping: false,
@@ -148,10 +152,12 @@ impl Default for Stepper {
 impl Stepper {
     /// One whole step of `dt` with `integrator`: forces, integrate, contacts, sleep.
     pub fn step(&mut self, solver: &mut Solver, integrator: Integrator, dt: f64) {
-        solver.compute_forces();
-        integrators::integrate(integrator, solver, &mut self.integrator, dt, self.xpbd_substeps);
-        contacts::resolve_all(solver, &mut self.contacts, dt);
-        solver.update_sleep(dt, self.sleeping);
+        solver.model.threads().scope(|| {
+            solver.compute_forces(&mut self.springs);
+            integrators::integrate(integrator, solver, &mut self.integrator, dt, self.xpbd_substeps);
+            contacts::resolve_all(solver, &mut self.contacts, dt);
+            solver.update_sleep(dt, self.sleeping);
+        });
     }
 }
 
@@ -211,23 +217,27 @@ pub(super) fn run_physics_steps(world: &mut World) {
         return;
     }
     let mut tick = TickSteps::starting_from(world.resource::<PhysicsClock>());
-    world.schedule_scope(PhysicsStep, |world, schedule| match settings.on_blow_up {
-        BlowUpPolicy::Stop => {
-            // Each step's substeps from the state the step before it left (measured in the same
-            // pass as its blow-up check); the tick's first from the state as it came in.
-            let mut parts = substeps_for_speed(world.resource::<Solver>(), settings.dt);
-            for _ in 0..steps {
-                let after = step_in_parts(world, schedule, &mut tick, &settings, settings.integrator, parts);
-                tick.count_step(settings.dt);
-                let Some(next_parts) = after else {
-                    world.resource_mut::<PhysicsClock>().blown_up_at_step = Some(tick.steps);
-                    warn!("the simulation blew up at step {} (t = {:.4} s)", tick.steps, tick.time);
-                    break;
-                };
-                parts = next_parts;
+    // A large net's steps run where their halves can go to two threads (`Threads::scope`).
+    let threads = world.resource::<Solver>().model.threads();
+    threads.scope(|| {
+        world.schedule_scope(PhysicsStep, |world, schedule| match settings.on_blow_up {
+            BlowUpPolicy::Stop => {
+                // Each step's substeps from the state the step before it left (measured in the same
+                // pass as its blow-up check); the tick's first from the state as it came in.
+                let mut parts = substeps_for_speed(world.resource::<Solver>(), settings.dt);
+                for _ in 0..steps {
+                    let after = step_in_parts(world, schedule, &mut tick, &settings, settings.integrator, parts);
+                    tick.count_step(settings.dt);
+                    let Some(next_parts) = after else {
+                        world.resource_mut::<PhysicsClock>().blown_up_at_step = Some(tick.steps);
+                        warn!("the simulation blew up at step {} (t = {:.4} s)", tick.steps, tick.time);
+                        break;
+                    };
+                    parts = next_parts;
+                }
             }
-        }
-        BlowUpPolicy::Recover => run_recovering(world, schedule, &mut tick, steps, &settings),
+            BlowUpPolicy::Recover => run_recovering(world, schedule, &mut tick, steps, &settings),
+        })
     });
     let capped = world.resource::<IntegratorScratch>().implicit.capped_steps - capped_before;
     let mut clock = world.resource_mut::<PhysicsClock>();

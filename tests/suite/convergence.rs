@@ -86,7 +86,12 @@ fn a_net_of_tension_only_cords_does_not_converge_as_dt_falls_and_two_way_springs
     };
     let (slack_growth, slack_change) = growth_and_change(&start);
     let mut two_way = start.clone();
-    two_way.model.springs.iter_mut().for_each(|s| s.tension_only = false);
+    two_way
+        .model
+        .springs
+        .rows_mut()
+        .iter_mut()
+        .for_each(|s| s.tension_only = false);
     let (two_way_growth, two_way_change) = growth_and_change(&two_way);
     println!(
         "kicked hoop net, RK4 at 1/64 ms for {horizon} s: tension-only cords: nudge grew to {slack_growth:.2e} m, \

@@ -103,19 +103,15 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
 }
 
 /// Runs `scene` (with RK4) on one thread and on two, `chunks` times `steps` steps each, asserts
-/// after every chunk that the two hold the same state, bit for bit, and that the two-thread run
-/// asked for `rk4::JOINS_PER_STEP` joins a step (the pace's windows are counted in them; every
-/// step here is one substep, no ball fast enough to cut it) and the one-thread run none, and at the end that the worker (where this machine has a second core)
-/// summed halves of the springs and updated halves of the bodies.
+/// after every chunk that the two hold the same state, bit for bit, and at the end that the
+/// two-thread run's halves of the springs ran on two threads in some of its force evaluations
+/// (where this machine has a second core) and the one-thread run's never.
 fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64) -> [HeadlessSim; 2] {
     assert!(
-        scene.springs.len() >= swish::physics::solver::TWO_THREADS_FROM && scene.integrator == Integrator::Rk4,
+        scene.springs.len() >= swish::physics::springs::TWO_THREADS_FROM && scene.integrator == Integrator::Rk4,
         "{} is big enough to run its spring loop on two threads, with RK4",
         scene.name
     );
-    use swish::physics::integrators::rk4::JOINS_PER_STEP;
-    use swish::physics::spring_worker::{body_halves_done, spring_halves_done, two_thread_joins};
-    let worker_jobs = (spring_halves_done(), body_halves_done());
     let mut runs = [1, 2].map(|threads| {
         let mut sim = HeadlessSim::new(scene);
         sim.settings_mut().force_threads = threads;
@@ -123,16 +119,8 @@ fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64)
     });
     for chunk in 1..=chunks {
         for (sim, threads) in runs.iter_mut().zip([1, 2]) {
-            let joins_before = two_thread_joins();
             assert_eq!(sim.run_steps(steps), steps);
             assert_eq!(sim.solver().model.force_threads, threads);
-            let per_step = if threads == 2 { JOINS_PER_STEP } else { 0 };
-            assert_eq!(
-                two_thread_joins() - joins_before,
-                steps * per_step,
-                "{} on {threads} thread(s): {per_step} joins a step",
-                scene.name
-            );
         }
         let (one, two) = (runs[0].solver(), runs[1].solver());
         assert!(
@@ -142,15 +130,15 @@ fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64)
             chunk * steps
         );
     }
+    let on_two_threads = runs.each_ref().map(|sim| {
+        sim.world()
+            .resource::<swish::physics::integrators::IntegratorScratch>()
+            .springs
+            .halves_on_two_threads
+    });
+    assert_eq!(on_two_threads[0], 0, "one thread: every half on the caller");
     if std::thread::available_parallelism().is_ok_and(|n| n.get() > 1) {
-        assert!(
-            spring_halves_done() > worker_jobs.0,
-            "the second thread summed halves of the springs"
-        );
-        assert!(
-            body_halves_done() > worker_jobs.1,
-            "the second thread updated halves of the bodies"
-        );
+        assert!(on_two_threads[1] > 0, "two threads: some halves side by side");
     }
     runs
 }
@@ -162,13 +150,12 @@ fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64)
 /// changed with the thread count: summing the springs in one pass instead differs in the last
 /// bits (and only there).
 ///
-/// RK4's stage update runs in two halves of the bodies then, the second on the worker too: each
-/// body's update is its own, so that changes nothing either.
+/// RK4's stage update runs in two halves of the bodies then, side by side too: each body's
+/// update is its own, so that changes nothing either.
 ///
 /// Fails when the split depends on the thread count (one thread summing in one pass), when the
-/// second thread sums no springs or updates no bodies, and when the worker's half of the stage
-/// update reads another body's state (its stage velocities not cut to its bodies), and when a
-/// step asks for another number of joins than `rk4::JOINS_PER_STEP` says.
+/// second thread sums no springs, and when the second half of the stage update reads another
+/// body's state (its stage velocities not cut to its bodies).
 #[test]
 fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
     let mut scene = swish::lab::bench::sheet(100);
@@ -201,7 +188,7 @@ fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
         unsplit[b] -= d * c;
     }
     let mut split = vec![DVec3::ZERO; x.len()];
-    model.accumulate_forces(x, v, &[], &mut split);
+    model.accumulate_forces(x, v, &[], &mut split, &mut Default::default());
     let scale = unsplit.iter().map(|f| f.length()).fold(0.0, f64::max);
     let apart = split
         .iter()
@@ -253,23 +240,22 @@ fn a_run_split_into_many_ticks_matches_one_long_tick() {
     );
 }
 
-/// Every spring kernel this CPU has (`SpringKernel::available`: the portable one, AVX2, AVX-512)
+/// Every CPU level this CPU has (`SpringKernel::available`: the portable one, AVX2, AVX-512)
 /// steps the goal net (its springs in two halves) and the game's hoop (tension-only
 /// cords, slack and taut, three balls dropping through and around the rim) and the smooth hoop
 /// (its ball meeting the cords through the penalty force) exactly as the portable kernel does:
 /// positions, velocities and forces compared bit for bit every 50 steps.
 ///
-/// Fails when a vector kernel's arithmetic differs from the portable one's in any bit (a sum in
+/// Fails when a vector level's arithmetic differs from the portable one's in any bit (a sum in
 /// another order, a fused multiply-add, another select for a slack or pushing cord).
 #[test]
 fn every_spring_kernel_this_cpu_has_steps_the_nets_bit_for_bit_like_the_portable_one() {
-    use swish::physics::spring_kernel::SpringKernel;
+    use swish::physics::springs::SpringKernel;
     let kernels = SpringKernel::available();
     eprintln!("spring kernels on this CPU: {kernels:?}");
     assert_eq!(kernels[0], SpringKernel::Portable);
     let hoop = swish::lab::bench::balls_through(swish::scene::built_in("hoop-fine").expect("built in"), 3);
-    // The smooth hoop's penalty contact takes the padded force path's other branch; its ball
-    // reaches the cords after about 0.5 s, so it is compared every 250 steps (of 1 ms) to 1.5 s.
+    // The smooth hoop's ball meets the cords through the penalty force; it reaches them after about 0.5 s, so it is compared every 250 steps (of 1 ms) to 1.5 s.
     for (scene, steps) in [
         (goal_net(Integrator::Rk4, 0.001), 50),
         (hoop, 50),
@@ -323,7 +309,7 @@ fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit(
     assert_eq!(sim.run_steps(100), 100);
     let scheduled = sim.solver().clone();
     let laid_out = swish::lab::bench::as_laid_out(&scheduled);
-    let half = swish::physics::solver::first_half_len(scheduled.model.springs.len());
+    let half = swish::physics::springs::first_half_len(scheduled.model.springs.len());
     assert!(
         half < scheduled.model.springs.len(),
         "the goal net's springs are in two halves"
@@ -345,9 +331,13 @@ fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit(
     );
     let forces = |solver: &swish::physics::Solver| {
         let mut f = vec![DVec3::ZERO; solver.body_count()];
-        solver
-            .model
-            .accumulate_forces(&solver.position, &solver.velocity, &solver.angular_velocity, &mut f);
+        solver.model.accumulate_forces(
+            &solver.position,
+            &solver.velocity,
+            &solver.angular_velocity,
+            &mut f,
+            &mut Default::default(),
+        );
         f
     };
     assert!(forces(&scheduled) == forces(&laid_out), "the forces differ");
@@ -360,53 +350,5 @@ fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit(
     assert!(
         a.position == b.position && a.velocity == b.velocity,
         "50 steps on from there differ"
-    );
-}
-
-/// The game's schedules keep Bevy's multi-threaded executor, whose pool threads run ordinary
-/// systems. The physics steps are an exclusive system, which that executor runs on the thread
-/// that updates the app, and each step's own schedule (`PhysicsStep`) runs on one thread, the
-/// plugin's choice: so every step's systems, and every join with the spring worker they make,
-/// run on that one thread. The worker's pace (how its joins paid off lately) and its counts live
-/// per calling thread, so the game's pace is never split between threads.
-///
-/// Fails when a step's systems run on another thread than the one updating the app (seen with
-/// `PhysicsStep` on the multi-threaded executor too: they then run on pool threads).
-#[test]
-fn under_the_multi_threaded_executor_the_steps_run_on_the_updating_thread() {
-    use bevy::ecs::schedule::{MultiThreadedExecutor, ScheduleLabel, Schedules};
-    use bevy::prelude::{IntoScheduleConfigs, ResMut, Resource};
-    use std::thread::ThreadId;
-    use swish::physics::{PhysicsStep, StepSystems};
-    /// The thread of every run of a system in each step's forces stage.
-    #[derive(Resource, Default)]
-    struct StepThreads(Vec<ThreadId>);
-    fn record_thread(mut threads: ResMut<StepThreads>) {
-        threads.0.push(std::thread::current().id());
-    }
-    // Balls thrown into the net keep it awake (a net at rest would fall asleep, and a tick with
-    // everything asleep runs no step's systems); two force threads, the game's default, so that
-    // the steps join the worker.
-    let mut scene = swish::scene::built_in("goal-net-balls").expect("a built-in scene");
-    scene.integrator = Integrator::Rk4;
-    scene.dt = 0.001;
-    let mut sim = HeadlessSim::new(&scene);
-    sim.settings_mut().force_threads = 2;
-    sim.app
-        .init_resource::<StepThreads>()
-        .add_systems(PhysicsStep, record_thread.in_set(StepSystems::Forces));
-    let mut schedules = sim.world_mut().resource_mut::<Schedules>();
-    for (_, schedule) in schedules.iter_mut() {
-        if schedule.label() != PhysicsStep.intern() {
-            schedule.set_executor(MultiThreadedExecutor::new());
-        }
-    }
-    assert_eq!(sim.run_steps(64), 64);
-    let threads = &sim.world().resource::<StepThreads>().0;
-    assert_eq!(threads.len(), 64, "one record a step");
-    let here = std::thread::current().id();
-    assert!(
-        threads.iter().all(|&t| t == here),
-        "every step on the thread that updated the app"
     );
 }

@@ -16,7 +16,6 @@ use bevy::math::DVec3;
 use super::CordContact;
 use super::shapes::Aabb;
 use crate::physics::solver::MassSpringModel;
-use crate::physics::spring_kernel::ForceBuffer;
 
 /// The push of one contact point `depth` m into a ball's surface, N: `stiffness * depth^3`, zero
 /// when it is not in (`depth <= 0`).
@@ -121,15 +120,15 @@ pub fn for_each_cord_contact(model: &MassSpringModel, x: &[DVec3], samples: u32,
 
 /// Adds the penalty forces of every ball on every cord into `f` (nothing for
 /// [`CordContact::Impulse`]).
-pub(crate) fn add_cord_penalty_forces<T: ForceBuffer>(model: &MassSpringModel, x: &[DVec3], f: &mut [T]) {
+pub(crate) fn add_cord_penalty_forces(model: &MassSpringModel, x: &[DVec3], f: &mut [DVec3]) {
     let CordContact::Penalty { stiffness, samples } = model.contacts.cord_contact else {
         return;
     };
     for_each_cord_contact(model, x, samples, |touch| {
         let push = touch.offset * (penalty_force(touch.depth, stiffness) / touch.offset.length());
-        f[touch.ball_body] = T::from_xyz(f[touch.ball_body].xyz() + push);
-        f[touch.a] = T::from_xyz(f[touch.a].xyz() - push * (1.0 - touch.s));
-        f[touch.b] = T::from_xyz(f[touch.b].xyz() - push * touch.s);
+        f[touch.ball_body] += push;
+        f[touch.a] -= push * (1.0 - touch.s);
+        f[touch.b] -= push * touch.s;
     });
 }
 

@@ -143,8 +143,8 @@ pub struct IntegratorScratch {
     pub stage_position: Vec<DVec3>,
     pub stage_velocity: Vec<DVec3>,
     pub stage_force: Vec<DVec3>,
-    /// RK4's stage forces, read where the spring kernel left them.
-    pub stage_forces: crate::physics::solver::StageForces,
+    /// The spring layer's scratch for the stages' force evaluations.
+    pub springs: crate::physics::springs::SpringScratch,
     pub sum_position: Vec<DVec3>,
     pub sum_velocity: Vec<DVec3>,
     /// Implicit Euler's linear system, and its last solution (the next solve's start).

@@ -34,6 +34,7 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
         &scratch.stage_velocity,
         angular_velocity,
         &mut scratch.stage_force,
+        &mut scratch.springs,
     );
     *force_evaluations += 1;
     for i in 0..n {

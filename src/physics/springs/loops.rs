@@ -1,0 +1,248 @@
+//! The spring loops, written once as plain Rust: the runs over contiguous columns and a gather
+//! loop for the springs left over. [`add_springs`] runs them compiled for the CPU level it is
+//! given ([`SpringKernel`]); every level gives the same bits.
+//!
+//! Per spring the loops compute `d = x[a] - x[b]`, `w = v[a] - v[b]`, `|d|^2` and `w . d` as glam
+//! sums them, the coefficient of [`tension_only_or_two_way_coefficient`] (a square root, a
+//! division, multiplies and adds), and add `d c` to end a and subtract it from end b. Rust never
+//! fuses `a * b + c` or reorders a floating-point sum on its own, and square root and division
+//! are correctly rounded in every lane, so a level's vector code does the portable build's IEEE
+//! operations in the same order: the same bits by construction.
+//!
+//! The order of the sums is fixed by the layout: a half's runs are summed into two force
+//! columns from zero (the forces on the runs' `a` ends and on their `b` ends, run after run),
+//! then `f += on_a - on_b` body by body, then the leftovers one by one in their order.
+
+use bevy::math::DVec3;
+
+use super::SpringKernel;
+use super::layout::{LaidOutSprings, RUN_BLOCK, RunBlock};
+use crate::physics::forces::tension_only_or_two_way_coefficient;
+use crate::physics::solver::SpringRow;
+
+/// The bodies' coordinates and the runs' forces in columns: `x`, `y`, `z` of the positions,
+/// of the velocities, of the forces on the runs' `a` ends and of those on their `b` ends, in
+/// one allocation, reused from one evaluation to the next.
+#[derive(Debug, Clone, Default)]
+pub struct RunColumns {
+    columns: Vec<f64>,
+    stride: usize,
+    /// Whether the force columns may hold anything but zeros (a sum cut short by a panic).
+    forces_dirty: bool,
+}
+
+impl RunColumns {
+    /// Room for `bodies` in each column. Consecutive columns start whole 4 KiB pages plus six
+    /// cache lines apart, so that the twelve spread over the offsets within a page: a load from
+    /// one column at the page offset of a store just made to another waits for that store (the
+    /// CPU matches the low 12 bits of the addresses first).
+    fn fit(&mut self, bodies: usize) {
+        const PAGE: usize = 4096 / 8;
+        const SPREAD: usize = 6 * 64 / 8;
+        let stride = bodies.div_ceil(PAGE) * PAGE + SPREAD;
+        if stride != self.stride {
+            self.stride = stride;
+            self.columns.clear();
+            self.columns.resize(12 * stride, 0.0);
+        }
+    }
+
+    fn split(&mut self) -> [&mut [f64]; 12] {
+        let mut columns = self.columns.chunks_exact_mut(self.stride);
+        std::array::from_fn(|_| columns.next().expect("twelve columns"))
+    }
+
+    /// Whether every force column is +0.0, as a new sum needs it.
+    #[cfg(test)]
+    pub(super) fn forces_are_zero(&self) -> bool {
+        let forces = &self.columns[6 * self.stride..];
+        !forces.is_empty() && forces.iter().all(|f| f.to_bits() == 0)
+    }
+}
+
+/// Adds every spring of `springs` into `f` (one force per body of `x` and `v`), compiled for
+/// `kernel`'s CPU level where this CPU has it, else portably (the same bits).
+pub fn add_springs(
+    kernel: SpringKernel,
+    springs: &LaidOutSprings,
+    (x, v): (&[DVec3], &[DVec3]),
+    f: &mut [DVec3],
+    columns: &mut RunColumns,
+) {
+    assert!(
+        v.len() == x.len() && f.len() == x.len() && springs.touched(usize::MAX).end <= x.len(),
+        "one position, velocity and force per body, and every spring on bodies of the system"
+    );
+    match kernel.usable() {
+        // SAFETY: `usable` checked that this CPU has the level's features.
+        #[cfg(target_arch = "x86_64")]
+        SpringKernel::Avx2 => unsafe { add_springs_avx2(springs, x, v, f, columns) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        SpringKernel::Avx512 => unsafe { add_springs_avx512(springs, x, v, f, columns) },
+        _ => add_springs_here(springs, x, v, f, columns),
+    }
+}
+
+/// [`add_springs_here`] compiled for a CPU level's target features.
+macro_rules! compiled_for {
+    ($name:ident, $features:literal) => {
+        /// # Safety
+        /// The CPU must have the features.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [DVec3], columns: &mut RunColumns) {
+            add_springs_here(springs, x, v, f, columns);
+        }
+    };
+}
+
+compiled_for!(add_springs_avx2, "avx,avx2");
+compiled_for!(add_springs_avx512, "avx,avx2,avx512f,avx512vl");
+
+/// The runs, then the leftovers.
+#[inline(always)]
+fn add_springs_here(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [DVec3], columns: &mut RunColumns) {
+    if !springs.runs.is_empty() {
+        add_runs(springs, x, v, f, columns);
+    }
+    add_gathered(&springs.leftovers, x, v, f);
+}
+
+/// The runs of `springs` into `f`: the bodies they span copied into columns, each run's blocks
+/// summed into the force columns (zero at the start), which are then added to `f` and zeroed.
+#[inline(always)]
+fn add_runs(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [DVec3], columns: &mut RunColumns) {
+    const N: usize = RUN_BLOCK;
+    let (low, high) = springs.span;
+    let bodies = high.min(x.len());
+    // A block reaches at most N - 1 bodies past the last one.
+    columns.fit(x.len() + N);
+    // The read-out zeroes what it read; a sum cut short (a panic between the runs and the
+    // read-out) leaves the columns marked, and the next one zeroes them first.
+    if columns.forces_dirty {
+        columns.columns[6 * columns.stride..].fill(0.0);
+    }
+    columns.forces_dirty = true;
+    let [px, py, pz, vx, vy, vz, fa_x, fa_y, fa_z, fb_x, fb_y, fb_z] = columns.split();
+    for (vectors, [x, y, z]) in [(x, [&mut *px, &mut *py, &mut *pz]), (v, [&mut *vx, &mut *vy, &mut *vz])] {
+        for (((vector, x), y), z) in vectors[low..bodies]
+            .iter()
+            .zip(&mut x[low..])
+            .zip(&mut y[low..])
+            .zip(&mut z[low..])
+        {
+            (*x, *y, *z) = (vector.x, vector.y, vector.z);
+        }
+    }
+    // A run's stretch of a column in blocks: one bounds check per run, not per block.
+    fn blocks(column: &[f64], at: usize, blocks: usize) -> &[[f64; N]] {
+        column[at..at + N * blocks].as_chunks::<N>().0
+    }
+    fn blocks_mut(column: &mut [f64], at: usize, blocks: usize) -> &mut [[f64; N]] {
+        column[at..at + N * blocks].as_chunks_mut::<N>().0
+    }
+    for run in &springs.runs {
+        let n = run.blocks();
+        let (a, b) = (run.a as usize, run.b as usize);
+        let [xa, ya, za, uxa, uya, uza] = [&*px, &*py, &*pz, &*vx, &*vy, &*vz].map(|c| blocks(c, a, n));
+        let [xb, yb, zb, uxb, uyb, uzb] = [&*px, &*py, &*pz, &*vx, &*vy, &*vz].map(|c| blocks(c, b, n));
+        let parameters = &springs.blocks[run.first as usize..run.first as usize + n];
+        let [on_a_x, on_a_y, on_a_z] = [&mut *fa_x, &mut *fa_y, &mut *fa_z].map(|c| blocks_mut(c, a, n));
+        let [on_b_x, on_b_y, on_b_z] = [&mut *fb_x, &mut *fb_y, &mut *fb_z].map(|c| blocks_mut(c, b, n));
+        for k in 0..n {
+            let RunBlock {
+                rest_length,
+                stiffness,
+                damping,
+                tension_only,
+                in_run,
+            } = &parameters[k];
+            let mut force = [[0.0; N]; 3];
+            for l in 0..N {
+                let (dx, dy, dz) = (xa[k][l] - xb[k][l], ya[k][l] - yb[k][l], za[k][l] - zb[k][l]);
+                let (wx, wy, wz) = (uxa[k][l] - uxb[k][l], uya[k][l] - uyb[k][l], uza[k][l] - uzb[k][l]);
+                let length_sq = dx * dx + dy * dy + dz * dz;
+                let w_dot_d = wx * dx + wy * dy + wz * dz;
+                let c = tension_only_or_two_way_coefficient(
+                    tension_only[l] != 0.0,
+                    length_sq,
+                    w_dot_d,
+                    rest_length[l],
+                    stiffness[l],
+                    damping[l],
+                );
+                // Lanes past the run's end add +0.0: a mask, not a select, so that the compiler
+                // has no branch to turn into masked loads.
+                let in_run = |force: f64| f64::from_bits(force.to_bits() & in_run[l]);
+                (force[0][l], force[1][l], force[2][l]) = (in_run(dx * c), in_run(dy * c), in_run(dz * c));
+            }
+            for (ends, force) in [&mut on_a_x[k], &mut on_a_y[k], &mut on_a_z[k]].into_iter().zip(&force) {
+                for l in 0..N {
+                    ends[l] += force[l];
+                }
+            }
+            for (ends, force) in [&mut on_b_x[k], &mut on_b_y[k], &mut on_b_z[k]].into_iter().zip(&force) {
+                for l in 0..N {
+                    ends[l] += force[l];
+                }
+            }
+        }
+    }
+    // Read out and zeroed for the next sum. Past the last body the lanes past the runs' ends
+    // added only +0.0: those stay zero.
+    let on_a = fa_x[low..bodies].iter_mut().zip(&mut fa_y[low..]).zip(&mut fa_z[low..]);
+    let on_b = fb_x[low..bodies].iter_mut().zip(&mut fb_y[low..]).zip(&mut fb_z[low..]);
+    for (f, (((ax, ay), az), ((bx, by), bz))) in f[low..bodies].iter_mut().zip(on_a.zip(on_b)) {
+        *f += DVec3::new(*ax, *ay, *az) - DVec3::new(*bx, *by, *bz);
+        (*ax, *ay, *az, *bx, *by, *bz) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    }
+    columns.forces_dirty = false;
+}
+
+/// Springs per pass of [`add_gathered`].
+const GATHER_CHUNK: usize = 32;
+
+/// Springs in any order into `f`, in chunks of three passes each: gather each spring's
+/// separation, `|d|^2`, `w . d` and parameters into small arrays; the coefficients, a loop over
+/// those arrays alone that vectorizes (its square roots and divisions many in flight); then the
+/// forces into both ends, in spring order.
+#[inline(always)]
+pub(super) fn add_gathered(springs: &[SpringRow], x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
+    let mut separation = [DVec3::ZERO; GATHER_CHUNK];
+    let mut length_sq = [0.0f64; GATHER_CHUNK];
+    let mut w_dot_d = [0.0f64; GATHER_CHUNK];
+    let mut parameters = [(0.0f64, 0.0f64, 0.0f64, false); GATHER_CHUNK];
+    let mut coefficient = [0.0f64; GATHER_CHUNK];
+    for chunk in springs.chunks(GATHER_CHUNK) {
+        for (k, spring) in chunk.iter().enumerate() {
+            let (a, b) = (spring.a as usize, spring.b as usize);
+            let d = x[a] - x[b];
+            separation[k] = d;
+            length_sq[k] = d.length_squared();
+            w_dot_d[k] = (v[a] - v[b]).dot(d);
+            parameters[k] = (
+                spring.rest_length,
+                spring.stiffness,
+                spring.damping,
+                spring.tension_only,
+            );
+        }
+        for k in 0..chunk.len() {
+            let (rest_length, stiffness, damping, tension_only) = parameters[k];
+            coefficient[k] = tension_only_or_two_way_coefficient(
+                tension_only,
+                length_sq[k],
+                w_dot_d[k],
+                rest_length,
+                stiffness,
+                damping,
+            );
+        }
+        for (k, spring) in chunk.iter().enumerate() {
+            let fa = separation[k] * coefficient[k];
+            f[spring.a as usize] += fa;
+            f[spring.b as usize] -= fa;
+        }
+    }
+}
