@@ -10,8 +10,8 @@ use std::sync::OnceLock;
 
 use crate::physics::solver::SpringRow;
 
-/// Springs per block of a run, and the fewest a run has.
-pub const RUN_BLOCK: usize = 8;
+/// The fewest springs a run has: shorter rows go to the gather loop.
+pub const SHORTEST_RUN: usize = 8;
 
 /// A system with at least this many springs sums their forces in two fixed halves (the first
 /// `springs / 2` and the rest, each from zero, added at the end), so that the halves can run on
@@ -27,9 +27,8 @@ pub fn first_half_len(springs: usize) -> usize {
     }
 }
 
-/// `len` springs with ends `(a + i, b + i)`, their parameters in lane `i % RUN_BLOCK` of the
-/// half's block `first + i / RUN_BLOCK`. The last block may be short: its lanes past the run add
-/// nothing.
+/// `len` springs with ends `(a + i, b + i)`, their parameters in lanes `first..first + len` of
+/// the half's [`RunLanes`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SpringRun {
     pub a: u32,
@@ -38,44 +37,32 @@ pub struct SpringRun {
     pub len: u32,
 }
 
-impl SpringRun {
-    pub(super) fn blocks(&self) -> usize {
-        (self.len as usize).div_ceil(RUN_BLOCK)
-    }
-}
-
-/// The parameters of a block of a run's springs, lane by lane, in one record: the block loop
-/// reads them through one pointer.
-#[derive(Debug, Clone, Copy, Default)]
-pub(super) struct RunBlock {
-    pub rest_length: [f64; RUN_BLOCK],
-    pub stiffness: [f64; RUN_BLOCK],
-    pub damping: [f64; RUN_BLOCK],
+/// The parameters of the runs' springs, one lane per spring, run after run.
+#[derive(Debug, Clone, Default)]
+pub(super) struct RunLanes {
+    pub rest_length: Vec<f64>,
+    pub stiffness: Vec<f64>,
+    pub damping: Vec<f64>,
     /// 1 for a tension-only spring, 0 for a two-way one (an `f64`, so that the test is a lane
-    /// compare in any vector unit).
-    pub tension_only: [f64; RUN_BLOCK],
-    /// All ones for a spring of the run, zero for the lanes past its end: a mask on the bits of
-    /// the forces, so that those lanes add +0.0 whatever the bodies past the run hold.
-    pub in_run: [u64; RUN_BLOCK],
+    /// compare in any vector unit, not a widened byte).
+    pub tension_only: Vec<f64>,
 }
 
 /// One half of a system's springs (all of them below [`SPLIT_SPRINGS_AT`]), as runs and the rest.
 #[derive(Debug, Clone, Default)]
 pub struct LaidOutSprings {
     pub runs: Vec<SpringRun>,
-    /// The runs' parameters, block by block.
-    pub(super) blocks: Vec<RunBlock>,
+    pub(super) lanes: RunLanes,
     /// The springs in no run, in the order they had.
     pub leftovers: Vec<SpringRow>,
-    /// The bodies the runs' blocks span, `span.0..span.1` (a run's last block may reach up to
-    /// `RUN_BLOCK - 1` bodies past the last body).
+    /// The bodies the runs' ends span, `span.0..span.1`.
     pub(super) span: (usize, usize),
     /// The bodies any of the springs touches: `touched.0..touched.1`.
     touched: (usize, usize),
 }
 
 impl LaidOutSprings {
-    /// `springs` as runs (every row of at least [`RUN_BLOCK`] springs of one step between their
+    /// `springs` as runs (every row of at least [`SHORTEST_RUN`] springs of one step between their
     /// ends over consecutive bodies) and the rest. Which springs make runs, and their order,
     /// depend only on which springs there are, not on their order; the rest keep theirs.
     pub fn new(springs: &[SpringRow]) -> Self {
@@ -97,29 +84,25 @@ impl LaidOutSprings {
             } {
                 end += 1;
             }
-            if end - start >= RUN_BLOCK {
+            if end - start >= SHORTEST_RUN {
                 let run = SpringRun {
                     a: first.a,
                     b: first.b,
-                    first: laid_out.blocks.len() as u32,
+                    first: laid_out.lanes.rest_length.len() as u32,
                     len: (end - start) as u32,
                 };
                 laid_out.runs.push(run);
-                // The last block's lanes past the run keep the default's zeros.
-                let blocks = run.first as usize + run.blocks();
-                laid_out.blocks.resize(blocks, RunBlock::default());
-                for (i, &j) in by_row[start..end].iter().enumerate() {
+                let lanes = &mut laid_out.lanes;
+                for &j in &by_row[start..end] {
                     let s = &springs[j];
                     in_run[j] = true;
-                    let (block, l) = (&mut laid_out.blocks[run.first as usize + i / RUN_BLOCK], i % RUN_BLOCK);
-                    block.rest_length[l] = s.rest_length;
-                    block.stiffness[l] = s.stiffness;
-                    block.damping[l] = s.damping;
-                    block.tension_only[l] = if s.tension_only { 1.0 } else { 0.0 };
-                    block.in_run[l] = u64::MAX;
+                    lanes.rest_length.push(s.rest_length);
+                    lanes.stiffness.push(s.stiffness);
+                    lanes.damping.push(s.damping);
+                    lanes.tension_only.push(if s.tension_only { 1.0 } else { 0.0 });
                 }
                 let low = first.a.min(first.b) as usize;
-                let high = first.a.max(first.b) as usize + run.blocks() * RUN_BLOCK;
+                let high = first.a.max(first.b) as usize + run.len as usize;
                 laid_out.span = (laid_out.span.0.min(low), laid_out.span.1.max(high));
             }
             start = end;

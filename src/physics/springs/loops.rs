@@ -12,11 +12,15 @@
 //! The order of the sums is fixed by the layout: a half's runs are summed into two force
 //! columns from zero (the forces on the runs' `a` ends and on their `b` ends, run after run),
 //! then `f += on_a - on_b` body by body, then the leftovers one by one in their order.
+//!
+//! Both loops take their springs in chunks, each in three passes: the separations and dot
+//! products, then the coefficients (a loop of square roots and divisions and nothing else to
+//! wait for, so that many are in flight at once), then the forces into the ends.
 
 use bevy::math::DVec3;
 
 use super::SpringKernel;
-use super::layout::{LaidOutSprings, RUN_BLOCK, RunBlock};
+use super::layout::{LaidOutSprings, RunLanes};
 use crate::physics::forces::tension_only_or_two_way_coefficient;
 use crate::physics::solver::SpringRow;
 
@@ -109,15 +113,15 @@ fn add_springs_here(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut 
     add_gathered(&springs.leftovers, x, v, f);
 }
 
-/// The runs of `springs` into `f`: the bodies they span copied into columns, each run's blocks
-/// summed into the force columns (zero at the start), which are then added to `f` and zeroed.
+/// Springs per chunk of a run (most runs are one chunk).
+const RUN_CHUNK: usize = 64;
+
+/// The runs of `springs` into `f`: the bodies they span copied into columns, each run summed in
+/// chunks into the force columns (zero at the start), which are then added to `f` and zeroed.
 #[inline(always)]
 fn add_runs(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [DVec3], columns: &mut RunColumns) {
-    const N: usize = RUN_BLOCK;
     let (low, high) = springs.span;
-    let bodies = high.min(x.len());
-    // A block reaches at most N - 1 bodies past the last one.
-    columns.fit(x.len() + N);
+    columns.fit(x.len());
     // The read-out zeroes what it read; a sum cut short (a panic between the runs and the
     // read-out) leaves the columns marked, and the next one zeroes them first.
     if columns.forces_dirty {
@@ -126,7 +130,7 @@ fn add_runs(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [DVec3],
     columns.forces_dirty = true;
     let [px, py, pz, vx, vy, vz, fa_x, fa_y, fa_z, fb_x, fb_y, fb_z] = columns.split();
     for (vectors, [x, y, z]) in [(x, [&mut *px, &mut *py, &mut *pz]), (v, [&mut *vx, &mut *vy, &mut *vz])] {
-        for (((vector, x), y), z) in vectors[low..bodies]
+        for (((vector, x), y), z) in vectors[low..high]
             .iter()
             .zip(&mut x[low..])
             .zip(&mut y[low..])
@@ -135,69 +139,101 @@ fn add_runs(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [DVec3],
             (*x, *y, *z) = (vector.x, vector.y, vector.z);
         }
     }
-    // A run's stretch of a column in blocks: one bounds check per run, not per block.
-    fn blocks(column: &[f64], at: usize, blocks: usize) -> &[[f64; N]] {
-        column[at..at + N * blocks].as_chunks::<N>().0
-    }
-    fn blocks_mut(column: &mut [f64], at: usize, blocks: usize) -> &mut [[f64; N]] {
-        column[at..at + N * blocks].as_chunks_mut::<N>().0
-    }
+    let (px, py, pz, vx, vy, vz) = (&*px, &*py, &*pz, &*vx, &*vy, &*vz);
+    let mut chunk = RunChunk::default();
     for run in &springs.runs {
-        let n = run.blocks();
-        let (a, b) = (run.a as usize, run.b as usize);
-        let [xa, ya, za, uxa, uya, uza] = [&*px, &*py, &*pz, &*vx, &*vy, &*vz].map(|c| blocks(c, a, n));
-        let [xb, yb, zb, uxb, uyb, uzb] = [&*px, &*py, &*pz, &*vx, &*vy, &*vz].map(|c| blocks(c, b, n));
-        let parameters = &springs.blocks[run.first as usize..run.first as usize + n];
-        let [on_a_x, on_a_y, on_a_z] = [&mut *fa_x, &mut *fa_y, &mut *fa_z].map(|c| blocks_mut(c, a, n));
-        let [on_b_x, on_b_y, on_b_z] = [&mut *fb_x, &mut *fb_y, &mut *fb_z].map(|c| blocks_mut(c, b, n));
-        for k in 0..n {
-            let RunBlock {
-                rest_length,
-                stiffness,
-                damping,
-                tension_only,
-                in_run,
-            } = &parameters[k];
-            let mut force = [[0.0; N]; 3];
-            for l in 0..N {
-                let (dx, dy, dz) = (xa[k][l] - xb[k][l], ya[k][l] - yb[k][l], za[k][l] - zb[k][l]);
-                let (wx, wy, wz) = (uxa[k][l] - uxb[k][l], uya[k][l] - uyb[k][l], uza[k][l] - uzb[k][l]);
-                let length_sq = dx * dx + dy * dy + dz * dz;
-                let w_dot_d = wx * dx + wy * dy + wz * dz;
-                let c = tension_only_or_two_way_coefficient(
-                    tension_only[l] != 0.0,
-                    length_sq,
-                    w_dot_d,
-                    rest_length[l],
-                    stiffness[l],
-                    damping[l],
-                );
-                // Lanes past the run's end add +0.0: a mask, not a select, so that the compiler
-                // has no branch to turn into masked loads.
-                let in_run = |force: f64| f64::from_bits(force.to_bits() & in_run[l]);
-                (force[0][l], force[1][l], force[2][l]) = (in_run(dx * c), in_run(dy * c), in_run(dz * c));
+        let (a, b, first) = (run.a as usize, run.b as usize, run.first as usize);
+        let mut done = 0;
+        while done < run.len as usize {
+            let m = (run.len as usize - done).min(RUN_CHUNK);
+            let (a, b, lanes) = (a + done, b + done, first + done..first + done + m);
+            fn at(column: &[f64], [a, b]: [usize; 2], m: usize) -> [&[f64]; 2] {
+                [&column[a..a + m], &column[b..b + m]]
             }
-            for (ends, force) in [&mut on_a_x[k], &mut on_a_y[k], &mut on_a_z[k]].into_iter().zip(&force) {
-                for l in 0..N {
-                    ends[l] += force[l];
+            let ends = |column| at(column, [a, b], m);
+            chunk.separate([ends(px), ends(py), ends(pz)], [ends(vx), ends(vy), ends(vz)]);
+            chunk.coefficients(&springs.lanes, lanes);
+            for (on, end) in [
+                ([&mut *fa_x, &mut *fa_y, &mut *fa_z], a),
+                ([&mut *fb_x, &mut *fb_y, &mut *fb_z], b),
+            ] {
+                for (on, d) in on.into_iter().zip(&chunk.d) {
+                    for ((on, d), c) in on[end..end + m].iter_mut().zip(&d[..m]).zip(&chunk.c[..m]) {
+                        *on += *d * *c;
+                    }
                 }
             }
-            for (ends, force) in [&mut on_b_x[k], &mut on_b_y[k], &mut on_b_z[k]].into_iter().zip(&force) {
-                for l in 0..N {
-                    ends[l] += force[l];
-                }
-            }
+            done += m;
         }
     }
-    // Read out and zeroed for the next sum. Past the last body the lanes past the runs' ends
-    // added only +0.0: those stay zero.
-    let on_a = fa_x[low..bodies].iter_mut().zip(&mut fa_y[low..]).zip(&mut fa_z[low..]);
-    let on_b = fb_x[low..bodies].iter_mut().zip(&mut fb_y[low..]).zip(&mut fb_z[low..]);
-    for (f, (((ax, ay), az), ((bx, by), bz))) in f[low..bodies].iter_mut().zip(on_a.zip(on_b)) {
+    // Read out and zeroed for the next sum.
+    let on_a = fa_x[low..high].iter_mut().zip(&mut fa_y[low..]).zip(&mut fa_z[low..]);
+    let on_b = fb_x[low..high].iter_mut().zip(&mut fb_y[low..]).zip(&mut fb_z[low..]);
+    for (f, (((ax, ay), az), ((bx, by), bz))) in f[low..high].iter_mut().zip(on_a.zip(on_b)) {
         *f += DVec3::new(*ax, *ay, *az) - DVec3::new(*bx, *by, *bz);
         (*ax, *ay, *az, *bx, *by, *bz) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     }
     columns.forces_dirty = false;
+}
+
+/// A chunk of a run's springs between its passes: each spring's separation `d`, `|d|^2`,
+/// `w . d` and coefficient.
+struct RunChunk {
+    d: [[f64; RUN_CHUNK]; 3],
+    length_sq: [f64; RUN_CHUNK],
+    w_dot_d: [f64; RUN_CHUNK],
+    c: [f64; RUN_CHUNK],
+}
+
+impl Default for RunChunk {
+    fn default() -> Self {
+        Self {
+            d: [[0.0; RUN_CHUNK]; 3],
+            length_sq: [0.0; RUN_CHUNK],
+            w_dot_d: [0.0; RUN_CHUNK],
+            c: [0.0; RUN_CHUNK],
+        }
+    }
+}
+
+impl RunChunk {
+    /// `d = x[a] - x[b]`, `|d|^2` and `w . d` as glam sums them, for the springs whose ends'
+    /// coordinates are `x` and velocities `v` (each `[a ends, b ends]`, one slice per axis).
+    #[inline(always)]
+    fn separate(&mut self, [x, y, z]: [[&[f64]; 2]; 3], [vx, vy, vz]: [[&[f64]; 2]; 3]) {
+        let m = x[0].len();
+        let [dx, dy, dz] = &mut self.d;
+        let (length_sq, w_dot_d) = (&mut self.length_sq[..m], &mut self.w_dot_d[..m]);
+        let (dx, dy, dz) = (&mut dx[..m], &mut dy[..m], &mut dz[..m]);
+        let ([xa, xb], [ya, yb], [za, zb]) = (x.map(|c| &c[..m]), y.map(|c| &c[..m]), z.map(|c| &c[..m]));
+        let ([ua, ub], [va, vb], [wa, wb]) = (vx.map(|c| &c[..m]), vy.map(|c| &c[..m]), vz.map(|c| &c[..m]));
+        for l in 0..m {
+            (dx[l], dy[l], dz[l]) = (xa[l] - xb[l], ya[l] - yb[l], za[l] - zb[l]);
+            let (wx, wy, wz) = (ua[l] - ub[l], va[l] - vb[l], wa[l] - wb[l]);
+            length_sq[l] = dx[l] * dx[l] + dy[l] * dy[l] + dz[l] * dz[l];
+            w_dot_d[l] = wx * dx[l] + wy * dy[l] + wz * dz[l];
+        }
+    }
+
+    /// Each spring's coefficient, its parameters in `lanes` of the runs' lanes.
+    #[inline(always)]
+    fn coefficients(&mut self, parameters: &RunLanes, lanes: std::ops::Range<usize>) {
+        let m = lanes.len();
+        let (length_sq, w_dot_d, c) = (&self.length_sq[..m], &self.w_dot_d[..m], &mut self.c[..m]);
+        let rest_length = &parameters.rest_length[lanes.clone()];
+        let (stiffness, damping) = (&parameters.stiffness[lanes.clone()], &parameters.damping[lanes.clone()]);
+        let tension_only = &parameters.tension_only[lanes];
+        for l in 0..m {
+            c[l] = tension_only_or_two_way_coefficient(
+                tension_only[l] != 0.0,
+                length_sq[l],
+                w_dot_d[l],
+                rest_length[l],
+                stiffness[l],
+                damping[l],
+            );
+        }
+    }
 }
 
 /// Springs per pass of [`add_gathered`].

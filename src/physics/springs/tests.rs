@@ -3,7 +3,7 @@
 
 use bevy::math::DVec3;
 
-use super::layout::{LaidOutSprings, RUN_BLOCK, SCHEDULE_WINDOW, SpringRun, schedule};
+use super::layout::{LaidOutSprings, SCHEDULE_WINDOW, SHORTEST_RUN, SpringRun, schedule};
 use super::loops::{RunColumns, add_gathered, add_springs};
 use super::*;
 use crate::physics::forces::tension_only_or_two_way_coefficient;
@@ -201,10 +201,9 @@ fn a_sheets_rows_are_runs_each_spring_once_the_rest_in_their_order() {
         .map(|s| (s.a, s.b, s.stiffness.to_bits()))
         .collect();
     for run in &laid_out.runs {
-        assert!(run.len as usize >= RUN_BLOCK, "{run:?}");
+        assert!(run.len as usize >= SHORTEST_RUN, "{run:?}");
         for i in 0..run.len {
-            let block = &laid_out.blocks[run.first as usize + i as usize / RUN_BLOCK];
-            let l = i as usize % RUN_BLOCK;
+            let (lanes, lane) = (&laid_out.lanes, (run.first + i) as usize);
             let (a, b) = (run.a + i, run.b + i);
             let row = rows
                 .iter()
@@ -212,10 +211,10 @@ fn a_sheets_rows_are_runs_each_spring_once_the_rest_in_their_order() {
                 .expect("a spring of the sheet");
             assert_eq!(
                 (
-                    block.rest_length[l],
-                    block.stiffness[l],
-                    block.damping[l],
-                    block.tension_only[l] != 0.0
+                    lanes.rest_length[lane],
+                    lanes.stiffness[lane],
+                    lanes.damping[lane],
+                    lanes.tension_only[lane] != 0.0
                 ),
                 (row.rest_length, row.stiffness, row.damping, row.tension_only),
                 "spring {a}-{b}'s parameters"
@@ -281,12 +280,11 @@ fn runs_give_the_springs_forces_and_every_level_the_same_bits() {
     }
 }
 
-/// A chain of 20 springs (one run: two whole blocks and one of four) through every awkward case
-/// of a spring, and four bodies past its end that only the last block's empty lanes reach, one
-/// moving at NaN.
+/// A chain of 20 springs (one run, longer than a vector's lanes and not a multiple of them)
+/// through every awkward case of a spring, and four bodies past its end, one moving at NaN.
 ///
-/// Fails when a level differs from the portable one in any bit, or when the empty lanes add
-/// anything (the NaN would reach the bodies past the chain).
+/// Fails when a level differs from the portable one in any bit, or when the run reaches past
+/// its end (the NaN would reach the bodies past the chain).
 #[test]
 fn a_runs_awkward_springs_agree_bit_for_bit_and_its_empty_lanes_add_nothing() {
     let (links, bodies) = (20, 25);
@@ -305,7 +303,7 @@ fn a_runs_awkward_springs_agree_bit_for_bit_and_its_empty_lanes_add_nothing() {
         .collect();
     let laid_out = LaidOutSprings::new(&rows);
     assert_eq!(laid_out.runs.len(), 1, "one run");
-    assert_eq!(laid_out.runs[0].blocks(), 3, "two whole blocks and a short one");
+    assert_eq!(laid_out.runs[0].len, 20);
     let start: Vec<DVec3> = (0..bodies).map(|i| DVec3::splat(0.5 - i as f64)).collect();
     let reference = added(SpringKernel::Portable, &laid_out, (&x, &v), &start);
     assert!(
@@ -424,7 +422,7 @@ fn changing_the_rows_lays_them_out_again() {
     springs.rows_mut().iter_mut().for_each(|s| s.stiffness = 7.0);
     let laid_out = whole(&springs);
     assert!(
-        laid_out.blocks[0].stiffness.iter().all(|&k| k == 7.0),
+        laid_out.lanes.stiffness.iter().all(|&k| k == 7.0),
         "the runs' new stiffness"
     );
     assert!(
