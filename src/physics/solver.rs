@@ -157,10 +157,12 @@ impl MassSpringModel {
         f: &mut [DVec3],
         scratch: &mut SpringScratch,
     ) {
-        self.accumulate_forces_but_springs(x, v, spin, f);
-        if !self.skip_springs {
+        let others = |f: &mut [DVec3]| self.accumulate_forces_but_springs(x, v, spin, f);
+        if self.skip_springs {
+            others(f);
+        } else {
             self.springs
-                .add_forces(self.spring_kernel, self.threads(), (x, v), f, scratch);
+                .add_forces(self.spring_kernel, self.threads(), (x, v), (f, others), scratch);
         }
     }
 

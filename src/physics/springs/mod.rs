@@ -260,19 +260,24 @@ impl Threads {
 }
 
 impl Springs {
-    /// Adds every spring and its damper, equal and opposite on the two ends, into `f` at state
-    /// `(x, v)`, with the loops of `kernel` and the halves of a large system on `threads`.
+    /// Sets `f` to `others(f)` (the forces but the springs') plus every spring and its damper,
+    /// equal and opposite on the two ends, at state `(x, v)`, with the loops of `kernel` and the
+    /// halves of a large system on `threads` (`others` beside the second half, on the thread
+    /// that sums the first).
     pub fn add_forces(
         &self,
         kernel: SpringKernel,
         threads: Threads,
         state: (&[DVec3], &[DVec3]),
-        f: &mut [DVec3],
+        (f, others): (&mut [DVec3], impl FnOnce(&mut [DVec3]) + Send),
         scratch: &mut SpringScratch,
     ) {
         let [first_columns, second_columns] = &mut scratch.columns;
         match self.laid_out() {
-            Halves::Whole(whole) => loops::add_springs(kernel, whole, state, f, first_columns),
+            Halves::Whole(whole) => {
+                others(f);
+                loops::add_springs(kernel, whole, state, f, first_columns);
+            }
             Halves::Two(first, second) => {
                 // The second half from zero where it reaches, into its own buffer, then added:
                 // the same sums whichever thread runs it.
@@ -280,7 +285,10 @@ impl Springs {
                 let half = &mut scratch.second_half;
                 half.resize(f.len(), DVec3::ZERO);
                 let two = threads.join(
-                    || loops::add_springs(kernel, first, state, f, first_columns),
+                    || {
+                        others(f);
+                        loops::add_springs(kernel, first, state, f, first_columns);
+                    },
                     || {
                         half[reached.clone()].fill(DVec3::ZERO);
                         loops::add_springs(kernel, second, state, half, second_columns);

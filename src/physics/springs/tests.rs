@@ -377,8 +377,9 @@ fn a_large_systems_halves_give_the_same_bits_on_any_thread_at_any_level_whatever
     assert!(matches!(springs.laid_out(), Halves::Two(..)));
     let start: Vec<DVec3> = (0..x.len()).map(|i| DVec3::new(0.5, -1.0, 0.25 * i as f64)).collect();
     let sum = |kernel, threads, scratch: &mut SpringScratch, v: &[DVec3]| {
-        let mut f = start.clone();
-        springs.add_forces(kernel, threads, (&x, v), &mut f, scratch);
+        let mut f = vec![DVec3::NAN; x.len()];
+        let others = |f: &mut [DVec3]| f.copy_from_slice(&start);
+        springs.add_forces(kernel, threads, (&x, v), (&mut f, others), scratch);
         f
     };
     let fresh = sum(SpringKernel::Portable, Threads::One, &mut SpringScratch::default(), &v);
