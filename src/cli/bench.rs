@@ -186,6 +186,20 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         "  {:<18} textbook {:>8.1} us a step, swish {:>8.1} us: {:.2}x faster",
         naive.scene, naive.naive_step_us, naive.plain_step_us, naive.speedup
     );
+    println!();
+    println!(
+        "the machine's floor, a chain's springs and dampers over contiguous columns and nothing else, against the goal net's RK4 step:"
+    );
+    for floor in &report.floor {
+        let step = |value: Option<f64>, unit: &str| value.map_or("-".to_owned(), |v| format!("{v:.2}{unit}"));
+        println!(
+            "  {:<9} the loop {:>6.2} ns a spring; the step {:>8} a spring evaluation, {:>6} the loop",
+            floor.kernel.name(),
+            floor.loop_ns_per_spring,
+            step(floor.step_ns_per_spring_evaluation, " ns"),
+            step(floor.over_the_floor, "x")
+        );
+    }
     if let Some(whole) = &report.whole_command {
         println!();
         println!(

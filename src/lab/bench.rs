@@ -188,6 +188,50 @@ pub struct NaiveTiming {
     pub end_apart_m: f64,
 }
 
+/// The machine's floor for a spring at one CPU level ([`super::naive::chain_alone`]), beside
+/// the goal net's whole RK4 step per spring evaluation at the same level (the kernel table's).
+#[derive(Debug, Clone, Serialize)]
+pub struct FloorTiming {
+    pub kernel: SpringKernel,
+    /// The chain's loop alone, nanoseconds a spring (the median of the rounds).
+    pub loop_ns_per_spring: f64,
+    /// The goal net's RK4 step on the plain arrays over its springs and evaluations, ns.
+    pub step_ns_per_spring_evaluation: Option<f64>,
+    /// step / loop: what the step costs beyond the machine's floor, as a factor.
+    pub over_the_floor: Option<f64>,
+}
+
+/// [`FloorTiming`] of every level this CPU has: `repeats` rounds of `sums` sums of a chain of
+/// `springs` springs each.
+pub fn time_floor(springs: usize, sums: usize, repeats: usize, kernels: &[KernelTiming]) -> Vec<FloorTiming> {
+    let mut chain = super::naive::Chain::new(springs);
+    SpringKernel::available()
+        .into_iter()
+        .map(|kernel| {
+            let samples = (0..repeats.max(1))
+                .map(|_| {
+                    let started = Instant::now();
+                    for _ in 0..sums {
+                        super::naive::chain_alone(kernel, std::hint::black_box(&mut chain));
+                    }
+                    started.elapsed().as_secs_f64() * 1e9 / (sums * springs) as f64
+                })
+                .collect();
+            let loop_ns_per_spring = median(samples);
+            let step = kernels
+                .iter()
+                .find(|k| k.scene == "goal-net" && k.kernel == kernel && k.scheduled)
+                .map(|k| k.ns_per_spring_evaluation);
+            FloorTiming {
+                kernel,
+                loop_ns_per_spring,
+                step_ns_per_spring_evaluation: step,
+                over_the_floor: step.map(|step| step / loop_ns_per_spring),
+            }
+        })
+        .collect()
+}
+
 /// A whole `swish simulate` process, as a user waits for it: its wall time and its simulated
 /// seconds per wall second.
 #[derive(Debug, Clone, Serialize)]
@@ -244,6 +288,8 @@ pub struct BenchReport {
     pub ecs_parts: Vec<EcsParts>,
     /// RK4 on the goal net against the textbook RK4 of the same net.
     pub naive: NaiveTiming,
+    /// The machine's floor for a spring at each level, beside the goal net's step.
+    pub floor: Vec<FloorTiming>,
     /// The whole `swish simulate` command on the goal net; `None` where this process is not the
     /// `swish` program (it runs itself).
     pub whole_command: Option<WholeCommand>,
@@ -929,7 +975,7 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
             time_one_and_two_threads(scene, 4 * *ticks, repeats)
         })
         .collect();
-    let kernels = scenes[2..]
+    let kernels: Vec<KernelTiming> = scenes[2..]
         .iter()
         .flat_map(|(scene, ticks)| {
             let dt = if scene.dt < 0.001 { scene.dt } else { 0.001 };
@@ -958,6 +1004,8 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
             Some(time_ecs_parts(hoop, integrator, row.dt, *hoop_ticks, repeats))
         })
         .collect();
+    progress("the machine's floor: a chain's springs alone");
+    let floor = time_floor(7733, if quick { 20 } else { 200 }, repeats, &kernels);
     progress("the goal net: rk4 against the textbook rk4");
     let goal_net = scene::built_in("goal-net").expect("built in");
     let naive = time_naive(&goal_net, 0.001, ticks(10.0) * STEPS_PER_TICK, repeats);
@@ -980,6 +1028,7 @@ pub fn run(quick: bool, mut progress: impl FnMut(&str)) -> BenchReport {
         idle,
         ecs_parts,
         naive,
+        floor,
         whole_command,
     }
 }

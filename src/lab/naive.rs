@@ -1,7 +1,9 @@
-//! The reference `swish bench` weighs the spring layer against: RK4 of a net as a textbook
-//! writes it, on plain arrays of vectors, one spring at a time, a new vector for each stage.
-//! The same forces as the physics (gravity, drag, each spring and damper with its tension-only
-//! rule), no contacts: for a net that touches nothing, the same motion within round-off.
+//! The two references `swish bench` weighs the spring layer against: RK4 of a net as a textbook
+//! writes it ([`NaiveRk4`]: plain arrays of vectors, one spring at a time, a new vector for each
+//! stage; the same forces as the physics, no contacts: for a net that touches nothing, the same
+//! motion within round-off), and the machine's floor for a spring ([`chain_alone`]: the spring
+//! and damper of a chain over contiguous columns and nothing else, no rules, no layout, no
+//! state to copy).
 
 use bevy::math::DVec3;
 
@@ -78,5 +80,109 @@ impl NaiveRk4 {
             self.position[i] += average(&k1x, &k2x, &k3x, &k4x, i);
             self.velocity[i] += average(&k1v, &k2v, &k3v, &k4v, i);
         }
+    }
+}
+
+/// A chain of `springs` springs (body `i` to body `i + 1`) in columns: what [`chain_alone`] sums.
+#[derive(Debug, Clone)]
+pub struct Chain {
+    x: [Vec<f64>; 3],
+    v: [Vec<f64>; 3],
+    rest_length: Vec<f64>,
+    force: [Vec<f64>; 3],
+    total: [Vec<f64>; 3],
+}
+
+impl Chain {
+    /// A chain of `springs` springs, stretched and moving, each with its own rest length.
+    pub fn new(springs: usize) -> Self {
+        let bodies = springs + 1;
+        let along = |f: fn(f64) -> f64| -> Vec<f64> { (0..bodies).map(|i| f(i as f64)).collect() };
+        Self {
+            x: [
+                along(|t| 0.1 * t),
+                along(|t| (0.3 * t).sin() * 0.01),
+                along(|t| (0.7 * t).cos() * 0.01),
+            ],
+            v: [along(|t| (0.2 * t).sin()), along(|t| (0.5 * t).cos()), along(|_| 0.1)],
+            rest_length: (0..springs).map(|i| 0.09 + 0.001 * (i % 7) as f64).collect(),
+            force: std::array::from_fn(|_| vec![0.0; springs]),
+            total: std::array::from_fn(|_| vec![0.0; bodies]),
+        }
+    }
+
+    pub fn springs(&self) -> usize {
+        self.rest_length.len()
+    }
+}
+
+/// The chain's springs and dampers (the seed's `ks` and `kd`) into its bodies' forces, compiled
+/// for `level` where this CPU has it: each spring's force `d c` from its ends' columns (one
+/// square root, a division), then each body's `(f - F[i - 1]) + F[i]`.
+pub fn chain_alone(level: crate::physics::springs::SpringKernel, chain: &mut Chain) {
+    use crate::physics::springs::SpringKernel;
+    match level.usable() {
+        // SAFETY: `usable` checked that this CPU has the level's features.
+        #[cfg(target_arch = "x86_64")]
+        SpringKernel::Avx2 => unsafe { chain_avx2(chain) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        SpringKernel::Avx512 => unsafe { chain_avx512(chain) },
+        _ => chain_here(chain),
+    }
+}
+
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2")]
+unsafe fn chain_avx2(chain: &mut Chain) {
+    chain_here(chain);
+}
+
+/// # Safety
+/// The CPU must have AVX-512 F and VL.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,avx512f,avx512vl")]
+unsafe fn chain_avx512(chain: &mut Chain) {
+    chain_here(chain);
+}
+
+#[inline(always)]
+fn chain_here(chain: &mut Chain) {
+    let (ks, kd) = (2500.0, 50.0);
+    let n = chain.springs();
+    let Chain {
+        x: [x, y, z],
+        v: [vx, vy, vz],
+        rest_length,
+        force: [fx, fy, fz],
+        total,
+    } = chain;
+    let (x, y, z, vx, vy, vz) = (
+        &x[..n + 1],
+        &y[..n + 1],
+        &z[..n + 1],
+        &vx[..n + 1],
+        &vy[..n + 1],
+        &vz[..n + 1],
+    );
+    let (rest_length, fx, fy, fz) = (&rest_length[..n], &mut fx[..n], &mut fy[..n], &mut fz[..n]);
+    for i in 0..n {
+        let (dx, dy, dz) = (x[i] - x[i + 1], y[i] - y[i + 1], z[i] - z[i + 1]);
+        let (wx, wy, wz) = (vx[i] - vx[i + 1], vy[i] - vy[i + 1], vz[i] - vz[i + 1]);
+        let length_sq = dx * dx + dy * dy + dz * dz;
+        let inv_length = length_sq.sqrt().recip();
+        let c = -(ks * (length_sq * inv_length - rest_length[i]) + kd * (wx * dx + wy * dy + wz * dz) * inv_length)
+            * inv_length;
+        (fx[i], fy[i], fz[i]) = (dx * c, dy * c, dz * c);
+    }
+    for (total, force) in total.iter_mut().zip([&*fx, &*fy, &*fz]) {
+        let total = &mut total[..n + 1];
+        total[0] = force[0];
+        for i in 1..n {
+            total[i] = (total[i] - force[i - 1]) + force[i];
+        }
+        total[n] -= force[n - 1];
     }
 }

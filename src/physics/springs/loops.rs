@@ -153,15 +153,13 @@ fn add_runs(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [DVec3],
             let ends = |column| at(column, [a, b], m);
             chunk.separate([ends(px), ends(py), ends(pz)], [ends(vx), ends(vy), ends(vz)]);
             chunk.coefficients(&springs.lanes, lanes);
-            for (on, end) in [
-                ([&mut *fa_x, &mut *fa_y, &mut *fa_z], a),
-                ([&mut *fb_x, &mut *fb_y, &mut *fb_z], b),
-            ] {
-                for (on, d) in on.into_iter().zip(&chunk.d) {
-                    for ((on, d), c) in on[end..end + m].iter_mut().zip(&d[..m]).zip(&chunk.c[..m]) {
-                        *on += *d * *c;
-                    }
-                }
+            let (dx, dy, dz, c) = (&chunk.d[0][..m], &chunk.d[1][..m], &chunk.d[2][..m], &chunk.c[..m]);
+            let (on_ax, on_ay, on_az) = (&mut fa_x[a..a + m], &mut fa_y[a..a + m], &mut fa_z[a..a + m]);
+            let (on_bx, on_by, on_bz) = (&mut fb_x[b..b + m], &mut fb_y[b..b + m], &mut fb_z[b..b + m]);
+            for l in 0..m {
+                let (fx, fy, fz) = (dx[l] * c[l], dy[l] * c[l], dz[l] * c[l]);
+                (on_ax[l], on_ay[l], on_az[l]) = (on_ax[l] + fx, on_ay[l] + fy, on_az[l] + fz);
+                (on_bx[l], on_by[l], on_bz[l]) = (on_bx[l] + fx, on_by[l] + fy, on_bz[l] + fz);
             }
             done += m;
         }
