@@ -5,7 +5,7 @@ use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use serde::Serialize;
 
-use crate::physics::{Energy, PhysicsClock, PhysicsPace, PhysicsPlugin, PhysicsSettings, Solver};
+use crate::physics::{ClockMode, Energy, PhysicsClock, PhysicsPlugin, PhysicsSettings, Solver};
 use crate::scene::{self, SceneDescription};
 
 /// `MinimalPlugins` plus the physics plugin; each `update` runs exactly one fixed tick, every
@@ -20,9 +20,8 @@ pub fn minimal_app() -> App {
 
 /// Gives every schedule of `app` the single-threaded executor. A headless app's schedules hold
 /// a few small systems each, and the fixed tick's are one chain (`PhysicsSystems`): threads have
-/// nothing to overlap, and waking them cost more than the systems. (Measured on the hoop in ticks
-/// of 16 steps: the fixed tick's own executor cost about 3 us a step, the other schedules' about
-/// 5.5 us of the whole app update's 12.5 with symplectic Euler.)
+/// nothing to overlap, and waking them costs more than the systems (`swish bench`'s app column
+/// shows what the schedules cost around the physics).
 pub fn run_schedules_on_one_thread(app: &mut App) {
     let mut schedules = app.world_mut().resource_mut::<bevy::ecs::schedule::Schedules>();
     for (_, schedule) in schedules.iter_mut() {
@@ -89,18 +88,17 @@ impl HeadlessSim {
     pub fn run_steps(&mut self, steps: u64) -> u64 {
         let start = self.clock().steps;
         let ticks_before = self.clock().ticks;
-        self.app.world_mut().resource_mut::<PhysicsClock>().pace = PhysicsPace::Manual { pending_steps: steps };
+        self.app.world_mut().resource_mut::<PhysicsClock>().mode = ClockMode::Manual { pending_steps: steps };
         // The first update of an app may run no fixed tick; every later one runs exactly one.
         for _ in 0..3 {
             self.app.update();
             let clock = self.clock();
-            let done =
-                matches!(clock.pace, PhysicsPace::Manual { pending_steps: 0 }) || clock.blown_up_at_step.is_some();
+            let done = matches!(clock.mode, ClockMode::Manual { pending_steps: 0 }) || clock.blown_up_at_step.is_some();
             if done && clock.ticks > ticks_before {
                 break;
             }
         }
-        self.app.world_mut().resource_mut::<PhysicsClock>().pace = PhysicsPace::Manual { pending_steps: 0 };
+        self.app.world_mut().resource_mut::<PhysicsClock>().mode = ClockMode::Manual { pending_steps: 0 };
         self.clock().steps - start
     }
 

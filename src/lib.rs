@@ -8,6 +8,8 @@
 //! - [`render`]: drawing the court, the net and the balls.
 //! - [`play`]: the game in a window: its assembly (`PlayPlugin`), controls, HUD, screenshot mode.
 //! - [`overlay`]: the F1 debug overlay (egui): inspector, picking, live tuning, stats.
+//! - [`view`]: what the game's window shares with the overlay drawn over it (focus, camera,
+//!   margins).
 //! - [`cli`]: the `swish` command line.
 //!
 //! Every feature is a plugin struct (`PhysicsPlugin`, `GamePlugin`, `PlayPlugin`, ...), and its
@@ -45,3 +47,4 @@ pub mod physics;
 pub mod play;
 pub mod render;
 pub mod scene;
+pub mod view;

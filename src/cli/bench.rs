@@ -3,7 +3,7 @@
 
 use clap::Args;
 
-use super::CliError;
+use super::input::CliError;
 use crate::lab::bench;
 
 #[derive(Debug, Args)]
@@ -37,6 +37,19 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     let kernels: Vec<_> = report.spring_kernels.iter().map(|k| k.name()).collect();
     println!("spring kernels this CPU has: {}", kernels.join(", "));
     println!();
+    print_methods(&report);
+    print_levels(&report);
+    print_threads(&report);
+    print_implicit(&report);
+    print_scalings(&report);
+    print_idle(&report);
+    print_references(&report);
+    print_ecs_parts(&report);
+    Ok(())
+}
+
+/// The main table: every integrator on every scene.
+fn print_methods(report: &bench::BenchReport) {
     println!(
         "{:<18} {:<17} {:<9} {:>8} {:>9} {:>11} {:>9} {:>8} {:>10} {:>9} {:>10} {:>9} {:>9}",
         "scene",
@@ -77,6 +90,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
          transforms out; app: the whole app update around it; ns/spring: the plain step over its \
          springs and force evaluations, with the row's kernel and, beside it, the portable one)"
     );
+}
+
+/// Every CPU level on the plain arrays.
+fn print_levels(report: &bench::BenchReport) {
     println!();
     println!(
         "RK4 on the plain arrays: the portable kernel on the springs as laid out, then every kernel on \
@@ -100,6 +117,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             if k.same_bits { "yes" } else { "NO" }
         );
     }
+}
+
+/// One thread against two.
+fn print_threads(report: &bench::BenchReport) {
     println!();
     println!(
         "RK4 at 1 ms, the spring loop on one thread and on two in turns, the median round of each (the same result bit for bit):"
@@ -120,6 +141,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             two.realtime_factor
         );
     }
+}
+
+/// Implicit Euler with each preconditioner and stop.
+fn print_implicit(report: &bench::BenchReport) {
     println!();
     println!(
         "implicit Euler at 16 ms: the default solve (block-Jacobi, stopping at 1% of the step's error) \
@@ -142,6 +167,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             i.reference_dt * 1e3
         );
     }
+}
+
+/// The cost against particles and balls.
+fn print_scalings(report: &bench::BenchReport) {
     for (title, points) in [
         ("RK4 on sheets (particles)", &report.particle_scaling),
         ("balls on a floor", &report.ball_scaling),
@@ -159,6 +188,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             );
         }
     }
+}
+
+/// The idle scene, awake and asleep.
+fn print_idle(report: &bench::BenchReport) {
     let idle = &report.idle;
     println!();
     println!("idle scene ({}), RK4 at 1 ms:", idle.scene);
@@ -174,6 +207,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         "  ECS app:      {:.2} us awake, {:.3} us asleep: {:.1}x less (the app's per-tick cost stays)",
         idle.ecs_awake_step_us, idle.ecs_asleep_step_us, idle.ecs_drop
     );
+}
+
+/// The textbook RK4, the machine's floor and the whole command.
+fn print_references(report: &bench::BenchReport) {
     let naive = &report.naive;
     println!();
     println!(
@@ -223,6 +260,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             whole.one_core_speedup
         );
     }
+}
+
+/// The ECS step timed apart.
+fn print_ecs_parts(report: &bench::BenchReport) {
     for parts in &report.ecs_parts {
         println!();
         println!(
@@ -247,5 +288,4 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             println!("  {what:<28} {us:>7.2} us  {:>5.3}x plain", us / parts.plain_us);
         }
     }
-    Ok(())
 }

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::CliError;
-use crate::lab::charts::{ChartPlan, STUDIES, make_charts};
+use super::input::CliError;
+use crate::lab::charts::{ChartPlan, Study, make_charts};
 use crate::scene::nets::HoopNet;
 
 #[derive(Debug, Args)]
@@ -21,8 +21,8 @@ pub struct ChartArgs {
     #[arg(long)]
     pub json: bool,
     /// Run one study only.
-    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(STUDIES))]
-    pub only: Option<String>,
+    #[arg(long, value_enum)]
+    pub only: Option<Study>,
     /// The resolution study's meshes, loops x rows, coarse to fine, the last the reference:
     /// for example `12x8,24x16,48x32,64x42` (default: 6x4 up to 48x32).
     #[arg(long, value_delimiter = ',')]
@@ -68,9 +68,7 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
     } else {
         ChartPlan::full()
     };
-    if let Some(only) = &args.only {
-        plan.only = Some(only.clone());
-    }
+    plan.only = args.only;
     if let Some(meshes) = &args.meshes {
         plan.resolution.meshes = parse_meshes(meshes).map_err(CliError::Input)?;
     }

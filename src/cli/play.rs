@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::CliError;
+use super::input::CliError;
 use crate::play::{self, PlayOptions, SaveLocation, ScreenshotOptions, ScreenshotState};
 use crate::scene;
 

@@ -5,7 +5,7 @@ use std::io::Write;
 
 use clap::Args;
 
-use super::{CliError, prepare_scene};
+use super::input::{CliError, prepare_scene};
 use crate::game::shooting::ShotNoise;
 use crate::game::shots::Shooting;
 use crate::game::spots::{SPOTS, Spot};
@@ -18,7 +18,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub scene: String,
     /// The time integrator (default: the scene's).
-    #[arg(long, value_parser = super::integrator_value())]
+    #[arg(long, value_parser = super::input::integrator_value())]
     pub integrator: Option<crate::physics::Integrator>,
     /// The physics step in seconds (default: the scene's).
     #[arg(long, allow_hyphen_values = true)]

@@ -4,7 +4,7 @@
 use clap::Args;
 use serde::Serialize;
 
-use super::{CliError, prepare_scene};
+use super::input::{CliError, prepare_scene};
 use crate::lab;
 use crate::physics::Integrator;
 use crate::physics::stability::Mode;

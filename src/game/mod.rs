@@ -98,11 +98,11 @@ impl Plugin for GamePlugin {
 }
 
 /// The good shooter's throw from `release` at the basket: entering the rim at 45 degrees
-/// (`shots::ENTRY_ANGLE_DEGREES`), with the [`ReleaseSpin`]'s backspin, solved in the world's
+/// (`spots::ENTRY_ANGLE_DEGREES`), with the [`ReleaseSpin`]'s backspin, solved in the world's
 /// gravity and air. `None` when no arc gets there.
 pub fn aimed_throw(world: &World, release: DVec3) -> Option<DVec3> {
     let target = world.get_resource::<Basket>().copied().unwrap_or_default().center;
-    aimed_throw_at(world, release, target, shots::ENTRY_ANGLE_DEGREES)
+    aimed_throw_at(world, release, target, spots::ENTRY_ANGLE_DEGREES)
 }
 
 /// The throw from `release` through `target` coming down at `entry_degrees` below the
@@ -113,8 +113,24 @@ pub fn aimed_throw_at(world: &World, release: DVec3, target: DVec3, entry_degree
     flight.throw_entering_at(release, target, entry_degrees.to_radians(), spin)
 }
 
+/// A ball has just left a shooter's hands ([`throw_ball`], triggered once the cap is kept):
+/// what remembers a shot (the replay) observes it.
+#[derive(Event, Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BallThrown {
+    pub ball: Entity,
+}
+
+/// Takes every ball off the court.
+pub fn clear_balls(world: &mut World) {
+    let balls: Vec<Entity> = world.query_filtered::<Entity, With<Ball>>().iter(world).collect();
+    for ball in balls {
+        world.despawn(ball);
+    }
+}
+
 /// Throws a regulation ball from `release` at `velocity`, with the [`ReleaseSpin`]'s backspin:
-/// counts the attempt, and removes the oldest balls beyond the cap. Returns the new ball.
+/// counts the attempt, removes the oldest balls beyond the cap, and triggers [`BallThrown`].
+/// Returns the new ball.
 pub fn throw_ball(world: &mut World, release: DVec3, velocity: DVec3) -> Entity {
     let spin = backspin(velocity, ReleaseSpin::of(world).rad_per_s());
     let points = spots::points_from(release);
@@ -144,5 +160,6 @@ pub fn throw_ball(world: &mut World, release: DVec3, velocity: DVec3) -> Entity 
             world.despawn(oldest);
         }
     }
+    world.trigger(BallThrown { ball });
     ball
 }

@@ -15,8 +15,7 @@ use crate::physics::Position;
 use crate::physics::contacts::Touches;
 use crate::scene::SceneDescription;
 
-/// The entry angle a good shooter aims for, degrees below the horizontal.
-pub const ENTRY_ANGLE_DEGREES: f64 = 45.0;
+pub use super::spots::ENTRY_ANGLE_DEGREES;
 /// A shot still unresolved after this long (stuck on the rim, say) counts as a miss, s.
 pub const SHOT_TIMEOUT: f64 = 6.0;
 

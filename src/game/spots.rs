@@ -4,6 +4,8 @@ use bevy::math::DVec3;
 
 use crate::scene::builtin::court;
 
+/// The entry angle a good shooter aims for, degrees below the horizontal.
+pub const ENTRY_ANGLE_DEGREES: f64 = 45.0;
 /// Shots from farther than this from the basket's centre (on the floor) are worth 3 points.
 pub const THREE_POINT_DISTANCE: f64 = 6.75;
 /// Where the ball leaves the hands, above the floor, m.

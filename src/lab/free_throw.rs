@@ -31,8 +31,7 @@ pub struct FreeThrowConfig {
 impl FreeThrowConfig {
     pub fn full() -> Self {
         Self {
-            // Every 5 degrees, every 2.5 about the optimum, and the aim every 2.5 cm: about 4.5
-            // minutes on two cores.
+            // Every 5 degrees, every 2.5 about the optimum, and the aim every 2.5 cm.
             angles: vec![40.0, 45.0, 50.0, 52.5, 55.0, 57.5, 60.0, 65.0],
             spins: vec![0.0, 3.0],
             aim_offsets: vec![-0.05, -0.025, 0.0, 0.025, 0.05, 0.075, 0.10],

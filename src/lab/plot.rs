@@ -1,6 +1,7 @@
 //! Line charts as SVG and PNG with plotters, in a font compiled into the binary (egui's Ubuntu
 //! Light), so that drawing needs no system font library; and the CSV behind each chart.
 
+use crate::physics::Integrator;
 use std::path::Path;
 use std::sync::Once;
 
@@ -234,6 +235,12 @@ fn short_number(v: f64) -> String {
         let text = format!("{v:.3}");
         text.trim_end_matches('0').trim_end_matches('.').to_owned()
     }
+}
+
+/// A method's colour in every chart.
+pub fn method_color(method: Integrator) -> plotters::style::RGBColor {
+    let index = Integrator::ALL.iter().position(|m| *m == method).unwrap_or(0);
+    PALETTE[index]
 }
 
 #[cfg(test)]

@@ -4,45 +4,12 @@
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
-use super::OverlayState;
 use super::picking::Selection;
+use super::state::OverlayState;
 use crate::physics::contacts::current_contacts;
 use crate::physics::sync::SolverLayout;
 use crate::physics::{Solver, SpringKind};
 use crate::render::interpolate::SolverTickPositions;
-
-/// Which parts of the model the overlay draws.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct DrawToggles {
-    pub knots: bool,
-    pub structural: bool,
-    pub shear: bool,
-    pub bending: bool,
-    pub contacts: bool,
-}
-
-impl Default for DrawToggles {
-    fn default() -> Self {
-        // The net mesh already shows the cords: the model's lines are there to switch on.
-        Self {
-            knots: false,
-            structural: false,
-            shear: false,
-            bending: false,
-            contacts: true,
-        }
-    }
-}
-
-impl DrawToggles {
-    pub fn spring_kind(&mut self, kind: SpringKind) -> &mut bool {
-        match kind {
-            SpringKind::Structural => &mut self.structural,
-            SpringKind::Shear => &mut self.shear,
-            SpringKind::Bending => &mut self.bending,
-        }
-    }
-}
 
 /// The colour each spring kind is drawn in.
 pub fn spring_color(kind: SpringKind) -> Color {

@@ -21,6 +21,7 @@ pub mod draw;
 pub mod orbit;
 pub mod panels;
 pub mod picking;
+pub mod state;
 pub mod stats;
 pub mod tuning;
 
@@ -31,26 +32,13 @@ use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 
 use crate::physics::sync::SolverLayout;
 use crate::physics::{PhysicsSystems, Solver};
-use crate::play::controls::{ControlsFocus, ShooterCamera};
+use crate::view::{ControlsFocus, ShooterCamera};
+pub use state::{OverlayState, UiHasPointer};
 
 /// Opens and closes the overlay.
 pub const KEY_OVERLAY: KeyCode = KeyCode::F1;
 /// Switches between the orbit camera and the shooter's view.
 pub const KEY_ORBIT: KeyCode = KeyCode::KeyO;
-
-/// Whether the overlay is open, what it draws, and where it was drawn on screen.
-#[derive(Resource, Debug, Clone, Default)]
-pub struct OverlayState {
-    pub open: bool,
-    pub draw: draw::DrawToggles,
-    /// The screen rectangles (physical pixels: min x, min y, max x, max y) the overlay's panel
-    /// and windows covered in the last frame; the screenshot check looks there.
-    pub covered: Vec<[f32; 4]>,
-}
-
-/// True while the pointer is over an egui panel or egui is using it (last frame's answer).
-#[derive(Resource, Debug, Default)]
-pub struct UiHasPointer(pub bool);
 
 pub struct OverlayPlugin;
 
@@ -100,7 +88,7 @@ pub fn set_overlay_open(world: &mut World, open: bool) {
         world.resource_mut::<ControlsFocus>().keyboard_to_ui = false;
         world.resource_mut::<OverlayState>().covered.clear();
         world.resource_mut::<UiHasPointer>().0 = false;
-        if let Some(mut margins) = world.get_resource_mut::<crate::play::hud::HudMargins>() {
+        if let Some(mut margins) = world.get_resource_mut::<crate::view::HudMargins>() {
             *margins = default();
         }
     }

@@ -5,7 +5,7 @@
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll, MouseScrollUnit};
 use bevy::prelude::*;
 
-use crate::play::controls::{ControlsFocus, ShooterCamera};
+use crate::view::{ControlsFocus, ShooterCamera};
 
 /// Radians of turn per pixel dragged.
 const TURN_PER_PIXEL: f32 = 0.005;
@@ -102,7 +102,7 @@ pub(super) fn drive_orbit_camera(
     mouse: Res<ButtonInput<MouseButton>>,
     motion: Res<AccumulatedMouseMotion>,
     scroll: Res<AccumulatedMouseScroll>,
-    ui_has_pointer: Res<super::UiHasPointer>,
+    ui_has_pointer: Res<super::state::UiHasPointer>,
     mut cameras: Query<&mut Transform, With<ShooterCamera>>,
 ) {
     if !orbit.enabled {

@@ -12,8 +12,9 @@ use egui::{Color32, RichText};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 
 use super::picking::{self, Selection};
+use super::state::{OverlayState, UiHasPointer};
 use super::stats::{EnergyHistory, PredictedLimits, StepTiming};
-use super::{OverlayState, UiHasPointer, draw, orbit, tuning};
+use super::{draw, orbit, tuning};
 use crate::physics::contacts::StaticObstacle;
 use crate::physics::sleep::Island;
 use crate::physics::sync::SolverLayout;
@@ -79,11 +80,11 @@ pub(super) fn overlay_ui(world: &mut World) {
     }
     // Keep the HUD's score and help line clear of the panel. (The challenge line at the top
     // right stays where it is: the Entities window opens below it.)
-    let margins = crate::play::hud::HudMargins {
+    let margins = crate::view::HudMargins {
         left: panel.response.rect.right(),
         right: 0.0,
     };
-    if let Some(mut current) = world.get_resource_mut::<crate::play::hud::HudMargins>()
+    if let Some(mut current) = world.get_resource_mut::<crate::view::HudMargins>()
         && *current != margins
     {
         *current = margins;

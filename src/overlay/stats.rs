@@ -95,7 +95,7 @@ pub(super) fn record_energy(mut history: ResMut<EnergyHistory>, solver: Res<Solv
 }
 
 /// The predicted dt_max of each method for the current model. The prediction (power iteration,
-/// about 0.4 s on the goal net) runs on a thread of its own whenever `Solver::revision` moves on,
+/// too slow for a frame on a large net) runs on a thread of its own whenever `Solver::revision` moves on,
 /// and again every [`PREDICTION_REFRESH_SECONDS`] (the stretched springs' geometric stiffness
 /// depends on the state), one at a time.
 #[derive(Resource, Default)]
@@ -139,7 +139,7 @@ pub(super) fn update_prediction(mut limits: ResMut<PredictedLimits>, solver: Res
     }
     // On the model as it is awake: a sleeping net's springs still bound the dt once it wakes.
     let (model, position, velocity, revision) = (
-        solver.awake_model(),
+        solver.model.clone(),
         solver.position.clone(),
         solver.velocity.clone(),
         solver.revision,

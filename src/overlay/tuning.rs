@@ -11,10 +11,8 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 
 use crate::physics::contacts::{ContactSettings, Material, StaticObstacle, SurfacePart};
-use crate::physics::{
-    Ball, Integrator, Mass, Particle, PhysicsClock, PhysicsPace, PhysicsSettings, Spring, SpringKind,
-};
-use crate::scene::{self, SceneDescription, SceneRoot};
+use crate::physics::{Ball, ClockMode, Integrator, Mass, Particle, PhysicsClock, PhysicsSettings, Spring, SpringKind};
+use crate::scene::{self, LoadedScene, SceneRoot};
 
 /// The physics step, s: the dt slider runs from 0.01 to 20 ms on a log scale.
 pub const DT_RANGE: RangeInclusive<f64> = 1e-5..=0.02;
@@ -98,20 +96,20 @@ pub fn set_air(world: &mut World, on: bool) {
 
 /// Pauses or resumes the physics (the game's P key does the same).
 pub fn set_paused(world: &mut World, paused: bool) {
-    world.resource_mut::<PhysicsClock>().pace = if paused {
-        PhysicsPace::Paused
+    world.resource_mut::<PhysicsClock>().mode = if paused {
+        ClockMode::Paused
     } else {
-        PhysicsPace::FollowClock
+        ClockMode::FollowClock
     };
 }
 
 /// Runs exactly one physics step at the next fixed tick, then holds still.
 pub fn single_step(world: &mut World) {
-    world.resource_mut::<PhysicsClock>().pace = PhysicsPace::Manual { pending_steps: 1 };
+    world.resource_mut::<PhysicsClock>().mode = ClockMode::Manual { pending_steps: 1 };
 }
 
 pub fn is_paused(world: &World) -> bool {
-    !matches!(world.resource::<PhysicsClock>().pace, PhysicsPace::FollowClock)
+    !matches!(world.resource::<PhysicsClock>().mode, ClockMode::FollowClock)
 }
 
 /// The springs of one kind, summarised for the model panel.
@@ -276,10 +274,6 @@ pub fn set_material(world: &mut World, pair: ContactPair, material: Material) ->
     material
 }
 
-/// The scene the app was started with, kept so that the overlay can reset to it.
-#[derive(Resource, Debug, Clone)]
-pub struct LoadedScene(pub SceneDescription);
-
 /// Puts the scene back as it was loaded: the net at rest where it started, the scene's own
 /// settings, and no balls in play. The score is the player's and stays. The physics clock
 /// starts over, so a blown-up run (with `BlowUpPolicy::Stop`) can be tried again.
@@ -302,6 +296,6 @@ pub fn reset_scene(world: &mut World) {
     let policy = world.resource::<PhysicsSettings>().on_blow_up;
     scene::spawn(world, &scene);
     world.resource_mut::<PhysicsSettings>().on_blow_up = policy;
-    let pace = world.resource::<PhysicsClock>().pace;
-    *world.resource_mut::<PhysicsClock>() = PhysicsClock { pace, ..default() };
+    let mode = world.resource::<PhysicsClock>().mode;
+    *world.resource_mut::<PhysicsClock>() = PhysicsClock { mode, ..default() };
 }

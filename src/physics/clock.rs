@@ -1,11 +1,11 @@
 //! Where the simulation stands in time: the `PhysicsClock` resource, how many steps each fixed
-//! tick runs (`PhysicsPace`), and the timer of the whole physics pipeline.
+//! tick runs (`ClockMode`), and the timer of the whole physics pipeline.
 
 use bevy::prelude::*;
 
 /// What decides how many physics steps a fixed tick runs.
 #[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum PhysicsPace {
+pub enum ClockMode {
     /// Cover each fixed tick's duration with steps of `dt` (the game).
     #[default]
     FollowClock,
@@ -20,7 +20,7 @@ pub enum PhysicsPace {
 #[derive(Resource, Reflect, Debug, Clone, Default, PartialEq)]
 #[reflect(Resource)]
 pub struct PhysicsClock {
-    pub pace: PhysicsPace,
+    pub mode: ClockMode,
     /// Time owed to the simulation that does not yet fill a whole step (`FollowClock`).
     pub unstepped_time: f64,
     /// Physics steps taken since the start. Like `time`, it moves on once a tick, after the
@@ -70,10 +70,10 @@ impl PhysicsClock {
         if self.blown_up_at_step.is_some() {
             return 0;
         }
-        match &mut self.pace {
-            PhysicsPace::Paused => 0,
-            PhysicsPace::Manual { pending_steps } => std::mem::take(pending_steps),
-            PhysicsPace::FollowClock => {
+        match &mut self.mode {
+            ClockMode::Paused => 0,
+            ClockMode::Manual { pending_steps } => std::mem::take(pending_steps),
+            ClockMode::FollowClock => {
                 self.unstepped_time += tick_seconds;
                 // The small allowance stops round-off from skipping a step when the tick is an
                 // exact multiple of dt.

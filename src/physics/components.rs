@@ -75,7 +75,7 @@ pub struct Particle {
     BodyOrder,
     SolverIndex,
     Transform,
-    crate::physics::contacts::Touches
+    Touches
 )]
 pub struct Ball {
     /// Radius in metres.
@@ -165,4 +165,24 @@ pub struct Spring {
     /// Tension-only (a hoop net's cords): pulls when stretched, goes slack (no force) when
     /// shorter than its rest length.
     pub tension_only: bool,
+}
+
+/// What a ball has touched since its flags were last cleared (bits of the `Touches` consts).
+/// The solver ORs new contacts in after every tick; the game reads and clears them.
+#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq, Eq, Default, Deref, DerefMut)]
+#[reflect(Component)]
+pub struct Touches(pub u8);
+
+impl Touches {
+    pub const FLOOR: u8 = 1;
+    pub const RIM: u8 = 2;
+    pub const BACKBOARD: u8 = 4;
+    pub const NET: u8 = 8;
+    pub const BALL: u8 = 16;
+    pub const POLE: u8 = 32;
+    pub const OTHER: u8 = 64;
+
+    pub fn has(self, flag: u8) -> bool {
+        self.0 & flag != 0
+    }
 }

@@ -24,6 +24,8 @@ pub mod components;
 pub mod contacts;
 pub mod forces;
 pub mod integrators;
+pub mod islands;
+pub mod model;
 pub mod settings;
 pub mod sleep;
 pub mod solver;
@@ -31,10 +33,11 @@ pub mod springs;
 pub mod stability;
 pub mod step;
 pub mod sync;
+pub mod total_force;
 
 use bevy::prelude::*;
 
-pub use clock::{PhysicsClock, PhysicsPace};
+pub use clock::{ClockMode, PhysicsClock};
 pub use components::{
     AccumulatedForce, AngularVelocity, Ball, BodyOrder, LinearDrag, Mass, Orientation, Particle, Position, SolverIndex,
     Spring, SpringKind, Velocity, shell_inertia,

@@ -3,9 +3,10 @@
 //! The bodies fall into islands that sleep and wake as one: the net (every particle, since its
 //! springs tie them together) and each ball on its own. An island whose fastest free body has
 //! stayed under [`SLEEP_SPEED`] for [`SLEEP_SECONDS`] falls asleep: its velocities are zeroed and
-//! its inverse masses set to zero, so every integrator holds it still exactly as it holds a
-//! pinned knot, and contacts treat it as static. A sleeping net also skips its springs. When
-//! every island sleeps, the step does no work at all.
+//! the inverse masses the step moves its bodies with are zero (`SleepState::inverse_mass`; the
+//! model keeps its own), so every integrator holds it still exactly as it holds a pinned knot,
+//! and contacts treat it as static. A sleeping net also skips its springs. When every island
+//! sleeps, the step does no work at all.
 //!
 //! An island wakes (its inverse masses back) when an awake ball touches it (checked in the
 //! contact pass before the contact is resolved, so the impact is a two-way one), when the ECS
@@ -19,7 +20,9 @@
 use bevy::math::DVec3;
 
 use super::contacts::shapes::segment_closest_fraction;
-use super::solver::{MassSpringModel, Solver};
+pub use super::islands::{Island, SleepState};
+use super::model::MassSpringModel;
+use super::solver::Solver;
 
 /// An island slower than this everywhere (m/s) counts as still.
 pub const SLEEP_SPEED: f64 = 0.02;
@@ -30,77 +33,10 @@ pub const SLEEP_SECONDS: f64 = 0.5;
 /// would do; 5 mm also catches a ball that settled a hair apart.
 pub const SUPPORT_MARGIN: f64 = 0.005;
 
-/// A group of bodies that sleeps and wakes as one: the net (every particle), or one ball.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Island {
-    Net,
-    /// Ball `b` (the solver's `b`-th ball, body `MassSpringModel::ball_body(b)`).
-    Ball(usize),
-}
-
-impl Island {
-    /// The island body `body` of `model` belongs to.
-    pub fn of(model: &MassSpringModel, body: usize) -> Self {
-        model.ball_of(body).map_or(Island::Net, Island::Ball)
-    }
-
-    /// Its place in the per-island arrays: the net first, then the balls in order.
-    fn index(self) -> usize {
-        match self {
-            Island::Net => 0,
-            Island::Ball(b) => 1 + b,
-        }
-    }
-
-    fn from_index(index: usize) -> Self {
-        if index == 0 {
-            Island::Net
-        } else {
-            Island::Ball(index - 1)
-        }
-    }
-
-    /// The bodies of this island in `model`'s arrays.
-    fn bodies(self, model: &MassSpringModel) -> std::ops::Range<usize> {
-        match self {
-            Island::Net => 0..model.particle_count,
-            Island::Ball(b) => model.ball_body(b)..model.ball_body(b) + 1,
-        }
-    }
-}
-
-/// Which islands sleep, and what they had awake.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct SleepState {
-    /// Per island (in `Island::index` order): seconds it has been still.
-    still_for: Vec<f64>,
-    asleep: Vec<bool>,
-    /// Per body: its inverse mass while awake (saved when its island falls asleep).
-    awake_inverse_mass: Vec<f64>,
-    /// How many times an island woke up.
-    pub wakes: u64,
-}
-
-impl SleepState {
-    /// Every island the state knows, the net first.
-    fn islands(&self) -> impl Iterator<Item = Island> + use<> {
-        (0..self.asleep.len()).map(Island::from_index)
-    }
-
-    pub fn is_asleep(&self, island: Island) -> bool {
-        self.asleep.get(island.index()).copied().unwrap_or(false)
-    }
-
-    /// True when every island sleeps (which only happens with sleeping on): the step can skip.
-    pub fn everything_asleep(&self) -> bool {
-        !self.asleep.is_empty() && self.asleep.iter().all(|a| *a)
-    }
-}
-
 /// Wakes `island` of `model` if it sleeps (for the contact pass, which holds the solver's parts
 /// apart): its inverse masses come back, and so does every sleeping island that rests on it at
 /// positions `x` (touching it within [`SUPPORT_MARGIN`]), and what rests on those.
-pub fn wake_island(model: &mut MassSpringModel, sleep: &mut SleepState, x: &[DVec3], island: Island) {
+pub fn wake_island(model: &MassSpringModel, sleep: &mut SleepState, x: &[DVec3], island: Island) {
     if !sleep.is_asleep(island) {
         return;
     }
@@ -109,15 +45,14 @@ pub fn wake_island(model: &mut MassSpringModel, sleep: &mut SleepState, x: &[DVe
         if !sleep.is_asleep(island) {
             continue;
         }
-        for body in island.bodies(model) {
-            model.inverse_mass[body] = sleep.awake_inverse_mass[body];
+        if let Some(held) = &mut sleep.held_inverse_mass {
+            for body in island.bodies(model) {
+                held[body] = model.inverse_mass[body];
+            }
         }
         sleep.asleep[island.index()] = false;
         sleep.still_for[island.index()] = 0.0;
         sleep.wakes += 1;
-        if island == Island::Net {
-            model.skip_springs = false;
-        }
         waking.extend(
             sleep
                 .islands()
@@ -151,80 +86,24 @@ fn islands_touch(model: &MassSpringModel, x: &[DVec3], first: Island, second: Is
     }
 }
 
-/// What a step changes that the blow-up recovery must put back when it rolls the step back:
-/// the state, and who sleeps (an island put to sleep by the failed attempt holds its bodies with
-/// zero inverse masses, and its springs skipped).
-#[derive(Debug, Clone, Default)]
-pub struct StepSnapshot {
-    position: Vec<DVec3>,
-    velocity: Vec<DVec3>,
-    angular_velocity: Vec<DVec3>,
-    orientation: Vec<bevy::math::DQuat>,
-    inverse_mass: Vec<f64>,
-    skip_springs: bool,
-    sleep: SleepState,
-}
-
-impl StepSnapshot {
-    /// Records `solver`'s state, reusing this snapshot's buffers.
-    pub fn save(&mut self, solver: &Solver) {
-        self.position.clone_from(&solver.position);
-        self.velocity.clone_from(&solver.velocity);
-        self.angular_velocity.clone_from(&solver.angular_velocity);
-        self.orientation.clone_from(&solver.orientation);
-        self.inverse_mass.clone_from(&solver.model.inverse_mass);
-        self.skip_springs = solver.model.skip_springs;
-        self.sleep.clone_from(&solver.sleep);
-    }
-
-    /// Puts the recorded state back into `solver` (laid out as when it was saved). The count of
-    /// wakes stays as it is: it counts what happened, failed attempts included.
-    pub fn restore(&self, solver: &mut Solver) {
-        solver.position.clone_from(&self.position);
-        solver.velocity.clone_from(&self.velocity);
-        solver.angular_velocity.clone_from(&self.angular_velocity);
-        solver.orientation.clone_from(&self.orientation);
-        solver.model.inverse_mass.clone_from(&self.inverse_mass);
-        solver.model.skip_springs = self.skip_springs;
-        let wakes = solver.sleep.wakes;
-        solver.sleep.clone_from(&self.sleep);
-        solver.sleep.wakes = wakes;
-    }
-}
-
 /// Makes the sleep arrays match the solver's bodies (after a rebuild, everything awake).
-fn fit(solver: &mut Solver) {
+fn fit_to_layout(solver: &mut Solver) {
     let islands = 1 + solver.model.ball_radius.len();
-    if solver.sleep.asleep.len() != islands || solver.sleep.awake_inverse_mass.len() != solver.body_count() {
+    if solver.sleep.asleep.len() != islands || solver.sleep.bodies != solver.body_count() {
         solver.sleep.still_for = vec![0.0; islands];
         // An island with no bodies (a scene without a net) is asleep from the start.
         solver.sleep.asleep = (0..islands)
             .map(|i| i == 0 && solver.model.particle_count == 0)
             .collect();
-        solver.sleep.awake_inverse_mass = solver.model.inverse_mass.clone();
-        solver.model.skip_springs = false;
+        solver.sleep.bodies = solver.body_count();
+        solver.sleep.held_inverse_mass = None;
     }
 }
 
 impl Solver {
     /// Wakes `island` if it sleeps: its inverse masses come back (and what rests on it wakes).
     pub fn wake(&mut self, island: Island) {
-        wake_island(&mut self.model, &mut self.sleep, &self.position, island);
-    }
-
-    /// The model as it is awake: every sleeping body's inverse mass back and the net's springs
-    /// counted. What the system is, whatever sleeps now (the stability prediction's model).
-    pub fn awake_model(&self) -> MassSpringModel {
-        let mut model = self.model.clone();
-        for island in self.sleep.islands() {
-            if self.sleep.is_asleep(island) {
-                for body in island.bodies(&model) {
-                    model.inverse_mass[body] = self.sleep.awake_inverse_mass[body];
-                }
-            }
-        }
-        model.skip_springs = false;
-        model
+        wake_island(&self.model, &mut self.sleep, &self.position, island);
     }
 
     /// Wakes every island (sleeping switched off, gravity changed).
@@ -243,7 +122,7 @@ impl Solver {
             }
             return;
         }
-        fit(self);
+        fit_to_layout(self);
         let limit_sq = SLEEP_SPEED * SLEEP_SPEED;
         for island in self.sleep.islands() {
             let i = island.index();
@@ -279,18 +158,18 @@ impl Solver {
                         && islands_touch(&self.model, &self.position, island, other)
                 });
             if !supported_by_something_awake {
+                let held = self
+                    .sleep
+                    .held_inverse_mass
+                    .get_or_insert_with(|| self.model.inverse_mass.clone());
                 for body in island.bodies(&self.model) {
-                    self.sleep.awake_inverse_mass[body] = self.model.inverse_mass[body];
-                    self.model.inverse_mass[body] = 0.0;
+                    held[body] = 0.0;
                     self.velocity[body] = Default::default();
                     if let Some(ball) = self.model.ball_of(body) {
                         self.angular_velocity[ball] = Default::default();
                     }
                 }
                 self.sleep.asleep[island.index()] = true;
-                if island == Island::Net {
-                    self.model.skip_springs = true;
-                }
             }
         }
     }

@@ -9,220 +9,14 @@
 use bevy::math::DVec3;
 use bevy::prelude::Resource;
 
-use super::contacts::CordContact;
-use super::contacts::penalty::{for_each_cord_contact, penalty_potential_energy};
-use super::forces::{gravity_force, is_slack, spring_damper_coefficient_from, spring_potential_energy};
-use super::springs::{SpringKernel, SpringScratch, Springs, Threads, first_half_len};
+pub use super::model::{MassSpringModel, SpringParameters};
+pub use super::springs::SpringRow;
+use super::springs::first_half_len;
+pub use super::total_force::Energy;
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
 /// (A ball or a knot has no business near 1000 m/s.)
 pub const BLOW_UP_SPEED: f64 = 1000.0;
-
-/// One spring between bodies `a` and `b` (indices into the body arrays).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SpringRow {
-    pub a: u32,
-    pub b: u32,
-    pub rest_length: f64,
-    pub stiffness: f64,
-    pub damping: f64,
-    /// Tension-only: it pulls when stretched and goes slack (no force at all) when shorter than
-    /// its rest length; its tension (spring plus damper) never goes below zero.
-    pub tension_only: bool,
-}
-
-impl SpringRow {
-    /// A tension-only spring shorter than its rest length pushes nothing: it is slack.
-    #[inline(always)]
-    pub fn is_slack(&self, d: DVec3) -> bool {
-        is_slack(self.tension_only, d.length_squared(), self.rest_length)
-    }
-
-    /// A tension-only spring that exerts no force at separation `d` and relative velocity `w`
-    /// (`va - vb`): shorter than its rest length, or with a tension `ks (l - r) + kd (w . d) / l`
-    /// below zero (its ends close faster than it can follow). What implicit Euler and the
-    /// stability prediction leave out of their linearizations. One at its rest length or longer
-    /// whose ends do not close is taut, whatever the round-off in its length: it pulls as soon as
-    /// it is stretched.
-    pub fn exerts_nothing(&self, d: DVec3, w: DVec3) -> bool {
-        if !self.tension_only {
-            return false;
-        }
-        let (length_sq, w_dot_d) = (d.length_squared(), w.dot(d));
-        let damper_wins = w_dot_d < 0.0
-            && spring_damper_coefficient_from(length_sq, w_dot_d, self.rest_length, self.stiffness, self.damping) > 0.0;
-        is_slack(true, length_sq, self.rest_length) || damper_wins
-    }
-}
-
-/// The parameters of a spring being added to a solver.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SpringParameters {
-    pub rest_length: f64,
-    pub stiffness: f64,
-    pub damping: f64,
-    pub tension_only: bool,
-    /// A cord of a net (a structural spring): balls collide with it.
-    pub cord: bool,
-}
-
-impl SpringParameters {
-    /// A plain two-way spring that balls do not collide with.
-    pub fn new(rest_length: f64, stiffness: f64, damping: f64) -> Self {
-        Self {
-            rest_length,
-            stiffness,
-            damping,
-            tension_only: false,
-            cord: false,
-        }
-    }
-}
-
-/// Everything about the system that a step does not change: masses, springs, gravity, the
-/// shapes and the contacts. In the app, `gravity`, `contacts` and `force_threads` come from the
-/// `PhysicsSettings` and `ContactSettings` resources, where they live (`sync::copy_settings_in`
-/// hands them over when they change); the model holds them so that it is a whole system on its
-/// own, which the lab steps without an app.
-#[derive(Debug, Clone, Default)]
-pub struct MassSpringModel {
-    pub mass: Vec<f64>,
-    /// 1 / mass for free bodies, 0 for pinned ones: a pinned body never accelerates.
-    pub inverse_mass: Vec<f64>,
-    /// Linear drag of each body, N s/m: a force `-drag v` (air on a net's cords, and the
-    /// friction in its knots). Zero for most bodies.
-    pub drag: Vec<f64>,
-    /// The springs, read as rows (`Vec<SpringRow>`); their layout for the kernels rides along.
-    pub springs: Springs,
-    pub gravity: DVec3,
-    /// Bodies `[0, particle_count)` are net particles, the rest are balls.
-    pub particle_count: usize,
-    /// Radius of each ball: ball `b` is body `ball_body(b)`.
-    pub ball_radius: Vec<f64>,
-    /// 1 / moment of inertia of each ball, 1/(kg m^2).
-    pub ball_inverse_inertia: Vec<f64>,
-    /// The springs balls collide with (indices into `springs`): the structural ones, the net's
-    /// real cords. Shear and bending springs are modelling devices, not string.
-    pub cords: Vec<u32>,
-    /// The static shapes (floor, rim, backboard, pole).
-    pub obstacles: Vec<crate::physics::contacts::StaticObstacle>,
-    pub contacts: crate::physics::contacts::ContactSettings,
-    /// The net sleeps (see `sleep.rs`): its springs are skipped.
-    pub skip_springs: bool,
-    /// Threads for a large system's springs (`springs::TWO_THREADS_FROM`): 2 runs its two halves
-    /// side by side, anything else one after the other. The result is the same bit for bit.
-    pub force_threads: u32,
-    /// Which CPU level the spring loops run at (`PhysicsSettings::spring_kernel`); every level
-    /// gives the same forces bit for bit.
-    pub spring_kernel: SpringKernel,
-    /// Drag and lift on the balls, where the scene has air (`PhysicsSettings::air`).
-    pub air: Option<super::air::Air>,
-}
-
-impl MassSpringModel {
-    pub fn body_count(&self) -> usize {
-        self.mass.len()
-    }
-
-    /// The body index of ball `b` (balls come after the particles).
-    #[inline]
-    pub fn ball_body(&self, b: usize) -> usize {
-        self.particle_count + b
-    }
-
-    /// Which ball body `body` is, or `None` for a particle.
-    #[inline]
-    pub fn ball_of(&self, body: usize) -> Option<usize> {
-        body.checked_sub(self.particle_count)
-    }
-
-    /// The threads a large system's springs and RK4's stage updates may use.
-    pub fn threads(&self) -> Threads {
-        Threads::for_system(self.force_threads, self.springs.len())
-    }
-
-    pub fn is_pinned(&self, body: usize) -> bool {
-        self.inverse_mass[body] == 0.0
-    }
-
-    /// Total force on every body at state `(x, v)` with the balls spinning at `spin` (one per
-    /// ball): gravity and drag, the air on the balls, then every spring and its damper, equal and
-    /// opposite on the two ends. Pinned bodies get their force too (it is shown), but their zero
-    /// inverse mass keeps them still.
-    pub fn accumulate_forces(
-        &self,
-        x: &[DVec3],
-        v: &[DVec3],
-        spin: &[DVec3],
-        f: &mut [DVec3],
-        scratch: &mut SpringScratch,
-    ) {
-        let others = |f: &mut [DVec3]| self.accumulate_forces_but_springs(x, v, spin, f);
-        if self.skip_springs {
-            others(f);
-        } else {
-            self.springs
-                .add_forces(self.spring_kernel, self.threads(), (x, v), (f, others), scratch);
-        }
-    }
-
-    /// Every force at state `(x, v)` (the balls spinning at `spin`) but the springs': gravity,
-    /// drag, the air on the balls and the penalty cord contact (what XPBD applies as forces; its
-    /// springs are constraints).
-    pub fn accumulate_forces_but_springs(&self, x: &[DVec3], v: &[DVec3], spin: &[DVec3], f: &mut [DVec3]) {
-        self.spring_kernel.in_its_lanes(
-            #[inline(always)]
-            || {
-                for (((f, mass), v), drag) in f.iter_mut().zip(&self.mass).zip(v).zip(&self.drag) {
-                    *f = gravity_force(*mass, self.gravity) - *v * *drag;
-                }
-            },
-        );
-        if let Some(air) = &self.air {
-            assert!(spin.len() >= self.ball_radius.len(), "one spin per ball");
-            for (b, radius) in self.ball_radius.iter().enumerate() {
-                let i = self.ball_body(b);
-                f[i] += air.force(*radius, v[i], spin[b]);
-            }
-        }
-        super::contacts::penalty::add_cord_penalty_forces(self, x, f);
-    }
-
-    /// Energy of state `(x, v)`. Gravity's potential is `-m g . x` (zero at the origin).
-    pub fn energy(&self, x: &[DVec3], v: &[DVec3]) -> Energy {
-        let mut energy = Energy::default();
-        for i in 0..self.body_count() {
-            if !self.is_pinned(i) {
-                energy.kinetic += 0.5 * self.mass[i] * v[i].length_squared();
-            }
-            energy.gravity -= self.mass[i] * self.gravity.dot(x[i]);
-        }
-        for spring in &self.springs {
-            let (a, b) = (spring.a as usize, spring.b as usize);
-            if !spring.is_slack(x[a] - x[b]) {
-                energy.spring += spring_potential_energy(x[a], x[b], spring.rest_length, spring.stiffness);
-            }
-        }
-        if let CordContact::Penalty { stiffness, samples } = self.contacts.cord_contact {
-            for_each_cord_contact(self, x, samples, |touch| {
-                energy.contact += penalty_potential_energy(touch.depth, stiffness);
-            });
-        }
-        energy.total = energy.kinetic + energy.gravity + energy.spring + energy.contact;
-        energy
-    }
-}
-
-/// Kinetic, gravitational, spring and contact energy in joules, and their sum. The contact
-/// energy is the penalty cord contact's (`CordContact::Penalty`); the impulse contacts store none.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
-pub struct Energy {
-    pub kinetic: f64,
-    pub gravity: f64,
-    pub spring: f64,
-    pub contact: f64,
-    pub total: f64,
-}
 
 /// The whole simulated system as plain arrays: the model, the state, and the force at the start
 /// of the current step.
@@ -252,9 +46,9 @@ pub struct Solver {
     /// The impacts of each ball since the ECS last collected them: the normal impulse (N s)
     /// summed over the contacts that approached faster than resting, by what was struck
     /// (indexed by `contacts::Struck`).
-    pub ball_impacts: Vec<[f64; super::contacts::Struck::COUNT]>,
+    pub ball_impacts: Vec<[f64; super::contacts::obstacles::Struck::COUNT]>,
     /// Which islands of bodies sleep (see `sleep.rs`).
-    pub sleep: super::sleep::SleepState,
+    pub sleep: super::islands::SleepState,
 }
 
 impl Solver {
@@ -353,6 +147,20 @@ impl Solver {
         order
     }
 
+    /// This system with its springs in the order they were laid out in, before the schedule:
+    /// sorted by their ends, each half of a split system on its own (the same forces, bit for
+    /// bit, as the scheduled springs').
+    pub fn with_springs_as_laid_out(&self) -> Solver {
+        let mut laid_out = self.clone();
+        let springs = &self.model.springs;
+        let half = first_half_len(springs.len());
+        let mut order: Vec<usize> = (0..springs.len()).collect();
+        order[..half].sort_by_key(|&j| (springs[j].a, springs[j].b));
+        order[half..].sort_by_key(|&j| (springs[j].a, springs[j].b));
+        laid_out.permute_springs(&order);
+        laid_out
+    }
+
     /// Puts the springs in the order `order` (`order[k]` goes `k`-th), the cords following them
     /// (the list of cords keeps its own order).
     pub fn permute_springs(&mut self, order: &[usize]) {
@@ -383,28 +191,6 @@ impl Solver {
             .iter()
             .map(|p| p.y)
             .fold(f64::INFINITY, f64::min)
-    }
-
-    /// Evaluates the forces at the current state into `force` (the first stage of every method).
-    pub fn compute_forces(&mut self, scratch: &mut SpringScratch) {
-        if self.sleep.everything_asleep() {
-            return;
-        }
-        self.model.accumulate_forces(
-            &self.position,
-            &self.velocity,
-            &self.angular_velocity,
-            &mut self.force,
-            scratch,
-        );
-        self.force_evaluations += 1;
-        if !self.model.obstacles.is_empty() {
-            self.step_start_position.clone_from(&self.position);
-        }
-    }
-
-    pub fn energy(&self) -> Energy {
-        self.model.energy(&self.position, &self.velocity)
     }
 
     /// Total linear momentum of the free bodies.
@@ -527,6 +313,7 @@ pub struct Motion {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::springs::SpringKernel;
 
     /// The state pass says what its plain definition says (every coordinate finite, no body past
     /// `BLOW_UP_SPEED`, the knots' largest `length_squared`) with every kernel this CPU has, for

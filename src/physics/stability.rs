@@ -83,7 +83,7 @@ impl super::solver::Solver {
     /// Every method's dt_max for this system at its current state, on the model as it is awake
     /// (whatever sleeps now: a sleeping island's bodies are held still only while it sleeps).
     pub fn stability_prediction(&self) -> StabilityPrediction {
-        predict(&self.awake_model(), &self.position, &self.velocity)
+        predict(&self.model, &self.position, &self.velocity)
     }
 }
 

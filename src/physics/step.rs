@@ -4,11 +4,11 @@
 //! the arrays alone, for the lab.
 
 use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
+use bevy::math::DVec3;
 use bevy::prelude::*;
 
 use super::contacts::{self, ContactScratch};
 use super::integrators::{self, Integrator, IntegratorScratch};
-use super::sleep::StepSnapshot;
 use super::solver::Motion;
 use super::springs::SpringScratch;
 use super::{BlowUpPolicy, PhysicsClock, PhysicsSettings, Solver};
@@ -83,8 +83,8 @@ impl Plugin for StepPlugin {
         app.init_resource::<CurrentStep>().init_resource::<IntegratorScratch>();
         let mut step = Schedule::new(PhysicsStep);
         // A handful of systems on one resource, a thousand times a simulated second: threads
-        // would only add overhead. Each resource a system takes is looked up on each of its runs
-        // (tens of ns), so the stages take what they need and no more: the contacts' scratch is
+        // would only add overhead. Each resource a system takes is looked up on each of its runs,
+        // so the stages take what they need and no more: the contacts' scratch is
         // their system's own (`Local`), and the sleep stage reads its switch from `CurrentStep`.
         step.set_executor(SingleThreadedExecutor::new());
         step.configure_sets(
@@ -428,5 +428,39 @@ mod tests {
         solver.velocity[big_ball].z = 999.0;
         solver.velocity[3].y = 999.0;
         assert_eq!(substeps_for_speed(&solver, 1.0), MAX_SPEED_SUBSTEPS);
+    }
+}
+
+/// What a step changes that the blow-up recovery must put back when it rolls the step back: the
+/// state, who sleeps among it (an island put to sleep by the failed attempt holds its bodies).
+#[derive(Debug, Clone, Default)]
+pub struct StepSnapshot {
+    position: Vec<DVec3>,
+    velocity: Vec<DVec3>,
+    angular_velocity: Vec<DVec3>,
+    orientation: Vec<bevy::math::DQuat>,
+    sleep: super::islands::SleepState,
+}
+
+impl StepSnapshot {
+    /// Records `solver`'s state, reusing this snapshot's buffers.
+    pub fn save(&mut self, solver: &Solver) {
+        self.position.clone_from(&solver.position);
+        self.velocity.clone_from(&solver.velocity);
+        self.angular_velocity.clone_from(&solver.angular_velocity);
+        self.orientation.clone_from(&solver.orientation);
+        self.sleep.clone_from(&solver.sleep);
+    }
+
+    /// Puts the recorded state back into `solver` (laid out as when it was saved). The count of
+    /// wakes stays as it is: it counts what happened, failed attempts included.
+    pub fn restore(&self, solver: &mut Solver) {
+        solver.position.clone_from(&self.position);
+        solver.velocity.clone_from(&self.velocity);
+        solver.angular_velocity.clone_from(&self.angular_velocity);
+        solver.orientation.clone_from(&self.orientation);
+        let wakes = solver.sleep.wakes;
+        solver.sleep.clone_from(&self.sleep);
+        solver.sleep.wakes = wakes;
     }
 }

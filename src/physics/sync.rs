@@ -12,6 +12,7 @@ use super::components::{
     Spring, Velocity,
 };
 use super::contacts::{BallImpact, ContactSettings, StaticObstacle, Struck, Touches};
+use super::model::MassSpringModel;
 use super::sleep::Island;
 use super::solver::{Solver, SpringParameters};
 
@@ -167,10 +168,7 @@ pub(super) fn rebuild_solver(
     let mut sorted_obstacles: Vec<_> = obstacles.iter().collect();
     sorted_obstacles.sort_by_key(|(entity, _)| *entity);
     rebuilt.model.obstacles = sorted_obstacles.into_iter().map(|(_, obstacle)| *obstacle).collect();
-    rebuilt.model.contacts = *contacts;
-    rebuilt.model.force_threads = settings.force_threads;
-    rebuilt.model.spring_kernel = settings.spring_kernel;
-    rebuilt.model.air = settings.air;
+    hand_settings_to(&mut rebuilt.model, &settings, &contacts);
 
     *solver = rebuilt;
     for (i, entity) in bodies.iter().enumerate() {
@@ -208,11 +206,17 @@ pub(super) fn copy_settings_in(
     if solver.model.gravity != settings.gravity || !settings.sleeping {
         solver.wake_all();
     }
-    solver.model.gravity = settings.gravity;
-    solver.model.contacts = *contacts;
-    solver.model.force_threads = settings.force_threads;
-    solver.model.spring_kernel = settings.spring_kernel;
-    solver.model.air = settings.air;
+    hand_settings_to(&mut solver.model, &settings, &contacts);
+}
+
+/// What the array code reads of the settings, into `model`: the one place the resources' values
+/// reach the model (a rebuild, and `copy_settings_in` when they change).
+fn hand_settings_to(model: &mut MassSpringModel, settings: &PhysicsSettings, contacts: &ContactSettings) {
+    model.gravity = settings.gravity;
+    model.contacts = *contacts;
+    model.force_threads = settings.force_threads;
+    model.spring_kernel = settings.spring_kernel;
+    model.air = settings.air;
 }
 
 /// The change tick at which `copy_state_out` last wrote every laid-out body's position and

@@ -9,11 +9,13 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::window::{CursorGrabMode, CursorOptions};
 
-use super::flow::{Challenge, GameState, InPlay, clear_balls};
+use super::flow::{Challenge, GameState, InPlay};
 use super::save::PlayerSettings;
-use crate::game::shooting::{aim_direction, throw_velocity};
-use crate::game::spots::{EYE_HEIGHT, SPOTS};
-use crate::game::{Basket, throw_ball};
+pub use super::shooter::{AIM_LOFT_DEGREES, FULL_CHARGE_SECONDS, Shooter};
+use crate::game::shooting::aim_direction;
+use crate::game::spots::SPOTS;
+use crate::game::{Basket, clear_balls, throw_ball};
+use crate::view::{ControlsFocus, ShooterCamera};
 
 /// Keys, named once.
 pub const KEY_TRAJECTORY: KeyCode = KeyCode::KeyT;
@@ -29,83 +31,10 @@ pub const SPOT_KEYS: [KeyCode; 5] = [
     KeyCode::Digit5,
 ];
 
-/// The throw leaves this much above the line of sight: look at the rim, and the ball arcs.
-pub const AIM_LOFT_DEGREES: f64 = 40.0;
-/// Seconds of holding for a full power meter.
-pub const FULL_CHARGE_SECONDS: f64 = 1.5;
 /// Walking speed, m/s.
 pub const WALK_SPEED: f64 = 3.0;
 /// Radians of turn per pixel of mouse motion at a sensitivity of 1.
 pub const RADIANS_PER_PIXEL: f64 = 0.0025;
-
-/// Where the player stands and looks, and the throw being charged.
-#[derive(Resource, Reflect, Debug, Clone, PartialEq)]
-#[reflect(Resource)]
-pub struct Shooter {
-    /// The point on the floor under the player.
-    pub feet: DVec3,
-    /// Radians about +y; 0 looks towards -z (the basket from the free-throw line).
-    pub yaw: f64,
-    /// Radians above the horizon.
-    pub pitch: f64,
-    /// Seconds the throw button has been held, while charging.
-    pub charge: Option<f64>,
-    /// The power (0 to 1) of the last throw, which the power meter keeps marked.
-    pub last_power: Option<f64>,
-    pub show_trajectory: bool,
-}
-
-impl Shooter {
-    /// Standing at `feet`, looking at the basket.
-    pub fn at(feet: DVec3, basket: DVec3) -> Self {
-        let mut shooter = Self {
-            feet,
-            yaw: 0.0,
-            pitch: 0.0,
-            charge: None,
-            last_power: None,
-            show_trajectory: false,
-        };
-        shooter.look_at(basket);
-        shooter
-    }
-
-    pub fn eye(&self) -> DVec3 {
-        self.feet + DVec3::new(0.0, EYE_HEIGHT, 0.0)
-    }
-
-    pub fn look_at(&mut self, target: DVec3) {
-        let d = target - self.eye();
-        self.yaw = (-d.x).atan2(-d.z);
-        self.pitch = d.y.atan2(DVec3::new(d.x, 0.0, d.z).length());
-    }
-
-    /// Where the ball leaves the hands: above and in front of the eyes.
-    pub fn release_point(&self) -> DVec3 {
-        self.eye() + aim_direction(self.yaw, 0.0) * 0.3 + DVec3::new(0.0, 0.3, 0.0)
-    }
-
-    /// The shooter moved to `spot` (an index of `SPOTS`), facing the basket, with the throw
-    /// being charged, the last power and the preview as they were.
-    pub fn moved_to_spot(&self, spot: usize, basket: DVec3) -> Self {
-        Shooter {
-            charge: self.charge,
-            last_power: self.last_power,
-            show_trajectory: self.show_trajectory,
-            ..Shooter::at(SPOTS[spot].floor_position(), basket)
-        }
-    }
-
-    /// Power in [0, 1] after holding for `seconds`.
-    pub fn power_after(seconds: f64) -> f64 {
-        (seconds / FULL_CHARGE_SECONDS).clamp(0.0, 1.0)
-    }
-
-    /// The launch velocity at `power` along the current aim.
-    pub fn throw_at(&self, power: f64) -> DVec3 {
-        throw_velocity(self.yaw, self.pitch + AIM_LOFT_DEGREES.to_radians(), power)
-    }
-}
 
 /// The throw's trigger on a gamepad (written by `pad` with the `gamepad` feature; without it
 /// never held): held charges, let go throws, like the mouse button and Space.
@@ -120,22 +49,6 @@ pub struct ThrowTrigger {
 /// that move the shooter run `.before(PlayerInput)`.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct PlayerInput;
-
-/// Who the mouse and the camera answer to. A tool drawn over the game (the debug overlay) takes
-/// them while it is open; the game never needs to know what that tool is.
-#[derive(Resource, Reflect, Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[reflect(Resource)]
-pub struct ControlsFocus {
-    /// A click goes to the UI (picking, sliders): it does not grab the mouse to aim or throw.
-    pub pointer_to_ui: bool,
-    /// Something else moves the camera (the orbit camera): it does not follow the shooter.
-    pub camera_free: bool,
-    /// A UI field has the keyboard (typing a number into the overlay): keys go to it, and move,
-    /// throw, toggle and quit nothing.
-    pub keyboard_to_ui: bool,
-    /// The pointer is over a panel or a menu (egui wants it): a click there is the UI's.
-    pub pointer_over_ui: bool,
-}
 
 /// A throw may leave now: in free play always, in the challenge until the buzzer.
 fn throws_allowed(state: Res<State<GameState>>, challenge: Res<Challenge>) -> bool {
@@ -156,10 +69,6 @@ fn camera_is_the_shooters(state: Res<State<GameState>>) -> bool {
 fn keyboard_is_the_players(focus: Res<ControlsFocus>) -> bool {
     !focus.keyboard_to_ui
 }
-
-/// Marks the shooter's camera.
-#[derive(Component, Debug, Default)]
-pub struct ShooterCamera;
 
 /// The controls and the shooter's camera.
 pub struct ControlsPlugin;
@@ -370,8 +279,7 @@ fn charge_and_throw(buttons: ThrowButtons, time: Res<Time>, mut shooter: ResMut<
             shooter.charge = None;
             shooter.last_power = Some(power);
             commands.queue(move |world: &mut World| {
-                let ball = throw_ball(world, release, velocity);
-                super::replay::save_release(world, ball);
+                throw_ball(world, release, velocity);
             });
         }
         _ => {}

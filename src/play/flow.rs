@@ -17,16 +17,17 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::state::app::StatesPlugin;
 
-use super::controls::{ControlsFocus, Shooter};
 use super::save::BestScores;
+use super::shooter::Shooter;
 use crate::game::ReleaseSpin;
 use crate::game::flight::Flight;
 use crate::game::spots::SPOTS;
-use crate::game::{Basket, Score, Shot};
+use crate::game::{Basket, Score, Shot, clear_balls};
 use crate::physics::AngularVelocity;
 use crate::physics::air::backspin;
-use crate::physics::{Ball, PhysicsClock, PhysicsPace, PhysicsSettings, Position, Velocity};
+use crate::physics::{Ball, ClockMode, PhysicsClock, PhysicsSettings, Position, Velocity};
 use crate::scene::builtin::court;
+use crate::view::ControlsFocus;
 
 /// Where the player is.
 #[derive(States, Reflect, Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -80,8 +81,8 @@ pub enum MenuAction {
 #[derive(Resource, Debug, Clone, Copy, PartialEq)]
 pub struct PausedFrom {
     pub state: GameState,
-    /// The physics' pace before the pause (the overlay may have paused it on its own).
-    pub pace: PhysicsPace,
+    /// The physics clock's mode before the pause (the overlay may have paused it on its own).
+    pub clock_mode: ClockMode,
 }
 
 /// Keys of the screens, named once (the menus show them on their buttons).
@@ -284,7 +285,7 @@ fn apply_menu_actions(
         (MenuAction::Pause, GameState::Playing | GameState::Challenge) => {
             commands.insert_resource(PausedFrom {
                 state: now,
-                pace: clock.pace,
+                clock_mode: clock.mode,
             });
             next.set(GameState::Paused);
         }
@@ -305,14 +306,6 @@ fn apply_menu_actions(
             exit.write(AppExit::Success);
         }
         _ => {}
-    }
-}
-
-/// Takes every ball off the court.
-pub fn clear_balls(world: &mut World) {
-    let balls: Vec<Entity> = world.query_filtered::<Entity, With<Ball>>().iter(world).collect();
-    for ball in balls {
-        world.despawn(ball);
     }
 }
 
@@ -344,11 +337,11 @@ fn back_to_the_line(world: &mut World) {
 }
 
 fn freeze_physics(mut clock: ResMut<PhysicsClock>) {
-    clock.pace = PhysicsPace::Paused;
+    clock.mode = ClockMode::Paused;
 }
 
 fn thaw_physics(mut clock: ResMut<PhysicsClock>, paused_from: Option<Res<PausedFrom>>) {
-    clock.pace = paused_from.map_or(PhysicsPace::FollowClock, |p| p.pace);
+    clock.mode = paused_from.map_or(ClockMode::FollowClock, |p| p.clock_mode);
 }
 
 /// The challenge's clock; at its end, the results.
@@ -394,7 +387,7 @@ fn demo_throws(
     let release = SPOTS[0].release_point();
     let flight = Flight::basketball(&settings);
     if solved.is_none_or(|(f, rate, _)| (f, rate) != (flight, spin.rev_per_s)) {
-        let entry = crate::game::shots::ENTRY_ANGLE_DEGREES.to_radians();
+        let entry = crate::game::spots::ENTRY_ANGLE_DEGREES.to_radians();
         let velocity = flight.throw_entering_at(release, basket.center, entry, spin.rad_per_s());
         *solved = Some((flight, spin.rev_per_s, velocity));
     }

@@ -4,10 +4,11 @@
 
 use bevy::prelude::*;
 
-use super::controls::{Shooter, ShooterCamera};
 use super::flow::InPlay;
+use super::shooter::Shooter;
 use crate::render::balls::BallAssets;
 use crate::scene::builtin::court;
+use crate::view::ShooterCamera;
 
 /// Where the held ball sits in the camera's frame, m (x right, y up, -z ahead), and how much it
 /// rises at full charge.

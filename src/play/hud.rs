@@ -4,9 +4,9 @@
 
 use bevy::prelude::*;
 
-use super::controls::Shooter;
 use super::flow::{Challenge, GameState, PausedFrom};
 use super::save::{BestScores, PlayerSettings};
+use super::shooter::Shooter;
 use crate::game::Basket;
 use crate::game::ReleaseSpin;
 use crate::game::flight::Flight;
@@ -14,6 +14,7 @@ use crate::game::shooting::clean_powers;
 use crate::game::{Score, ShotCalled};
 use crate::physics::PhysicsSettings;
 use crate::scene::builtin::court;
+use crate::view::HudMargins;
 use bevy::math::DVec3;
 
 /// The keys, as the help line shows them.
@@ -46,14 +47,6 @@ struct AssistBand;
 /// The crosshair at the middle of the view: the aim the throw leaves above.
 #[derive(Component)]
 struct Crosshair;
-
-/// How much of the window's left and right edges something drawn over the game covers (the
-/// debug overlay's panels), in logical pixels: the HUD's corner texts move inwards by that much.
-#[derive(Resource, Debug, Clone, Copy, PartialEq, Default)]
-pub struct HudMargins {
-    pub left: f32,
-    pub right: f32,
-}
 
 #[derive(Component)]
 struct LeftAligned;
@@ -382,7 +375,7 @@ fn update_power_meter(
 type SolvedBand = Option<(DVec3, f64, f64, f64, Flight, Option<(f64, f64)>)>;
 
 /// The least time between two solves of the assist band while the aim keeps moving, s: a solve
-/// traces a few hundred flights (a few ms), too many to repeat every frame of a mouse's sweep.
+/// traces a few hundred flights, too many to repeat every frame of a mouse's sweep.
 const ASSIST_RESOLVE_SECONDS: f64 = 0.1;
 
 /// The assist band: with the setting on, solved again when the shooter moves or turns (at most

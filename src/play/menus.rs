@@ -9,10 +9,10 @@ use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiPlugin, EguiPrimaryContextPass, egui};
 use egui::{Align2, Color32, RichText};
 
-use super::controls::{ControlsFocus, ShooterCamera};
 use super::flow::{Challenge, GameState, MenuAction};
 use super::save::{BestScores, FIELD_OF_VIEW_RANGE, PlayerSettings, SENSITIVITY_RANGE};
 use crate::game::Basket;
+use crate::view::{ControlsFocus, ShooterCamera};
 
 const GOLD: Color32 = Color32::from_rgb(255, 200, 60);
 const TITLE_ORANGE: Color32 = Color32::from_rgb(255, 140, 40);

@@ -26,6 +26,7 @@ pub mod pad;
 pub mod replay;
 pub mod save;
 mod screenshot;
+pub mod shooter;
 pub mod sound;
 pub mod window;
 
@@ -37,10 +38,10 @@ use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
 use crate::game::GamePlugin;
-use crate::overlay::tuning::LoadedScene;
 use crate::overlay::{OverlayPlugin, set_overlay_open};
 use crate::physics::{BlowUpPolicy, PhysicsPlugin, PhysicsSettings};
 use crate::render::SceneRenderPlugin;
+use crate::scene::LoadedScene;
 use crate::scene::{self, SceneDescription};
 use controls::ControlsPlugin;
 use flow::FlowPlugin;
@@ -49,6 +50,7 @@ use menus::MenusPlugin;
 use replay::ReplayPlugin;
 use save::SavePlugin;
 use screenshot::ScreenshotPlan;
+pub use screenshot::{MIN_SCREENSHOT_FRAMES, ScreenshotOptions, ScreenshotState};
 
 /// What to play, and how.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,34 +73,6 @@ pub enum SaveLocation {
     Default,
     At(PathBuf),
 }
-
-/// Which screen the screenshot shows (`swish play --state`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum ScreenshotState {
-    /// The title over its demo.
-    Title,
-    /// Free play (with `auto_shoot`, a free throw as it drops into the net).
-    #[default]
-    Playing,
-    /// The pause menu, over the game.
-    Paused,
-    /// A frame of the replay of a scripted free throw, from the side camera.
-    Replay,
-}
-
-/// The screenshot mode: play `frames` frames, save a PNG at `path`, check it and exit.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ScreenshotOptions {
-    pub path: PathBuf,
-    /// At least [`MIN_SCREENSHOT_FRAMES`].
-    pub frames: u32,
-    /// Throw one scripted free throw and take the picture as it drops into the net.
-    pub auto_shoot: bool,
-    pub state: ScreenshotState,
-}
-
-/// The fewest frames before a screenshot: the scene must be spawned and drawn.
-pub const MIN_SCREENSHOT_FRAMES: u32 = 30;
 
 /// Why the game did not run, or did not end well.
 #[derive(Debug, Clone, PartialEq)]

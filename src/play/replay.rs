@@ -10,12 +10,12 @@
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
-use super::controls::ShooterCamera;
 use super::flow::{GameState, InPlay};
 use super::save::PlayerSettings;
 use crate::game::{Basket, Shot, ShotMade};
 use crate::physics::contacts::Touches;
 use crate::physics::{AngularVelocity, Ball, BodyOrder, Mass, Orientation, Particle, PhysicsClock, Position, Velocity};
+use crate::view::ShooterCamera;
 
 pub const KEY_REPLAY: KeyCode = KeyCode::KeyV;
 /// How fast a replay runs against real time.
@@ -129,7 +129,7 @@ impl SavedState {
                 }
             }
         }
-        super::flow::clear_balls(world);
+        crate::game::clear_balls(world);
         let mut the_shot = None;
         for saved in &self.balls {
             let mut ball = world.spawn((
@@ -194,6 +194,12 @@ pub fn save_release(world: &mut World, ball: Entity) {
     world.resource_mut::<ReplayDue>().0 = None;
 }
 
+/// Every thrown ball's release is the replay's next shot.
+fn remember_the_release(thrown: On<crate::game::BallThrown>, mut commands: Commands) {
+    let ball = thrown.ball;
+    commands.queue(move |world: &mut World| save_release(world, ball));
+}
+
 /// Starts the replay of the last shot from `resume` (no shot yet: nothing happens).
 pub fn start_replay(world: &mut World, resume: GameState) {
     let Some(release) = world.resource::<LastRelease>().0.clone() else {
@@ -237,6 +243,7 @@ impl Plugin for ReplayPlugin {
         app.init_resource::<LastRelease>()
             .init_resource::<ReplaySpeed>()
             .init_resource::<ReplayDue>()
+            .add_observer(remember_the_release)
             .add_systems(
                 Update,
                 (
@@ -251,7 +258,7 @@ impl Plugin for ReplayPlugin {
 
 fn replay_on_key(
     keys: Res<ButtonInput<KeyCode>>,
-    focus: Res<super::controls::ControlsFocus>,
+    focus: Res<crate::view::ControlsFocus>,
     state: Res<State<GameState>>,
     mut commands: Commands,
 ) {
@@ -261,7 +268,8 @@ fn replay_on_key(
     }
 }
 
-/// In free play a make of the last shot is shown again (the setting `replay_makes`).
+/// In free play a make of the last shot is shown again (the setting `replay_makes`). A replay
+/// still due when the challenge starts is dropped: it would end the challenge in free play.
 fn replay_after_make(
     time: Res<Time>,
     state: Res<State<GameState>>,
@@ -270,7 +278,12 @@ fn replay_after_make(
     mut due: ResMut<ReplayDue>,
     mut commands: Commands,
 ) {
-    if made.read().count() > 0 && settings.replay_makes && *state.get() == GameState::Playing {
+    if *state.get() != GameState::Playing {
+        made.clear();
+        due.0 = None;
+        return;
+    }
+    if made.read().count() > 0 && settings.replay_makes {
         due.0 = Some(REPLAY_AFTER_MAKE);
     }
     if let Some(left) = &mut due.0 {

@@ -13,15 +13,43 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 
-use super::controls::{Shooter, ShooterCamera};
 use super::flow::{GameState, MenuAction};
 use super::menus::DrawnScreens;
 use super::replay::ReplayBall;
-use super::{ScreenshotOptions, ScreenshotState};
+use super::shooter::Shooter;
 use crate::game::{Basket, throw_ball};
 use crate::overlay::OverlayState;
 use crate::physics::{Ball, Position, Velocity};
 use crate::render::net::DrawnCords;
+use crate::view::ShooterCamera;
+
+/// Which screen the screenshot shows (`swish play --state`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum ScreenshotState {
+    /// The title over its demo.
+    Title,
+    /// Free play (with `auto_shoot`, a free throw as it drops into the net).
+    #[default]
+    Playing,
+    /// The pause menu, over the game.
+    Paused,
+    /// A frame of the replay of a scripted free throw, from the side camera.
+    Replay,
+}
+
+/// The screenshot mode: play `frames` frames, save a PNG at `path`, check it and exit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScreenshotOptions {
+    pub path: PathBuf,
+    /// At least [`MIN_SCREENSHOT_FRAMES`].
+    pub frames: u32,
+    /// Throw one scripted free throw and take the picture as it drops into the net.
+    pub auto_shoot: bool,
+    pub state: ScreenshotState,
+}
+
+/// The fewest frames before a screenshot: the scene must be spawned and drawn.
+pub const MIN_SCREENSHOT_FRAMES: u32 = 30;
 
 /// What the screenshot mode does, and where it stands.
 #[derive(Resource, Debug, Default)]
@@ -107,7 +135,6 @@ pub(super) fn screenshot_mode(
                 return;
             };
             let ball = throw_ball(world, release, velocity);
-            super::replay::save_release(world, ball);
             world.resource_mut::<ScreenshotPlan>().shot = Some(ball);
         });
     }

@@ -219,7 +219,7 @@ fn court_markings() -> Mesh {
     three.push(Vec2::new(straight_x, baseline));
     ribbon(&three, line, &mut positions, &mut indices);
     let normals = vec![[0.0, 1.0, 0.0]; positions.len()];
-    super::triangle_mesh(positions, normals, indices)
+    super::mesh::triangle_mesh(positions, normals, indices)
 }
 
 /// The outline of a `width` x `height` rectangle in the xy plane, centred, `line` thick.
@@ -245,5 +245,5 @@ fn rectangle_outline(width: f32, height: f32, line: f32) -> Mesh {
         indices.extend([base, base + 1, base + 2, base + 1, base + 3, base + 2]);
     }
     let normals = vec![[0.0, 0.0, 1.0]; positions.len()];
-    super::triangle_mesh(positions, normals, indices)
+    super::mesh::triangle_mesh(positions, normals, indices)
 }

@@ -56,7 +56,7 @@ fn cord_mesh(cords: usize) -> Mesh {
             indices.extend([a0, b0, a1, a1, b0, b1]);
         }
     }
-    super::triangle_mesh(
+    super::mesh::triangle_mesh(
         vec![[0.0f32; 3]; cords * 8],
         vec![[0.0f32, 1.0, 0.0]; cords * 8],
         indices,

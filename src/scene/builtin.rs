@@ -3,8 +3,8 @@
 
 use bevy::math::DVec3;
 
+use super::description::{BallDescription, ObstacleDescription, SceneDescription};
 use super::nets::{GoalNet, HoopNet};
-use super::{BallDescription, ObstacleDescription, SceneDescription};
 use crate::physics::air::Air;
 use crate::physics::contacts::{ContactSettings, CordContact, Material, Shape, StaticObstacle, SurfacePart, materials};
 
@@ -74,11 +74,12 @@ pub fn hoop_with_mesh(loops: u32, rows: u32) -> SceneDescription {
 /// The net the resolution study chooses (`swish chart --only resolution`): the coarsest mesh
 /// whose motion after a swish is within 5% of the finest's.
 pub const FINE_NET: (u32, u32) = (30, 20);
-/// The fine hoop's step: RK4's bound on its net is 0.39 ms (its cords' dampers set it).
+/// The fine hoop's step: under RK4's predicted bound on its net (its cords' dampers set it;
+/// `swish stability --scene hoop-fine`).
 pub const FINE_NET_DT: f64 = 0.000_25;
 
 /// The hoop with the study's [`FINE_NET`] at [`FINE_NET_DT`]: the net's whip after a swish as
-/// the finest meshes move it, at about 25 times the regulation 12 x 8's cost per second.
+/// the finest meshes move it, at a cost per second many times the regulation 12 x 8's.
 pub fn hoop_fine() -> SceneDescription {
     let (loops, rows) = FINE_NET;
     let mut scene = hoop_scene("hoop-fine", loops, rows, true);

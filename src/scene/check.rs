@@ -4,11 +4,11 @@
 
 use bevy::math::DVec3;
 
-use super::locate::{FieldPath, locate};
-use super::schema::{BallFile, ContactsFile, NetFile, ParticleFile, SceneFile, SpringFile, Surface, Vector};
-use super::{
-    BallDescription, ObstacleDescription, ParticleDescription, SceneDescription, SceneProblem, SpringDescription,
+use super::description::{
+    BallDescription, ObstacleDescription, ParticleDescription, SceneDescription, SpringDescription,
 };
+use super::locate::{Checker, FieldPath, Vector};
+use super::schema::{BallFile, ContactsFile, NetFile, ParticleFile, SceneFile, SpringFile, Surface};
 use crate::physics::Integrator;
 use crate::physics::contacts::{CordContact, Material, Shape, StaticObstacle, SurfacePart, materials};
 use crate::physics::integrators::xpbd;
@@ -21,68 +21,7 @@ fn name_or(name: &str, fallback: impl FnOnce() -> String) -> String {
     if name.is_empty() { fallback() } else { name.to_owned() }
 }
 
-/// Runs every check on the parsed file, noting each problem at its place in the source.
-pub(super) struct Checker<'a> {
-    source: &'a str,
-    pub(super) problems: Vec<SceneProblem>,
-}
-
-impl<'a> Checker<'a> {
-    pub(super) fn new(source: &'a str) -> Self {
-        Self {
-            source,
-            problems: Vec::new(),
-        }
-    }
-
-    pub(super) fn problem(&mut self, path: &FieldPath, message: impl Into<String>) {
-        let (line, column) = locate(self.source, path);
-        self.problems.push(SceneProblem {
-            line,
-            column,
-            field: path.to_string(),
-            message: message.into(),
-        });
-    }
-
-    pub(super) fn finite(&mut self, path: &FieldPath, value: f64) -> bool {
-        if value.is_finite() {
-            true
-        } else {
-            self.problem(path, format!("must be a finite number, got {value}"));
-            false
-        }
-    }
-
-    pub(super) fn vector(&mut self, path: &FieldPath, (x, y, z): Vector) -> DVec3 {
-        if ![x, y, z].iter().all(|v| v.is_finite()) {
-            self.problem(path, format!("must be three finite numbers, got ({x}, {y}, {z})"));
-        }
-        DVec3::new(x, y, z)
-    }
-
-    pub(super) fn positive(&mut self, path: &FieldPath, value: f64) {
-        if self.finite(path, value) && value <= 0.0 {
-            self.problem(path, format!("must be greater than zero, got {value}"));
-        }
-    }
-
-    pub(super) fn non_negative(&mut self, path: &FieldPath, value: f64) {
-        if self.finite(path, value) && value < 0.0 {
-            self.problem(path, format!("must not be negative, got {value}"));
-        }
-    }
-
-    /// `value` within `range`, both ends included.
-    pub(super) fn within(&mut self, path: &FieldPath, value: u32, range: std::ops::RangeInclusive<u32>) {
-        if !range.contains(&value) {
-            self.problem(
-                path,
-                format!("must be between {} and {}, got {value}", range.start(), range.end()),
-            );
-        }
-    }
-
+impl Checker<'_> {
     /// A direction: finite and not zero; returned as a unit vector.
     fn direction(&mut self, path: &FieldPath, value: Vector) -> DVec3 {
         let v = self.vector(path, value);

@@ -17,20 +17,9 @@
 use std::fmt;
 use std::path::Path;
 
-use super::SceneDescription;
-use super::check::Checker;
-pub use super::check::MAX_GRID_CELLS;
+use super::description::SceneDescription;
+use super::locate::{Checker, SceneProblem};
 use super::schema::SceneFile;
-
-/// One thing wrong in a scene, where it is and what it is.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SceneProblem {
-    pub line: usize,
-    pub column: usize,
-    /// The field, as a path such as `springs[2].b` (empty for the file as a whole).
-    pub field: String,
-    pub message: String,
-}
 
 /// Why a scene could not be loaded: a missing file, or every problem found in it.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,11 +31,12 @@ pub struct SceneError {
 }
 
 impl SceneError {
-    pub(super) fn not_found(name: &str) -> Self {
-        let files = super::scene_file_names();
+    /// No built-in scene and no file named `name`: the message lists the `built_in` names and
+    /// the scene `files` there are.
+    pub(super) fn not_found(built_in: &[&str], files: Vec<String>, name: &str) -> Self {
         let message = format!(
             "no built-in scene and no file named `{name}` (built in: {}; in assets/scenes: {})",
-            super::BUILT_IN.join(", "),
+            built_in.join(", "),
             if files.is_empty() {
                 "none".to_owned()
             } else {

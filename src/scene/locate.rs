@@ -8,6 +8,8 @@
 
 use std::fmt;
 
+use bevy::math::DVec3;
+
 /// One step of a path into a scene file.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Segment {
@@ -227,6 +229,82 @@ impl Scanner<'_> {
             if self.peek() == Some(',') {
                 self.bump();
             }
+        }
+    }
+}
+
+/// A scene file's `(x, y, z)`, as written.
+pub(super) type Vector = (f64, f64, f64);
+
+/// One thing wrong in a scene, where it is and what it is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneProblem {
+    pub line: usize,
+    pub column: usize,
+    /// The field, as a path such as `springs[2].b` (empty for the file as a whole).
+    pub field: String,
+    pub message: String,
+}
+
+/// Runs every check on the parsed file, noting each problem at its place in the source.
+pub(super) struct Checker<'a> {
+    source: &'a str,
+    pub(super) problems: Vec<SceneProblem>,
+}
+
+impl<'a> Checker<'a> {
+    pub(super) fn new(source: &'a str) -> Self {
+        Self {
+            source,
+            problems: Vec::new(),
+        }
+    }
+
+    pub(super) fn problem(&mut self, path: &FieldPath, message: impl Into<String>) {
+        let (line, column) = locate(self.source, path);
+        self.problems.push(SceneProblem {
+            line,
+            column,
+            field: path.to_string(),
+            message: message.into(),
+        });
+    }
+
+    pub(super) fn finite(&mut self, path: &FieldPath, value: f64) -> bool {
+        if value.is_finite() {
+            true
+        } else {
+            self.problem(path, format!("must be a finite number, got {value}"));
+            false
+        }
+    }
+
+    pub(super) fn vector(&mut self, path: &FieldPath, (x, y, z): Vector) -> DVec3 {
+        if ![x, y, z].iter().all(|v| v.is_finite()) {
+            self.problem(path, format!("must be three finite numbers, got ({x}, {y}, {z})"));
+        }
+        DVec3::new(x, y, z)
+    }
+
+    pub(super) fn positive(&mut self, path: &FieldPath, value: f64) {
+        if self.finite(path, value) && value <= 0.0 {
+            self.problem(path, format!("must be greater than zero, got {value}"));
+        }
+    }
+
+    pub(super) fn non_negative(&mut self, path: &FieldPath, value: f64) {
+        if self.finite(path, value) && value < 0.0 {
+            self.problem(path, format!("must not be negative, got {value}"));
+        }
+    }
+
+    /// `value` within `range`, both ends included.
+    pub(super) fn within(&mut self, path: &FieldPath, value: u32, range: std::ops::RangeInclusive<u32>) {
+        if !range.contains(&value) {
+            self.problem(
+                path,
+                format!("must be between {} and {}, got {value}", range.start(), range.end()),
+            );
         }
     }
 }

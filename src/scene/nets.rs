@@ -5,9 +5,8 @@ use bevy::math::DVec3;
 use bevy::platform::collections::{HashMap, HashSet};
 use serde::Deserialize;
 
-use super::check::Checker;
-use super::locate::FieldPath;
-use super::{ParticleDescription, SceneDescription, SpringDescription};
+use super::description::{ParticleDescription, SceneDescription, SpringDescription};
+use super::locate::{Checker, FieldPath};
 use crate::physics::SpringKind;
 
 /// The seed's goal net: a grid of `counts` particles over a box of `size` metres, keeping only

@@ -8,7 +8,7 @@ use crate::physics::air::Air;
 use crate::physics::contacts::{CordContact, Material, SurfacePart};
 use crate::physics::{DEFAULT_DT, DEFAULT_GRAVITY, SpringKind};
 
-pub(super) type Vector = (f64, f64, f64);
+pub(super) use super::locate::Vector;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Scene")]

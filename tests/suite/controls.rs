@@ -4,7 +4,7 @@
 use bevy::prelude::*;
 use swish::game::spots::SPOTS;
 use swish::game::{Score, Shot};
-use swish::physics::{PhysicsClock, PhysicsPace, Velocity};
+use swish::physics::{ClockMode, PhysicsClock, Velocity};
 use swish::play::controls::Shooter;
 use swish::play::flow::GameState;
 
@@ -69,7 +69,7 @@ fn p_pauses_r_clears_t_previews_and_esc_opens_the_menu_instead_of_quitting() {
 
     tap(&mut sim, KeyCode::KeyP);
     assert_eq!(state(&sim), GameState::Paused);
-    assert_eq!(sim.clock().pace, PhysicsPace::Paused);
+    assert_eq!(sim.clock().mode, ClockMode::Paused);
     let steps = sim.clock().steps;
     frame(&mut sim);
     assert_eq!(sim.clock().steps, steps, "paused: no physics steps");
@@ -99,7 +99,7 @@ fn p_pauses_r_clears_t_previews_and_esc_opens_the_menu_instead_of_quitting() {
     );
     tap(&mut sim, KeyCode::KeyP);
     assert_eq!(state(&sim), GameState::Playing);
-    assert_eq!(sim.clock().pace, PhysicsPace::FollowClock);
+    assert_eq!(sim.clock().mode, ClockMode::FollowClock);
 
     tap(&mut sim, KeyCode::KeyR);
     frame(&mut sim);
@@ -128,7 +128,7 @@ fn p_pauses_r_clears_t_previews_and_esc_opens_the_menu_instead_of_quitting() {
 /// Fails when the controls read the keys whatever has the keyboard (typing "1" jumps to spot 1).
 #[test]
 fn keys_typed_into_a_ui_field_move_throw_and_quit_nothing() {
-    use swish::play::controls::ControlsFocus;
+    use swish::view::ControlsFocus;
     let mut sim = game_with_controls();
     tap(&mut sim, KeyCode::Digit4);
     let at_the_top = sim.world().resource::<Shooter>().feet;
@@ -152,8 +152,8 @@ fn keys_typed_into_a_ui_field_move_throw_and_quit_nothing() {
     );
     assert!(balls(&mut sim).is_empty(), "a typed space throws nothing");
     assert_eq!(
-        sim.world().resource::<PhysicsClock>().pace,
-        PhysicsPace::FollowClock,
+        sim.world().resource::<PhysicsClock>().mode,
+        ClockMode::FollowClock,
         "P pauses nothing"
     );
     assert_eq!(state(&sim), GameState::Playing, "P and Esc in a field open no menu");

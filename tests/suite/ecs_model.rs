@@ -150,7 +150,7 @@ fn despawning_a_spring_removes_it_from_the_solver() {
 fn the_physics_dt_is_independent_of_the_fixed_rate() {
     // Following the clock: one 1/64 s fixed tick at dt = 0.5 ms runs 31 or 32 steps.
     let mut sim = HeadlessSim::new(&goal_net(Integrator::SymplecticEuler, 0.0005));
-    sim.world_mut().resource_mut::<swish::physics::PhysicsClock>().pace = swish::physics::PhysicsPace::FollowClock;
+    sim.world_mut().resource_mut::<swish::physics::PhysicsClock>().mode = swish::physics::ClockMode::FollowClock;
     let start = sim.clock().steps;
     for _ in 0..64 {
         sim.app.update();

@@ -158,7 +158,7 @@ fn run_on_one_and_two_threads(scene: &SceneDescription, chunks: u64, steps: u64)
 /// body's state (its stage velocities not cut to its bodies).
 #[test]
 fn the_spring_loop_on_two_threads_is_bit_identical_to_one() {
-    let mut scene = swish::lab::bench::sheet(100);
+    let mut scene = swish::scene::generated::sheet(100);
     scene.integrator = Integrator::Rk4;
     scene.dt = 0.001;
     let runs = run_on_one_and_two_threads(&scene, 3, 20);
@@ -254,7 +254,7 @@ fn every_spring_kernel_this_cpu_has_steps_the_nets_bit_for_bit_like_the_portable
     let kernels = SpringKernel::available();
     eprintln!("spring kernels on this CPU: {kernels:?}");
     assert_eq!(kernels[0], SpringKernel::Portable);
-    let hoop = swish::lab::bench::balls_through(swish::scene::built_in("hoop-fine").expect("built in"), 3);
+    let hoop = swish::scene::generated::balls_through(swish::scene::built_in("hoop-fine").expect("built in"), 3);
     // The smooth hoop's ball meets the cords through the penalty force; it reaches them after about 0.5 s, so it is compared every 250 steps (of 1 ms) to 1.5 s.
     for (scene, steps) in [
         (goal_net(Integrator::Rk4, 0.001), 50),
@@ -308,7 +308,7 @@ fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit(
     let mut sim = HeadlessSim::new(&goal_net(Integrator::Rk4, 0.001));
     assert_eq!(sim.run_steps(100), 100);
     let scheduled = sim.solver().clone();
-    let laid_out = swish::lab::bench::as_laid_out(&scheduled);
+    let laid_out = scheduled.with_springs_as_laid_out();
     let half = swish::physics::springs::first_half_len(scheduled.model.springs.len());
     assert!(
         half < scheduled.model.springs.len(),

@@ -9,11 +9,12 @@ use swish::game::{GamePlugin, Score};
 use swish::headless::HeadlessSim;
 use swish::overlay::picking::{self, Hit, body_readout, pick, ray_segment, ray_sphere, spring_readout};
 use swish::overlay::stats::EnergyHistory;
-use swish::overlay::tuning::{self, ContactPair, LoadedScene};
+use swish::overlay::tuning::{self, ContactPair};
 use swish::physics::contacts::{ContactSettings, Material, StaticObstacle, SurfacePart};
 use swish::physics::{
-    Ball, Energy, Integrator, Mass, Particle, PhysicsClock, PhysicsPace, PhysicsSettings, Solver, Spring, SpringKind,
+    Ball, ClockMode, Energy, Integrator, Mass, Particle, PhysicsClock, PhysicsSettings, Solver, Spring, SpringKind,
 };
+use swish::scene::LoadedScene;
 
 #[test]
 fn a_ray_meets_a_sphere_at_its_near_side_and_misses_beside_it() {
@@ -298,7 +299,7 @@ fn pause_single_step_and_reset_keep_the_score() {
     assert_eq!(sim.clock().steps, steps + 1);
     assert!(tuning::is_paused(sim.world()));
     tuning::set_paused(sim.world_mut(), false);
-    assert_eq!(sim.clock().pace, PhysicsPace::FollowClock);
+    assert_eq!(sim.clock().mode, ClockMode::FollowClock);
 }
 
 #[test]

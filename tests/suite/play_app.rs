@@ -7,7 +7,7 @@ use bevy::prelude::*;
 use bevy::window::CursorOptions;
 use swish::game::GamePlugin;
 use swish::headless::HeadlessSim;
-use swish::physics::{Ball, PhysicsClock, PhysicsPace};
+use swish::physics::{Ball, ClockMode, PhysicsClock};
 use swish::play::controls::ControlsPlugin;
 use swish::play::flow::{FlowPlugin, GameState};
 use swish::play::replay::ReplayPlugin;
@@ -42,7 +42,7 @@ pub fn game_in_with(state: GameState, extend: impl FnOnce(&mut App)) -> Headless
         extend(app);
     });
     // The clock follows the frames, as in the game.
-    sim.world_mut().resource_mut::<PhysicsClock>().pace = PhysicsPace::FollowClock;
+    sim.world_mut().resource_mut::<PhysicsClock>().mode = ClockMode::FollowClock;
     frame(&mut sim); // the first state's transition
     sim
 }

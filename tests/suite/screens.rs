@@ -6,9 +6,9 @@ use bevy::prelude::*;
 use swish::game::spots::SPOTS;
 use swish::game::{self, Score, Shot};
 use swish::headless::HeadlessSim;
-use swish::play::controls::ControlsFocus;
 use swish::play::flow::{Challenge, ChallengeTally, DemoBall, GameState};
 use swish::play::save::BestScores;
+use swish::view::ControlsFocus;
 
 use crate::play_app::{balls, frame, frames, game_in, press, release, state, tap};
 

@@ -11,19 +11,27 @@
 //! accuracy (RK4 stays fourth order through the smooth phases).
 
 pub mod broadphase;
+pub mod obstacles;
 pub mod penalty;
 pub mod response;
+pub mod settings;
 pub mod shapes;
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use shapes::Aabb;
 
+pub use obstacles::{BallImpact, StaticObstacle, Struck, SurfacePart};
 pub use response::Material;
+pub use settings::{ContactSettings, CordContact, materials};
 pub use shapes::{Penetration, Shape};
 
-use super::sleep::{Island, wake_island};
-use super::solver::{MassSpringModel, Solver};
+pub use crate::physics::components::Touches;
+
+use super::islands::{Island, SleepState};
+use super::model::MassSpringModel;
+use super::sleep::wake_island;
+use super::solver::Solver;
 
 /// Reusable buffers of the contact pass, so that it allocates nothing: owned by the contact
 /// stage of the step (its system's `Local` in the app, a field of `step::Stepper` on the arrays
@@ -92,123 +100,6 @@ impl NearTests {
     }
 }
 
-/// Real-data defaults for the contact pairs.
-pub mod materials {
-    use super::Material;
-    /// A basketball on hardwood: dropped from 1.8 m it comes back to about 1.24 m (e^2 = 0.69).
-    pub const BALL_FLOOR: Material = Material::new(0.83, 0.5);
-    /// A basketball on a steel rim.
-    pub const BALL_RIM: Material = Material::new(0.6, 0.3);
-    /// A basketball on a glass backboard.
-    pub const BALL_BACKBOARD: Material = Material::new(0.7, 0.3);
-    /// Two basketballs.
-    pub const BALL_BALL: Material = Material::new(0.8, 0.2);
-    /// A basketball on nylon cords: the cords' own springs give the give; the contact is soft.
-    pub const BALL_NET: Material = Material::new(0.2, 0.4);
-    /// The goal net's coefficients for every pair (net-floor, ball-net, ball-floor, ball-ball),
-    /// and a knot's on the floor in the hoop scenes.
-    pub const GOAL_NET: Material = Material::new(0.5, 0.3);
-}
-
-/// Which part of the court a static shape is, so that the game can tell a swish from a rim hit.
-#[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Deserialize)]
-pub enum SurfacePart {
-    #[default]
-    Other,
-    Floor,
-    Rim,
-    Backboard,
-    Pole,
-}
-
-impl SurfacePart {
-    pub fn touch_flag(self) -> u8 {
-        match self {
-            SurfacePart::Other => Touches::OTHER,
-            SurfacePart::Floor => Touches::FLOOR,
-            SurfacePart::Rim => Touches::RIM,
-            SurfacePart::Backboard => Touches::BACKBOARD,
-            SurfacePart::Pole => Touches::POLE,
-        }
-    }
-}
-
-/// A static shape with the materials it presents to balls and to net knots.
-#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
-#[reflect(Component)]
-pub struct StaticObstacle {
-    pub shape: Shape,
-    pub part: SurfacePart,
-    pub ball: Material,
-    pub net: Material,
-}
-
-/// What a ball has touched since its flags were last cleared (bits of the `Touches` consts).
-/// The solver ORs new contacts in after every tick; the game reads and clears them.
-#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq, Eq, Default, Deref, DerefMut)]
-#[reflect(Component)]
-pub struct Touches(pub u8);
-
-impl Touches {
-    pub const FLOOR: u8 = 1;
-    pub const RIM: u8 = 2;
-    pub const BACKBOARD: u8 = 4;
-    pub const NET: u8 = 8;
-    pub const BALL: u8 = 16;
-    pub const POLE: u8 = 32;
-    pub const OTHER: u8 = 64;
-
-    pub fn has(self, flag: u8) -> bool {
-        self.0 & flag != 0
-    }
-}
-
-/// What a ball struck, for the sounds of its impacts.
-#[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Struck {
-    Floor,
-    Rim,
-    Backboard,
-    Pole,
-    Net,
-    Ball,
-    Other,
-}
-
-impl Struck {
-    pub const COUNT: usize = 7;
-    pub const ALL: [Struck; Self::COUNT] = [
-        Struck::Floor,
-        Struck::Rim,
-        Struck::Backboard,
-        Struck::Pole,
-        Struck::Net,
-        Struck::Ball,
-        Struck::Other,
-    ];
-
-    pub fn of(part: SurfacePart) -> Self {
-        match part {
-            SurfacePart::Other => Struck::Other,
-            SurfacePart::Floor => Struck::Floor,
-            SurfacePart::Rim => Struck::Rim,
-            SurfacePart::Backboard => Struck::Backboard,
-            SurfacePart::Pole => Struck::Pole,
-        }
-    }
-}
-
-/// A ball's impacts on one thing during one fixed tick: the normal impulse (N s) of the contacts
-/// that approached it faster than resting, summed (a bounce is one contact; a ball dropping
-/// through the net strikes many cords). Resting and rolling contacts make none. Written by the
-/// physics' `SyncOut` after every tick, for the sounds.
-#[derive(Message, Debug, Clone, Copy, PartialEq)]
-pub struct BallImpact {
-    pub ball: Entity,
-    pub struck: Struck,
-    pub impulse: f64,
-}
-
 /// A ball's side of a contact: where it touches (`arm`, from its centre a radius against the
 /// normal that points towards it) and how readily it turns (its inverse inertia, or 0 while it
 /// cannot move: asleep or pinned). Knots and static shapes have [`BallSide::NONE`].
@@ -216,23 +107,24 @@ pub struct BallImpact {
 struct BallSide {
     arm: DVec3,
     radius: f64,
-    turn: f64,
+    inverse_inertia: f64,
 }
 
 impl BallSide {
     const NONE: BallSide = BallSide {
         arm: DVec3::ZERO,
         radius: 0.0,
-        turn: 0.0,
+        inverse_inertia: 0.0,
     };
 
-    fn of(model: &MassSpringModel, ball: usize, normal_towards_ball: DVec3) -> Self {
+    /// Ball `ball`'s side, `inverse_mass` the bodies' as the step moves them.
+    fn of(model: &MassSpringModel, inverse_mass: &[f64], ball: usize, normal_towards_ball: DVec3) -> Self {
         let radius = model.ball_radius[ball];
-        let movable = model.inverse_mass[model.ball_body(ball)] > 0.0;
+        let movable = inverse_mass[model.ball_body(ball)] > 0.0;
         Self {
             arm: -normal_towards_ball * radius,
             radius,
-            turn: if movable { model.ball_inverse_inertia[ball] } else { 0.0 },
+            inverse_inertia: if movable { model.ball_inverse_inertia[ball] } else { 0.0 },
         }
     }
 
@@ -242,65 +134,14 @@ impl BallSide {
     }
 
     /// `r^2 / I`: how much more the point's tangential velocity answers an impulse because the
-    /// ball turns (see `response::Answer`).
+    /// ball turns (see `response::EffectiveMass`).
     fn turning(self) -> f64 {
-        self.radius * self.radius * self.turn
+        self.radius * self.radius * self.inverse_inertia
     }
 
     /// The spin an impulse `impulse` at the contact point gives the ball.
     fn spin_from(self, impulse: DVec3) -> DVec3 {
-        self.arm.cross(impulse) * self.turn
-    }
-}
-
-/// Contact parameters that are not tied to one static shape.
-#[derive(Resource, Reflect, Debug, Clone, Copy, PartialEq)]
-#[reflect(Resource)]
-pub struct ContactSettings {
-    pub ball_ball: Material,
-    /// A ball against the net's cords.
-    pub ball_net: Material,
-    /// Radius of a cord, m: a ball touches a cord when its centre is within `radius + cord_radius`.
-    pub cord_radius: f64,
-    /// Contacts approaching slower than this (m/s), plus what the body's forces could add in two
-    /// steps, stop instead of bouncing: a bounce of 5 cm/s would rise 0.13 mm, and resting
-    /// contacts must not jitter.
-    pub resting_speed: f64,
-    /// How a ball meets a cord.
-    pub cord_contact: CordContact,
-    /// A rolling ball's rolling resistance: a force of this times the normal force against its
-    /// rolling, and a torque of this times the normal force times its radius against its spin
-    /// about the normal. An estimate for a basketball on hardwood (not a measured figure): at
-    /// 0.02 a ball rolling at 2 m/s rolls about 17 m.
-    pub rolling_resistance: f64,
-}
-
-/// How a ball meets the net's cords (in a scene file: `Impulse` or
-/// `Penalty(stiffness: 1e7, samples: 4)`).
-#[derive(Reflect, Debug, Clone, Copy, PartialEq, Default, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub enum CordContact {
-    /// The game's: after each step, an impulse with the `ball_net` restitution and friction, and
-    /// a push out of the cord (in [`resolve_all`], like every other contact).
-    #[default]
-    Impulse,
-    /// The lab's smooth contact: a force `stiffness * depth^3` (N, depth in m) at `samples`
-    /// points along each cord, inside every force evaluation (see `penalty`), elastic and
-    /// frictionless. Used where a run must converge as dt falls (the hoop's work-precision
-    /// reference).
-    Penalty { stiffness: f64, samples: u32 },
-}
-
-impl Default for ContactSettings {
-    fn default() -> Self {
-        Self {
-            ball_ball: materials::BALL_BALL,
-            ball_net: materials::BALL_NET,
-            cord_radius: 0.003,
-            resting_speed: 0.05,
-            cord_contact: CordContact::Impulse,
-            rolling_resistance: 0.02,
-        }
+        self.arm.cross(impulse) * self.inverse_inertia
     }
 }
 
@@ -322,6 +163,7 @@ pub struct ContactPoint {
 /// resolving pass is [`resolve_all`]); the overlay draws these.
 pub fn current_contacts(solver: &Solver, margin: f64) -> Vec<ContactPoint> {
     let model = &solver.model;
+    let inverse_mass = solver.sleep.inverse_mass(model);
     let x = &solver.position;
     let particle_count = model.particle_count;
     let radius_of = |i: usize| {
@@ -339,7 +181,7 @@ pub fn current_contacts(solver: &Solver, margin: f64) -> Vec<ContactPoint> {
         });
     };
     for i in 0..x.len() {
-        if model.inverse_mass[i] == 0.0 {
+        if inverse_mass[i] == 0.0 {
             continue;
         }
         let radius = radius_of(i);
@@ -408,65 +250,130 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
         sleep,
         ..
     } = solver;
-    // Where each body was when the step began (`Solver::compute_forces` records it; a buffer of
-    // another length, from before a layout change, is not used): static friction takes back a
-    // resting body's slide.
-    let step_start = Some(&step_start_position[..]).filter(|start| start.len() == position.len());
-    let settings = model.contacts;
-    // A contact approaching no faster than its forces alone could have pushed it during this
-    // step (from rest on the surface) is resting, not an impact: it must not bounce, or a knot
-    // pressed to the floor by its springs would chatter there for ever.
-    let gravity_rest = settings.resting_speed + 2.0 * model.gravity.length() * dt;
-    let particle_count = model.particle_count;
     ball_touches.resize(model.ball_radius.len(), 0);
     ball_impacts.resize(model.ball_radius.len(), [0.0; Struck::COUNT]);
+    let settings = model.contacts;
+    let mut pass = ContactPass {
+        // Where each body was when the step began (`Solver::compute_forces` records it; a buffer
+        // of another length, from before a layout change, is not used): static friction takes
+        // back a resting body's slide.
+        step_start: Some(&step_start_position[..]).filter(|start| start.len() == position.len()),
+        // A contact approaching no faster than its forces alone could have pushed it during this
+        // step (from rest on the surface) is resting, not an impact: it must not bounce, or a
+        // knot pressed to the floor by its springs would chatter there for ever.
+        gravity_rest: settings.resting_speed + 2.0 * model.gravity.length() * dt,
+        settings,
+        dt,
+        model,
+        position,
+        velocity,
+        angular_velocity,
+        force,
+        ball_touches,
+        ball_impacts,
+        sleep,
+    };
+    let net_moved = pass.against_shapes(scratch);
+    pass.ball_against_ball(scratch);
+    pass.balls_against_cords(scratch, net_moved);
+}
 
-    // Knots (as points of the cord's thickness) and balls against the static shapes; a body
-    // outside a shape's bounding box cannot touch it, and a knot that has not been pushed in this
-    // pass is inside the net's box, so a shape whose box is clear of the net's is skipped for it
-    // without a test (the board and the pole, unless the net swings back against them).
-    let mut net_bounds = Aabb::around(&position[..particle_count]);
-    let mut knots_pushed = false;
-    let bounds = &mut scratch.obstacle_bounds;
-    bounds.clear();
-    bounds.extend(model.obstacles.iter().map(|o| {
-        let shape_bounds = o.shape.bounds();
-        let reaches_net = net_bounds.is_some_and(|net| {
-            o.shape
-                .may_touch_region_within(shape_bounds, &net, settings.cord_radius)
-        });
-        (shape_bounds, reaches_net)
-    }));
-    // From each shape on, the first that reaches the net's box (past the last: none).
-    let next_reaching_net = &mut scratch.next_reaching_net;
-    next_reaching_net.clear();
-    next_reaching_net.resize(bounds.len() + 1, bounds.len());
-    for o in (0..bounds.len()).rev() {
-        next_reaching_net[o] = if bounds[o].1 { o } else { next_reaching_net[o + 1] };
-    }
-    // The knots that may touch a shape reaching the net's box: inside its box grown by the
-    // cord's radius, or for a shape without one (a plane) touching it. A knot near none of them
-    // meets nothing below (an unpushed knot tries only those shapes), so only these knots and the
-    // balls go through the tests, in their order.
-    let tests = &mut scratch.near_tests;
-    let reaching = model
-        .obstacles
-        .iter()
-        .zip(bounds.iter())
-        .filter(|(_, (_, reaches_net))| *reaches_net);
-    tests.make(reaching.map(|(o, (b, _))| (o.shape, *b)), settings.cord_radius);
-    let near = &mut scratch.knots_near_shapes;
-    near.clear();
-    for (i, &knot) in position[..particle_count].iter().enumerate() {
-        if tests.may_touch(knot) {
-            near.push(i as u32);
+/// One contact pass's view of the solver: the model, the state it changes, and what a contact
+/// of the step has to know.
+struct ContactPass<'a> {
+    model: &'a MassSpringModel,
+    position: &'a mut [DVec3],
+    velocity: &'a mut [DVec3],
+    angular_velocity: &'a mut [DVec3],
+    force: &'a [DVec3],
+    step_start: Option<&'a [DVec3]>,
+    ball_touches: &'a mut [u8],
+    ball_impacts: &'a mut [[f64; Struck::COUNT]],
+    sleep: &'a mut SleepState,
+    settings: ContactSettings,
+    dt: f64,
+    /// The approach speed below which a ball-ball or ball-cord contact rests.
+    gravity_rest: f64,
+}
+
+/// Whether a knot was pushed out of a shape, and the net's box before the pass (`None`: no knots).
+struct NetAfterShapes {
+    knots_pushed: bool,
+    bounds: Option<Aabb>,
+}
+
+impl ContactPass<'_> {
+    /// Knots (as points of the cord's thickness) and balls against the static shapes; a body
+    /// outside a shape's bounding box cannot touch it, and a knot that has not been pushed in
+    /// this pass is inside the net's box, so a shape whose box is clear of the net's is skipped
+    /// for it without a test (the board and the pole, unless the net swings back against them).
+    fn against_shapes(&mut self, scratch: &mut ContactScratch) -> NetAfterShapes {
+        let particle_count = self.model.particle_count;
+        let cord_radius = self.settings.cord_radius;
+        let net_bounds = Aabb::around(&self.position[..particle_count]);
+        let bounds = &mut scratch.obstacle_bounds;
+        bounds.clear();
+        bounds.extend(self.model.obstacles.iter().map(|o| {
+            let shape_bounds = o.shape.bounds();
+            let reaches_net =
+                net_bounds.is_some_and(|net| o.shape.may_touch_region_within(shape_bounds, &net, cord_radius));
+            (shape_bounds, reaches_net)
+        }));
+        // From each shape on, the first that reaches the net's box (past the last: none).
+        let next_reaching_net = &mut scratch.next_reaching_net;
+        next_reaching_net.clear();
+        next_reaching_net.resize(bounds.len() + 1, bounds.len());
+        for o in (0..bounds.len()).rev() {
+            next_reaching_net[o] = if bounds[o].1 { o } else { next_reaching_net[o + 1] };
+        }
+        // The knots that may touch a shape reaching the net's box: inside its box grown by the
+        // cord's radius, or for a shape without one (a plane) touching it. A knot near none of
+        // them meets nothing below (an unpushed knot tries only those shapes), so only these
+        // knots and the balls go through the tests, in their order.
+        let tests = &mut scratch.near_tests;
+        let reaching = self
+            .model
+            .obstacles
+            .iter()
+            .zip(bounds.iter())
+            .filter(|(_, (_, reaches_net))| *reaches_net);
+        tests.make(reaching.map(|(o, (b, _))| (o.shape, *b)), cord_radius);
+        let near = &mut scratch.knots_near_shapes;
+        near.clear();
+        for (i, &knot) in self.position[..particle_count].iter().enumerate() {
+            if tests.may_touch(knot) {
+                near.push(i as u32);
+            }
+        }
+        let mut knots_pushed = false;
+        let knots_then_balls = near
+            .iter()
+            .map(|&i| i as usize)
+            .chain(particle_count..self.position.len());
+        for i in knots_then_balls {
+            let pushed = self.body_against_shapes(i, bounds, next_reaching_net);
+            knots_pushed |= pushed && self.model.ball_of(i).is_none();
+        }
+        NetAfterShapes {
+            knots_pushed,
+            bounds: net_bounds,
         }
     }
-    let knots_then_balls = near.iter().map(|&i| i as usize).chain(particle_count..position.len());
-    for i in knots_then_balls {
-        let w = model.inverse_mass[i];
+
+    /// Body `i` against the static shapes in order (a knot not yet pushed only those that reach
+    /// the net's box, `next_reaching_net`); whether any pushed it.
+    fn body_against_shapes(&mut self, i: usize, bounds: &[(Option<Aabb>, bool)], next_reaching_net: &[usize]) -> bool {
+        let (model, settings, dt) = (self.model, self.settings, self.dt);
+        let im = self.sleep.inverse_mass(model);
+        let (position, velocity, angular_velocity, force) = (
+            &mut *self.position,
+            &mut *self.velocity,
+            &mut *self.angular_velocity,
+            self.force,
+        );
+        let w = im[i];
         if w == 0.0 {
-            continue;
+            return false;
         }
         let ball = model.ball_of(i);
         let is_ball = ball.is_some();
@@ -475,8 +382,7 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
         // What the integrator moved the body this step, less what sticking contacts took back:
         // each takes back only its share, so two shapes touched at once (the floor and the
         // pole) do not undo each other's push out.
-        let mut unheld = step_start.map(|start| position[i] - start[i]);
-        // The shapes in order, a knot not yet pushed only those that reach the net's box.
+        let mut unheld = self.step_start.map(|start| position[i] - start[i]);
         let mut next = if is_ball { 0 } else { next_reaching_net[0] };
         while next < model.obstacles.len() {
             let o = next;
@@ -489,223 +395,251 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
             if shape_bounds.is_some_and(|b| !b.may_touch_sphere(position[i], radius)) {
                 continue;
             }
-            if let Some(p) = obstacle.shape.penetration(position[i], radius) {
-                let material = if is_ball { obstacle.ball } else { obstacle.net };
-                // Between contacts a ball moves under gravity and the air alone (its force at the
-                // step's start, nearly constant over a step), so its bounce can be put at the moment
-                // of impact inside the step: undo that acceleration over the time spent inside the
-                // surface, bounce, and redo it. A knot's springs forbid that: it is projected.
-                let normal_speed = velocity[i].dot(p.normal);
-                let resting_speed = settings.resting_speed + 2.0 * (force[i] * w).dot(p.normal).abs() * dt;
-                let impact = is_ball && -normal_speed > resting_speed;
-                let inside = if impact { (p.depth / -normal_speed).min(dt) } else { 0.0 };
-                let at_impact = velocity[i] - force[i] * (w * inside);
-                // A ball touches at a point moving at `v + w x arm`; the friction there turns it.
-                let (side, spin) = match ball {
-                    Some(b) => (BallSide::of(model, b, p.normal), angular_velocity[b]),
-                    None => (BallSide::NONE, DVec3::ZERO),
-                };
-                let bodies = response::Answer {
-                    a: w,
-                    b: 0.0,
-                    turning: side.turning(),
-                };
-                let point_velocity = side.point_velocity(at_impact, spin);
-                let r = response::resolve_turning(point_velocity, p.normal, p.depth, bodies, material, resting_speed);
-                let change = r.impulse * w;
-                velocity[i] += change;
-                if let Some(b) = ball {
-                    angular_velocity[b] += side.spin_from(r.impulse);
+            let Some(p) = obstacle.shape.penetration(position[i], radius) else {
+                continue;
+            };
+            let material = if is_ball { obstacle.ball } else { obstacle.net };
+            // Between contacts a ball moves under gravity and the air alone (its force at the
+            // step's start, nearly constant over a step), so its bounce can be put at the moment
+            // of impact inside the step: undo that acceleration over the time spent inside the
+            // surface, bounce, and redo it. A knot's springs forbid that: it is projected.
+            let normal_speed = velocity[i].dot(p.normal);
+            let resting_speed = settings.resting_speed + 2.0 * (force[i] * w).dot(p.normal).abs() * dt;
+            let impact = is_ball && -normal_speed > resting_speed;
+            let inside = if impact { (p.depth / -normal_speed).min(dt) } else { 0.0 };
+            let at_impact = velocity[i] - force[i] * (w * inside);
+            // A ball touches at a point moving at `v + w x arm`; the friction there turns it.
+            let (side, spin) = match ball {
+                Some(b) => (BallSide::of(model, im, b, p.normal), angular_velocity[b]),
+                None => (BallSide::NONE, DVec3::ZERO),
+            };
+            let bodies = response::EffectiveMass {
+                a: w,
+                b: 0.0,
+                turning: side.turning(),
+            };
+            let point_velocity = side.point_velocity(at_impact, spin);
+            let r = response::resolve_turning(point_velocity, p.normal, p.depth, bodies, material, resting_speed);
+            let change = r.impulse * w;
+            velocity[i] += change;
+            if let Some(b) = ball {
+                angular_velocity[b] += side.spin_from(r.impulse);
+            }
+            // After the bounce the ball has moved on for `inside` seconds: the change times that
+            // time (which mirrors the penetration), and never less than out of the surface.
+            let push = if impact {
+                (change * inside).dot(p.normal).max(p.depth)
+            } else {
+                r.separation
+            };
+            // Static friction holds a resting body where it was: the integrator already moved it
+            // along the surface during the step (by what its velocity, stopped now, carried it),
+            // and only undoing that keeps it from creeping downhill. A ball's contact point
+            // slipped by its centre's move plus what its spin carried the point back: a rolling
+            // ball's point does not slip, and it rolls on.
+            if let Some(moved) = unheld.as_mut().filter(|_| r.sticks && !impact) {
+                let slip = *moved + spin.cross(side.arm) * dt;
+                let slide = slip - p.normal * slip.dot(p.normal);
+                position[i] -= slide;
+                *moved -= slide;
+            }
+            if let Some(b) = ball.filter(|_| r.sticks && !impact && w > 0.0) {
+                let resistance = settings.rolling_resistance * r.impulse.dot(p.normal).max(0.0);
+                let (v, spin) = (&mut velocity[i], &mut angular_velocity[b]);
+                response::resist_rolling(v, spin, p.normal, radius, w, side.inverse_inertia, resistance);
+            }
+            position[i] += p.normal * push + (change - p.normal * change.dot(p.normal)) * inside;
+            pushed = true;
+            next = o + 1; // pushed, it may have left the net's box: every shape after this one
+            if let Some(b) = ball {
+                self.ball_touches[b] |= obstacle.part.touch_flag();
+                if impact {
+                    self.ball_impacts[b][Struck::of(obstacle.part) as usize] += r.impulse.dot(p.normal);
                 }
-                // After the bounce the ball has moved on for `inside` seconds: the change times
-                // that time (which mirrors the penetration), and never less than out of the surface.
-                let push = if impact {
-                    (change * inside).dot(p.normal).max(p.depth)
-                } else {
-                    r.separation
-                };
-                // Static friction holds a resting body where it was: the integrator already
-                // moved it along the surface during the step (by what its velocity, stopped
-                // now, carried it), and only undoing that keeps it from creeping downhill.
-                // A ball's contact point slipped by its centre's move plus what its spin carried
-                // the point back: a rolling ball's point does not slip, and it rolls on.
-                if let Some(moved) = unheld.as_mut().filter(|_| r.sticks && !impact) {
-                    let slip = *moved + spin.cross(side.arm) * dt;
-                    let slide = slip - p.normal * slip.dot(p.normal);
-                    position[i] -= slide;
-                    *moved -= slide;
-                }
-                if let Some(b) = ball.filter(|_| r.sticks && !impact && w > 0.0) {
-                    let resistance = settings.rolling_resistance * r.impulse.dot(p.normal).max(0.0);
-                    let (v, spin) = (&mut velocity[i], &mut angular_velocity[b]);
-                    response::resist_rolling(v, spin, p.normal, radius, w, side.turn, resistance);
-                }
-                position[i] += p.normal * push + (change - p.normal * change.dot(p.normal)) * inside;
-                pushed = true;
-                next = o + 1; // pushed, it may have left the net's box: every shape after this one
-                knots_pushed |= !is_ball;
-                if let Some(b) = ball {
-                    ball_touches[b] |= obstacle.part.touch_flag();
-                    if impact {
-                        ball_impacts[b][Struck::of(obstacle.part) as usize] += r.impulse.dot(p.normal);
-                    }
-                }
+            }
+        }
+        pushed
+    }
+
+    /// Wakes both islands when one sleeps and the other does not, before they collide, so that
+    /// both move (an awake ball wakes a sleeping one, a net or a ball asleep in it).
+    fn wake_both_if_one_sleeps(&mut self, first: Island, second: Island) {
+        if self.sleep.is_asleep(first) != self.sleep.is_asleep(second) {
+            wake_island(self.model, self.sleep, self.position, first);
+            wake_island(self.model, self.sleep, self.position, second);
+        }
+    }
+
+    /// Ball against ball, over the pairs the grid finds.
+    fn ball_against_ball(&mut self, scratch: &mut ContactScratch) {
+        let balls = self.model.particle_count..self.position.len();
+        scratch.ball_pairs.clear();
+        broadphase::ball_pairs(
+            &self.position[balls],
+            &self.model.ball_radius,
+            &mut scratch.ball_grid,
+            &mut scratch.ball_pairs,
+        );
+        for &(a, b) in &scratch.ball_pairs {
+            let (a, b) = (a as usize, b as usize);
+            let (ia, ib) = (self.model.ball_body(a), self.model.ball_body(b));
+            let reach = self.model.ball_radius[a] + self.model.ball_radius[b];
+            let offset = self.position[ia] - self.position[ib];
+            let distance = offset.length();
+            if distance >= reach || distance <= 1e-12 {
+                continue;
+            }
+            self.wake_both_if_one_sleeps(Island::Ball(a), Island::Ball(b));
+            let (model, velocity, angular_velocity) = (self.model, &mut *self.velocity, &mut *self.angular_velocity);
+            let im = self.sleep.inverse_mass(model);
+            let normal = offset / distance;
+            let (wa, wb) = (im[ia], im[ib]);
+            let approach = -(velocity[ia] - velocity[ib]).dot(normal);
+            // Each ball touches at its radius along the normal; the friction there turns both.
+            let (side_a, side_b) = (BallSide::of(model, im, a, normal), BallSide::of(model, im, b, -normal));
+            let point_velocity = side_a.point_velocity(velocity[ia], angular_velocity[a])
+                - side_b.point_velocity(velocity[ib], angular_velocity[b]);
+            let bodies = response::EffectiveMass {
+                a: wa,
+                b: wb,
+                turning: side_a.turning() + side_b.turning(),
+            };
+            let r = response::resolve_turning(
+                point_velocity,
+                normal,
+                reach - distance,
+                bodies,
+                self.settings.ball_ball,
+                self.gravity_rest,
+            );
+            if wa + wb > 0.0 {
+                velocity[ia] += r.impulse * wa;
+                velocity[ib] -= r.impulse * wb;
+                angular_velocity[a] += side_a.spin_from(r.impulse);
+                angular_velocity[b] -= side_b.spin_from(r.impulse);
+                self.position[ia] += normal * (r.separation * wa / (wa + wb));
+                self.position[ib] -= normal * (r.separation * wb / (wa + wb));
+            }
+            self.ball_touches[a] |= Touches::BALL;
+            self.ball_touches[b] |= Touches::BALL;
+            if approach > self.gravity_rest {
+                self.ball_impacts[a][Struck::Ball as usize] += r.impulse.dot(normal);
+                self.ball_impacts[b][Struck::Ball as usize] += r.impulse.dot(normal);
             }
         }
     }
 
-    // Ball against ball, over the pairs the grid finds.
-    let balls = particle_count..position.len();
-    scratch.ball_pairs.clear();
-    broadphase::ball_pairs(
-        &position[balls.clone()],
-        &model.ball_radius,
-        &mut scratch.ball_grid,
-        &mut scratch.ball_pairs,
-    );
-    for &(a, b) in &scratch.ball_pairs {
-        let (ia, ib) = (model.ball_body(a as usize), model.ball_body(b as usize));
-        let reach = model.ball_radius[a as usize] + model.ball_radius[b as usize];
-        let offset = position[ia] - position[ib];
-        let distance = offset.length();
-        if distance >= reach || distance <= 1e-12 {
-            continue;
+    /// Ball against the net's cords: sphere against segment, so that a ball cannot slip between
+    /// knots where the mesh is open. The impulse at the contact point is shared by the cord's
+    /// two ends by where along the cord it lands, so momentum is conserved. With the penalty
+    /// contact the forces did the work: only what a ball touched, and who wakes.
+    fn balls_against_cords(&mut self, scratch: &mut ContactScratch, net: NetAfterShapes) {
+        if self.model.cords.is_empty() {
+            return;
         }
-        // An awake ball wakes a sleeping one before they collide, so that both move.
-        let (island_a, island_b) = (Island::Ball(a as usize), Island::Ball(b as usize));
-        if sleep.is_asleep(island_a) != sleep.is_asleep(island_b) {
-            wake_island(model, sleep, position, island_a);
-            wake_island(model, sleep, position, island_b);
+        if let CordContact::Penalty { samples, .. } = self.settings.cord_contact {
+            self.touches_by_penalty(scratch, samples);
+            return;
         }
-        let normal = offset / distance;
-        let (wa, wb) = (model.inverse_mass[ia], model.inverse_mass[ib]);
-        let approach = -(velocity[ia] - velocity[ib]).dot(normal);
-        // Each ball touches at its radius along the normal; the friction there turns both.
-        let (a, b) = (a as usize, b as usize);
-        let (side_a, side_b) = (BallSide::of(model, a, normal), BallSide::of(model, b, -normal));
-        let point_velocity = side_a.point_velocity(velocity[ia], angular_velocity[a])
-            - side_b.point_velocity(velocity[ib], angular_velocity[b]);
-        let bodies = response::Answer {
-            a: wa,
-            b: wb,
-            turning: side_a.turning() + side_b.turning(),
+        // A knot pushed out of a static shape may have left the net's box: lay it anew then.
+        let net_bounds = if net.knots_pushed {
+            Aabb::around(&self.position[..self.model.particle_count])
+        } else {
+            net.bounds
         };
-        let r = response::resolve_turning(
-            point_velocity,
-            normal,
-            reach - distance,
-            bodies,
-            settings.ball_ball,
-            gravity_rest,
-        );
-        if wa + wb > 0.0 {
-            velocity[ia] += r.impulse * wa;
-            velocity[ib] -= r.impulse * wb;
-            angular_velocity[a] += side_a.spin_from(r.impulse);
-            angular_velocity[b] -= side_b.spin_from(r.impulse);
-            position[ia] += normal * (r.separation * wa / (wa + wb));
-            position[ib] -= normal * (r.separation * wb / (wa + wb));
-        }
-        ball_touches[a] |= Touches::BALL;
-        ball_touches[b] |= Touches::BALL;
-        if approach > gravity_rest {
-            ball_impacts[a][Struck::Ball as usize] += r.impulse.dot(normal);
-            ball_impacts[b][Struck::Ball as usize] += r.impulse.dot(normal);
+        let Some(net_bounds) = net_bounds else {
+            return;
+        };
+        for ball in 0..self.model.ball_radius.len() {
+            let i = self.model.ball_body(ball);
+            let reach = self.model.ball_radius[ball] + self.settings.cord_radius;
+            if !net_bounds.may_touch_sphere(self.position[i], reach) {
+                continue; // nowhere near the net
+            }
+            for c in 0..self.model.cords.len() {
+                self.ball_against_cord(ball, self.model.cords[c] as usize);
+            }
         }
     }
 
-    // Ball against the net's cords: sphere against segment, so that a ball cannot slip between
-    // knots where the mesh is open. The impulse at the contact point is shared by the cord's two
-    // ends by where along the cord it lands, so momentum is conserved.
-    if model.cords.is_empty() {
-        return;
+    /// Ball `ball` against the cord that is spring `cord`.
+    fn ball_against_cord(&mut self, ball: usize, cord: usize) {
+        let i = self.model.ball_body(ball);
+        let radius = self.model.ball_radius[ball];
+        let reach = radius + self.settings.cord_radius;
+        let spring = self.model.springs[cord];
+        let (a, b) = (spring.a as usize, spring.b as usize);
+        let position = &*self.position;
+        // Most cords are far from the ball: a box test before the closest point.
+        let (low, high) = (position[a].min(position[b]), position[a].max(position[b]));
+        if !(Aabb { low, high }).may_touch_sphere(position[i], reach) {
+            return;
+        }
+        let Some((p, t)) =
+            shapes::sphere_segment(position[i], radius, position[a], position[b], self.settings.cord_radius)
+        else {
+            return;
+        };
+        self.wake_both_if_one_sleeps(Island::Net, Island::Ball(ball));
+        let (model, position, velocity, angular_velocity) = (
+            self.model,
+            &mut *self.position,
+            &mut *self.velocity,
+            &mut *self.angular_velocity,
+        );
+        let im = self.sleep.inverse_mass(model);
+        let (wa, wb) = (im[a], im[b]);
+        let w_cord = (1.0 - t) * (1.0 - t) * wa + t * t * wb;
+        let w_ball = im[i];
+        let cord_velocity = velocity[a].lerp(velocity[b], t);
+        let approach = -(velocity[i] - cord_velocity).dot(p.normal);
+        // The ball touches the cord at its radius: friction there turns it.
+        let side = BallSide::of(model, im, ball, p.normal);
+        let bodies = response::EffectiveMass {
+            a: w_ball,
+            b: w_cord,
+            turning: side.turning(),
+        };
+        let r = response::resolve_turning(
+            side.point_velocity(velocity[i], angular_velocity[ball]) - cord_velocity,
+            p.normal,
+            p.depth,
+            bodies,
+            self.settings.ball_net,
+            self.gravity_rest,
+        );
+        angular_velocity[ball] += side.spin_from(r.impulse);
+        let total = w_ball + w_cord;
+        if total <= 0.0 {
+            return;
+        }
+        velocity[i] += r.impulse * w_ball;
+        position[i] += p.normal * (r.separation * w_ball / total);
+        if w_cord > 0.0 {
+            let cord_push = r.separation * w_cord / total / w_cord;
+            velocity[a] -= r.impulse * ((1.0 - t) * wa);
+            velocity[b] -= r.impulse * (t * wb);
+            position[a] -= p.normal * (cord_push * (1.0 - t) * wa);
+            position[b] -= p.normal * (cord_push * t * wb);
+        }
+        self.ball_touches[ball] |= Touches::NET;
+        if approach > self.gravity_rest {
+            self.ball_impacts[ball][Struck::Net as usize] += r.impulse.dot(p.normal);
+        }
     }
-    if let CordContact::Penalty { samples, .. } = settings.cord_contact {
-        // The forces did the work; here only what a ball touched, and who wakes.
+
+    /// With the penalty cord contact: which balls touch the net (their flags), and who wakes.
+    fn touches_by_penalty(&mut self, scratch: &mut ContactScratch, samples: u32) {
         let touching = &mut scratch.touching_balls;
         touching.clear();
-        penalty::for_each_cord_contact(model, position, samples, |touch| touching.push(touch.ball as u32));
+        penalty::for_each_cord_contact(self.model, self.position, samples, |touch| {
+            touching.push(touch.ball as u32)
+        });
         touching.dedup();
         for &ball in touching.iter() {
             let ball = ball as usize;
-            if sleep.is_asleep(Island::Net) != sleep.is_asleep(Island::Ball(ball)) {
-                wake_island(model, sleep, position, Island::Net);
-                wake_island(model, sleep, position, Island::Ball(ball));
-            }
-            ball_touches[ball] |= Touches::NET;
-        }
-        return;
-    }
-    // A knot pushed out of a static shape above may have left the net's box: lay it anew then.
-    if knots_pushed {
-        net_bounds = Aabb::around(&position[..particle_count]);
-    }
-    let Some(net_bounds) = net_bounds else {
-        return;
-    };
-    for ball in 0..model.ball_radius.len() {
-        let i = model.ball_body(ball);
-        let radius = model.ball_radius[ball];
-        let reach = radius + settings.cord_radius;
-        if !net_bounds.may_touch_sphere(position[i], reach) {
-            continue; // nowhere near the net
-        }
-        for c in 0..model.cords.len() {
-            let spring = model.springs[model.cords[c] as usize];
-            let (a, b) = (spring.a as usize, spring.b as usize);
-            // Most cords are far from the ball: a box test before the closest point.
-            let (low, high) = (position[a].min(position[b]), position[a].max(position[b]));
-            if !(Aabb { low, high }).may_touch_sphere(position[i], reach) {
-                continue;
-            }
-            let Some((p, t)) =
-                shapes::sphere_segment(position[i], radius, position[a], position[b], settings.cord_radius)
-            else {
-                continue;
-            };
-            // A moving ball wakes a sleeping net, and a moving net a ball asleep in it.
-            if sleep.is_asleep(Island::Net) != sleep.is_asleep(Island::Ball(ball)) {
-                wake_island(model, sleep, position, Island::Net);
-                wake_island(model, sleep, position, Island::Ball(ball));
-            }
-            let (wa, wb) = (model.inverse_mass[a], model.inverse_mass[b]);
-            let w_cord = (1.0 - t) * (1.0 - t) * wa + t * t * wb;
-            let w_ball = model.inverse_mass[i];
-            let cord_velocity = velocity[a].lerp(velocity[b], t);
-            let approach = -(velocity[i] - cord_velocity).dot(p.normal);
-            // The ball touches the cord at its radius: friction there turns it.
-            let side = BallSide::of(model, ball, p.normal);
-            let bodies = response::Answer {
-                a: w_ball,
-                b: w_cord,
-                turning: side.turning(),
-            };
-            let r = response::resolve_turning(
-                side.point_velocity(velocity[i], angular_velocity[ball]) - cord_velocity,
-                p.normal,
-                p.depth,
-                bodies,
-                settings.ball_net,
-                gravity_rest,
-            );
-            angular_velocity[ball] += side.spin_from(r.impulse);
-            let total = w_ball + w_cord;
-            if total <= 0.0 {
-                continue;
-            }
-            velocity[i] += r.impulse * w_ball;
-            position[i] += p.normal * (r.separation * w_ball / total);
-            if w_cord > 0.0 {
-                let cord_push = r.separation * w_cord / total / w_cord;
-                velocity[a] -= r.impulse * ((1.0 - t) * wa);
-                velocity[b] -= r.impulse * (t * wb);
-                position[a] -= p.normal * (cord_push * (1.0 - t) * wa);
-                position[b] -= p.normal * (cord_push * t * wb);
-            }
-            ball_touches[ball] |= Touches::NET;
-            if approach > gravity_rest {
-                ball_impacts[ball][Struck::Net as usize] += r.impulse.dot(p.normal);
-            }
+            self.wake_both_if_one_sleeps(Island::Net, Island::Ball(ball));
+            self.ball_touches[ball] |= Touches::NET;
         }
     }
 }

@@ -13,9 +13,9 @@
 
 use bevy::math::DVec3;
 
-use super::CordContact;
+use super::settings::CordContact;
 use super::shapes::Aabb;
-use crate::physics::solver::MassSpringModel;
+use crate::physics::model::MassSpringModel;
 
 /// The push of one contact point `depth` m into a ball's surface, N: `stiffness * depth^3`, zero
 /// when it is not in (`depth <= 0`).

@@ -51,7 +51,7 @@ pub fn resolve(
     material: Material,
     resting_speed: f64,
 ) -> Response {
-    let bodies = Answer {
+    let bodies = EffectiveMass {
         a: wa,
         b: wb,
         turning: 0.0,
@@ -64,7 +64,7 @@ pub fn resolve(
 /// (`r^2 / I` of each ball that touches, summed: a sphere's contact point is `r` from its centre
 /// along the normal, so every tangential direction gets the same; 0 for knots and static shapes).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Answer {
+pub struct EffectiveMass {
     pub a: f64,
     pub b: f64,
     pub turning: f64,
@@ -78,7 +78,7 @@ pub fn resolve_turning(
     relative_velocity: DVec3,
     normal: DVec3,
     depth: f64,
-    bodies: Answer,
+    bodies: EffectiveMass,
     material: Material,
     resting_speed: f64,
 ) -> Response {

@@ -6,13 +6,15 @@ use crate::physics::solver::Solver;
 pub fn step(solver: &mut Solver, dt: f64) {
     let Solver {
         model,
+        sleep,
         position,
         velocity,
         force,
         ..
     } = solver;
+    let im = sleep.inverse_mass(model);
     for i in 0..position.len() {
-        let acceleration = force[i] * model.inverse_mass[i];
+        let acceleration = force[i] * im[i];
         position[i] += velocity[i] * dt;
         velocity[i] += acceleration * dt;
     }

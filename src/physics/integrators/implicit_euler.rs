@@ -33,7 +33,7 @@
 
 use bevy::math::{DMat3, DVec3};
 
-use super::fit;
+use super::buffers::reset_to_default;
 use crate::physics::contacts::CordContact;
 use crate::physics::contacts::penalty::{for_each_cord_contact, penalty_stiffness};
 use crate::physics::forces::hooke_jacobian;
@@ -188,14 +188,17 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
     let solver_revision = solver.revision;
     let Solver {
         model,
+        sleep,
         position,
         velocity,
         force,
         ..
     } = solver;
+    // A body held still (pinned, or its island asleep) has no row of its own in the solve.
+    let im = sleep.inverse_mass(model);
     let n = position.len();
     if s.delta_velocity.len() != n {
-        fit(&mut s.delta_velocity, n); // a new layout: no last step to start from
+        reset_to_default(&mut s.delta_velocity, n); // a new layout: no last step to start from
         s.history = 0;
     }
     if s.history_dt != dt || s.history_revision != solver_revision {
@@ -209,29 +212,29 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
         &mut s.product,
         &mut s.inverse_diagonal,
     ] {
-        fit(buffer, n);
+        reset_to_default(buffer, n);
     }
     let blocks = s.preconditioner == Preconditioner::BlockJacobi;
     if blocks {
-        fit(&mut s.inverse_block, n);
+        reset_to_default(&mut s.inverse_block, n);
     }
 
-    linearize(dt, model, (position, velocity, force), s, blocks);
+    linearize(dt, (model, im), (position, velocity, force), s, blocks);
 
     // The step's own error, estimated from the last two steps' dv (before CG overwrites the last).
     let step_error_sq = (s.stop == CgStop::StepError && s.history >= 2).then(|| {
         (0..n)
-            .filter(|&i| !model.is_pinned(i))
+            .filter(|&i| im[i] != 0.0)
             .map(|i| model.mass[i] * ((s.delta_velocity[i] - s.earlier_delta_velocity[i]) * 0.5).length_squared())
             .sum::<f64>()
     });
     s.earlier_delta_velocity.clone_from(&s.delta_velocity);
     let converged;
-    (s.last_iterations, converged) = conjugate_gradient(dt, model, s, step_error_sq);
+    (s.last_iterations, converged) = conjugate_gradient(dt, (model, im), s, step_error_sq);
     if !converged {
         s.capped_steps += 1;
     }
-    if s.stop == CgStop::StepError && (0..n).all(|i| !model.is_pinned(i)) {
+    if s.stop == CgStop::StepError && (0..n).all(|i| im[i] != 0.0) {
         give_back_momentum(dt, model, s);
     }
     s.history += 1;
@@ -248,7 +251,7 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
 /// `dt (f0 + dt df/dx v0)`, the spring and contact blocks CG applies, and the preconditioner.
 fn linearize(
     dt: f64,
-    model: &crate::physics::solver::MassSpringModel,
+    (model, im): (&crate::physics::solver::MassSpringModel, &[f64]),
     (position, velocity, force): (&[DVec3], &[DVec3], &[DVec3]),
     s: &mut ImplicitScratch,
     blocks: bool,
@@ -322,7 +325,7 @@ fn linearize(
         }
     }
     for i in 0..n {
-        if model.is_pinned(i) {
+        if im[i] == 0.0 {
             s.rhs[i] = DVec3::ZERO;
         }
         if blocks {
@@ -345,7 +348,7 @@ fn linearize(
 /// returns `p . A p` (summed in the same pass that zeroes the pinned rows).
 fn apply_system(
     dt: f64,
-    model: &crate::physics::solver::MassSpringModel,
+    (model, im): (&crate::physics::solver::MassSpringModel, &[f64]),
     (springs, touches): (&[LinearizedSpring], &[LinearizedTouch]),
     p: &[DVec3],
     product: &mut [DVec3],
@@ -364,7 +367,7 @@ fn apply_system(
     }
     let mut curvature = -0.0;
     for i in 0..p.len() {
-        if model.is_pinned(i) {
+        if im[i] == 0.0 {
             product[i] = DVec3::ZERO;
         }
         curvature += p[i].dot(product[i]);
@@ -397,7 +400,7 @@ fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
 /// tolerance.
 fn conjugate_gradient(
     dt: f64,
-    model: &crate::physics::solver::MassSpringModel,
+    (model, im): (&crate::physics::solver::MassSpringModel, &[f64]),
     s: &mut ImplicitScratch,
     step_error_sq: Option<f64>,
 ) -> (usize, bool) {
@@ -405,14 +408,20 @@ fn conjugate_gradient(
     let rhs_sq = dot(&s.rhs, &s.rhs);
     for i in 0..n {
         // Nothing drives the step (at rest, gravity off): dv = 0 exactly, whatever came before.
-        if model.is_pinned(i) || !s.delta_velocity[i].is_finite() || rhs_sq == 0.0 {
+        if im[i] == 0.0 || !s.delta_velocity[i].is_finite() || rhs_sq == 0.0 {
             s.delta_velocity[i] = DVec3::ZERO;
         }
     }
     if rhs_sq == 0.0 {
         return (0, true);
     }
-    apply_system(dt, model, (&s.springs, &s.touches), &s.delta_velocity, &mut s.product);
+    apply_system(
+        dt,
+        (model, im),
+        (&s.springs, &s.touches),
+        &s.delta_velocity,
+        &mut s.product,
+    );
     for i in 0..n {
         s.residual[i] = s.rhs[i] - s.product[i];
         s.preconditioned[i] = s.precondition(i, s.residual[i]);
@@ -426,7 +435,7 @@ fn conjugate_gradient(
         if rr <= target || rz < energy_target {
             return (iteration, true);
         }
-        let curvature = apply_system(dt, model, (&s.springs, &s.touches), &s.direction, &mut s.product);
+        let curvature = apply_system(dt, (model, im), (&s.springs, &s.touches), &s.direction, &mut s.product);
         if curvature.is_nan() || curvature <= 0.0 {
             return (iteration, true); // converged to round-off, or a non-finite state
         }
@@ -531,7 +540,7 @@ mod tests {
 
         let held = 100;
         assert!(warm_stepper.integrator.implicit.delta_velocity[held].length() > 0.0);
-        warm.model.inverse_mass[held] = 0.0;
+        warm.model.inverse_mass[held] = 0.0; // pinned, as a layout pins it
         warm.velocity[held] = DVec3::ZERO;
         let before = warm.position[held];
         warm_stepper.step(&mut warm, Integrator::ImplicitEuler, 0.005);

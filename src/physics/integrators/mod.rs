@@ -13,18 +13,21 @@
 //! | implicit Euler | 1 + CG | 1 | any dt |
 //! | XPBD | `substeps` (forces but the springs, and one projection of each) | 1 | any dt |
 
+mod buffers;
 pub mod explicit_euler;
 pub mod implicit_euler;
 pub mod rk4;
+mod scratch;
 pub mod symplectic_euler;
 pub mod verlet;
 pub mod xpbd;
 
+pub use scratch::IntegratorScratch;
+
 use std::fmt;
 use std::str::FromStr;
 
-use bevy::math::DVec3;
-use bevy::prelude::{Reflect, Resource};
+use bevy::prelude::Reflect;
 
 use super::solver::Solver;
 
@@ -135,22 +138,6 @@ impl FromStr for Integrator {
     }
 }
 
-/// Reusable buffers for the integrators' intermediate stages, so that a step allocates nothing:
-/// owned by the integrate stage of the step (a resource in the app, a field of `step::Stepper` on
-/// the arrays alone).
-#[derive(Resource, Debug, Clone, Default)]
-pub struct IntegratorScratch {
-    pub stage_position: Vec<DVec3>,
-    pub stage_velocity: Vec<DVec3>,
-    pub stage_force: Vec<DVec3>,
-    /// The spring layer's scratch for the stages' force evaluations.
-    pub springs: crate::physics::springs::SpringScratch,
-    pub sum_position: Vec<DVec3>,
-    pub sum_velocity: Vec<DVec3>,
-    /// Implicit Euler's linear system, and its last solution (the next solve's start).
-    pub implicit: implicit_euler::ImplicitScratch,
-}
-
 /// Advances `solver` by one step of `dt` with `integrator` (XPBD in `xpbd_substeps` substeps).
 /// `solver.force` must hold the force at the current state. Nothing to do when everything sleeps.
 pub fn integrate(
@@ -174,18 +161,6 @@ pub fn integrate(
     // No torque acts on a ball between contacts: its spin is constant through the step, and its
     // orientation turns by it exactly, whichever method moved the centres.
     solver.turn_balls(dt);
-}
-
-/// Makes `buffer` hold `len` elements, all reset to the default, reusing its allocation.
-pub(crate) fn fit<T: Default + Clone>(buffer: &mut Vec<T>, len: usize) {
-    buffer.clear();
-    buffer.resize(len, T::default());
-}
-
-/// Makes `buffer` hold `len` elements, keeping the old values (no clearing pass): for a stage
-/// buffer whose every element the step writes before reading it.
-pub(crate) fn fit_to_overwrite<T: Default + Clone>(buffer: &mut Vec<T>, len: usize) {
-    buffer.resize(len, T::default());
 }
 
 #[cfg(test)]

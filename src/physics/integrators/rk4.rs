@@ -8,12 +8,14 @@
 
 use bevy::math::DVec3;
 
-use super::{IntegratorScratch, fit_to_overwrite};
+use super::buffers::size_to_overwrite;
+use super::scratch::IntegratorScratch;
 use crate::physics::solver::Solver;
 
 pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     let Solver {
         model,
+        sleep,
         position,
         velocity,
         force,
@@ -38,9 +40,9 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
         &mut *sum_position,
         &mut *sum_velocity,
     ] {
-        fit_to_overwrite(buffer, n);
+        size_to_overwrite(buffer, n);
     }
-    let (threads, level, im) = (model.threads(), model.spring_kernel, &model.inverse_mass[..n]);
+    let (threads, level, im) = (model.threads(), model.spring_kernel, &sleep.inverse_mass(model)[..n]);
     let (x, v) = (&mut position[..n], &mut velocity[..n]);
 
     // k1 from the force at the start; it starts the sum, and the second stage is start + dt/2 k1.
@@ -51,31 +53,21 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
         &mut stage_velocity[..],
     ];
     threads.in_body_halves(parts, |bodies, [sum_x, sum_v, stage_x, stage_v]| {
-        let (x, v, f, im) = (
+        let start = (
             &x[bodies.clone()],
             &v[bodies.clone()],
             &force[bodies.clone()],
             &im[bodies],
         );
-        let m = x.len();
-        let (sum_x, sum_v, stage_x, stage_v) = (&mut sum_x[..m], &mut sum_v[..m], &mut stage_x[..m], &mut stage_v[..m]);
         level.in_its_lanes(
             #[inline(always)]
-            || {
-                for j in 0..m {
-                    let (kx, kv) = (v[j], f[j] * im[j]);
-                    sum_x[j] = kx;
-                    sum_v[j] = kv;
-                    stage_x[j] = x[j] + kx * (0.5 * dt);
-                    stage_v[j] = v[j] + kv * (0.5 * dt);
-                }
-            },
+            || start_the_sum(start, [sum_x, sum_v, stage_x, stage_v], dt),
         );
     });
 
     // k2 and k3 at the stage before, each weighted 2 in the sum; the next stage is start + c dt k.
     for next_stage in [0.5, 1.0] {
-        model.accumulate_forces(stage_position, stage_velocity, spin, stage_force, springs);
+        sleep.accumulate_forces(model, (stage_position, stage_velocity, spin), stage_force, springs);
         *force_evaluations += 1;
         let parts = [
             &mut sum_position[..],
@@ -84,55 +76,82 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
             &mut stage_velocity[..],
         ];
         threads.in_body_halves(parts, |bodies, [sum_x, sum_v, stage_x, stage_v]| {
-            let (x, v, f, im) = (
+            let start = (
                 &x[bodies.clone()],
                 &v[bodies.clone()],
                 &stage_force[bodies.clone()],
                 &im[bodies],
             );
-            let m = x.len();
-            let (sum_x, sum_v, stage_x, stage_v) =
-                (&mut sum_x[..m], &mut sum_v[..m], &mut stage_x[..m], &mut stage_v[..m]);
             level.in_its_lanes(
                 #[inline(always)]
-                || {
-                    for j in 0..m {
-                        let (kx, kv) = (stage_v[j], f[j] * im[j]);
-                        sum_x[j] += kx * 2.0;
-                        sum_v[j] += kv * 2.0;
-                        stage_x[j] = x[j] + kx * (next_stage * dt);
-                        stage_v[j] = v[j] + kv * (next_stage * dt);
-                    }
-                },
+                || add_a_middle_stage(start, [sum_x, sum_v, stage_x, stage_v], next_stage * dt),
             );
         });
     }
 
     // k4 at the last stage, then the weighted average (k1 + 2 k2 + 2 k3 + k4) / 6.
-    model.accumulate_forces(stage_position, stage_velocity, spin, stage_force, springs);
+    sleep.accumulate_forces(model, (stage_position, stage_velocity, spin), stage_force, springs);
     *force_evaluations += 1;
-    let sixth = dt / 6.0;
-    let (stage_v, f) = (&*stage_velocity, &*stage_force);
-    let (sum_x, sum_v) = (&*sum_position, &*sum_velocity);
+    let (stage_v, f, sum_x, sum_v) = (&*stage_velocity, &*stage_force, &*sum_position, &*sum_velocity);
     threads.in_body_halves([x, v], |bodies, [x, v]: [&mut [DVec3]; 2]| {
-        let (sum_x, sum_v, stage_v, f, im) = (
-            &sum_x[bodies.clone()],
-            &sum_v[bodies.clone()],
-            &stage_v[bodies.clone()],
-            &f[bodies.clone()],
-            &im[bodies],
-        );
-        let m = im.len();
-        let (x, v) = (&mut x[..m], &mut v[..m]);
+        let sums = (&sum_x[bodies.clone()], &sum_v[bodies.clone()]);
+        let last = (&stage_v[bodies.clone()], &f[bodies.clone()], &im[bodies]);
         level.in_its_lanes(
             #[inline(always)]
-            || {
-                for j in 0..m {
-                    let (kx, kv) = (stage_v[j], f[j] * im[j]);
-                    x[j] += (sum_x[j] + kx) * sixth;
-                    v[j] += (sum_v[j] + kv) * sixth;
-                }
-            },
+            || finish(sums, last, [x, v], dt / 6.0),
         );
     });
+}
+
+/// A stage's reads for a range of bodies: the start's positions and velocities, the stage's
+/// forces and the inverse masses.
+type StageInputs<'a> = (&'a [DVec3], &'a [DVec3], &'a [DVec3], &'a [f64]);
+
+/// `k1 = (v, f / m)` into the sums, and the second stage at `start + h k1`, `h = dt / 2`.
+#[inline(always)]
+fn start_the_sum((x, v, f, im): StageInputs, [sum_x, sum_v, stage_x, stage_v]: [&mut [DVec3]; 4], dt: f64) {
+    let m = x.len();
+    let (v, f, im) = (&v[..m], &f[..m], &im[..m]);
+    let (sum_x, sum_v, stage_x, stage_v) = (&mut sum_x[..m], &mut sum_v[..m], &mut stage_x[..m], &mut stage_v[..m]);
+    for j in 0..m {
+        let (kx, kv) = (v[j], f[j] * im[j]);
+        sum_x[j] = kx;
+        sum_v[j] = kv;
+        stage_x[j] = x[j] + kx * (0.5 * dt);
+        stage_v[j] = v[j] + kv * (0.5 * dt);
+    }
+}
+
+/// `k = (stage v, f / m)` at the stage in `stage_x` and `stage_v`, added twice to the sums, and
+/// the next stage at `start + h k` over it.
+#[inline(always)]
+fn add_a_middle_stage((x, v, f, im): StageInputs, [sum_x, sum_v, stage_x, stage_v]: [&mut [DVec3]; 4], h: f64) {
+    let m = x.len();
+    let (v, f, im) = (&v[..m], &f[..m], &im[..m]);
+    let (sum_x, sum_v, stage_x, stage_v) = (&mut sum_x[..m], &mut sum_v[..m], &mut stage_x[..m], &mut stage_v[..m]);
+    for j in 0..m {
+        let (kx, kv) = (stage_v[j], f[j] * im[j]);
+        sum_x[j] += kx * 2.0;
+        sum_v[j] += kv * 2.0;
+        stage_x[j] = x[j] + kx * h;
+        stage_v[j] = v[j] + kv * h;
+    }
+}
+
+/// `k4` at the last stage, and the step's end: `start + (sum + k4) dt / 6`.
+#[inline(always)]
+fn finish(
+    (sum_x, sum_v): (&[DVec3], &[DVec3]),
+    (stage_v, f, im): (&[DVec3], &[DVec3], &[f64]),
+    [x, v]: [&mut [DVec3]; 2],
+    sixth: f64,
+) {
+    let m = im.len();
+    let (sum_x, sum_v, stage_v, f) = (&sum_x[..m], &sum_v[..m], &stage_v[..m], &f[..m]);
+    let (x, v) = (&mut x[..m], &mut v[..m]);
+    for j in 0..m {
+        let (kx, kv) = (stage_v[j], f[j] * im[j]);
+        x[j] += (sum_x[j] + kx) * sixth;
+        v[j] += (sum_v[j] + kv) * sixth;
+    }
 }

@@ -6,13 +6,15 @@ use crate::physics::solver::Solver;
 pub fn step(solver: &mut Solver, dt: f64) {
     let Solver {
         model,
+        sleep,
         position,
         velocity,
         force,
         ..
     } = solver;
+    let im = sleep.inverse_mass(model);
     for i in 0..position.len() {
-        velocity[i] += force[i] * model.inverse_mass[i] * dt;
+        velocity[i] += force[i] * im[i] * dt;
         position[i] += velocity[i] * dt;
     }
 }

@@ -6,13 +6,15 @@
 //! instead, which keeps second order with damping. With no damping the force ignores velocity and
 //! this is exactly the classic, symplectic velocity Verlet.
 
-use super::{IntegratorScratch, fit_to_overwrite};
+use super::buffers::size_to_overwrite;
+use super::scratch::IntegratorScratch;
 use crate::physics::solver::Solver;
 
 pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
     let half = 0.5 * dt;
     let Solver {
         model,
+        sleep,
         position,
         velocity,
         force,
@@ -21,23 +23,23 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
         ..
     } = solver;
     let n = position.len();
-    fit_to_overwrite(&mut scratch.stage_velocity, n);
-    fit_to_overwrite(&mut scratch.stage_force, n);
+    size_to_overwrite(&mut scratch.stage_velocity, n);
+    size_to_overwrite(&mut scratch.stage_force, n);
+    let im = sleep.inverse_mass(model);
     for i in 0..n {
-        let kick = force[i] * model.inverse_mass[i] * half;
+        let kick = force[i] * im[i] * half;
         velocity[i] += kick; // half-step velocity
         position[i] += velocity[i] * dt;
         scratch.stage_velocity[i] = velocity[i] + kick; // predicted end velocity
     }
-    model.accumulate_forces(
-        position,
-        &scratch.stage_velocity,
-        angular_velocity,
+    sleep.accumulate_forces(
+        model,
+        (position, &scratch.stage_velocity, angular_velocity),
         &mut scratch.stage_force,
         &mut scratch.springs,
     );
     *force_evaluations += 1;
     for i in 0..n {
-        velocity[i] += scratch.stage_force[i] * model.inverse_mass[i] * half;
+        velocity[i] += scratch.stage_force[i] * im[i] * half;
     }
 }

@@ -18,13 +18,14 @@
 //! the next substep). With `ks` infinite (compliance 0) a spring is a rigid rod. The contacts run
 //! after the whole step, as for every integrator.
 
-use super::{IntegratorScratch, fit_to_overwrite};
+use super::buffers::size_to_overwrite;
+use super::scratch::IntegratorScratch;
 use crate::physics::solver::Solver;
 
 /// Substeps per step unless a scene or `--substeps` says otherwise: the fewest (a power of two)
 /// with which the goal net stepped at 20 ms never rises above its starting energy (with 8, its
-/// dampers' term, `kd / (ks h)` = 8 times the constraint's weight, lifts it 15 J, 0.3%, for a
-/// moment: `tests/suite/xpbd.rs::the_default_substeps_keep_the_goal_net_s_energy_down_at_20_ms_and_half_as_many_do_not`).
+/// dampers' term, `kd / (ks h)` = 8 times the constraint's weight, lifts it for a moment:
+/// `tests/suite/xpbd.rs::the_default_substeps_keep_the_goal_net_s_energy_down_at_20_ms_and_half_as_many_do_not`).
 pub const DEFAULT_SUBSTEPS: u32 = 16;
 
 /// The most substeps a step may be cut into.
@@ -36,6 +37,7 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64, subst
     let h = dt / substeps as f64;
     let Solver {
         model,
+        sleep,
         position,
         velocity,
         force_evaluations,
@@ -43,25 +45,26 @@ pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64, subst
         ..
     } = solver;
     let n = position.len();
-    fit_to_overwrite(&mut scratch.stage_position, n);
-    fit_to_overwrite(&mut scratch.stage_force, n);
+    size_to_overwrite(&mut scratch.stage_position, n);
+    size_to_overwrite(&mut scratch.stage_force, n);
     let IntegratorScratch {
         stage_position: start,
         stage_force: external,
         ..
     } = scratch;
+    let im = sleep.inverse_mass(model);
     for _ in 0..substeps {
         model.accumulate_forces_but_springs(position, velocity, angular_velocity, external);
         *force_evaluations += 1;
         start[..n].copy_from_slice(&position[..n]);
         for i in 0..n {
-            velocity[i] += external[i] * (model.inverse_mass[i] * h);
+            velocity[i] += external[i] * (im[i] * h);
             position[i] += velocity[i] * h;
         }
-        if !model.skip_springs {
+        if !sleep.net_asleep() {
             for spring in &model.springs {
                 let (a, b) = (spring.a as usize, spring.b as usize);
-                let (wa, wb) = (model.inverse_mass[a], model.inverse_mass[b]);
+                let (wa, wb) = (im[a], im[b]);
                 if wa + wb == 0.0 || spring.stiffness == 0.0 {
                     continue;
                 }

@@ -8,7 +8,46 @@
 
 use std::sync::OnceLock;
 
-use crate::physics::solver::SpringRow;
+use bevy::math::DVec3;
+
+use crate::physics::forces::{is_slack, spring_damper_coefficient_from};
+
+/// One spring between bodies `a` and `b` (indices into the body arrays).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringRow {
+    pub a: u32,
+    pub b: u32,
+    pub rest_length: f64,
+    pub stiffness: f64,
+    pub damping: f64,
+    /// Tension-only: it pulls when stretched and goes slack (no force at all) when shorter than
+    /// its rest length; its tension (spring plus damper) never goes below zero.
+    pub tension_only: bool,
+}
+
+impl SpringRow {
+    /// A tension-only spring shorter than its rest length pushes nothing: it is slack.
+    #[inline(always)]
+    pub fn is_slack(&self, d: DVec3) -> bool {
+        is_slack(self.tension_only, d.length_squared(), self.rest_length)
+    }
+
+    /// A tension-only spring that exerts no force at separation `d` and relative velocity `w`
+    /// (`va - vb`): shorter than its rest length, or with a tension `ks (l - r) + kd (w . d) / l`
+    /// below zero (its ends close faster than it can follow). What implicit Euler and the
+    /// stability prediction leave out of their linearizations. One at its rest length or longer
+    /// whose ends do not close is taut, whatever the round-off in its length: it pulls as soon as
+    /// it is stretched.
+    pub fn exerts_nothing(&self, d: DVec3, w: DVec3) -> bool {
+        if !self.tension_only {
+            return false;
+        }
+        let (length_sq, w_dot_d) = (d.length_squared(), w.dot(d));
+        let damper_wins = w_dot_d < 0.0
+            && spring_damper_coefficient_from(length_sq, w_dot_d, self.rest_length, self.stiffness, self.damping) > 0.0;
+        is_slack(true, length_sq, self.rest_length) || damper_wins
+    }
+}
 
 /// The fewest springs a run has: shorter rows go to the gather loop.
 pub const SHORTEST_RUN: usize = 8;

@@ -19,10 +19,9 @@
 
 use bevy::math::DVec3;
 
-use super::SpringKernel;
-use super::layout::{LaidOutSprings, RunLanes};
+use super::layout::{LaidOutSprings, RunLanes, SpringRow};
+use super::level::SpringKernel;
 use crate::physics::forces::tension_only_or_two_way_coefficient;
-use crate::physics::solver::SpringRow;
 
 /// The bodies' coordinates and the runs' forces in columns: `x`, `y`, `z` of the positions,
 /// of the velocities, of the forces on the runs' `a` ends and of those on their `b` ends, in
