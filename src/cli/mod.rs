@@ -67,3 +67,23 @@ pub fn main() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene;
+
+    #[test]
+    fn the_game_plays_the_net_the_resolution_study_chose_drawn_as_the_regulation_net() {
+        use clap::Parser;
+        let Some(Command::Play(args)) = Cli::parse_from(["swish", "play"]).command else {
+            panic!("`swish play` is the play command");
+        };
+        assert_eq!(args.scene, scene::GAME_SCENE);
+        let played = scene::load(&args.scene).unwrap();
+        let net = played.hoop_nets[0];
+        assert_eq!(net.mesh, scene::builtin::FINE_NET);
+        let regulation = scene::nets::HoopNet::default();
+        assert_eq!(net.drawn_cords, (regulation.loops, regulation.rows));
+    }
+}

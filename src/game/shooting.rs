@@ -253,4 +253,21 @@ mod tests {
             ShotNoise::DEFAULT.perturb(v, &mut b)
         );
     }
+
+    /// In a vacuum the tracer is the parabola, and the solved throw is the closed form's.
+    #[test]
+    fn in_a_vacuum_the_solved_throw_is_the_closed_forms() {
+        let flight = Flight::in_vacuum(9.8);
+        let (release, target) = (DVec3::new(0.3, 2.1, 4.6), DVec3::new(0.0, 3.04, 0.38));
+        let closed = solve_shot(release, target, 45f64.to_radians(), 9.8).unwrap();
+        let solved = flight
+            .throw_entering_at(release, target, 45f64.to_radians(), 0.0)
+            .unwrap();
+        assert!((solved - closed).length() < 1e-5, "{solved} vs {closed}");
+        flight.trace(release, closed, DVec3::ZERO, |p| {
+            let parabola = release + closed * p.time + flight.gravity * (0.5 * p.time * p.time);
+            assert!((p.position - parabola).length() < 1e-9);
+            p.time < 1.0
+        });
+    }
 }

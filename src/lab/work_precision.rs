@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::headless::HeadlessSim;
 use crate::physics::integrators::xpbd;
+use crate::physics::stability::StabilityPrediction;
 use crate::physics::{Integrator, Solver, Stepper};
 use crate::scene::SceneDescription;
 
@@ -180,6 +181,45 @@ pub fn log_log_slope(points: &[(f64, f64)]) -> Option<f64> {
     (sxx > 0.0).then(|| sxy / sxx)
 }
 
+/// The RK4 reference at `config.reference_dt`, its check at half that dt, and the reference from
+/// a nudged start, run side by side on two threads.
+fn references(start: &Solver, config: &SweepConfig) -> (Solver, Solver, Solver) {
+    std::thread::scope(|s| {
+        let fine = s.spawn(|| run_for(start, Integrator::Rk4, config.reference_dt / 2.0, config.horizon).0);
+        let nudged_start = nudged(start, NUDGE);
+        let from_nudged =
+            s.spawn(move || run_for(&nudged_start, Integrator::Rk4, config.reference_dt, config.horizon).0);
+        let reference = run_for(start, Integrator::Rk4, config.reference_dt, config.horizon).0;
+        (
+            reference,
+            fine.join().expect("the reference check run panicked"),
+            from_nudged.join().expect("the nudged reference run panicked"),
+        )
+    })
+}
+
+/// Each method's order where its error is asymptotic: the log-log slope of its finest three
+/// runs, leaving out errors near the reference's own (they say nothing about the method) and
+/// runs past the method's predicted dt_max (unstable, even where the short horizon ended before
+/// the growth became a blow-up: explicit Euler at 1 ms on the goal net).
+fn asymptotic_slopes(runs: &[Run], prediction: &StabilityPrediction, reference_change: f64) -> Vec<(Integrator, f64)> {
+    Integrator::ALL
+        .iter()
+        .filter_map(|&method| {
+            let dt_max = prediction.dt_max(method);
+            let mut points: Vec<(f64, f64)> = runs
+                .iter()
+                .filter(|r| r.integrator == method && r.dt <= dt_max && !r.substeps_swept)
+                .filter_map(|r| r.error.map(|e| (r.dt, e)))
+                .filter(|(_, e)| *e > 100.0 * reference_change.max(1e-15))
+                .collect();
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            points.truncate(3);
+            log_log_slope(&points).map(|slope| (method, slope))
+        })
+        .collect()
+}
+
 /// Sweeps every integrator on `scene`. The first dt of each explicit method is the power of two
 /// (in ms) just above its predicted dt_max, so that the sweep starts where it blows up; implicit
 /// Euler and XPBD (its default substeps in each step) start at 16 ms. XPBD is then swept over its
@@ -188,20 +228,7 @@ pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl F
     let start = initial_solver(scene);
     let prediction = start.stability_prediction();
 
-    // The reference, its check at half the dt, and the reference from a nudged start, side by
-    // side on the two cores.
-    let (reference, check, from_nudged) = std::thread::scope(|s| {
-        let fine = s.spawn(|| run_for(&start, Integrator::Rk4, config.reference_dt / 2.0, config.horizon).0);
-        let nudged_start = nudged(&start, NUDGE);
-        let from_nudged =
-            s.spawn(move || run_for(&nudged_start, Integrator::Rk4, config.reference_dt, config.horizon).0);
-        let reference = run_for(&start, Integrator::Rk4, config.reference_dt, config.horizon).0;
-        (
-            reference,
-            fine.join().expect("the reference check run panicked"),
-            from_nudged.join().expect("the nudged reference run panicked"),
-        )
-    });
+    let (reference, check, from_nudged) = references(&start, &config);
     let reference_change = rms_difference(&start, &reference.position, &check.position);
     let nudge_growth = rms_difference(&start, &reference.position, &from_nudged.position);
     progress(&format!(
@@ -285,25 +312,7 @@ pub fn sweep(scene: &SceneDescription, config: SweepConfig, mut progress: impl F
         }
         substeps *= 2;
     }
-    let slopes = Integrator::ALL
-        .iter()
-        .filter_map(|&method| {
-            // The order shows where the error is asymptotic: the finest three runs, leaving out
-            // errors near the reference's own (they say nothing about the method) and runs past
-            // the method's predicted dt_max (unstable, even where the short horizon ended before
-            // the growth became a blow-up: explicit Euler at 1 ms on the goal net).
-            let dt_max = prediction.dt_max(method);
-            let mut points: Vec<(f64, f64)> = runs
-                .iter()
-                .filter(|r| r.integrator == method && r.dt <= dt_max && !r.substeps_swept)
-                .filter_map(|r| r.error.map(|e| (r.dt, e)))
-                .filter(|(_, e)| *e > 100.0 * reference_change.max(1e-15))
-                .collect();
-            points.sort_by(|a, b| a.0.total_cmp(&b.0));
-            points.truncate(3);
-            log_log_slope(&points).map(|slope| (method, slope))
-        })
-        .collect();
+    let slopes = asymptotic_slopes(&runs, &prediction, reference_change);
     WorkPrecision {
         system: scene.name.clone(),
         config,

@@ -44,8 +44,9 @@ pub use components::{
 };
 pub use integrators::Integrator;
 pub use settings::{BlowUpPolicy, DEFAULT_DT, DEFAULT_GRAVITY, PhysicsSettings};
-pub use solver::{Energy, Solver};
+pub use solver::Solver;
 pub use step::{CurrentStep, PhysicsStep, StepSystems, Stepper, substeps_for_speed};
+pub use total_force::Energy;
 
 /// The fixed-tick pipeline, chained in this order in `FixedUpdate` (which runs before
 /// `PostUpdate`'s transform propagation):

@@ -12,7 +12,6 @@ use bevy::prelude::Resource;
 pub use super::model::{MassSpringModel, SpringParameters};
 pub use super::springs::SpringRow;
 use super::springs::first_half_len;
-pub use super::total_force::Energy;
 
 /// A body moving faster than this (m/s) counts as blown up, as does any non-finite value.
 /// (A ball or a knot has no business near 1000 m/s.)

@@ -105,6 +105,13 @@ fn show_in_play(state: Res<State<GameState>>, mut parts: Query<&mut Visibility, 
 }
 
 fn spawn_hud(mut commands: Commands) {
+    spawn_texts(&mut commands);
+    spawn_power_meter(&mut commands);
+}
+
+/// The score and the challenge's clock in the top corners, the call-out across the middle, the
+/// help line and the backspin at the bottom.
+fn spawn_texts(commands: &mut Commands) {
     let text = |size: f32| {
         (
             TextFont {
@@ -197,7 +204,11 @@ fn spawn_hud(mut commands: Commands) {
             ..default()
         },
     ));
-    // The power meter: a frame and its fill, bottom centre.
+}
+
+/// The power meter, bottom centre: a frame, the charge's fill, the clean band (assist) and the
+/// last throw's mark.
+fn spawn_power_meter(commands: &mut Commands) {
     commands
         .spawn((
             Name::new("power meter"),

@@ -9,6 +9,7 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
+use bevy::ecs::system::SystemParam;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
@@ -105,27 +106,43 @@ const MENU_FRAMES: u32 = 30;
 /// The most frames a replay is waited for.
 const REPLAY_FRAMES: u32 = 600;
 
-#[allow(clippy::too_many_arguments)] // a Bevy system: each parameter is one query or resource
+/// Every ball's state, as the picture's checks read it.
+type ShotBalls<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static Position,
+        &'static Velocity,
+        &'static Ball,
+        &'static GlobalTransform,
+        Option<&'static crate::game::Shot>,
+    ),
+>;
+
+/// What the picture is taken with: the camera and what is drawn.
+#[derive(SystemParam)]
+pub(super) struct DrawnScene<'w, 's> {
+    basket: Res<'w, Basket>,
+    balls: ShotBalls<'w, 's>,
+    camera: Single<'w, 's, (&'static Camera, &'static GlobalTransform), With<ShooterCamera>>,
+    drawn_cords: Res<'w, DrawnCords>,
+    drawn_screens: Res<'w, DrawnScreens>,
+    overlay: Res<'w, OverlayState>,
+}
+
+/// Plays the screenshot's plan a frame at a time: throws, waits for the moment (the shot in the
+/// net, the menu open, the replay's ball in the net, or out of frames), takes the picture with
+/// what it should show, then checks the written file and exits with the verdict.
 pub(super) fn screenshot_mode(
     mut plan: ResMut<ScreenshotPlan>,
     mut commands: Commands,
     mut exit: MessageWriter<AppExit>,
     mut actions: MessageWriter<MenuAction>,
-    basket: Res<Basket>,
     shooter: Res<Shooter>,
-    camera: Single<(&Camera, &GlobalTransform), With<ShooterCamera>>,
-    balls: Query<(
-        &Position,
-        &Velocity,
-        &Ball,
-        &GlobalTransform,
-        Option<&crate::game::Shot>,
-    )>,
     replayed: Query<Entity, With<ReplayBall>>,
-    drawn_cords: Res<DrawnCords>,
-    drawn_screens: Res<DrawnScreens>,
-    overlay: Res<OverlayState>,
+    drawn: DrawnScene,
 ) {
+    let (basket, balls) = (&drawn.basket, &drawn.balls);
     plan.frame += 1;
     let shoot_at = plan.frames.saturating_sub(90).max(10);
     if plan.auto_shoot && plan.state != ScreenshotState::Title && plan.frame == shoot_at {
@@ -179,68 +196,82 @@ pub(super) fn screenshot_mode(
             if plan.state == ScreenshotState::Replay {
                 plan.shot = replayed.iter().next();
             }
-            let (camera, at) = *camera;
-            let project = |p: DVec3| camera.world_to_viewport(at, p.as_vec3()).ok();
-            let screens = drawn_screens.clone();
-            let mut hidden = overlay.covered.clone();
-            hidden.extend(
-                [screens.title_word, screens.panel, screens.banner]
-                    .into_iter()
-                    .flatten(),
-            );
-            let ball_at = plan
-                .shot
-                .and_then(|b| balls.get(b).ok())
-                .map(|(_, _, ball, drawn_at, _)| (drawn_at.translation().as_dvec3(), ball.radius));
-            let ball = ball_at
-                .and_then(|(at, radius)| {
-                    let centre = project(at)?;
-                    let edge = project(at + DVec3::X * radius)?;
-                    Some((centre, centre.distance(edge)))
-                })
-                .filter(|(centre, radius)| !covered_by(&hidden, *centre, *radius));
-            let eye = at.translation().as_dvec3();
-            let cords_over_ball = ball_at
-                .map(|(centre, _)| {
-                    drawn_cords
-                        .0
-                        .iter()
-                        .map(|ends| ends.map(|p| p.as_dvec3()))
-                        .filter_map(|[a, b]| {
-                            let in_front = ((a + b) * 0.5).distance(eye) < centre.distance(eye);
-                            in_front.then(|| Some([project(a)?, project(b)?]))?
-                        })
-                        .collect()
-                })
-                .unwrap_or_default();
-            // Cord midpoints below the rim (on the hoop, the dark background is behind them).
-            let cords = drawn_cords
-                .0
-                .iter()
-                .map(|ends| ends.map(|p| p.as_dvec3()))
-                .filter(|[a, b]| (a.y + b.y) * 0.5 < basket.center.y - 0.2)
-                .filter_map(|[a, b]| {
-                    let (a, b) = (project(a)?, project(b)?);
-                    Some(((a + b) * 0.5, b - a))
-                })
-                .filter(|(p, _)| ball.is_none_or(|(c, r)| p.distance(c) > r + 4.0))
-                .filter(|(p, _)| !covered_by(&hidden, *p, 4.0))
-                .collect();
-            plan.expected = Some(Expected {
-                ball,
-                cords_over_ball,
-                cords,
-                overlay: overlay.covered.clone(),
-                screens,
-            });
-            // An old picture at the same path must not pass for the new one.
-            let _ = std::fs::remove_file(&plan.path);
-            commands
-                .spawn(Screenshot::primary_window())
-                .observe(save_to_disk(plan.path.clone()));
+            take_the_picture(&mut plan, &drawn, &mut commands);
         }
         return;
     }
+    check_the_written_picture(&mut plan, &mut exit);
+}
+
+/// Takes the picture now, with what it should show: the shot's ball where the camera projects
+/// it, the cords in front of it and below the rim, the overlay's and the screens' rectangles.
+fn take_the_picture(plan: &mut ScreenshotPlan, drawn: &DrawnScene, commands: &mut Commands) {
+    let (camera, at) = *drawn.camera;
+    let (basket, balls) = (&drawn.basket, &drawn.balls);
+    let project = |p: DVec3| camera.world_to_viewport(at, p.as_vec3()).ok();
+    let screens = drawn.drawn_screens.clone();
+    let mut hidden = drawn.overlay.covered.clone();
+    hidden.extend(
+        [screens.title_word, screens.panel, screens.banner]
+            .into_iter()
+            .flatten(),
+    );
+    let ball_at = plan
+        .shot
+        .and_then(|b| balls.get(b).ok())
+        .map(|(_, _, ball, drawn_at, _)| (drawn_at.translation().as_dvec3(), ball.radius));
+    let ball = ball_at
+        .and_then(|(at, radius)| {
+            let centre = project(at)?;
+            let edge = project(at + DVec3::X * radius)?;
+            Some((centre, centre.distance(edge)))
+        })
+        .filter(|(centre, radius)| !covered_by(&hidden, *centre, *radius));
+    let eye = at.translation().as_dvec3();
+    let cords_over_ball = ball_at
+        .map(|(centre, _)| {
+            drawn
+                .drawn_cords
+                .0
+                .iter()
+                .map(|ends| ends.map(|p| p.as_dvec3()))
+                .filter_map(|[a, b]| {
+                    let in_front = ((a + b) * 0.5).distance(eye) < centre.distance(eye);
+                    in_front.then(|| Some([project(a)?, project(b)?]))?
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    // Cord midpoints below the rim (on the hoop, the dark background is behind them).
+    let cords = drawn
+        .drawn_cords
+        .0
+        .iter()
+        .map(|ends| ends.map(|p| p.as_dvec3()))
+        .filter(|[a, b]| (a.y + b.y) * 0.5 < basket.center.y - 0.2)
+        .filter_map(|[a, b]| {
+            let (a, b) = (project(a)?, project(b)?);
+            Some(((a + b) * 0.5, b - a))
+        })
+        .filter(|(p, _)| ball.is_none_or(|(c, r)| p.distance(c) > r + 4.0))
+        .filter(|(p, _)| !covered_by(&hidden, *p, 4.0))
+        .collect();
+    plan.expected = Some(Expected {
+        ball,
+        cords_over_ball,
+        cords,
+        overlay: drawn.overlay.covered.clone(),
+        screens,
+    });
+    // An old picture at the same path must not pass for the new one.
+    let _ = std::fs::remove_file(&plan.path);
+    commands
+        .spawn(Screenshot::primary_window())
+        .observe(save_to_disk(plan.path.clone()));
+}
+
+/// Once the file is written (or after 600 frames), checks it and exits with the verdict.
+fn check_the_written_picture(plan: &mut ScreenshotPlan, exit: &mut MessageWriter<AppExit>) {
     // Wait for the file to be written, then check it.
     plan.waited += 1;
     let written = std::fs::metadata(&plan.path).is_ok_and(|m| m.len() > 0);

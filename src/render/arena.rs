@@ -111,24 +111,41 @@ fn spawn_arena(
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
 ) {
-    let paint = |materials: &mut Assets<StandardMaterial>, color: Color| {
-        materials.add(StandardMaterial {
-            base_color: color,
-            perceptual_roughness: 0.9,
-            ..default()
-        })
-    };
-    // The walls and the ceiling fill most of the picture: unlit, in the shade the hall's light
-    // gives them, they cost a frame (on a software renderer above all) next to nothing.
-    let flat = |materials: &mut Assets<StandardMaterial>, color: Color| {
-        materials.add(StandardMaterial {
-            base_color: color,
-            unlit: true,
-            ..default()
-        })
-    };
-    let wall = flat(&mut materials, Color::srgb(0.21, 0.23, 0.29));
-    let ceiling = flat(&mut materials, Color::srgb(0.12, 0.13, 0.15));
+    let (commands, meshes, materials) = (&mut commands, meshes.as_mut(), materials.as_mut());
+    spawn_walls_and_ceiling(commands, meshes, materials);
+    spawn_ceiling_lights(commands, meshes, materials);
+    spawn_bleachers(commands, meshes, materials);
+    spawn_banners(commands, meshes, materials);
+}
+
+/// A matte material of `color`.
+fn paint(materials: &mut Assets<StandardMaterial>, color: Color) -> Handle<StandardMaterial> {
+    materials.add(StandardMaterial {
+        base_color: color,
+        perceptual_roughness: 0.9,
+        ..default()
+    })
+}
+
+/// An unlit material of `color`. The walls and the ceiling fill most of the picture: unlit, in
+/// the shade the hall's light gives them, they cost a frame (on a software renderer above all)
+/// next to nothing.
+fn flat(materials: &mut Assets<StandardMaterial>, color: Color) -> Handle<StandardMaterial> {
+    materials.add(StandardMaterial {
+        base_color: color,
+        unlit: true,
+        ..default()
+    })
+}
+
+/// The four walls and the ceiling, each a plane facing into the hall.
+fn spawn_walls_and_ceiling(
+    commands: &mut Commands,
+    meshes: &mut Assets<Mesh>,
+    materials: &mut Assets<StandardMaterial>,
+) {
+    let wall = flat(materials, Color::srgb(0.21, 0.23, 0.29));
+    let ceiling = flat(materials, Color::srgb(0.12, 0.13, 0.15));
     let (width, depth) = (2.0 * HALF_WIDTH, FRONT - BACK);
     let middle_z = 0.5 * (BACK + FRONT);
     // Each surface a plane facing into the hall: (its normal, its centre, its size).
@@ -174,9 +191,11 @@ fn spawn_arena(
         Transform::from_xyz(0.0, HEIGHT, middle_z),
         NotShadowCaster,
     ));
+}
 
-    // Rows of light panels in the ceiling. (They light nothing: the court's sun and ambient light
-    // do, and lamps under them would be more lights for every pixel of the hall.)
+/// Rows of light panels in the ceiling. They light nothing: the court's sun and ambient light do,
+/// and lamps under them would be more lights for every pixel of the hall.
+fn spawn_ceiling_lights(commands: &mut Commands, meshes: &mut Assets<Mesh>, materials: &mut Assets<StandardMaterial>) {
     let panel = materials.add(StandardMaterial {
         base_color: Color::WHITE,
         emissive: LinearRgba::rgb(6.0, 6.0, 5.5),
@@ -195,9 +214,12 @@ fn spawn_arena(
             ));
         }
     }
-    // Bleachers along both sides: five steps of benches, the seats a lighter shade.
-    let step = paint(&mut materials, Color::srgb(0.20, 0.22, 0.28));
-    let seat = paint(&mut materials, Color::srgb(0.55, 0.14, 0.12));
+}
+
+/// Bleachers along both sides: five steps of benches, the seats a lighter shade.
+fn spawn_bleachers(commands: &mut Commands, meshes: &mut Assets<Mesh>, materials: &mut Assets<StandardMaterial>) {
+    let step = paint(materials, Color::srgb(0.20, 0.22, 0.28));
+    let seat = paint(materials, Color::srgb(0.55, 0.14, 0.12));
     let (rows, rise, tread, length) = (5, 0.45, 0.65, 13.0);
     let bleacher_z = 7.5;
     for side in [-1.0f32, 1.0] {
@@ -219,8 +241,10 @@ fn spawn_arena(
             ));
         }
     }
+}
 
-    // Banners on the wall behind the basket, clear of the board.
+/// Banners on the wall behind the basket, clear of the board.
+fn spawn_banners(commands: &mut Commands, meshes: &mut Assets<Mesh>, materials: &mut Assets<StandardMaterial>) {
     for (i, color) in [
         Color::srgb(0.75, 0.16, 0.12),
         Color::srgb(0.95, 0.70, 0.15),
@@ -238,7 +262,7 @@ fn spawn_arena(
         commands.spawn((
             Name::new("banner"),
             Mesh3d(meshes.add(Plane3d::new(Vec3::Z, Vec2::new(0.6, 1.1)).mesh())),
-            MeshMaterial3d(flat(&mut materials, color)),
+            MeshMaterial3d(flat(materials, color)),
             Transform::from_xyz(x, HEIGHT - 2.5, BACK + 0.02),
             NotShadowCaster,
         ));

@@ -31,6 +31,22 @@ pub mod court {
     }
 }
 
+impl BallDescription {
+    /// A regulation basketball (`court::BALL_RADIUS`, `BALL_MASS`) at `position`,
+    /// moving at `velocity`.
+    pub fn basketball(name: impl Into<String>, position: DVec3, velocity: DVec3) -> Self {
+        Self {
+            name: name.into(),
+            position,
+            velocity,
+            angular_velocity: DVec3::ZERO,
+            radius: court::BALL_RADIUS,
+            mass: court::BALL_MASS,
+            inertia: None,
+        }
+    }
+}
+
 fn obstacle(name: &str, shape: Shape, part: SurfacePart, ball: Material, net: Material) -> ObstacleDescription {
     ObstacleDescription {
         name: name.to_owned(),

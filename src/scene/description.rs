@@ -96,22 +96,6 @@ pub struct BallDescription {
     pub inertia: Option<f64>,
 }
 
-impl BallDescription {
-    /// A regulation basketball (`builtin::court::BALL_RADIUS`, `BALL_MASS`) at `position`,
-    /// moving at `velocity`.
-    pub fn basketball(name: impl Into<String>, position: DVec3, velocity: DVec3) -> Self {
-        Self {
-            name: name.into(),
-            position,
-            velocity,
-            angular_velocity: DVec3::ZERO,
-            radius: super::builtin::court::BALL_RADIUS,
-            mass: super::builtin::court::BALL_MASS,
-            inertia: None,
-        }
-    }
-}
-
 impl SceneDescription {
     /// An empty scene with the seed's gravity, dt and RK4.
     pub fn empty(name: impl Into<String>) -> Self {

@@ -462,9 +462,22 @@ fn conjugate_gradient(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::Integrator;
-    use crate::physics::solver::SpringParameters;
-    use crate::physics::step::Stepper;
+    use crate::physics::model::SpringParameters;
+    use crate::physics::springs::SpringScratch;
+
+    /// The forces and the implicit step alone, with the scratch both keep between steps.
+    #[derive(Default, Clone)]
+    struct ImplicitStepper {
+        springs: SpringScratch,
+        implicit: ImplicitScratch,
+    }
+
+    impl ImplicitStepper {
+        fn step(&mut self, solver: &mut Solver, dt: f64) {
+            solver.compute_forces(&mut self.springs);
+            step(solver, &mut self.implicit, dt);
+        }
+    }
 
     /// A chain of `knots` 10 g knots 1 cm apart hanging from a pinned first one, its springs at
     /// rest length with stiffness `stiffness` and no damping, under gravity.
@@ -482,23 +495,17 @@ mod tests {
     #[test]
     fn a_step_whose_solve_stops_at_the_iteration_cap_is_counted() {
         // 3000 knots at 1e9 N/m and 20 ms: the chain's slowest modes need thousands of iterations.
-        let (mut stiff, mut stiff_stepper) = (hanging_chain(3000, 1e9), Stepper::default());
+        let (mut stiff, mut stiff_stepper) = (hanging_chain(3000, 1e9), ImplicitStepper::default());
         for _ in 0..2 {
-            stiff_stepper.step(&mut stiff, Integrator::ImplicitEuler, 0.02);
+            stiff_stepper.step(&mut stiff, 0.02);
         }
-        assert_eq!(stiff_stepper.integrator.implicit.last_iterations, CG_MAX_ITERATIONS);
-        assert_eq!(
-            stiff_stepper.integrator.implicit.capped_steps, 2,
-            "both steps hit the cap"
-        );
-        let (mut easy, mut easy_stepper) = (hanging_chain(10, 1e3), Stepper::default());
+        assert_eq!(stiff_stepper.implicit.last_iterations, CG_MAX_ITERATIONS);
+        assert_eq!(stiff_stepper.implicit.capped_steps, 2, "both steps hit the cap");
+        let (mut easy, mut easy_stepper) = (hanging_chain(10, 1e3), ImplicitStepper::default());
         for _ in 0..20 {
-            easy_stepper.step(&mut easy, Integrator::ImplicitEuler, 0.02);
+            easy_stepper.step(&mut easy, 0.02);
         }
-        assert_eq!(
-            easy_stepper.integrator.implicit.capped_steps, 0,
-            "a short soft chain converges"
-        );
+        assert_eq!(easy_stepper.implicit.capped_steps, 0, "a short soft chain converges");
     }
 
     /// Warm-started from the last step's `dv`, the solve takes fewer iterations than from zero,
@@ -508,19 +515,19 @@ mod tests {
     /// Fails when the warm start keeps the pinned rows of the last `dv` (the held knot moves).
     #[test]
     fn the_solve_starts_from_the_last_steps_answer() {
-        let (mut warm, mut warm_stepper) = (hanging_chain(200, 1e4), Stepper::default());
+        let (mut warm, mut warm_stepper) = (hanging_chain(200, 1e4), ImplicitStepper::default());
         // Both solves to the right-hand side's tolerance, so that they agree to it.
-        warm_stepper.integrator.implicit.stop = CgStop::RightHandSide;
+        warm_stepper.implicit.stop = CgStop::RightHandSide;
         for _ in 0..10 {
-            warm_stepper.step(&mut warm, Integrator::ImplicitEuler, 0.005);
+            warm_stepper.step(&mut warm, 0.005);
         }
         let (mut cold, mut cold_stepper) = (warm.clone(), warm_stepper.clone());
-        cold_stepper.integrator.implicit.forget_last_solution();
-        warm_stepper.step(&mut warm, Integrator::ImplicitEuler, 0.005);
-        cold_stepper.step(&mut cold, Integrator::ImplicitEuler, 0.005);
+        cold_stepper.implicit.forget_last_solution();
+        warm_stepper.step(&mut warm, 0.005);
+        cold_stepper.step(&mut cold, 0.005);
         let (warm_iterations, cold_iterations) = (
-            warm_stepper.integrator.implicit.last_iterations,
-            cold_stepper.integrator.implicit.last_iterations,
+            warm_stepper.implicit.last_iterations,
+            cold_stepper.implicit.last_iterations,
         );
         assert!(
             warm_iterations < cold_iterations,
@@ -539,11 +546,11 @@ mod tests {
         );
 
         let held = 100;
-        assert!(warm_stepper.integrator.implicit.delta_velocity[held].length() > 0.0);
+        assert!(warm_stepper.implicit.delta_velocity[held].length() > 0.0);
         warm.model.inverse_mass[held] = 0.0; // pinned, as a layout pins it
         warm.velocity[held] = DVec3::ZERO;
         let before = warm.position[held];
-        warm_stepper.step(&mut warm, Integrator::ImplicitEuler, 0.005);
+        warm_stepper.step(&mut warm, 0.005);
         assert_eq!(warm.position[held], before, "a pinned body gets no warm-start dv");
     }
 }
