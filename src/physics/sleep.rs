@@ -17,75 +17,14 @@
 //! away. A layout rebuild starts every island awake. A step rolled back by the blow-up recovery
 //! restores the sleep state with the positions (see [`StepSnapshot`]).
 
-use bevy::math::DVec3;
-
-use super::contacts::shapes::segment_closest_fraction;
-pub use super::islands::{Island, SleepState};
-use super::model::MassSpringModel;
+use super::islands::islands_touch;
+pub use super::islands::{Island, SUPPORT_MARGIN, SleepState, wake_island};
 use super::solver::Solver;
 
 /// An island slower than this everywhere (m/s) counts as still.
 pub const SLEEP_SPEED: f64 = 0.02;
 /// An island still for this long (s) falls asleep.
 pub const SLEEP_SECONDS: f64 = 0.5;
-/// A sleeping ball this close (m, surface to surface) to a waking island rests on it, and wakes
-/// with it. A resting contact is pushed out to touching exactly, so any margin above round-off
-/// would do; 5 mm also catches a ball that settled a hair apart.
-pub const SUPPORT_MARGIN: f64 = 0.005;
-
-/// Wakes `island` of `model` if it sleeps (for the contact pass, which holds the solver's parts
-/// apart): its inverse masses come back, and so does every sleeping island that rests on it at
-/// positions `x` (touching it within [`SUPPORT_MARGIN`]), and what rests on those.
-pub fn wake_island(model: &MassSpringModel, sleep: &mut SleepState, x: &[DVec3], island: Island) {
-    if !sleep.is_asleep(island) {
-        return;
-    }
-    let mut waking = vec![island];
-    while let Some(island) = waking.pop() {
-        if !sleep.is_asleep(island) {
-            continue;
-        }
-        if let Some(held) = &mut sleep.held_inverse_mass {
-            for body in island.bodies(model) {
-                held[body] = model.inverse_mass[body];
-            }
-        }
-        sleep.asleep[island.index()] = false;
-        sleep.still_for[island.index()] = 0.0;
-        sleep.wakes += 1;
-        waking.extend(
-            sleep
-                .islands()
-                .filter(|&other| sleep.is_asleep(other) && islands_touch(model, x, island, other)),
-        );
-    }
-}
-
-/// Whether islands `first` and `second` touch at positions `x`, within [`SUPPORT_MARGIN`]: two
-/// balls, or a ball and one of the net's knot-to-knot segments.
-fn islands_touch(model: &MassSpringModel, x: &[DVec3], first: Island, second: Island) -> bool {
-    let ball = |b: usize| (model.ball_body(b), model.ball_radius[b]);
-    match (first, second) {
-        (Island::Net, Island::Net) => false,
-        (Island::Net, Island::Ball(b)) | (Island::Ball(b), Island::Net) => {
-            let (body, radius) = ball(b);
-            let centre = x[body];
-            let reach = radius + model.contacts.cord_radius + SUPPORT_MARGIN;
-            model.cords.iter().any(|&cord| {
-                let row = model.springs[cord as usize];
-                let (a, b) = (x[row.a as usize], x[row.b as usize]);
-                a.lerp(b, segment_closest_fraction(a, b, centre))
-                    .distance_squared(centre)
-                    < reach * reach
-            })
-        }
-        (Island::Ball(one), Island::Ball(other)) => {
-            let ((a, ra), (b, rb)) = (ball(one), ball(other));
-            x[a].distance(x[b]) < ra + rb + SUPPORT_MARGIN
-        }
-    }
-}
-
 /// Makes the sleep arrays match the solver's bodies (after a rebuild, everything awake).
 fn fit_to_layout(solver: &mut Solver) {
     let islands = 1 + solver.model.ball_radius.len();

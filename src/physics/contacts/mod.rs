@@ -31,9 +31,9 @@ pub use shapes::{Penetration, Shape};
 
 pub use crate::physics::components::Touches;
 
+use super::islands::wake_island;
 use super::islands::{Island, SleepState};
 use super::model::MassSpringModel;
-use super::sleep::wake_island;
 use super::solver::Solver;
 
 /// Reusable buffers of the contact pass, so that it allocates nothing: owned by the contact
