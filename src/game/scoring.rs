@@ -1,13 +1,16 @@
-//! Scoring: a make counts once, when the ball's centre crosses the rim's plane downward inside the
-//! rim; never for a ball that came up through the net from below. 3 points from beyond the arc.
+//! Scoring, as the rulebook has it: a basket counts once the ball has passed through the ring from
+//! above (its centre came down through the rim's plane inside the ring and is now inside the ring
+//! at least a ball's radius below that plane), so an in-and-out that dips under the plane and
+//! rises back out does not; never for a ball that came up through the net from below; and never
+//! once the ball is dead (it touched the floor, or lodged on the rim). 3 points from beyond the arc.
 //! Every shot is called once its outcome is known ([`call_shot`]): a swish, a bank or off the rim
 //! and in; a miss short, long, left or right of the rim, an airball when it touched nothing.
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
-use crate::physics::Position;
 use crate::physics::contacts::Touches;
+use crate::physics::{Ball, Position};
 use crate::scene::builtin::court;
 
 /// Where the basket is: the rim's plane and its inner circle.
@@ -42,6 +45,9 @@ pub struct Shot {
     pub arrival: Option<DVec3>,
     /// It crossed the rim's plane upward inside the rim: it can no longer score.
     pub entered_from_below: bool,
+    /// It came down through the rim's plane inside the ring and has not risen back above the
+    /// plane since: it scores once it is a ball's radius below the plane, inside the ring.
+    pub entered_from_above: bool,
     pub made: bool,
     /// Made or missed: the outcome is in the score.
     pub resolved: bool,
@@ -64,6 +70,7 @@ impl Shot {
             previous: release,
             arrival: None,
             entered_from_below: false,
+            entered_from_above: false,
             made: false,
             resolved: false,
             still_for: 0.0,
@@ -225,20 +232,28 @@ pub fn rim_crossing(previous: DVec3, current: DVec3, basket: &Basket) -> RimCros
     }
 }
 
+/// Whether a ball of `radius` whose centre is at `center` has passed through the ring: inside the
+/// ring's circle and at least a ball's radius below the rim's plane (a ball that entered from
+/// above, [`Shot::entered_from_above`], and got this deep is through).
+pub fn through_the_ring(center: DVec3, radius: f64, basket: &Basket) -> bool {
+    let off_centre = DVec3::new(center.x - basket.center.x, 0.0, center.z - basket.center.z).length();
+    off_centre < basket.inner_radius && center.y <= basket.center.y - radius
+}
+
 /// Scores every ball with a `Shot`: counts makes once, and ends a shot as a miss when the ball
-/// reaches the floor unmade, or lodges at the basket. It looks once per fixed tick, at the
-/// straight line between the last tick's centre and this one's, so a tick must stay short next to
-/// a ball's flight (the game's 1/64 s, as `shots::run_shots` runs it too), not one
-/// long headless run.
+/// reaches the floor unmade, or lodges at the basket; a dead ball (its shot resolved) scores
+/// nothing after. It looks once per fixed tick, at the straight line between the last tick's
+/// centre and this one's, so a tick must stay short next to a ball's flight (the game's 1/64 s,
+/// as `shots::run_shots` runs it too), not one long headless run.
 pub fn score_shots(
     basket: Res<Basket>,
     time: Res<Time>,
     mut score: ResMut<Score>,
     mut made: MessageWriter<ShotMade>,
     mut called: MessageWriter<ShotCalled>,
-    mut balls: Query<(Entity, &Position, &Touches, &mut Shot)>,
+    mut balls: Query<(Entity, &Position, &Ball, &Touches, &mut Shot)>,
 ) {
-    for (entity, position, touches, mut shot) in &mut balls {
+    for (entity, position, ball, touches, mut shot) in &mut balls {
         let crossing = rim_crossing(shot.previous, position.0, &basket);
         let reached = touches.has(Touches::RIM) || touches.has(Touches::BACKBOARD) || touches.has(Touches::NET);
         let fell_through_the_plane = shot.previous.y > basket.center.y && position.y <= basket.center.y;
@@ -246,23 +261,28 @@ pub fn score_shots(
             shot.arrival = Some(if reached { position.0 } else { shot.previous });
         }
         let was_resolved = shot.resolved;
+        let rose_above_the_plane = shot.previous.y <= basket.center.y && position.y > basket.center.y;
         match crossing {
+            // Back up and out after coming in from above (an in-and-out): it is out again.
+            _ if rose_above_the_plane && shot.entered_from_above => shot.entered_from_above = false,
             RimCrossing::UpwardInside => shot.entered_from_below = true,
-            RimCrossing::DownwardInside if !shot.entered_from_below && !shot.made => {
-                shot.made = true;
-                shot.resolved = true;
-                let swish = !touches.has(Touches::RIM) && !touches.has(Touches::BACKBOARD);
-                score.points += shot.points;
-                score.made += 1;
-                score.streak += 1;
-                score.swishes += u32::from(swish);
-                made.write(ShotMade {
-                    ball: entity,
-                    points: shot.points,
-                    swish,
-                });
-            }
+            RimCrossing::DownwardInside if !shot.entered_from_below => shot.entered_from_above = true,
             _ => {}
+        }
+        if shot.entered_from_above && !shot.made && !shot.resolved && through_the_ring(position.0, ball.radius, &basket)
+        {
+            shot.made = true;
+            shot.resolved = true;
+            let swish = !touches.has(Touches::RIM) && !touches.has(Touches::BACKBOARD);
+            score.points += shot.points;
+            score.made += 1;
+            score.streak += 1;
+            score.swishes += u32::from(swish);
+            made.write(ShotMade {
+                ball: entity,
+                points: shot.points,
+                swish,
+            });
         }
         let dt = time.delta_secs_f64();
         let still = dt > 0.0 && position.distance(shot.previous) < LODGED_SPEED * dt;

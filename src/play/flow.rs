@@ -466,6 +466,11 @@ mod tests {
             stuck.tick(BUZZER_GRACE, &score, true),
             "a ball stuck on the rim waits no longer"
         );
+        // The grace's edge: a quarter second inside it the results still wait, at it they come.
+        let mut edge = Challenge::starting(&score);
+        edge.tick(CHALLENGE_SECONDS, &score, true);
+        assert!(!edge.tick(BUZZER_GRACE - 0.25, &score, true), "just inside the grace");
+        assert!(edge.tick(0.25, &score, true), "at the grace: over");
         assert_eq!(challenge.tally.percentage(), 60.0);
     }
 }

@@ -65,6 +65,11 @@ pub struct SavedState {
 }
 
 impl SavedState {
+    /// The knots as saved: each one's entity, position and velocity.
+    pub fn knots(&self) -> &[(Entity, DVec3, DVec3)] {
+        &self.knots
+    }
+
     /// The state of `world` now; `shot` marks the ball of the shot.
     fn of(world: &mut World, shot: Option<Entity>) -> Self {
         let knots = world
@@ -170,7 +175,8 @@ pub struct LastRelease(pub Option<SavedState>);
 /// The replay being shown: the present to come back to, and where it ends.
 #[derive(Resource, Debug, Clone)]
 pub struct ReplayRun {
-    present: SavedState,
+    /// What the replay interrupted, put back when it ends.
+    pub present: SavedState,
     /// The physics' step count when the replay started, and when it ends.
     pub started_at_step: u64,
     pub ends_at_step: u64,

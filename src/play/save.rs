@@ -116,6 +116,15 @@ pub struct SaveFile {
     dirty_for: Option<f64>,
     /// A write failed: said once, not every time.
     warned: bool,
+    /// How many times a failed write has been said.
+    warnings: u32,
+}
+
+impl SaveFile {
+    /// How many times a failed write has been said (once until a write succeeds again).
+    pub fn warnings(&self) -> u32 {
+        self.warnings
+    }
 }
 
 /// The default place of the save file, when the system has a home directory.
@@ -278,6 +287,7 @@ pub fn write_now(file: &mut SaveFile, settings: &PlayerSettings, best: &BestScor
         Ok(()) => file.warned = false,
         Err(e) if !file.warned => {
             file.warned = true;
+            file.warnings += 1;
             warn!(
                 "cannot save the scores and settings to {}: {e} (the game goes on)",
                 path.display()

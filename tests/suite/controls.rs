@@ -234,3 +234,157 @@ fn z_and_x_set_the_release_backspin_and_the_throw_takes_it() {
     );
     assert!(w.cross(v).y > 0.0, "backspin: its lift is upward");
 }
+
+/// The mouse turns the shooter: right turns right (yaw down), up looks up, by
+/// `RADIANS_PER_PIXEL` times the sensitivity a pixel; `invert_y` flips the vertical only; the
+/// look up and down is clamped; with the pointer given to a UI the cursor is not grabbed and the
+/// mouse aims nothing.
+///
+/// Fails with the sensitivity dropped, `invert_y` flipping the wrong axis or none, or the mouse
+/// aiming while the pointer is the UI's.
+#[test]
+fn the_mouse_aims_by_its_sensitivity_and_invert_y_flips_the_vertical() {
+    use swish::play::controls::RADIANS_PER_PIXEL;
+    use swish::play::save::PlayerSettings;
+    use swish::view::ControlsFocus;
+    let mut sim = game_with_controls();
+    let aim = |sim: &swish::headless::HeadlessSim| {
+        let shooter = sim.world().resource::<Shooter>();
+        (shooter.yaw, shooter.pitch)
+    };
+    let (yaw, pitch) = aim(&sim);
+    crate::play_app::move_mouse(&mut sim, Vec2::new(100.0, -40.0));
+    let (turned, looked) = aim(&sim);
+    assert!(
+        (turned - (yaw - 100.0 * RADIANS_PER_PIXEL)).abs() < 1e-12,
+        "right turns right: {turned}"
+    );
+    assert!(
+        (looked - (pitch + 40.0 * RADIANS_PER_PIXEL)).abs() < 1e-12,
+        "up looks up: {looked}"
+    );
+    frame(&mut sim);
+    assert_eq!(aim(&sim), (turned, looked), "no motion, no turn");
+
+    {
+        let mut settings = sim.world_mut().resource_mut::<PlayerSettings>();
+        settings.mouse_sensitivity = 2.0;
+        settings.invert_y = true;
+    }
+    crate::play_app::move_mouse(&mut sim, Vec2::new(100.0, -40.0));
+    let (yaw2, pitch2) = aim(&sim);
+    assert!(
+        (yaw2 - (turned - 200.0 * RADIANS_PER_PIXEL)).abs() < 1e-12,
+        "twice as far: {yaw2}"
+    );
+    assert!(
+        (pitch2 - (looked - 80.0 * RADIANS_PER_PIXEL)).abs() < 1e-12,
+        "inverted: up looks down, twice as far: {pitch2}"
+    );
+    crate::play_app::move_mouse(&mut sim, Vec2::new(0.0, -100_000.0));
+    assert_eq!(aim(&sim).1, -1.2, "inverted, a long push up looks down to the limit");
+
+    sim.world_mut().resource_mut::<ControlsFocus>().pointer_to_ui = true;
+    sim.world_mut()
+        .query::<&mut bevy::window::CursorOptions>()
+        .single_mut(sim.world_mut())
+        .unwrap()
+        .grab_mode = bevy::window::CursorGrabMode::None;
+    let before = aim(&sim);
+    crate::play_app::move_mouse(&mut sim, Vec2::new(300.0, 300.0));
+    assert_eq!(aim(&sim), before, "the pointer is the UI's: the mouse aims nothing");
+}
+
+/// W walks towards where the shooter looks, S back, D to the right, A to the left, at
+/// `WALK_SPEED`; the court's half keeps the feet in (in front of the board, within the lines).
+///
+/// Fails with a direction swapped, the speed changed, or the clamp gone.
+#[test]
+fn wasd_walks_the_shooter_and_the_court_keeps_them_in() {
+    use bevy::math::DVec3;
+    use swish::play::controls::WALK_SPEED;
+    let mut sim = game_with_controls();
+    let feet = |sim: &swish::headless::HeadlessSim| sim.world().resource::<Shooter>().feet;
+    let forward = {
+        let shooter = sim.world().resource::<Shooter>();
+        swish::game::shooting::aim_direction(shooter.yaw, 0.0)
+    };
+    let right = DVec3::new(-forward.z, 0.0, forward.x);
+    assert!(
+        forward.z < -0.99,
+        "from the line the shooter looks at the board (-z): {forward}"
+    );
+    for (key, direction) in [
+        (KeyCode::KeyW, forward),
+        (KeyCode::KeyS, -forward),
+        (KeyCode::KeyD, right),
+        (KeyCode::KeyA, -right),
+    ] {
+        let start = feet(&sim);
+        press(&mut sim, key);
+        let mut walked_for = sim.world().resource::<Time>().delta_secs_f64();
+        for _ in 0..20 {
+            frame(&mut sim);
+            walked_for += sim.world().resource::<Time>().delta_secs_f64();
+        }
+        release(&mut sim, key);
+        let moved = feet(&sim) - start;
+        let expected = direction * WALK_SPEED * walked_for;
+        assert!(
+            (moved - expected).length() < 1e-9,
+            "{key:?}: moved {moved}, expected {expected}"
+        );
+    }
+    // Into the corner behind the shooter and to the right, and on: the lines hold.
+    sim.world_mut().resource_mut::<Shooter>().feet = DVec3::new(7.4, 0.0, 13.95);
+    press(&mut sim, KeyCode::KeyS);
+    press(&mut sim, KeyCode::KeyD);
+    for _ in 0..20 {
+        frame(&mut sim);
+    }
+    assert_eq!(feet(&sim), DVec3::new(7.5, 0.0, 14.0), "held at the court's corner");
+    release(&mut sim, KeyCode::KeyS);
+    release(&mut sim, KeyCode::KeyD);
+    sim.world_mut().resource_mut::<Shooter>().feet = DVec3::new(-7.4, 0.0, 0.35);
+    press(&mut sim, KeyCode::KeyW);
+    press(&mut sim, KeyCode::KeyA);
+    for _ in 0..20 {
+        frame(&mut sim);
+    }
+    assert_eq!(feet(&sim), DVec3::new(-7.5, 0.0, 0.3), "held in front of the board");
+}
+
+/// While a throw charges, the preview is the flight of the throw at the charge's power (a ball
+/// thrown at it passes each point), not the half power shown while not charging.
+///
+/// Fails with the preview stuck at half power.
+#[test]
+fn the_trajectory_preview_follows_the_charge() {
+    let mut sim = game_with_controls();
+    press(&mut sim, KeyCode::Space);
+    for _ in 0..80 {
+        frame(&mut sim);
+    }
+    let shooter = sim.world().resource::<Shooter>().clone();
+    let charge = shooter.charge.expect("charging");
+    let power = Shooter::power_after(charge);
+    assert!((power - 0.5).abs() > 0.2, "a charge well away from half power: {power}");
+    let settings = sim.world().resource::<swish::physics::PhysicsSettings>().clone();
+    let spin = *sim.world().resource::<swish::game::ReleaseSpin>();
+    let preview = swish::play::controls::trajectory_preview(&shooter, &settings, &spin);
+    let idle = swish::play::controls::trajectory_preview(
+        &Shooter {
+            charge: None,
+            ..shooter.clone()
+        },
+        &settings,
+        &spin,
+    );
+    assert!((preview[30] - idle[30]).length() > 0.1, "the charge moves the preview");
+    let ball = swish::game::throw_ball(sim.world_mut(), shooter.release_point(), shooter.throw_at(power));
+    for (i, point) in preview.iter().enumerate().skip(1).take(30) {
+        sim.run_steps(10);
+        let at = sim.world().get::<swish::physics::Position>(ball).unwrap().0;
+        assert!((at.as_vec3() - *point).length() < 1e-5, "point {i} off the thrown ball");
+    }
+}

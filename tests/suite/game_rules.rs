@@ -175,21 +175,28 @@ fn headless_shots_with_no_noise_all_go_in_from_every_spot_with_and_without_spin(
 }
 
 #[test]
-fn headless_shots_repeat_with_the_same_seed() {
-    let run = || {
+fn headless_shots_repeat_with_the_same_seed_and_differ_with_another() {
+    let run = |seed: u64| {
         shots::run_shots(
             &builtin::hoop(),
             SPOTS[3],
             12,
-            7,
+            seed,
             Shooting::with_noise(ShotNoise {
                 angle_degrees: 1.0,
                 speed_percent: 2.0,
             }),
         )
     };
-    let (a, b) = (run(), run());
+    let (a, b) = (run(7), run(7));
     assert_eq!(a, b);
+    // Another seed throws other shots: the same count, other outcomes.
+    let other = run(8);
+    assert_ne!(
+        (other.made, other.swishes, other.rim_hits, other.backboard_hits),
+        (a.made, a.swishes, a.rim_hits, a.backboard_hits),
+        "seeds 7 and 8 threw the same shots"
+    );
     assert!(
         a.misses > 0 && a.made > 0,
         "noise of 1 degree and 2% makes some and misses some: {a:?}"
@@ -225,6 +232,103 @@ fn a_soak_of_shots_keeps_every_invariant() {
     assert!(
         report.rim_hits > 0 && report.backboard_hits > 0 && report.misses > 0,
         "the scatter tried the rim, the board and misses: {report:?}"
+    );
+}
+
+/// The soak's invariants checked by the test itself after every step, not by the production
+/// checker's counters: every value finite, no ball more than a centimetre into the floor or the
+/// backboard, no knot below the floor, and each shot made exactly when the test saw its ball
+/// come down through the ring from above and get a ball's radius below it while live (not on the
+/// floor, and not yet called: a ball lodged on the rim is dead).
+///
+/// Fails with the floor's or the board's contact off, or with a make counted other than when
+/// the ball went through the ring (at the plane, or after the floor).
+#[test]
+fn a_soak_of_shots_holds_every_invariant_at_every_step() {
+    use swish::game::shooting::ShotRng;
+    use swish::physics::contacts::SurfacePart;
+    let mut scene = builtin::hoop();
+    scene.balls.clear();
+    let board = scene
+        .obstacles
+        .iter()
+        .find(|o| o.obstacle.part == SurfacePart::Backboard)
+        .expect("the hoop has a board")
+        .obstacle
+        .shape;
+    let mut sim = HeadlessSim::new_with(&scene, |app| {
+        app.add_plugins(GamePlugin);
+    });
+    sim.settings_mut().sleeping = true;
+    let flight = Flight::basketball(sim.world().resource::<swish::physics::PhysicsSettings>());
+    let basket = *sim.world().resource::<Basket>();
+    let shooting = Shooting::with_noise(ShotNoise {
+        angle_degrees: 2.0,
+        speed_percent: 4.0,
+    });
+    let release = SPOTS[0].floor_position() + DVec3::Y * shooting.release_height;
+    let aimed = shooting.aim(&flight, release, basket.center).expect("an aim");
+    let mut rng = ShotRng::new(1);
+    let (radius, sink) = (court::BALL_RADIUS, 0.01);
+    let (mut made, mut missed) = (0, 0);
+    for shot_number in 0..40 {
+        let ball = game::throw_ball(sim.world_mut(), release, shooting.noise.perturb(aimed, &mut rng));
+        let (mut previous, mut entered_from_above, mut seen_through, mut live) = (release, false, false, true);
+        for _ in 0..2500 {
+            sim.run_steps(1);
+            let solver = sim.solver();
+            assert!(
+                solver.position.iter().chain(&solver.velocity).all(|v| v.is_finite()),
+                "shot {shot_number}: a non-finite state"
+            );
+            assert!(
+                solver.position[..solver.model.particle_count]
+                    .iter()
+                    .all(|p| p.y > -sink),
+                "shot {shot_number}: a knot through the floor"
+            );
+            let at = sim.world().get::<swish::physics::Position>(ball).unwrap().0;
+            assert!(
+                at.y >= radius - sink,
+                "shot {shot_number}: the ball into the floor at {at}"
+            );
+            assert!(
+                board.penetration(at, radius - sink).is_none(),
+                "shot {shot_number}: the ball into the board at {at}"
+            );
+            let inside = DVec3::new(at.x - basket.center.x, 0.0, at.z - basket.center.z).length() < basket.inner_radius;
+            let on_the_floor = sim.world().get::<Touches>(ball).unwrap().has(Touches::FLOOR);
+            if previous.y > basket.center.y && at.y <= basket.center.y && inside {
+                entered_from_above = true;
+            }
+            if previous.y <= basket.center.y && at.y > basket.center.y {
+                entered_from_above = false;
+            }
+            // Live: not yet called (a ball that touched the floor or lodged on the rim is dead).
+            if entered_from_above && inside && at.y <= basket.center.y - radius && !on_the_floor && live {
+                seen_through = true;
+            }
+            live = !sim.world().get::<game::Shot>(ball).unwrap().resolved || seen_through;
+            previous = at;
+            if on_the_floor && sim.world().get::<game::Shot>(ball).unwrap().resolved {
+                break;
+            }
+        }
+        let shot = *sim.world().get::<game::Shot>(ball).unwrap();
+        assert_eq!(
+            shot.made,
+            seen_through,
+            "shot {shot_number}: made as the test saw it go through: {shot:?} {:?}",
+            sim.world().get::<Touches>(ball)
+        );
+        made += u32::from(shot.made);
+        missed += u32::from(!shot.made);
+        sim.world_mut().despawn(ball);
+    }
+    assert_eq!(score(&sim).made, made, "each make counted once");
+    assert!(
+        made > 0 && missed > 0,
+        "the scatter makes some and misses some: {made} made, {missed} missed"
     );
 }
 
@@ -455,4 +559,28 @@ fn the_free_throw_studys_shots_without_scatter_all_go_in() {
         ..FreeThrowConfig::quick()
     };
     assert_eq!(study(&scattered, |_| {}).by_angle, study(&scattered, |_| {}).by_angle);
+}
+
+/// The study's numbers: a point's `percent` is made over shots in percent, and the best angle is
+/// the one that makes the most, wherever it is listed.
+///
+/// Fails with the percentage's `100 *` dropped, or the best angle taken as the worst (or the
+/// first listed).
+#[test]
+fn the_free_throw_studys_percentages_and_best_angle_are_its_makes() {
+    use swish::lab::free_throw::{FreeThrowConfig, study};
+    let config = FreeThrowConfig {
+        // Launched at 20 degrees the ball comes in too flat to drop through the ring.
+        angles: vec![20.0, 52.0],
+        spins: vec![3.0],
+        aim_offsets: vec![],
+        shots: 2,
+        noise: ShotNoise::NONE,
+        ..FreeThrowConfig::full()
+    };
+    let result = study(&config, |_| {});
+    let at = |angle: f64| result.by_angle.iter().find(|p| p.angle_degrees == angle).unwrap();
+    assert_eq!((at(20.0).made, at(52.0).made), (0, 2), "{:?}", result.by_angle);
+    assert_eq!((at(20.0).percent, at(52.0).percent), (0.0, 100.0));
+    assert_eq!(result.best_angle, 52.0, "the angle that makes them");
 }

@@ -84,7 +84,8 @@ fn each_bounce_is_heard_once_with_its_impulse_and_a_ball_at_rest_is_silent() {
 /// then the floor, never the rim; one dropped onto the rim's rod strikes the rim first. Two
 /// balls meeting head-on both hear the hit, with the same impulse.
 ///
-/// Fails with the cord contacts not recorded, and with the parts confused.
+/// Fails with the cord contacts not recorded, and with the parts confused (the board and the
+/// pole swapped among them).
 #[test]
 fn each_impact_names_what_the_ball_struck() {
     let rim = court::rim_center();
@@ -106,6 +107,20 @@ fn each_impact_names_what_the_ball_struck() {
     scene.balls = vec![BallDescription::basketball("ball", rod, DVec3::ZERO)];
     let heard = run_ticks(&mut listening(&scene), 0.5);
     assert_eq!(heard.first().map(|(_, i)| i.struck), Some(Struck::Rim), "{heard:?}");
+
+    // Thrown flat at the board's face, beside the rim; and at the pole, low under the board.
+    let face = DVec3::new(0.6, court::BOARD_BOTTOM + 0.7, 0.6);
+    scene.balls = vec![BallDescription::basketball("ball", face, DVec3::new(0.0, 0.0, -4.0))];
+    let heard = run_ticks(&mut listening(&scene), 0.3);
+    assert_eq!(
+        heard.first().map(|(_, i)| i.struck),
+        Some(Struck::Backboard),
+        "{heard:?}"
+    );
+    let low = DVec3::new(0.0, 1.0, 0.0);
+    scene.balls = vec![BallDescription::basketball("ball", low, DVec3::new(0.0, 0.0, -4.0))];
+    let heard = run_ticks(&mut listening(&scene), 0.4);
+    assert_eq!(heard.first().map(|(_, i)| i.struck), Some(Struck::Pole), "{heard:?}");
 
     let mut scene = SceneDescription::empty("two balls");
     scene.gravity = DVec3::ZERO;

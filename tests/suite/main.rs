@@ -22,6 +22,7 @@ mod replay;
 mod robustness;
 mod save_file;
 mod scene_files;
+mod scoring_rules;
 mod screens;
 mod sleeping;
 mod sound;

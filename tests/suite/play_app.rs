@@ -71,9 +71,16 @@ pub fn release(sim: &mut HeadlessSim, key: KeyCode) {
 
 pub fn frame(sim: &mut HeadlessSim) {
     sim.app.update();
-    // What the input plugin does at the start of each frame.
+    // What the input plugin does at the start of each frame: no motion until the next is written.
     sim.world_mut().resource_mut::<ButtonInput<KeyCode>>().clear();
     sim.world_mut().resource_mut::<ButtonInput<MouseButton>>().clear();
+    *sim.world_mut().resource_mut::<AccumulatedMouseMotion>() = AccumulatedMouseMotion::default();
+}
+
+/// One frame in which the mouse moved by `delta` pixels (as the input plugin accumulates it).
+pub fn move_mouse(sim: &mut HeadlessSim, delta: Vec2) {
+    sim.world_mut().resource_mut::<AccumulatedMouseMotion>().delta = delta;
+    frame(sim);
 }
 
 pub fn frames(sim: &mut HeadlessSim, count: usize) {

@@ -160,3 +160,81 @@ fn any_key_skips_the_replay() {
     assert_eq!(state(&sim), GameState::Playing, "skipped");
     assert!(!sim.world().contains_resource::<ReplayRun>());
 }
+
+/// Every knot's position, by entity.
+fn knots(sim: &mut HeadlessSim) -> Vec<(Entity, DVec3)> {
+    let world = sim.world_mut();
+    let mut knots: Vec<_> = world
+        .query_filtered::<(Entity, &Position), With<Particle>>()
+        .iter(world)
+        .map(|(e, p)| (e, p.0))
+        .collect();
+    knots.sort_by_key(|(e, _)| *e);
+    knots
+}
+
+/// After a make in free play the replay starts by itself once `REPLAY_AFTER_MAKE` has passed
+/// (the setting `replay_makes`, on by default), a click skips it, and the present comes back:
+/// every knot where it was the moment the replay began, the score as it was, no ball thrown by
+/// the click.
+///
+/// Fails with the replay after a make gone, the click not skipping, or the knots left where the
+/// replay had them.
+#[test]
+fn a_make_replays_itself_a_click_skips_it_and_the_knots_come_back() {
+    let mut sim = game_in(GameState::Playing);
+    let release = SPOTS[0].release_point();
+    let target = sim.world().resource::<Basket>().center;
+    let velocity = aimed_throw(&sim, release, target, 45.0);
+    let ball = game::throw_ball(sim.world_mut(), release, velocity);
+    for _ in 0..400 {
+        frame(&mut sim);
+        if sim.world().get::<Shot>(ball).is_some_and(|s| s.made) {
+            break;
+        }
+    }
+    assert!(sim.world().get::<Shot>(ball).unwrap().made, "the aimed shot goes in");
+    let score = sim.world().resource::<Score>().clone();
+    let mut waited = 0.0;
+    while state(&sim) != GameState::Replay {
+        assert!(
+            waited < replay::REPLAY_AFTER_MAKE + 0.2,
+            "no replay {waited} s after the make"
+        );
+        frame(&mut sim);
+        waited += sim.world().resource::<Time>().delta_secs_f64();
+    }
+    assert!(
+        waited >= replay::REPLAY_AFTER_MAKE - 0.05,
+        "the replay waits {} s after a make, started after {waited} s",
+        replay::REPLAY_AFTER_MAKE
+    );
+    let run = sim.world().resource::<ReplayRun>().clone();
+    let mut present: Vec<(Entity, DVec3)> = run.present.knots().iter().map(|(e, p, _)| (*e, *p)).collect();
+    present.sort_by_key(|(e, _)| *e);
+    for _ in 0..20 {
+        frame(&mut sim);
+    }
+    assert_ne!(
+        knots(&mut sim),
+        present,
+        "the replay moves the net (or this shows nothing)"
+    );
+    assert!(sim.clock().steps < run.ends_at_step, "still replaying");
+    sim.world_mut()
+        .resource_mut::<ButtonInput<MouseButton>>()
+        .press(MouseButton::Left);
+    frame(&mut sim);
+    sim.world_mut()
+        .resource_mut::<ButtonInput<MouseButton>>()
+        .release(MouseButton::Left);
+    assert!(
+        sim.world().get_resource::<ReplayRun>().is_none(),
+        "the click skipped the replay"
+    );
+    assert_eq!(knots(&mut sim), present, "every knot back where the replay found it");
+    frame(&mut sim);
+    assert_eq!(state(&sim), GameState::Playing);
+    assert_eq!(*sim.world().resource::<Score>(), score);
+    assert_eq!(sim.world().resource::<Score>().attempts, 1, "the click threw nothing");
+}

@@ -28,6 +28,32 @@ fn without_recovery_the_stiff_hoop_blows_up() {
     );
 }
 
+/// A body whose position an edit made non-finite (an inspector typing NaN) is never drawn there:
+/// its Transform keeps the last finite place.
+///
+/// Fails with `write_transforms` copying whatever the position is.
+#[test]
+fn a_non_finite_position_never_reaches_a_transform() {
+    let mut sim = HeadlessSim::new(&builtin::hoop());
+    sim.run_steps(10);
+    let world = sim.world_mut();
+    let (knot, drawn_at) = world
+        .query_filtered::<(Entity, &Transform), With<swish::physics::Particle>>()
+        .iter(world)
+        .map(|(e, t)| (e, t.translation))
+        .nth(40)
+        .unwrap();
+    world.get_mut::<Position>(knot).unwrap().0 = DVec3::NAN;
+    sim.run_steps(1);
+    assert!(
+        !sim.world().get::<Position>(knot).unwrap().is_finite(),
+        "the position stays non-finite (or this shows nothing)"
+    );
+    let transform = sim.world().get::<Transform>(knot).unwrap().translation;
+    assert!(transform.is_finite(), "drawn at {transform}");
+    assert_eq!(transform, drawn_at, "where it was last drawn");
+}
+
 #[test]
 fn with_recovery_it_carries_on_with_finite_values() {
     let mut sim = HeadlessSim::new(&wildly_stiff_hoop());
@@ -57,9 +83,10 @@ fn with_recovery_it_carries_on_with_finite_values() {
         ball.y < builtin::court::rim_center().y,
         "the ball carried on falling: {ball}"
     );
+    // Every body is drawn where it is: the transforms followed the recovered state.
     let world = sim.world_mut();
     for (position, transform) in world.query::<(&Position, &Transform)>().iter(world) {
-        assert!(position.is_finite() && transform.translation.is_finite());
+        assert_eq!(transform.translation, position.as_vec3(), "drawn where it is");
     }
 }
 

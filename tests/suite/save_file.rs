@@ -156,3 +156,61 @@ fn the_best_streak_follows_the_score_and_is_saved() {
         "read back at the start"
     );
 }
+
+/// A saved volume above 1 plays at full gain, below 0 silent, each named; a sensitivity above the
+/// range is brought in to its top.
+///
+/// Fails with either end of the volume's clamp gone (a `volume: 5.0` would play five times
+/// louder).
+#[test]
+fn a_saved_volume_or_sensitivity_out_of_range_is_brought_in_at_either_end() {
+    let dir = folder("volume");
+    for (saved, expected) in [(5.0, 1.0), (-0.5, 0.0)] {
+        let path = dir.join("loud.ron");
+        std::fs::write(&path, format!("(settings: (volume: {saved}, mouse_sensitivity: 50.0))")).unwrap();
+        let (data, loaded) = save::load(&path);
+        let Loaded::Read { fixed } = loaded else {
+            panic!("a readable file: {loaded:?}");
+        };
+        assert_eq!(data.settings.volume, expected, "volume {saved}");
+        assert_eq!(data.settings.mouse_sensitivity, *save::SENSITIVITY_RANGE.end());
+        assert!(
+            fixed.iter().any(|f| f.contains("volume")) && fixed.iter().any(|f| f.contains("mouse_sensitivity")),
+            "{fixed:?}"
+        );
+    }
+}
+
+/// A change not yet written (fresher than the settle time) is written when the game exits.
+///
+/// Fails with the write on exit gone.
+#[test]
+fn a_fresh_change_is_written_on_exit() {
+    let path = folder("exit").join("swish.ron");
+    let mut app = app_saving_to(&path);
+    app.world_mut().resource_mut::<BestScores>().challenge_points = 23;
+    app.update();
+    assert!(!path.exists(), "not written while fresh");
+    app.world_mut().write_message(AppExit::Success);
+    app.update();
+    assert_eq!(save::load(&path).0.best.challenge_points, 23, "written on exit");
+}
+
+/// A place that cannot be written is said once, however many writes fail after.
+///
+/// Fails when every failed write warns again.
+#[test]
+fn an_unwritable_file_is_said_once_not_every_write() {
+    let dir = folder("said-once");
+    std::fs::write(dir.join("a-file"), "").unwrap();
+    let path = dir.join("a-file").join("swish.ron");
+    let mut app = app_saving_to(&path);
+    for points in 1..=3 {
+        app.world_mut().resource_mut::<BestScores>().challenge_points = points;
+        for _ in 0..50 {
+            app.update();
+        }
+    }
+    assert_eq!(app.world().resource::<save::SaveFile>().warnings(), 1, "said once");
+    assert_eq!(app.world().resource::<BestScores>().challenge_points, 3);
+}

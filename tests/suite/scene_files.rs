@@ -222,6 +222,17 @@ fn bad_obstacles_and_materials_are_rejected_at_their_field() {
             "contacts.cord_contact.samples",
             "from 1 to 64",
         ),
+        // Either would feed energy in: a rolling ball sped up, a flying one pushed along.
+        (
+            "contacts: (rolling_resistance: -0.02)",
+            "contacts.rolling_resistance",
+            "negative",
+        ),
+        (
+            "air: (density: 1.204, drag_coefficient: -0.47, lift: true)",
+            "air.drag_coefficient",
+            "negative",
+        ),
     ];
     for (extra, field, words) in cases {
         let (line, _, found, message) = first_problem(&with(extra));
@@ -250,4 +261,55 @@ fn the_smooth_cord_contact_is_read_from_a_file() {
     );
     let default = file::parse(VALID, "test").expect("valid");
     assert_eq!(default.contacts.cord_contact, CordContact::Impulse);
+}
+
+/// A ball's `inertia` from the file is the one its run uses: the same ball skidding onto the
+/// floor with no spin picks up spin from the floor's friction in inverse proportion to its
+/// moment of inertia (a solid sphere's 2/5 m r^2 spins up 5/3 times a shell's 2/3 m r^2, the
+/// default).
+///
+/// Fails when the file's inertia is parsed but the run keeps the default.
+#[test]
+fn a_balls_inertia_from_the_file_is_the_one_its_run_uses() {
+    use bevy::math::DVec3;
+    use swish::headless::HeadlessSim;
+    let (radius, mass) = (0.1213, 0.62);
+    let scene_with = |inertia: &str| {
+        let source = format!(
+            r#"Scene(
+    name: "skid",
+    planes: [(name: "floor", point: (0.0, 0.0, 0.0), normal: (0.0, 1.0, 0.0), part: Floor,
+              ball: (restitution: 0.5, friction: 0.3))],
+    balls: [(name: "ball", position: (0.0, 0.3, 0.0), velocity: (8.0, -1.0, 0.0), radius: {radius},
+             mass: {mass}{inertia})],
+)"#
+        );
+        file::parse(&source, "skid").unwrap_or_else(|e| panic!("{e:?}"))
+    };
+    let spin_after_the_bounce = |scene: &scene::SceneDescription| {
+        let mut sim = HeadlessSim::new(scene);
+        sim.run_steps(200);
+        sim.world_mut()
+            .query::<&swish::physics::AngularVelocity>()
+            .single(sim.world())
+            .unwrap()
+            .0
+    };
+    let solid = 0.4 * mass * radius * radius;
+    let shell = spin_after_the_bounce(&scene_with(""));
+    let solid_spin = spin_after_the_bounce(&scene_with(&format!(", inertia: Some({solid})")));
+    assert!(
+        shell.length() > 1.0,
+        "the floor's friction spins the skidding ball: {shell}"
+    );
+    assert!(
+        shell.z < 0.0 && solid_spin.z < 0.0,
+        "rolling forward, +x: spin about -z"
+    );
+    let ratio = solid_spin.length() / shell.length();
+    assert!(
+        (ratio - 5.0 / 3.0).abs() < 0.02,
+        "a solid sphere spins up 5/3 times a shell: {ratio}"
+    );
+    assert_eq!(solid_spin.cross(DVec3::Z).length(), 0.0, "about z alone");
 }
