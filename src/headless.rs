@@ -5,7 +5,7 @@ use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use serde::Serialize;
 
-use crate::physics::{ClockMode, Energy, PhysicsClock, PhysicsPlugin, PhysicsSettings, Solver};
+use crate::physics::{ClockMode, Energy, PhysicsClock, PhysicsPlugin, PhysicsSettings, PhysicsState};
 use crate::scene::{self, SceneDescription};
 
 /// `MinimalPlugins` plus the physics plugin; each `update` runs exactly one fixed tick, every
@@ -70,8 +70,8 @@ impl HeadlessSim {
         self.app.world_mut().resource_mut::<PhysicsSettings>()
     }
 
-    pub fn solver(&self) -> &Solver {
-        self.app.world().resource::<Solver>()
+    pub fn solver(&self) -> &PhysicsState {
+        self.app.world().resource::<PhysicsState>()
     }
 
     pub fn clock(&self) -> &PhysicsClock {

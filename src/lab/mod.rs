@@ -43,7 +43,7 @@ pub fn run_to_the_end(
     integrator: Integrator,
     dt: f64,
     horizon: f64,
-) -> Option<crate::physics::Solver> {
+) -> Option<crate::physics::PhysicsState> {
     let start = work_precision::initial_solver(scene);
     let (end, blown_up) = work_precision::run_for(&start, integrator, dt, horizon);
     (!blown_up).then_some(end)

@@ -7,9 +7,9 @@
 
 use bevy::math::DVec3;
 
-use crate::physics::Solver;
+use crate::physics::PhysicsState;
 use crate::physics::forces::tension_only_or_two_way_coefficient;
-use crate::physics::solver::SpringRow;
+use crate::physics::state::SpringRow;
 
 /// A net's state and what its forces need, copied from a solver.
 #[derive(Debug, Clone)]
@@ -25,7 +25,7 @@ pub struct NaiveRk4 {
 
 impl NaiveRk4 {
     /// `solver`'s bodies and springs (its balls and contacts left out).
-    pub fn of(solver: &Solver) -> Self {
+    pub fn of(solver: &PhysicsState) -> Self {
         let model = &solver.model;
         Self {
             position: solver.position.clone(),

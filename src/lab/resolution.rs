@@ -7,7 +7,7 @@ use bevy::math::DVec3;
 use serde::Serialize;
 
 use super::work_precision::initial_solver;
-use crate::physics::{Integrator, Solver, Stepper};
+use crate::physics::{Integrator, PhysicsState, Stepper};
 use crate::scene::builtin::{court, hoop_with_mesh};
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -139,7 +139,7 @@ pub fn study(config: &ResolutionConfig, mut progress: impl FnMut(&str)) -> Resol
         (solver.position[ball], solver.velocity[ball]) = swish_start();
         solver
     };
-    let run_mesh = |mut solver: Solver, mesh: &(u32, u32), dt: f64, progress: &mut dyn FnMut(&str)| {
+    let run_mesh = |mut solver: PhysicsState, mesh: &(u32, u32), dt: f64, progress: &mut dyn FnMut(&str)| {
         let loops = mesh.0 as usize;
         let knots = solver.model.particle_count;
         let bottom: Vec<usize> = (knots - loops..knots).collect();

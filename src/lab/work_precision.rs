@@ -12,7 +12,7 @@ use serde::Serialize;
 use crate::headless::HeadlessSim;
 use crate::physics::integrators::xpbd;
 use crate::physics::stability::StabilityPrediction;
-use crate::physics::{Integrator, Solver, Stepper};
+use crate::physics::{Integrator, PhysicsState, Stepper};
 use crate::scene::SceneDescription;
 
 /// How a sweep runs.
@@ -75,7 +75,7 @@ pub const LARGEST_UNBOUNDED_DT: f64 = 0.016;
 pub const NUDGE: f64 = 1e-12;
 
 /// `start` with its middle free body moved by `distance` along x.
-pub fn nudged(start: &Solver, distance: f64) -> Solver {
+pub fn nudged(start: &PhysicsState, distance: f64) -> PhysicsState {
     let mut nudged = start.clone();
     let free: Vec<usize> = (0..nudged.body_count())
         .filter(|&i| !nudged.model.is_pinned(i))
@@ -88,7 +88,7 @@ pub fn nudged(start: &Solver, distance: f64) -> Solver {
 
 /// The solver of `scene` at its start, laid out by the same sync the game uses, with its spring
 /// loop on one thread (the studies' costs are one core's; the results are the same either way).
-pub fn initial_solver(scene: &SceneDescription) -> Solver {
+pub fn initial_solver(scene: &SceneDescription) -> PhysicsState {
     let mut solver = HeadlessSim::new(scene).solver().clone();
     solver.model.force_threads = 1;
     solver
@@ -96,18 +96,18 @@ pub fn initial_solver(scene: &SceneDescription) -> Solver {
 
 /// Steps `start` with `integrator` at `dt` for `horizon` seconds; the end state, and whether it
 /// blew up on the way (stepping stops there).
-pub fn run_for(start: &Solver, integrator: Integrator, dt: f64, horizon: f64) -> (Solver, bool) {
+pub fn run_for(start: &PhysicsState, integrator: Integrator, dt: f64, horizon: f64) -> (PhysicsState, bool) {
     run_for_with_substeps(start, integrator, dt, xpbd::DEFAULT_SUBSTEPS, horizon)
 }
 
 /// As [`run_for`], with XPBD in `substeps` substeps a step.
 pub fn run_for_with_substeps(
-    start: &Solver,
+    start: &PhysicsState,
     integrator: Integrator,
     dt: f64,
     substeps: u32,
     horizon: f64,
-) -> (Solver, bool) {
+) -> (PhysicsState, bool) {
     let mut stepper = Stepper {
         xpbd_substeps: substeps,
         ..Default::default()
@@ -119,13 +119,13 @@ pub fn run_for_with_substeps(
 /// `after_step` after each step; the end state, and whether it blew up on the way (stepping
 /// stops there).
 pub fn run_with(
-    start: &Solver,
+    start: &PhysicsState,
     stepper: &mut Stepper,
     integrator: Integrator,
     dt: f64,
     horizon: f64,
     mut after_step: impl FnMut(&Stepper),
-) -> (Solver, bool) {
+) -> (PhysicsState, bool) {
     let mut solver = start.clone();
     // Whole steps, then one shorter step of what is left, so that every run ends at the horizon
     // exactly (1 s is 62.5 steps of 16 ms).
@@ -147,7 +147,7 @@ pub fn run_with(
 }
 
 /// RMS over the free bodies of the distance between two states' positions.
-pub fn rms_difference(solver: &Solver, a: &[DVec3], b: &[DVec3]) -> f64 {
+pub fn rms_difference(solver: &PhysicsState, a: &[DVec3], b: &[DVec3]) -> f64 {
     let free: Vec<usize> = (0..a.len()).filter(|&i| !solver.model.is_pinned(i)).collect();
     if free.is_empty() {
         return 0.0;
@@ -183,7 +183,7 @@ pub fn log_log_slope(points: &[(f64, f64)]) -> Option<f64> {
 
 /// The RK4 reference at `config.reference_dt`, its check at half that dt, and the reference from
 /// a nudged start, run side by side on two threads.
-fn references(start: &Solver, config: &SweepConfig) -> (Solver, Solver, Solver) {
+fn references(start: &PhysicsState, config: &SweepConfig) -> (PhysicsState, PhysicsState, PhysicsState) {
     std::thread::scope(|s| {
         let fine = s.spawn(|| run_for(start, Integrator::Rk4, config.reference_dt / 2.0, config.horizon).0);
         let nudged_start = nudged(start, NUDGE);
@@ -337,7 +337,7 @@ mod tests {
     /// Fails when the steps are rounded to whole ones (63 steps of 16 ms: 1.008 s).
     #[test]
     fn a_run_ends_at_its_horizon_whatever_its_dt() {
-        let mut start = Solver::new(DVec3::ZERO);
+        let mut start = PhysicsState::new(DVec3::ZERO);
         start.add_particle(DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0), 0.2, false);
         for integrator in [Integrator::SymplecticEuler, Integrator::Rk4, Integrator::Xpbd] {
             for (dt, horizon) in [(0.016, 1.0), (0.008, 0.55), (0.001, 0.55)] {

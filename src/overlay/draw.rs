@@ -8,7 +8,7 @@ use super::picking::Selection;
 use super::state::OverlayState;
 use crate::physics::contacts::current_contacts;
 use crate::physics::sync::SolverLayout;
-use crate::physics::{Solver, SpringKind};
+use crate::physics::{PhysicsState, SpringKind};
 use crate::render::interpolate::SolverTickPositions;
 
 /// The colour each spring kind is drawn in.
@@ -29,7 +29,7 @@ pub const CONTACT_DRAW_MARGIN: f64 = 0.005;
 #[allow(clippy::too_many_arguments)] // a Bevy system: each parameter is one query or resource
 pub(super) fn draw_model(
     state: Res<OverlayState>,
-    solver: Res<Solver>,
+    solver: Res<PhysicsState>,
     layout: Res<SolverLayout>,
     springs: Query<&crate::physics::Spring>,
     ticks: Res<SolverTickPositions>,
@@ -99,7 +99,7 @@ pub(super) fn draw_model(
 }
 
 /// The mean position of the net's knots (the orbit camera's first target), if there is a net.
-pub fn net_centre(solver: &Solver) -> Option<DVec3> {
+pub fn net_centre(solver: &PhysicsState) -> Option<DVec3> {
     let n = solver.model.particle_count;
     (n > 0).then(|| solver.position[..n].iter().copied().sum::<DVec3>() / n as f64)
 }

@@ -31,7 +31,7 @@ use bevy::window::PrimaryWindow;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 
 use crate::physics::sync::SolverLayout;
-use crate::physics::{PhysicsSystems, Solver};
+use crate::physics::{PhysicsState, PhysicsSystems};
 use crate::view::{ControlsFocus, ShooterCamera};
 pub use state::{OverlayState, UiHasPointer};
 
@@ -102,7 +102,7 @@ fn toggle_overlay(keys: Res<ButtonInput<KeyCode>>, state: Res<OverlayState>, mut
     if keys.just_pressed(KEY_ORBIT) {
         commands.queue(|world: &mut World| {
             let enabled = !world.resource::<orbit::OrbitCamera>().enabled;
-            let target = draw::net_centre(world.resource::<Solver>()).map(|c| c.as_vec3());
+            let target = draw::net_centre(world.resource::<PhysicsState>()).map(|c| c.as_vec3());
             orbit::set_orbit(world, enabled, target);
         });
     }
@@ -117,7 +117,7 @@ fn pick_on_click(
     ui_has_pointer: Res<UiHasPointer>,
     window: Single<&Window, With<PrimaryWindow>>,
     camera: Single<(&Camera, &GlobalTransform), With<ShooterCamera>>,
-    solver: Res<Solver>,
+    solver: Res<PhysicsState>,
     layout: Res<SolverLayout>,
     mut selection: ResMut<picking::Selection>,
 ) {

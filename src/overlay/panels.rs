@@ -19,7 +19,7 @@ use crate::physics::contacts::StaticObstacle;
 use crate::physics::sleep::Island;
 use crate::physics::sync::SolverLayout;
 use crate::physics::{
-    Ball, BlowUpPolicy, Integrator, Particle, PhysicsClock, PhysicsSettings, Solver, Spring, SpringKind,
+    Ball, BlowUpPolicy, Integrator, Particle, PhysicsClock, PhysicsSettings, PhysicsState, Spring, SpringKind,
 };
 
 const WARNING: Color32 = Color32::from_rgb(255, 90, 80);
@@ -181,12 +181,12 @@ fn simulation_panel(world: &mut World, ui: &mut egui::Ui) {
         )
         .changed()
     {
-        let target = draw::net_centre(world.resource::<Solver>()).map(|c| c.as_vec3());
+        let target = draw::net_centre(world.resource::<PhysicsState>()).map(|c| c.as_vec3());
         orbit::set_orbit(world, orbiting, target);
     }
     let clock = world.resource::<PhysicsClock>().clone();
     ui.label(format!("t = {:.3} s, {} steps", clock.time, clock.steps));
-    let solver = world.resource::<Solver>();
+    let solver = world.resource::<PhysicsState>();
     if world.resource::<PhysicsSettings>().sleeping {
         let balls = solver.model.ball_radius.len();
         let sleeping_balls = (0..balls).filter(|&b| solver.sleep.is_asleep(Island::Ball(b))).count();
@@ -226,7 +226,7 @@ fn stats_panel(world: &mut World, ui: &mut egui::Ui) {
         step.map_or("-".into(), |s| format!("{:.1} us", s * 1e6)),
         rate.map_or("-".into(), |r| format!("{r:.2}")),
     ));
-    let solver = world.resource::<Solver>();
+    let solver = world.resource::<PhysicsState>();
     let (knots, balls, springs, cords) = (
         solver.model.particle_count,
         solver.model.ball_radius.len(),
@@ -269,7 +269,7 @@ fn stats_panel(world: &mut World, ui: &mut egui::Ui) {
     // Each method's predicted dt_max beside the current dt.
     let settings = world.resource::<PhysicsSettings>();
     let limits = world.resource::<PredictedLimits>();
-    let solver = world.resource::<Solver>();
+    let solver = world.resource::<PhysicsState>();
     ui.label(format!(
         "dt = {:.4} ms; predicted largest stable dt:",
         settings.dt * 1e3
@@ -324,7 +324,7 @@ fn selection_panel(world: &mut World, ui: &mut egui::Ui) {
         .map_or_else(|| format!("{selected}"), |n| n.to_string());
     ui.label(RichText::new(name).strong());
     let layout = world.resource::<SolverLayout>();
-    let solver = world.resource::<Solver>();
+    let solver = world.resource::<PhysicsState>();
     let vector = |v: DVec3| format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z);
     if let Some(i) = layout.bodies.iter().position(|e| *e == selected) {
         if let Some(r) = picking::body_readout(solver, i) {

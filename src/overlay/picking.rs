@@ -6,7 +6,7 @@
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
-use crate::physics::Solver;
+use crate::physics::PhysicsState;
 use crate::physics::forces::spring_damper_force;
 use crate::physics::sync::SolverLayout;
 
@@ -87,7 +87,7 @@ pub fn ray_segment(origin: DVec3, direction: DVec3, a: DVec3, b: DVec3) -> (f64,
 /// The nearest ball, knot or spring along the ray. Balls are spheres of their radius; knots
 /// and springs are picked within a tolerance that grows with distance, so that a thin cord far
 /// away is as easy to click as one nearby. A ball in front hides what is behind it.
-pub fn pick(solver: &Solver, origin: DVec3, direction: DVec3) -> Option<Hit> {
+pub fn pick(solver: &PhysicsState, origin: DVec3, direction: DVec3) -> Option<Hit> {
     let direction = direction.normalize();
     let model = &solver.model;
     let x = &solver.position;
@@ -139,7 +139,7 @@ pub struct BodyReadout {
     pub force: DVec3,
 }
 
-pub fn body_readout(solver: &Solver, index: usize) -> Option<BodyReadout> {
+pub fn body_readout(solver: &PhysicsState, index: usize) -> Option<BodyReadout> {
     Some(BodyReadout {
         position: *solver.position.get(index)?,
         velocity: solver.velocity[index],
@@ -160,7 +160,7 @@ pub struct SpringReadout {
     pub slack: bool,
 }
 
-pub fn spring_readout(solver: &Solver, index: usize) -> Option<SpringReadout> {
+pub fn spring_readout(solver: &PhysicsState, index: usize) -> Option<SpringReadout> {
     let spring = solver.model.springs.get(index)?;
     let (a, b) = (spring.a as usize, spring.b as usize);
     let d = solver.position[a] - solver.position[b];

@@ -9,7 +9,7 @@ use std::time::Instant;
 use bevy::prelude::*;
 
 use crate::physics::stability::{StabilityPrediction, predict};
-use crate::physics::{Energy, PhysicsClock, Solver};
+use crate::physics::{Energy, PhysicsClock, PhysicsState};
 
 /// Weight of the newest sample in the moving averages (about the last 20 samples count).
 pub const AVERAGE_WEIGHT: f64 = 0.05;
@@ -85,7 +85,7 @@ impl EnergyHistory {
     }
 }
 
-pub(super) fn record_energy(mut history: ResMut<EnergyHistory>, solver: Res<Solver>, clock: Res<PhysicsClock>) {
+pub(super) fn record_energy(mut history: ResMut<EnergyHistory>, solver: Res<PhysicsState>, clock: Res<PhysicsClock>) {
     if solver.body_count() > 0 {
         let energy = solver.energy();
         if energy.total.is_finite() {
@@ -95,7 +95,7 @@ pub(super) fn record_energy(mut history: ResMut<EnergyHistory>, solver: Res<Solv
 }
 
 /// The predicted dt_max of each method for the current model. The prediction (power iteration,
-/// too slow for a frame on a large net) runs on a thread of its own whenever `Solver::revision` moves on,
+/// too slow for a frame on a large net) runs on a thread of its own whenever `PhysicsState::revision` moves on,
 /// and again every [`PREDICTION_REFRESH_SECONDS`] (the stretched springs' geometric stiffness
 /// depends on the state), one at a time.
 #[derive(Resource, Default)]
@@ -112,12 +112,12 @@ pub const PREDICTION_REFRESH_SECONDS: f64 = 2.0;
 
 impl PredictedLimits {
     /// True while the shown numbers are for an older model than the solver's.
-    pub fn is_stale(&self, solver: &Solver) -> bool {
+    pub fn is_stale(&self, solver: &PhysicsState) -> bool {
         self.revision != Some(solver.revision)
     }
 }
 
-pub(super) fn update_prediction(mut limits: ResMut<PredictedLimits>, solver: Res<Solver>) {
+pub(super) fn update_prediction(mut limits: ResMut<PredictedLimits>, solver: Res<PhysicsState>) {
     if let Some((revision, slot)) = &limits.pending {
         let done = slot.lock().ok().and_then(|mut s| s.take());
         let Some(prediction) = done else {

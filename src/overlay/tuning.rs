@@ -3,7 +3,7 @@
 //! physics stays meaningful: no slider (or typed number) can hand the solver a NaN, a negative
 //! mass or a zero dt. Each change lands in a component or resource, so it takes effect on the
 //! next step; an edited spring or mass makes the sync lay the solver out anew, which bumps
-//! `Solver::revision`, which re-runs the dt_max prediction.
+//! `PhysicsState::revision`, which re-runs the dt_max prediction.
 
 use std::ops::RangeInclusive;
 

@@ -1,6 +1,6 @@
 //! The ECS side of the simulation: particles, balls and springs as small reflectable components.
 //!
-//! The components are the source of truth. The solver (`solver.rs`) mirrors them into compact
+//! The components are the source of truth. The physics state (`state.rs`) mirrors them into compact
 //! arrays once per fixed tick, runs its steps there, and writes the state back.
 
 use bevy::math::DVec3;

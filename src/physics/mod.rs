@@ -9,11 +9,14 @@
 //! | `components` | `Particle`, `Ball`, `Spring` and the small state components |
 //! | `forces` | the force formulas and Jacobians, as pure functions |
 //! | `air` | drag and Magnus lift on a ball, where a scene has air |
-//! | `solver` | the compact arrays the hot loop runs on, and the force sum |
+//! | `model` | `MassSpringModel`: what a system is (masses, springs, shapes, settings), unchanged by a step |
+//! | `state` | `PhysicsState`: the compact arrays the hot loop runs on (positions, velocities, forces) |
+//! | `islands` | who sleeps, the inverse masses a step moves the bodies with, the wake-up |
+//! | `total_force` | the total force on every body at a state, and the energy |
 //! | `springs/` | every spring's force at a state: the layout, the loops per CPU level, the threads |
-//! | `sync` | ECS to solver and back, once per fixed tick |
+//! | `sync` | ECS to the physics state and back, once per fixed tick |
 //! | `step` | one step (forces, integrate, contacts, sleep), its substeps and its recovery |
-//! | `integrators/` | explicit and symplectic Euler, Verlet, RK4, implicit Euler |
+//! | `integrators/` | explicit and symplectic Euler, Verlet, RK4, implicit Euler, XPBD |
 //! | `stability` | the predicted largest stable dt of each explicit method |
 //! | `contacts/` | floor, rim, backboard, ball-ball and ball-net contacts |
 //! | `sleep` | islands at rest skip their work and wake on contact |
@@ -28,9 +31,9 @@ pub mod islands;
 pub mod model;
 pub mod settings;
 pub mod sleep;
-pub mod solver;
 pub mod springs;
 pub mod stability;
+pub mod state;
 pub mod step;
 pub mod sync;
 pub mod total_force;
@@ -44,7 +47,7 @@ pub use components::{
 };
 pub use integrators::Integrator;
 pub use settings::{BlowUpPolicy, DEFAULT_DT, DEFAULT_GRAVITY, PhysicsSettings};
-pub use solver::Solver;
+pub use state::PhysicsState;
 pub use step::{CurrentStep, PhysicsStep, StepSystems, Stepper, substeps_for_speed};
 pub use total_force::Energy;
 
@@ -92,7 +95,7 @@ impl Plugin for PhysicsPlugin {
             .init_resource::<PhysicsSettings>()
             .init_resource::<PhysicsClock>()
             .init_resource::<clock::PipelineTimer>()
-            .init_resource::<Solver>()
+            .init_resource::<PhysicsState>()
             .init_resource::<sync::SolverLayout>()
             .init_resource::<sync::NextBodyOrder>()
             .init_resource::<sync::StateWrittenAt>()

@@ -19,14 +19,14 @@
 
 use super::islands::islands_touch;
 pub use super::islands::{Island, SUPPORT_MARGIN, SleepState, wake_island};
-use super::solver::Solver;
+use super::state::PhysicsState;
 
 /// An island slower than this everywhere (m/s) counts as still.
 pub const SLEEP_SPEED: f64 = 0.02;
 /// An island still for this long (s) falls asleep.
 pub const SLEEP_SECONDS: f64 = 0.5;
 /// Makes the sleep arrays match the solver's bodies (after a rebuild, everything awake).
-fn fit_to_layout(solver: &mut Solver) {
+fn fit_to_layout(solver: &mut PhysicsState) {
     let islands = 1 + solver.model.ball_radius.len();
     if solver.sleep.asleep.len() != islands || solver.sleep.bodies != solver.body_count() {
         solver.sleep.still_for = vec![0.0; islands];
@@ -39,7 +39,7 @@ fn fit_to_layout(solver: &mut Solver) {
     }
 }
 
-impl Solver {
+impl PhysicsState {
     /// Wakes `island` if it sleeps: its inverse masses come back (and what rests on it wakes).
     pub fn wake(&mut self, island: Island) {
         wake_island(&self.model, &mut self.sleep, &self.position, island);

@@ -18,7 +18,7 @@ use bevy::math::DVec3;
 
 use super::forces::hooke_jacobian;
 use super::integrators::Integrator;
-use super::solver::MassSpringModel;
+use super::state::MassSpringModel;
 
 /// Power-iteration steps per eigenvalue. The Rayleigh quotient's relative error after k steps is
 /// at most about 1/(2 e k) however clustered the top of the spectrum is: about 1e-4 here.
@@ -52,7 +52,7 @@ impl StabilityPrediction {
 /// Predicts every method's dt_max for `model` linearized at positions `x` and velocities `v`
 /// (which say which tension-only springs are slack: see `SpringRow::exerts_nothing`). Bodies with a zero inverse
 /// mass are held still; a sleeping solver's model has its sleepers so, and
-/// `Solver::stability_prediction` predicts on the awake model instead.
+/// `PhysicsState::stability_prediction` predicts on the awake model instead.
 pub fn predict(model: &MassSpringModel, x: &[DVec3], v: &[DVec3]) -> StabilityPrediction {
     let operator = ModalOperator::new(model, x, v);
     let stiffest_vector = operator.dominant_eigenvector(Matrix::Stiffness);
@@ -79,7 +79,7 @@ pub fn predict(model: &MassSpringModel, x: &[DVec3], v: &[DVec3]) -> StabilityPr
     }
 }
 
-impl super::solver::Solver {
+impl super::state::PhysicsState {
     /// Every method's dt_max for this system at its current state, on the model as it is awake
     /// (whatever sleeps now: a sleeping island's bodies are held still only while it sleeps).
     pub fn stability_prediction(&self) -> StabilityPrediction {

@@ -9,9 +9,9 @@ use bevy::prelude::*;
 
 use super::contacts::{self, ContactScratch};
 use super::integrators::{self, Integrator, IntegratorScratch};
-use super::solver::Motion;
 use super::springs::SpringScratch;
-use super::{BlowUpPolicy, PhysicsClock, PhysicsSettings, Solver};
+use super::state::Motion;
+use super::{BlowUpPolicy, PhysicsClock, PhysicsSettings, PhysicsState};
 
 /// The most substeps a recovering step is cut into before implicit Euler takes over.
 pub const MAX_RECOVERY_SUBSTEPS: u32 = 16;
@@ -28,7 +28,7 @@ pub const MAX_SPEED_SUBSTEPS: u32 = 256;
 pub struct PhysicsStep;
 
 /// The stages of one physics step, chained in this order:
-/// 1. `Forces`: gravity, springs and dampers at the start state, into `Solver::force`.
+/// 1. `Forces`: gravity, springs and dampers at the start state, into `PhysicsState::force`.
 /// 2. `Integrate`: the chosen integrator advances positions and velocities by `dt`, evaluating
 ///    the forces again as often as its method needs.
 /// 3. `Collide`: contacts are resolved on the integrated state (after integration, whichever
@@ -106,19 +106,19 @@ impl Plugin for StepPlugin {
     }
 }
 
-fn compute_forces(mut solver: ResMut<Solver>, mut scratch: Local<SpringScratch>) {
+fn compute_forces(mut solver: ResMut<PhysicsState>, mut scratch: Local<SpringScratch>) {
     solver.compute_forces(&mut scratch);
 }
 
-fn integrate(mut solver: ResMut<Solver>, mut scratch: ResMut<IntegratorScratch>, step: Res<CurrentStep>) {
+fn integrate(mut solver: ResMut<PhysicsState>, mut scratch: ResMut<IntegratorScratch>, step: Res<CurrentStep>) {
     integrators::integrate(step.integrator, &mut solver, &mut scratch, step.dt, step.xpbd_substeps);
 }
 
-fn resolve_contacts(mut solver: ResMut<Solver>, mut scratch: Local<ContactScratch>, step: Res<CurrentStep>) {
+fn resolve_contacts(mut solver: ResMut<PhysicsState>, mut scratch: Local<ContactScratch>, step: Res<CurrentStep>) {
     contacts::resolve_all(&mut solver, &mut scratch, step.dt);
 }
 
-fn update_sleep(mut solver: ResMut<Solver>, step: Res<CurrentStep>) {
+fn update_sleep(mut solver: ResMut<PhysicsState>, step: Res<CurrentStep>) {
     solver.update_sleep(step.dt, step.sleeping);
 }
 
@@ -151,7 +151,7 @@ impl Default for Stepper {
 
 impl Stepper {
     /// One whole step of `dt` with `integrator`: forces, integrate, contacts, sleep.
-    pub fn step(&mut self, solver: &mut Solver, integrator: Integrator, dt: f64) {
+    pub fn step(&mut self, solver: &mut PhysicsState, integrator: Integrator, dt: f64) {
         solver.model.threads().scope(|| {
             solver.compute_forces(&mut self.springs);
             integrators::integrate(integrator, solver, &mut self.integrator, dt, self.xpbd_substeps);
@@ -165,13 +165,13 @@ impl Stepper {
 /// [`MAX_BALL_TRAVEL_PER_STEP`] of its radius in one, and no knot more than that of the smallest
 /// ball's (a knot snapping back faster than that could pass through a ball between two contact
 /// checks): 1 at 1 ms up to 60 m/s, 10 for a 30 m/s ball at 20 ms. Without balls, 1.
-pub fn substeps_for_speed(solver: &Solver, dt: f64) -> u32 {
+pub fn substeps_for_speed(solver: &PhysicsState, dt: f64) -> u32 {
     substeps_for_motion(solver, &solver.motion(), dt)
 }
 
 /// [`substeps_for_speed`] with the knots' speed from the state's [`Motion`], already measured
 /// (the balls, a few, are read again).
-pub fn substeps_for_motion(solver: &Solver, motion: &Motion, dt: f64) -> u32 {
+pub fn substeps_for_motion(solver: &PhysicsState, motion: &Motion, dt: f64) -> u32 {
     let model = &solver.model;
     let Some(smallest) = model.ball_radius.iter().copied().reduce(f64::min) else {
         return 1;
@@ -206,7 +206,7 @@ pub(super) fn run_physics_steps(world: &mut World) {
     let started = std::time::Instant::now();
     let steps_before = world.resource::<PhysicsClock>().steps;
     let capped_before = world.resource::<IntegratorScratch>().implicit.capped_steps;
-    if world.resource::<Solver>().sleep.everything_asleep() {
+    if world.resource::<PhysicsState>().sleep.everything_asleep() {
         // Everything sleeps: no step has anything to do, so none is run; time goes on. (What
         // could wake an island, an ECS edit or a new body, arrives before this set.)
         let mut clock = world.resource_mut::<PhysicsClock>();
@@ -218,13 +218,13 @@ pub(super) fn run_physics_steps(world: &mut World) {
     }
     let mut tick = TickSteps::starting_from(world.resource::<PhysicsClock>());
     // A large net's steps run where their halves can go to two threads (`Threads::scope`).
-    let threads = world.resource::<Solver>().model.threads();
+    let threads = world.resource::<PhysicsState>().model.threads();
     threads.scope(|| {
         world.schedule_scope(PhysicsStep, |world, schedule| match settings.on_blow_up {
             BlowUpPolicy::Stop => {
                 // Each step's substeps from the state the step before it left (measured in the same
                 // pass as its blow-up check); the tick's first from the state as it came in.
-                let mut parts = substeps_for_speed(world.resource::<Solver>(), settings.dt);
+                let mut parts = substeps_for_speed(world.resource::<PhysicsState>(), settings.dt);
                 for _ in 0..steps {
                     let after = step_in_parts(world, schedule, &mut tick, &settings, settings.integrator, parts);
                     tick.count_step(settings.dt);
@@ -296,9 +296,9 @@ fn run_recovering(
     let mut implicit = false;
     let mut good = StepSnapshot::default();
     // The substeps the last good state needs (a fast ball's or knot's).
-    let mut good_parts = substeps_for_speed(world.resource::<Solver>(), dt);
+    let mut good_parts = substeps_for_speed(world.resource::<PhysicsState>(), dt);
     for _ in 0..steps {
-        good.save(world.resource::<Solver>());
+        good.save(world.resource::<PhysicsState>());
         loop {
             let parts = substeps.max(good_parts);
             let method = if implicit {
@@ -312,7 +312,7 @@ fn run_recovering(
             }
             // Roll back to the state before this step, who sleeps included, and take it smaller;
             // the failed attempt's solve is no start for the retry.
-            good.restore(&mut world.resource_mut::<Solver>());
+            good.restore(&mut world.resource_mut::<PhysicsState>());
             world
                 .resource_mut::<IntegratorScratch>()
                 .implicit
@@ -358,7 +358,7 @@ fn step_in_parts(
     tick.hand(world, step);
     for part in 1..=parts {
         schedule.run(world);
-        let solver = world.resource::<Solver>();
+        let solver = world.resource::<PhysicsState>();
         let after = solver.motion();
         if !after.in_bounds {
             return None;
@@ -377,8 +377,8 @@ mod tests {
 
     /// Seven knots at 1 m/s and two balls (radii 1/8 and 1/16 m), stepped at 1/64 s, in exact
     /// binary numbers so that each count sits on its boundary.
-    fn knots_and_balls() -> Solver {
-        let mut solver = Solver::new(DVec3::ZERO);
+    fn knots_and_balls() -> PhysicsState {
+        let mut solver = PhysicsState::new(DVec3::ZERO);
         for i in 0..7 {
             solver.add_particle(DVec3::new(i as f64, 1.0, 0.0), DVec3::X, 0.1, false);
         }
@@ -421,7 +421,7 @@ mod tests {
         }
         assert!(knots_and_balls().motion().in_bounds);
         // Without balls nothing can tunnel: one step, however fast the knots.
-        let mut no_balls = Solver::new(DVec3::ZERO);
+        let mut no_balls = PhysicsState::new(DVec3::ZERO);
         no_balls.add_particle(DVec3::ZERO, DVec3::new(900.0, 0.0, 0.0), 0.1, false);
         assert_eq!(substeps_for_speed(&no_balls, dt), 1);
         // And never more than the cap.
@@ -444,7 +444,7 @@ pub struct StepSnapshot {
 
 impl StepSnapshot {
     /// Records `solver`'s state, reusing this snapshot's buffers.
-    pub fn save(&mut self, solver: &Solver) {
+    pub fn save(&mut self, solver: &PhysicsState) {
         self.position.clone_from(&solver.position);
         self.velocity.clone_from(&solver.velocity);
         self.angular_velocity.clone_from(&solver.angular_velocity);
@@ -454,7 +454,7 @@ impl StepSnapshot {
 
     /// Puts the recorded state back into `solver` (laid out as when it was saved). The count of
     /// wakes stays as it is: it counts what happened, failed attempts included.
-    pub fn restore(&self, solver: &mut Solver) {
+    pub fn restore(&self, solver: &mut PhysicsState) {
         solver.position.clone_from(&self.position);
         solver.velocity.clone_from(&self.velocity);
         solver.angular_velocity.clone_from(&self.angular_velocity);

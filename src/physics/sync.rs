@@ -14,7 +14,7 @@ use super::components::{
 use super::contacts::{BallImpact, ContactSettings, StaticObstacle, Struck, Touches};
 use super::model::MassSpringModel;
 use super::sleep::Island;
-use super::solver::{Solver, SpringParameters};
+use super::state::{PhysicsState, SpringParameters};
 
 /// Which entity each solver index stands for.
 #[derive(Resource, Debug, Default, Clone)]
@@ -79,7 +79,7 @@ impl LayoutChanges<'_, '_> {
 #[allow(clippy::too_many_arguments)] // a Bevy system: each parameter is one query or resource
 pub(super) fn rebuild_solver(
     mut changes: LayoutChanges,
-    mut solver: ResMut<Solver>,
+    mut solver: ResMut<PhysicsState>,
     mut layout: ResMut<SolverLayout>,
     settings: Res<PhysicsSettings>,
     contacts: Res<ContactSettings>,
@@ -92,7 +92,7 @@ pub(super) fn rebuild_solver(
     if !changes.any() {
         return;
     }
-    let mut rebuilt = Solver::new(settings.gravity);
+    let mut rebuilt = PhysicsState::new(settings.gravity);
     rebuilt.force_evaluations = solver.force_evaluations;
     rebuilt.revision = solver.revision + 1;
     let mut bodies = Vec::new();
@@ -198,7 +198,7 @@ fn usable_mass(entity: Entity, mass: f64, pinned: bool) -> (f64, bool) {
 pub(super) fn copy_settings_in(
     settings: Res<PhysicsSettings>,
     contacts: Res<ContactSettings>,
-    mut solver: ResMut<Solver>,
+    mut solver: ResMut<PhysicsState>,
 ) {
     if !settings.is_changed() && !contacts.is_changed() {
         return;
@@ -229,7 +229,7 @@ pub struct StateWrittenAt(Option<Tick>);
 /// wrote them ([`StateWrittenAt`]). A sleeping body whose state the ECS changed (an edit in the
 /// inspector) wakes its island first.
 pub(super) fn copy_state_in(
-    mut solver: ResMut<Solver>,
+    mut solver: ResMut<PhysicsState>,
     written: Res<StateWrittenAt>,
     bodies: Query<(&SolverIndex, Ref<Position>, Ref<Velocity>), SimulatedBodyFilter>,
     balls: Query<(&SolverIndex, &AngularVelocity, &Orientation), With<Ball>>,
@@ -277,7 +277,7 @@ pub(super) fn copy_state_in(
 }
 
 /// The body's index in the solver arrays, if it has one there.
-fn laid_out(index: &SolverIndex, solver: &Solver) -> Option<usize> {
+fn laid_out(index: &SolverIndex, solver: &PhysicsState) -> Option<usize> {
     index.0.map(|i| i as usize).filter(|&i| i < solver.body_count())
 }
 
@@ -305,7 +305,7 @@ type BallStateOut<'a> = (
 /// Writes the state (the balls' spins and orientations too) and the last start-of-step force
 /// back to the components, and each ball's impacts of the tick as [`BallImpact`] messages.
 pub(super) fn copy_state_out(
-    mut solver: ResMut<Solver>,
+    mut solver: ResMut<PhysicsState>,
     mut impacts: MessageWriter<BallImpact>,
     mut particles: Query<ParticleStateOut, With<Particle>>,
     mut balls: Query<BallStateOut, (With<Ball>, Without<Particle>)>,

@@ -9,8 +9,8 @@ use super::contacts::settings::CordContact;
 use super::forces::{gravity_force, spring_potential_energy};
 use super::islands::SleepState;
 use super::model::MassSpringModel;
-use super::solver::Solver;
 use super::springs::SpringScratch;
+use super::state::PhysicsState;
 
 impl MassSpringModel {
     /// Total force on every body at state `(x, v)` with the balls spinning at `spin` (one per
@@ -88,7 +88,7 @@ pub struct Energy {
     pub total: f64,
 }
 
-impl Solver {
+impl PhysicsState {
     /// Evaluates the forces at the current state into `force` (the first stage of every method).
     pub fn compute_forces(&mut self, scratch: &mut SpringScratch) {
         if self.sleep.everything_asleep() {

@@ -7,7 +7,7 @@
 use bevy::math::{DQuat, DVec3};
 use bevy::prelude::*;
 
-use crate::physics::{Ball, Orientation, PhysicsSystems, Position, Solver};
+use crate::physics::{Ball, Orientation, PhysicsState, PhysicsSystems, Position};
 
 /// A ball's position and orientation at the end of the last two fixed ticks.
 #[derive(Component, Reflect, Debug, Clone, Copy, Default, PartialEq)]
@@ -74,7 +74,7 @@ fn start_tracking(add: On<Add, Ball>, mut commands: Commands, poses: Query<(&Pos
 
 fn record_tick(
     mut balls: Query<(&Position, &Orientation, &mut TickPositions)>,
-    solver: Res<Solver>,
+    solver: Res<PhysicsState>,
     mut all: ResMut<SolverTickPositions>,
 ) {
     for (position, orientation, mut ticks) in &mut balls {

@@ -8,7 +8,7 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 
 use super::interpolate::SolverTickPositions;
-use crate::physics::{Solver, SolverIndex};
+use crate::physics::{PhysicsState, SolverIndex};
 use crate::scene::HoopNetKnots;
 
 /// Half the drawn thickness of a cord, m. Real cords are 3 mm thick, under a pixel from the
@@ -65,7 +65,7 @@ fn cord_mesh(cords: usize) -> Mesh {
 
 /// Every hoop net through its drawn cords, and every other cord of the solver as it is.
 fn lay_out_cords(
-    solver: Res<Solver>,
+    solver: Res<PhysicsState>,
     ticks: Res<SolverTickPositions>,
     time: Res<Time<Fixed>>,
     nets: Query<&HoopNetKnots>,

@@ -104,7 +104,7 @@ fn distance_from_origin(a: DVec3, b: DVec3) -> f64 {
 impl CordSides {
     /// Records the sides after a step; returns the first cord (index into `model.cords`) the
     /// centre of ball `ball` went through since the last call.
-    pub fn crossed(&mut self, solver: &swish::physics::Solver, ball: usize) -> Option<usize> {
+    pub fn crossed(&mut self, solver: &swish::physics::PhysicsState, ball: usize) -> Option<usize> {
         let centre = solver.position[solver.model.ball_body(ball)];
         let too_close = 0.5 * solver.model.ball_radius[ball];
         let cords = &solver.model.cords;

@@ -75,7 +75,7 @@ fn a_net_of_tension_only_cords_does_not_converge_as_dt_falls_and_two_way_springs
         }
     }
     let (dt, horizon) = (0.001 / 64.0, 0.25);
-    let growth_and_change = |start: &swish::physics::Solver| {
+    let growth_and_change = |start: &swish::physics::PhysicsState| {
         let end = run_for(start, Integrator::Rk4, dt, horizon).0;
         let from_nudged = run_for(&nudged(start, 1e-12), Integrator::Rk4, dt, horizon).0;
         let finer = run_for(start, Integrator::Rk4, dt / 2.0, horizon).0;

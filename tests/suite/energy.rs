@@ -6,7 +6,7 @@
 use crate::common::{goal_net, spring_mass_damper};
 use bevy::math::DVec3;
 use swish::headless::HeadlessSim;
-use swish::physics::{DEFAULT_DT, Integrator, Solver};
+use swish::physics::{DEFAULT_DT, Integrator, PhysicsState};
 
 const DURATION: f64 = 10.0;
 
@@ -86,7 +86,7 @@ fn explicit_euler_grows_an_oscillators_energy_by_one_plus_omega_dt_squared_a_ste
 
 /// The rate at which the dampers and the drag take energy out of the state: each damper
 /// `kd ((va - vb) . u)^2` (a cord's only while it pulls), each body's drag `c |v|^2`, W.
-fn dissipation_rate(solver: &Solver) -> f64 {
+fn dissipation_rate(solver: &PhysicsState) -> f64 {
     let (x, v) = (&solver.position, &solver.velocity);
     let dampers: f64 = solver
         .model

@@ -70,7 +70,7 @@ fn the_ecs_pipeline_changes_nothing_of_the_solver_step_and_passes_edits_on() {
         let mut plain = ecs.solver().clone();
         let mut stepper = swish::physics::Stepper::default();
         // 100 steps on both sides, then the same state bit for bit.
-        let mut step_both = |ecs: &mut HeadlessSim, plain: &mut swish::physics::Solver| {
+        let mut step_both = |ecs: &mut HeadlessSim, plain: &mut swish::physics::PhysicsState| {
             for _ in 0..100 {
                 stepper.step(plain, integrator, 0.0005);
             }
@@ -297,7 +297,7 @@ fn every_spring_kernel_this_cpu_has_steps_the_nets_bit_for_bit_like_the_portable
     }
 }
 
-/// The layout interleaves the springs for the kernels' scatter (`Solver::schedule_springs`)
+/// The layout interleaves the springs for the kernels' scatter (`PhysicsState::schedule_springs`)
 /// keeping each body's springs in their order, so that the forces, and every run, are the same
 /// bit for bit as with the springs in the order they were laid out in (sorted by their ends,
 /// each half on its own).
@@ -319,7 +319,7 @@ fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit(
         "the schedule moved springs, so the comparison means something"
     );
     // Each half holds the springs it was laid out with: the first half of them all sorted.
-    let ends = |springs: &[swish::physics::solver::SpringRow]| -> Vec<(u32, u32)> {
+    let ends = |springs: &[swish::physics::state::SpringRow]| -> Vec<(u32, u32)> {
         let mut ends: Vec<(u32, u32)> = springs.iter().map(|s| (s.a, s.b)).collect();
         ends.sort();
         ends
@@ -329,7 +329,7 @@ fn the_scheduled_springs_give_the_forces_of_the_springs_as_laid_out_bit_for_bit(
         ends(&scheduled.model.springs)[..half],
         "the halves keep their springs"
     );
-    let forces = |solver: &swish::physics::Solver| {
+    let forces = |solver: &swish::physics::PhysicsState| {
         let mut f = vec![DVec3::ZERO; solver.body_count()];
         solver.model.accumulate_forces(
             &solver.position,

@@ -12,7 +12,8 @@ use swish::overlay::stats::EnergyHistory;
 use swish::overlay::tuning::{self, ContactPair};
 use swish::physics::contacts::{ContactSettings, Material, StaticObstacle, SurfacePart};
 use swish::physics::{
-    Ball, ClockMode, Energy, Integrator, Mass, Particle, PhysicsClock, PhysicsSettings, Solver, Spring, SpringKind,
+    Ball, ClockMode, Energy, Integrator, Mass, Particle, PhysicsClock, PhysicsSettings, PhysicsState, Spring,
+    SpringKind,
 };
 use swish::scene::LoadedScene;
 
@@ -335,5 +336,5 @@ fn the_solver_revision_moves_only_when_the_layout_changes() {
     balls.single_mut(world).unwrap().0 = 1.0;
     sim.run_steps(1);
     assert_eq!(sim.solver().revision, revision + 1);
-    let _: &Solver = sim.solver();
+    let _: &PhysicsState = sim.solver();
 }

@@ -242,7 +242,7 @@ fn the_predicted_dt_max_is_the_nets_while_it_sleeps() {
 /// not either.
 ///
 /// Fails when a ball may fall asleep on an awake net (the `supported_by_something_awake` check
-/// in `Solver::update_sleep` removed): the ball sleeps after half a second of stillness.
+/// in `PhysicsState::update_sleep` removed): the ball sleeps after half a second of stillness.
 #[test]
 fn a_ball_at_rest_on_a_net_still_moving_stays_awake() {
     // An 8 x 8 sheet of 1 m, pinned all round: a trampoline.

@@ -215,7 +215,7 @@ struct SubstepWatch {
 }
 
 fn watch_every_substep(
-    solver: bevy::prelude::Res<swish::physics::Solver>,
+    solver: bevy::prelude::Res<swish::physics::PhysicsState>,
     mut watch: bevy::prelude::ResMut<SubstepWatch>,
 ) {
     watch.substeps += 1;

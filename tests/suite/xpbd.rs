@@ -4,16 +4,16 @@
 
 use bevy::math::DVec3;
 use swish::headless::HeadlessSim;
-use swish::physics::solver::SpringParameters;
-use swish::physics::{Integrator, Solver, Stepper};
+use swish::physics::state::SpringParameters;
+use swish::physics::{Integrator, PhysicsState, Stepper};
 use swish::scene::{BallDescription, builtin};
 
 use crate::common::goal_net;
 
 /// A chain of `links` links of `length` m, each knot `mass` kg, pinned at its top end, laid out
 /// from the origin along `direction`.
-fn chain(links: usize, length: f64, mass: f64, stiffness: f64, damping: f64, direction: DVec3) -> Solver {
-    let mut solver = Solver::new(DVec3::new(0.0, -9.8, 0.0));
+fn chain(links: usize, length: f64, mass: f64, stiffness: f64, damping: f64, direction: DVec3) -> PhysicsState {
+    let mut solver = PhysicsState::new(DVec3::new(0.0, -9.8, 0.0));
     solver.add_particle(DVec3::ZERO, DVec3::ZERO, mass, true);
     for i in 1..=links {
         solver.add_particle(direction * (length * i as f64), DVec3::ZERO, mass, false);
@@ -23,7 +23,7 @@ fn chain(links: usize, length: f64, mass: f64, stiffness: f64, damping: f64, dir
 }
 
 /// The largest relative error of any link's length.
-fn worst_length_error(solver: &Solver) -> f64 {
+fn worst_length_error(solver: &PhysicsState) -> f64 {
     solver
         .model
         .springs

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::timing::{STEPS_PER_TICK, median};
 use crate::headless::HeadlessSim;
-use crate::physics::{Integrator, Solver, Stepper};
+use crate::physics::{Integrator, PhysicsState, Stepper};
 use crate::scene::{SceneDescription, builtin};
 
 /// Where the ECS step's time goes beyond the plain arrays' on one scene: the same steps from the
@@ -21,7 +21,7 @@ pub struct EcsParts {
     /// `Stepper::step` in a loop on the plain arrays.
     pub plain_us: f64,
     /// The same followed by the check the ECS loop makes after each step: the state finite and
-    /// in bounds (`Solver::motion`), and the substeps the next step needs (`substeps_for_motion`).
+    /// in bounds (`PhysicsState::motion`), and the substeps the next step needs (`substeps_for_motion`).
     pub plain_checked_us: f64,
     /// One run of the `PhysicsStep` schedule a step, nothing around it: Bevy's executor and its
     /// systems' resources added to the plain step.
@@ -89,7 +89,7 @@ pub fn time_ecs_parts(
         // The step schedule on the app's own solver, put back at the start.
         let start_evaluations = start.force_evaluations;
         let world = sim.world_mut();
-        *world.resource_mut::<Solver>() = start;
+        *world.resource_mut::<PhysicsState>() = start;
         *world.resource_mut::<CurrentStep>() = CurrentStep {
             dt,
             integrator,
@@ -102,8 +102,8 @@ pub fn time_ecs_parts(
             }
         });
         let schedule_time = per_step(started);
-        let scheduled = world.resource::<Solver>();
-        let evaluations = |solver: &Solver| solver.force_evaluations - start_evaluations;
+        let scheduled = world.resource::<PhysicsState>();
+        let evaluations = |solver: &PhysicsState| solver.force_evaluations - start_evaluations;
         same_end_state &= [&plain, &checked, scheduled].iter().all(|end| {
             end.position == through_ecs.position
                 && end.velocity == through_ecs.velocity

@@ -5,7 +5,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::timing::median;
-use crate::physics::{Integrator, Solver, Stepper};
+use crate::physics::{Integrator, PhysicsState, Stepper};
 use crate::scene::SceneDescription;
 
 /// Implicit Euler at a large dt with one preconditioner: its cost and its error.
@@ -35,12 +35,12 @@ pub const IMPLICIT_HORIZON: f64 = 1.0;
 /// left) with `preconditioner` and `stop`: the end state, the CG iterations of every step, and
 /// the steps.
 pub fn implicit_run(
-    start: &Solver,
+    start: &PhysicsState,
     dt: f64,
     horizon: f64,
     preconditioner: crate::physics::integrators::implicit_euler::Preconditioner,
     stop: crate::physics::integrators::implicit_euler::CgStop,
-) -> (Solver, usize, u64) {
+) -> (PhysicsState, usize, u64) {
     let mut stepper = Stepper::default();
     stepper.integrator.implicit.preconditioner = preconditioner;
     stepper.integrator.implicit.stop = stop;

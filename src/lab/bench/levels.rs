@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::timing::{STEPS_PER_TICK, median};
 use crate::headless::HeadlessSim;
 use crate::physics::springs::SpringKernel;
-use crate::physics::{Integrator, Solver, Stepper};
+use crate::physics::{Integrator, PhysicsState, Stepper};
 use crate::scene::SceneDescription;
 
 /// One spring kernel's plain-array step on one scene.
@@ -17,7 +17,7 @@ pub struct KernelTiming {
     pub integrator: &'static str,
     pub dt: f64,
     pub kernel: SpringKernel,
-    /// Whether the springs ran in the layout's schedule (`Solver::schedule_springs`) or in the
+    /// Whether the springs ran in the layout's schedule (`PhysicsState::schedule_springs`) or in the
     /// order they were laid out in (sorted by their ends, each half on its own): the same
     /// results, bit for bit.
     pub scheduled: bool,
@@ -51,7 +51,7 @@ pub fn time_kernels(
     let mut same_bits = vec![true; kernels.len()];
     let mut evaluations = 0.0;
     for _ in 0..repeats {
-        let mut first_end: Option<Solver> = None;
+        let mut first_end: Option<PhysicsState> = None;
         let mut sim = HeadlessSim::new(&run);
         sim.settings_mut().force_threads = 1;
         sim.run_steps(STEPS_PER_TICK);

@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::timing::{STEPS_PER_TICK, median};
 use crate::headless::HeadlessSim;
 use crate::physics::springs::SpringKernel;
-use crate::physics::{Integrator, Solver, Stepper};
+use crate::physics::{Integrator, PhysicsState, Stepper};
 use crate::scene::SceneDescription;
 
 /// One scene's RK4 with the spring loop on one thread and on two, timed in turns
@@ -80,7 +80,7 @@ pub fn time_method(
 ) -> MethodTiming {
     let run = crate::lab::with_method(scene, integrator, dt);
     let steps = ticks * STEPS_PER_TICK;
-    let time_plain_steps = |solver: &mut Solver, stepper: &mut Stepper| {
+    let time_plain_steps = |solver: &mut PhysicsState, stepper: &mut Stepper| {
         let start = Instant::now();
         for _ in 0..steps {
             stepper.step(solver, integrator, dt);

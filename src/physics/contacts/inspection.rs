@@ -5,7 +5,7 @@ use bevy::math::DVec3;
 
 use super::broadphase;
 use super::shapes::{self, Penetration};
-use crate::physics::solver::Solver;
+use crate::physics::state::PhysicsState;
 
 /// One contact of the current state, for drawing and inspection.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,7 +23,7 @@ pub struct ContactPoint {
 /// Every contact of the current state, and every near one within `margin` m: balls and knots
 /// against the static shapes, ball against ball, ball against cord. It changes nothing (the
 /// resolving pass is [`resolve_all`]); the overlay draws these.
-pub fn current_contacts(solver: &Solver, margin: f64) -> Vec<ContactPoint> {
+pub fn current_contacts(solver: &PhysicsState, margin: f64) -> Vec<ContactPoint> {
     let model = &solver.model;
     let inverse_mass = solver.sleep.inverse_mass(model);
     let x = &solver.position;

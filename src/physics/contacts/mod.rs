@@ -34,7 +34,7 @@ pub use crate::physics::components::Touches;
 use super::islands::wake_island;
 use super::islands::{Island, SleepState};
 use super::model::MassSpringModel;
-use super::solver::Solver;
+use super::state::PhysicsState;
 
 /// Reusable buffers of the contact pass, so that it allocates nothing: owned by the contact
 /// stage of the step (its system's `Local` in the app, a field of `step::Stepper` on the arrays
@@ -151,11 +151,11 @@ impl BallSide {
 /// Resolves every contact of the current state in place: knots and balls against the static
 /// shapes, ball against ball, ball against cord. Records what each ball touched. Nothing to do
 /// when everything sleeps.
-pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
+pub fn resolve_all(solver: &mut PhysicsState, scratch: &mut ContactScratch, dt: f64) {
     if solver.model.obstacles.is_empty() && solver.model.ball_radius.is_empty() || solver.sleep.everything_asleep() {
         return;
     }
-    let Solver {
+    let PhysicsState {
         model,
         position,
         velocity,
@@ -171,7 +171,7 @@ pub fn resolve_all(solver: &mut Solver, scratch: &mut ContactScratch, dt: f64) {
     ball_impacts.resize(model.ball_radius.len(), [0.0; Struck::COUNT]);
     let settings = model.contacts;
     let mut pass = ContactPass {
-        // Where each body was when the step began (`Solver::compute_forces` records it; a buffer
+        // Where each body was when the step began (`PhysicsState::compute_forces` records it; a buffer
         // of another length, from before a layout change, is not used): static friction takes
         // back a resting body's slide.
         step_start: Some(&step_start_position[..]).filter(|start| start.len() == position.len()),
@@ -584,7 +584,7 @@ mod tests {
     /// the net's box, and out of that one's bottom too (a slab far aside between them, missed).
     #[test]
     fn a_knot_pushed_out_of_one_shape_is_pushed_out_of_the_next() {
-        let mut solver = Solver::new(DVec3::ZERO);
+        let mut solver = PhysicsState::new(DVec3::ZERO);
         for x in [0.0, 0.1] {
             solver.add_particle(DVec3::new(x, 0.0, 0.0), DVec3::ZERO, 0.1, false);
         }
@@ -609,7 +609,7 @@ mod tests {
     /// pushed to a radius from the slab; one far above is left alone.
     #[test]
     fn a_knot_within_its_radius_outside_a_box_is_pushed_out() {
-        let mut solver = Solver::new(DVec3::ZERO);
+        let mut solver = PhysicsState::new(DVec3::ZERO);
         let r = solver.model.contacts.cord_radius;
         let (low, high) = (DVec3::new(-0.5, 0.01, -0.5), DVec3::new(0.5, 0.05, 0.5));
         for x in [0.0, 0.1] {
@@ -642,7 +642,7 @@ mod tests {
     /// and a ball meets every shape, also the first one, clear of the net's box.
     #[test]
     fn every_knot_meets_each_shape_reaching_the_net_and_a_ball_every_shape() {
-        let mut solver = Solver::new(DVec3::ZERO);
+        let mut solver = PhysicsState::new(DVec3::ZERO);
         for x in [0.0, 1.0] {
             solver.add_particle(DVec3::new(x, 0.0, 0.0), DVec3::ZERO, 0.1, false);
         }

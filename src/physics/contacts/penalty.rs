@@ -135,7 +135,7 @@ pub(crate) fn add_cord_penalty_forces(model: &MassSpringModel, x: &[DVec3], f: &
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::solver::{Solver, SpringParameters};
+    use crate::physics::state::{PhysicsState, SpringParameters};
 
     #[test]
     fn the_stored_energy_is_the_integral_of_the_push() {
@@ -182,7 +182,7 @@ mod tests {
     /// A ball pressed on a free cord: the forces are equal and opposite, and push the ball away.
     #[test]
     fn a_ball_on_a_cord_is_pushed_off_and_the_cord_pushed_back_equally() {
-        let mut solver = Solver::new(DVec3::ZERO);
+        let mut solver = PhysicsState::new(DVec3::ZERO);
         let a = solver.add_particle(DVec3::new(-0.1, 0.0, 0.0), DVec3::ZERO, 0.01, false);
         let b = solver.add_particle(DVec3::new(0.2, 0.0, 0.0), DVec3::ZERO, 0.01, false);
         solver.add_spring(

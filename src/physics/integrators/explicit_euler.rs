@@ -1,10 +1,10 @@
 //! Explicit (forward) Euler: both updates use the state at the start of the step. (The seed's own
 //! "Euler" set the velocity first and the position from it: that is symplectic Euler.)
 
-use crate::physics::solver::Solver;
+use crate::physics::state::PhysicsState;
 
-pub fn step(solver: &mut Solver, dt: f64) {
-    let Solver {
+pub fn step(solver: &mut PhysicsState, dt: f64) {
+    let PhysicsState {
         model,
         sleep,
         position,

@@ -37,7 +37,7 @@ use super::buffers::reset_to_default;
 use crate::physics::contacts::CordContact;
 use crate::physics::contacts::penalty::{for_each_cord_contact, penalty_stiffness};
 use crate::physics::forces::hooke_jacobian;
-use crate::physics::solver::Solver;
+use crate::physics::state::PhysicsState;
 
 /// CG stops when the residual is this small relative to the right-hand side, if the step-error
 /// stop ([`CgStop::StepError`]) has not stopped it first. The step itself is first order, off by
@@ -140,7 +140,7 @@ pub struct ImplicitScratch {
     pub stop: CgStop,
     /// The `dv` of the step before the last, for the step-error estimate.
     earlier_delta_velocity: Vec<DVec3>,
-    /// Solved steps in a row at `history_dt` on the layout `history_revision` (`Solver::revision`).
+    /// Solved steps in a row at `history_dt` on the layout `history_revision` (`PhysicsState::revision`).
     history: u32,
     history_dt: f64,
     history_revision: u64,
@@ -184,9 +184,9 @@ impl ImplicitScratch {
     }
 }
 
-pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
+pub fn step(solver: &mut PhysicsState, s: &mut ImplicitScratch, dt: f64) {
     let solver_revision = solver.revision;
-    let Solver {
+    let PhysicsState {
         model,
         sleep,
         position,
@@ -251,7 +251,7 @@ pub fn step(solver: &mut Solver, s: &mut ImplicitScratch, dt: f64) {
 /// `dt (f0 + dt df/dx v0)`, the spring and contact blocks CG applies, and the preconditioner.
 fn linearize(
     dt: f64,
-    (model, im): (&crate::physics::solver::MassSpringModel, &[f64]),
+    (model, im): (&crate::physics::state::MassSpringModel, &[f64]),
     (position, velocity, force): (&[DVec3], &[DVec3], &[DVec3]),
     s: &mut ImplicitScratch,
     blocks: bool,
@@ -348,7 +348,7 @@ fn linearize(
 /// returns `p . A p` (summed in the same pass that zeroes the pinned rows).
 fn apply_system(
     dt: f64,
-    (model, im): (&crate::physics::solver::MassSpringModel, &[f64]),
+    (model, im): (&crate::physics::state::MassSpringModel, &[f64]),
     (springs, touches): (&[LinearizedSpring], &[LinearizedTouch]),
     p: &[DVec3],
     product: &mut [DVec3],
@@ -379,7 +379,7 @@ fn apply_system(
 /// residual `rhs - A dv`, in N s) back to zero: a uniform `c` changes `A dv` by `(m + dt drag) c`
 /// on every body, since the spring and contact blocks of a uniform motion vanish. Only for a
 /// system with nothing pinned (a pinned body's row is not in the solve).
-fn give_back_momentum(dt: f64, model: &crate::physics::solver::MassSpringModel, s: &mut ImplicitScratch) {
+fn give_back_momentum(dt: f64, model: &crate::physics::state::MassSpringModel, s: &mut ImplicitScratch) {
     let residual: DVec3 = s.residual.iter().copied().sum();
     let mass: f64 = (0..s.residual.len()).map(|i| model.mass[i] + dt * model.drag[i]).sum();
     if residual.is_finite() && mass > 0.0 {
@@ -400,7 +400,7 @@ fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
 /// tolerance.
 fn conjugate_gradient(
     dt: f64,
-    (model, im): (&crate::physics::solver::MassSpringModel, &[f64]),
+    (model, im): (&crate::physics::state::MassSpringModel, &[f64]),
     s: &mut ImplicitScratch,
     step_error_sq: Option<f64>,
 ) -> (usize, bool) {
@@ -473,7 +473,7 @@ mod tests {
     }
 
     impl ImplicitStepper {
-        fn step(&mut self, solver: &mut Solver, dt: f64) {
+        fn step(&mut self, solver: &mut PhysicsState, dt: f64) {
             solver.compute_forces(&mut self.springs);
             step(solver, &mut self.implicit, dt);
         }
@@ -481,8 +481,8 @@ mod tests {
 
     /// A chain of `knots` 10 g knots 1 cm apart hanging from a pinned first one, its springs at
     /// rest length with stiffness `stiffness` and no damping, under gravity.
-    fn hanging_chain(knots: usize, stiffness: f64) -> Solver {
-        let mut solver = Solver::new(DVec3::new(0.0, -9.8, 0.0));
+    fn hanging_chain(knots: usize, stiffness: f64) -> PhysicsState {
+        let mut solver = PhysicsState::new(DVec3::new(0.0, -9.8, 0.0));
         solver.add_particle(DVec3::ZERO, DVec3::ZERO, 0.01, true);
         for i in 1..knots {
             solver.add_particle(DVec3::new(0.0, -0.01 * i as f64, 0.0), DVec3::ZERO, 0.01, false);

@@ -1,7 +1,7 @@
 //! The six time integrators, chosen at run time through [`Integrator`] in `PhysicsSettings`.
 //!
 //! Each advances the solver arrays by one step of `dt`, starting from the force the
-//! `StepSystems::Forces` stage left in `Solver::force` (the force at the start of the step), and
+//! `StepSystems::Forces` stage left in `PhysicsState::force` (the force at the start of the step), and
 //! re-evaluating the forces as often as its method needs.
 //!
 //! | method | forces per step | order | stable for |
@@ -29,7 +29,7 @@ use std::str::FromStr;
 
 use bevy::prelude::Reflect;
 
-use super::solver::Solver;
+use super::state::PhysicsState;
 
 /// Which time integrator advances the system.
 #[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -142,7 +142,7 @@ impl FromStr for Integrator {
 /// `solver.force` must hold the force at the current state. Nothing to do when everything sleeps.
 pub fn integrate(
     integrator: Integrator,
-    solver: &mut Solver,
+    solver: &mut PhysicsState,
     scratch: &mut IntegratorScratch,
     dt: f64,
     xpbd_substeps: u32,

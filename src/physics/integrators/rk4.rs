@@ -10,10 +10,10 @@ use bevy::math::DVec3;
 
 use super::buffers::size_to_overwrite;
 use super::scratch::IntegratorScratch;
-use crate::physics::solver::Solver;
+use crate::physics::state::PhysicsState;
 
-pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
-    let Solver {
+pub fn step(solver: &mut PhysicsState, scratch: &mut IntegratorScratch, dt: f64) {
+    let PhysicsState {
         model,
         sleep,
         position,

@@ -1,10 +1,10 @@
 //! Semi-implicit (symplectic) Euler: the velocity is updated first and the position moves with the
 //! new velocity. Same cost as explicit Euler, but energy stays bounded instead of growing.
 
-use crate::physics::solver::Solver;
+use crate::physics::state::PhysicsState;
 
-pub fn step(solver: &mut Solver, dt: f64) {
-    let Solver {
+pub fn step(solver: &mut PhysicsState, dt: f64) {
+    let PhysicsState {
         model,
         sleep,
         position,

@@ -8,11 +8,11 @@
 
 use super::buffers::size_to_overwrite;
 use super::scratch::IntegratorScratch;
-use crate::physics::solver::Solver;
+use crate::physics::state::PhysicsState;
 
-pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64) {
+pub fn step(solver: &mut PhysicsState, scratch: &mut IntegratorScratch, dt: f64) {
     let half = 0.5 * dt;
-    let Solver {
+    let PhysicsState {
         model,
         sleep,
         position,

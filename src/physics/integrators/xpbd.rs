@@ -20,7 +20,7 @@
 
 use super::buffers::size_to_overwrite;
 use super::scratch::IntegratorScratch;
-use crate::physics::solver::Solver;
+use crate::physics::state::PhysicsState;
 
 /// Substeps per step unless a scene or `--substeps` says otherwise: the fewest (a power of two)
 /// with which the goal net stepped at 20 ms never rises above its starting energy (with 8, its
@@ -32,10 +32,10 @@ pub const DEFAULT_SUBSTEPS: u32 = 16;
 pub const MAX_SUBSTEPS: u32 = 1000;
 
 /// One step of `dt` in `substeps` substeps (at least 1, at most [`MAX_SUBSTEPS`]).
-pub fn step(solver: &mut Solver, scratch: &mut IntegratorScratch, dt: f64, substeps: u32) {
+pub fn step(solver: &mut PhysicsState, scratch: &mut IntegratorScratch, dt: f64, substeps: u32) {
     let substeps = substeps.clamp(1, MAX_SUBSTEPS);
     let h = dt / substeps as f64;
-    let Solver {
+    let PhysicsState {
         model,
         sleep,
         position,

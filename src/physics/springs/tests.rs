@@ -7,7 +7,7 @@ use super::layout::{LaidOutSprings, SCHEDULE_WINDOW, SHORTEST_RUN, SpringRun, sc
 use super::loops::{RunColumns, add_gathered, add_springs};
 use super::*;
 use crate::physics::forces::tension_only_or_two_way_coefficient;
-use crate::physics::solver::SpringRow;
+use crate::physics::state::SpringRow;
 
 /// The steps between the ends of the sheet's row of seven springs and of its row of eight.
 const SEVEN_STEP: u32 = 5;

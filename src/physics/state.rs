@@ -20,7 +20,7 @@ pub const BLOW_UP_SPEED: f64 = 1000.0;
 /// The whole simulated system as plain arrays: the model, the state, and the force at the start
 /// of the current step.
 #[derive(Resource, Debug, Clone, Default)]
-pub struct Solver {
+pub struct PhysicsState {
     pub model: MassSpringModel,
     pub position: Vec<DVec3>,
     pub velocity: Vec<DVec3>,
@@ -50,7 +50,7 @@ pub struct Solver {
     pub sleep: super::islands::SleepState,
 }
 
-impl Solver {
+impl PhysicsState {
     /// An empty system with the given gravity.
     pub fn new(gravity: DVec3) -> Self {
         Self {
@@ -149,7 +149,7 @@ impl Solver {
     /// This system with its springs in the order they were laid out in, before the schedule:
     /// sorted by their ends, each half of a split system on its own (the same forces, bit for
     /// bit, as the scheduled springs').
-    pub fn with_springs_as_laid_out(&self) -> Solver {
+    pub fn with_springs_as_laid_out(&self) -> PhysicsState {
         let mut laid_out = self.clone();
         let springs = &self.model.springs;
         let half = first_half_len(springs.len());
@@ -239,7 +239,7 @@ fn coordinates(vectors: &[DVec3]) -> &[f64] {
 }
 
 /// Whether every position and every knot's squared speed is finite, and the knots' largest
-/// squared speed (the [`Solver::motion`] pass), run through `SpringKernel::in_its_lanes`. A
+/// squared speed (the [`PhysicsState::motion`] pass), run through `SpringKernel::in_its_lanes`. A
 /// velocity with a NaN or an infinity has a squared speed that is no finite number, so the knots'
 /// velocities need no pass of their own; one finite but too large to square (past 1e154 m/s) is
 /// past [`BLOW_UP_SPEED`] too, so the state is out of bounds either way.
@@ -299,7 +299,7 @@ fn take_speed(fastest: &mut f64, zero: &mut f64, v: &[f64]) {
     *zero += speed_sq * 0.0;
 }
 
-/// What one pass over a state says ([`Solver::motion`]).
+/// What one pass over a state says ([`PhysicsState::motion`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Motion {
     /// False when any position or velocity is non-finite, or any body moves faster than
@@ -320,7 +320,7 @@ mod tests {
     /// NaN, an infinity or a speed past the limit on each body in turn.
     #[test]
     fn the_state_pass_is_its_plain_definition_in_every_lane() {
-        let reference = |solver: &Solver| {
+        let reference = |solver: &PhysicsState| {
             let finite = solver.position.iter().chain(&solver.velocity).all(|v| v.is_finite());
             let (knots, balls) = solver.velocity.split_at(solver.model.particle_count);
             let fastest = knots.iter().map(|v| v.length_squared()).fold(0.0f64, f64::max);
@@ -332,7 +332,7 @@ mod tests {
         let kernels = SpringKernel::available();
         eprintln!("spring kernels on this CPU: {kernels:?}");
         for knots in [0, 1, 2, 3, 4, 5, 6, 7, 15, 16, 17, 31, 33] {
-            let mut solver = Solver::new(DVec3::ZERO);
+            let mut solver = PhysicsState::new(DVec3::ZERO);
             for i in 0..knots {
                 let x = DVec3::new(i as f64 * 0.3, 1.0 - i as f64, 0.5);
                 let v = DVec3::new((i % 5) as f64 - 2.0, (i * 7 % 11) as f64, -(i as f64) * 1.5);
@@ -379,7 +379,7 @@ mod tests {
 
     #[test]
     fn a_state_is_blown_up_by_any_non_finite_value_or_a_body_too_fast() {
-        let mut solver = Solver::new(DVec3::ZERO);
+        let mut solver = PhysicsState::new(DVec3::ZERO);
         for i in 0..5 {
             solver.add_particle(
                 DVec3::new(i as f64, 3.0, -2.0),
