@@ -152,6 +152,17 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
                 line(spin)
             );
         }
+        let gains = study.spin_gains();
+        if !gains.is_empty() {
+            println!(
+                "free throws, what the backspin adds by launch angle (deg: points): {}",
+                gains
+                    .iter()
+                    .map(|(angle, gain)| format!("{angle} {gain:+.1}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
         println!(
             "free throws at {} deg, made by aim point past the rim's centre (cm): {}",
             study.best_angle,

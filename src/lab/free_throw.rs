@@ -82,6 +82,29 @@ pub struct FreeThrowStudy {
     pub seconds: f64,
 }
 
+impl FreeThrowStudy {
+    /// At each launch angle scanned with no spin and with the most backspin, what the backspin
+    /// adds to the make percentage, in percentage points: `(angle, gain)`. Empty when the study
+    /// scanned no backspin.
+    pub fn spin_gains(&self) -> Vec<(f64, f64)> {
+        let most = self.config.spins.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if most <= 0.0 {
+            return Vec::new();
+        }
+        let at = |angle: f64, spin: f64| {
+            self.by_angle
+                .iter()
+                .find(|p| p.angle_degrees == angle && p.spin == spin && p.aim_offset == 0.0)
+                .map(|p| p.percent)
+        };
+        self.config
+            .angles
+            .iter()
+            .filter_map(|&angle| Some((angle, at(angle, most)? - at(angle, 0.0)?)))
+            .collect()
+    }
+}
+
 /// Shots at one point, on the regulation hoop (with its air), from the free-throw line.
 fn point(config: &FreeThrowConfig, angle: f64, spin: f64, aim_offset: f64) -> FreeThrowPoint {
     let shooting = Shooting {
@@ -177,5 +200,53 @@ pub fn study(config: &FreeThrowConfig, mut progress: impl FnMut(&str)) -> FreeTh
         best_angle,
         by_offset,
         seconds: timer.elapsed().as_secs_f64(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(angle_degrees: f64, spin: f64, made: u32) -> FreeThrowPoint {
+        FreeThrowPoint {
+            angle_degrees,
+            spin,
+            aim_offset: 0.0,
+            shots: 100,
+            made,
+            swishes: 0,
+            percent: f64::from(made),
+        }
+    }
+
+    /// Fails with the gain's sign turned, the spins swapped, or the angles mixed up.
+    #[test]
+    fn the_spins_gain_is_the_backspins_percentage_less_no_spins_at_each_angle() {
+        let config = FreeThrowConfig {
+            angles: vec![50.0, 55.0],
+            spins: vec![0.0, 3.0],
+            ..FreeThrowConfig::quick()
+        };
+        let study = FreeThrowStudy {
+            config,
+            by_angle: vec![
+                point(50.0, 0.0, 54),
+                point(55.0, 0.0, 62),
+                point(50.0, 3.0, 69),
+                point(55.0, 3.0, 76),
+            ],
+            best_angle: 55.0,
+            by_offset: Vec::new(),
+            seconds: 0.0,
+        };
+        assert_eq!(study.spin_gains(), vec![(50.0, 15.0), (55.0, 14.0)]);
+        let no_spin = FreeThrowStudy {
+            config: FreeThrowConfig {
+                spins: vec![0.0],
+                ..study.config.clone()
+            },
+            ..study.clone()
+        };
+        assert!(no_spin.spin_gains().is_empty());
     }
 }
