@@ -44,12 +44,7 @@ fn ball_at(app: &mut App, start: DVec3) -> Entity {
 
 /// Moves the ball to `to` in steps of at most 2 cm, one tick each.
 fn move_to(app: &mut App, ball: Entity, to: DVec3) {
-    let from = app.world().get::<Position>(ball).unwrap().0;
-    let steps = ((to - from).length() / 0.02).ceil().max(1.0) as usize;
-    for i in 1..=steps {
-        app.world_mut().get_mut::<Position>(ball).unwrap().0 = from.lerp(to, i as f64 / steps as f64);
-        app.update();
-    }
+    move_collecting(app, ball, to, &mut Vec::new());
 }
 
 fn touch(app: &mut App, ball: Entity, flag: u8) {
@@ -60,13 +55,13 @@ fn made(app: &App) -> u32 {
     app.world().resource::<Score>().made
 }
 
-/// Every call of a shot so far.
+/// The calls of shots made in the last tick.
 fn calls(app: &App) -> Vec<ShotCall> {
     let messages = app.world().resource::<Messages<ShotCalled>>();
     messages.iter_current_update_messages().map(|c| c.call).collect()
 }
 
-/// Collects the calls of every tick (messages last two updates).
+/// As [`move_to`], collecting the calls of every tick.
 fn move_collecting(app: &mut App, ball: Entity, to: DVec3, seen: &mut Vec<ShotCall>) {
     let from = app.world().get::<Position>(ball).unwrap().0;
     let steps = ((to - from).length() / 0.02).ceil().max(1.0) as usize;
