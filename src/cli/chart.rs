@@ -1,5 +1,5 @@
 //! `swish chart [--out DIR]`: the work-precision charts, the stability map, the net resolution
-//! study and the free-throw study, as SVG and PNG with their CSV (see `lab::charts`).
+//! study, the free-throw study and its success region, as SVG and PNG with their CSV (see `lab::charts`).
 
 use std::path::PathBuf;
 
@@ -142,37 +142,85 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
                 .by_angle
                 .iter()
                 .filter(|p| p.spin == spin)
-                .map(|p| format!("{} {:.1}%", p.angle_degrees, p.percent))
+                .map(|p| {
+                    format!(
+                        "{} {:.1}% ({:.1} to {:.1})",
+                        p.angle_degrees, p.percent, p.percent_low, p.percent_high
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join(", ")
         };
         for &spin in &study.config.spins {
             println!(
-                "free throws, {spin} rev/s backspin, made by launch angle (deg): {}",
+                "free throws, {spin} rev/s backspin, made by launch angle (deg), with 95% intervals: {}",
                 line(spin)
             );
         }
         let gains = study.spin_gains();
         if !gains.is_empty() {
             println!(
-                "free throws, what the backspin adds by launch angle (deg: points): {}",
+                "free throws, what the backspin adds by launch angle (deg: points, paired 95% interval): {}",
                 gains
                     .iter()
-                    .map(|(angle, gain)| format!("{angle} {gain:+.1}"))
+                    .map(|(angle, gain)| format!("{angle} {:+.1} ({:+.1} to {:+.1})", gain.points, gain.low, gain.high))
                     .collect::<Vec<_>>()
                     .join(", ")
             );
         }
+        for peak in &study.peaks {
+            let show = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.1}"));
+            println!(
+                "free throws, {} rev/s backspin: the best launch angle fitted to {:?} deg: {} deg (95%: {} to {})",
+                peak.spin,
+                peak.fitted_to,
+                show(peak.angle),
+                show(peak.low),
+                show(peak.high)
+            );
+        }
         println!(
-            "free throws at {} deg, made by aim point past the rim's centre (cm): {}",
+            "free throws at {} deg, made by aim point past the rim's centre (cm), with 95% intervals: {}",
             study.best_angle,
             study
                 .by_offset
                 .iter()
-                .map(|p| format!("{:+.1} {:.1}%", 100.0 * p.aim_offset, p.percent))
+                .map(|p| format!(
+                    "{:+.1} {:.1}% ({:.1} to {:.1})",
+                    100.0 * p.aim_offset,
+                    p.percent,
+                    p.percent_low,
+                    p.percent_high
+                ))
                 .collect::<Vec<_>>()
                 .join(", ")
         );
+    }
+    if let Some(region) = &report.success_region {
+        for &spin in &region.config.spins {
+            let widest = region.bands.iter().filter(|b| b.spin == spin).fold(
+                None::<&crate::lab::success_region::RegionBand>,
+                |best, b| match best {
+                    Some(best) if best.made_width >= b.made_width => Some(best),
+                    _ => Some(b),
+                },
+            );
+            if let Some(b) = widest {
+                println!(
+                    "success region, {spin} rev/s backspin: widest band of speeds that go in at {} deg, {:.2} m/s ({} to {} m/s)",
+                    b.angle_degrees,
+                    b.made_width,
+                    b.slowest_made.map_or("-".into(), |v| format!("{v:.2}")),
+                    b.fastest_made.map_or("-".into(), |v| format!("{v:.2}"))
+                );
+            }
+        }
+        if region.makes_at_the_edge > 0 {
+            println!(
+                "success region: {} makes at the edge of the speeds scanned: the region reaches past the scan",
+                region.makes_at_the_edge
+            );
+        }
     }
     println!(
         "wrote {} files to {} in {:.0} s",

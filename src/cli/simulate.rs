@@ -69,6 +69,10 @@ pub struct SimulateArgs {
     /// entering the rim at 45 degrees; with --shots).
     #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     pub angle: Option<f64>,
+    /// Launch speed, m/s, 5 to 12 (the power meter's span), with --angle: the throw leaves at
+    /// this speed and angle, straight at the basket, and nothing is solved (with --shots).
+    #[arg(long, value_name = "M_PER_S", allow_hyphen_values = true)]
+    pub speed: Option<f64>,
     /// Aim this far past the rim's centre, m, along the line to the basket (negative: short of
     /// it; default 0; with --shots).
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
@@ -77,6 +81,9 @@ pub struct SimulateArgs {
 
 /// The aim offsets `--aim-offset` takes, m: within the rim's inner radius of its centre.
 pub const AIM_OFFSET_RANGE: std::ops::RangeInclusive<f64> = -0.2..=0.2;
+/// The launch speeds `--speed` takes, m/s: the power meter's.
+pub const LAUNCH_SPEED_RANGE: std::ops::RangeInclusive<f64> =
+    crate::game::shooting::MIN_THROW_SPEED..=crate::game::shooting::MAX_THROW_SPEED;
 /// The launch angles `--angle` takes, degrees.
 pub const LAUNCH_ANGLE_RANGE: std::ops::RangeInclusive<f64> = 20.0..=80.0;
 
@@ -102,9 +109,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         }
         return run_shots(args, &scene, shots);
     }
-    if args.spin.is_some() || args.angle.is_some() || args.aim_offset.is_some() {
+    if args.spin.is_some() || args.angle.is_some() || args.speed.is_some() || args.aim_offset.is_some() {
         return Err(CliError::Input(
-            "--spin, --angle and --aim-offset describe the shooter: they need --shots".into(),
+            "--spin, --angle, --speed and --aim-offset describe the shooter: they need --shots".into(),
         ));
     }
     let steps = match (args.steps, args.time) {
@@ -196,8 +203,21 @@ fn run_shots(args: &SimulateArgs, scene: &crate::scene::SceneDescription, shots:
     }
 }
 
-/// The shooter `--noise`, `--spin`, `--angle` and `--aim-offset` describe, each checked.
+/// The shooter `--noise`, `--spin`, `--angle`, `--speed` and `--aim-offset` describe, each
+/// checked.
 fn shooting(args: &SimulateArgs) -> Result<Shooting, CliError> {
+    if args.speed.is_some() && args.angle.is_none() {
+        return Err(CliError::Input(
+            "--speed needs --angle: a throw given its speed leaves at the angle given".into(),
+        ));
+    }
+    if args.speed.is_some() && args.aim_offset.is_some() {
+        return Err(CliError::Input(
+            "--aim-offset moves the point a throw is solved for; with --angle and --speed nothing \
+             is solved"
+                .into(),
+        ));
+    }
     let within = |name: &str, value: f64, range: std::ops::RangeInclusive<f64>, unit: &str| {
         if range.contains(&value) {
             Ok(value)
@@ -220,6 +240,10 @@ fn shooting(args: &SimulateArgs) -> Result<Shooting, CliError> {
         launch_angle: args
             .angle
             .map(|angle| within("angle", angle, LAUNCH_ANGLE_RANGE, "degrees"))
+            .transpose()?,
+        launch_speed: args
+            .speed
+            .map(|speed| within("speed", speed, LAUNCH_SPEED_RANGE, "m/s"))
             .transpose()?,
         aim_offset: within("aim-offset", args.aim_offset.unwrap_or(0.0), AIM_OFFSET_RANGE, "m")?,
         ..Shooting::with_noise(noise)

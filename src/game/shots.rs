@@ -29,6 +29,9 @@ pub struct Shooting {
     /// The launch angle, degrees above the horizontal, the speed solved for it; `None`: the arc
     /// that enters the rim at [`ENTRY_ANGLE_DEGREES`].
     pub launch_angle: Option<f64>,
+    /// With a launch angle, the launch speed, m/s: the throw leaves as given, towards the basket,
+    /// and nothing is solved. Ignored without a launch angle.
+    pub launch_speed: Option<f64>,
     /// How far past the rim's centre the aim point lies, along the line from the shooter, m.
     pub aim_offset: f64,
     /// Where the ball leaves the hands above the floor, m.
@@ -47,6 +50,7 @@ impl Shooting {
             noise,
             spin: DEFAULT_RELEASE_SPIN,
             launch_angle: None,
+            launch_speed: None,
             aim_offset: 0.0,
             release_height: super::spots::RELEASE_HEIGHT,
             until_called: false,
@@ -59,11 +63,30 @@ impl Shooting {
         let towards = DVec3::new(rim_center.x - release.x, 0.0, rim_center.z - release.z).normalize_or_zero();
         let target = rim_center + towards * self.aim_offset;
         let spin = rev_per_s(self.spin);
-        match self.launch_angle {
-            Some(angle) => flight.throw_at_pitch(release, target, angle.to_radians(), spin),
-            None => flight.throw_entering_at(release, target, ENTRY_ANGLE_DEGREES.to_radians(), spin),
+        match (self.launch_angle, self.launch_speed) {
+            (Some(angle), Some(speed)) => {
+                let angle = angle.to_radians();
+                Some((towards * angle.cos() + DVec3::Y * angle.sin()) * speed)
+            }
+            (Some(angle), None) => flight.throw_at_pitch(release, target, angle.to_radians(), spin),
+            (None, _) => flight.throw_entering_at(release, target, ENTRY_ANGLE_DEGREES.to_radians(), spin),
         }
     }
+
+    /// The next throw's velocity: the `aimed` one scattered by the noise, drawing from `rng`
+    /// (a ball dropped from the hand when no throw was found).
+    pub fn scattered(&self, aimed: Option<DVec3>, rng: &mut ShotRng) -> DVec3 {
+        aimed.map_or(DVec3::ZERO, |v| self.noise.perturb(v, rng))
+    }
+}
+
+/// The flight a headless shooter aims in `scene`: gravity, and the scene's air if it has any.
+pub fn flight_in(scene: &SceneDescription) -> Flight {
+    Flight::basketball(
+        HeadlessSim::new(scene)
+            .world()
+            .resource::<crate::physics::PhysicsSettings>(),
+    )
 }
 
 /// What `swish simulate --shots` prints.
@@ -72,6 +95,10 @@ pub struct ShotsReport {
     pub scene: String,
     pub spot: String,
     pub seed: u64,
+    /// The aimed throw before the scatter: its speed, m/s, and launch angle, degrees above the
+    /// horizontal (`None` when no throw reaches the basket at the angle asked for).
+    pub launch_speed: Option<f64>,
+    pub launch_angle_degrees: Option<f64>,
     pub shots: u32,
     pub made: u32,
     pub swishes: u32,
@@ -141,10 +168,123 @@ pub fn steps_per_tick(dt: f64) -> u64 {
     ((1.0 / 64.0) / dt).round().max(1.0) as u64
 }
 
+/// How a called shot ended: in without touching the rim or the board, in off the rim, in off
+/// the board (a bank, whatever else it touched), or not in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Outcome {
+    Swish,
+    OffTheRim,
+    Bank,
+    Miss,
+}
+
+impl Outcome {
+    /// The outcome of a shot `made` or not, having touched `touches`.
+    pub fn of(made: bool, touches: Touches) -> Self {
+        match (made, touches.has(Touches::BACKBOARD), touches.has(Touches::RIM)) {
+            (false, ..) => Self::Miss,
+            (true, true, _) => Self::Bank,
+            (true, false, true) => Self::OffTheRim,
+            (true, false, false) => Self::Swish,
+        }
+    }
+
+    pub fn made(self) -> bool {
+        self != Self::Miss
+    }
+}
+
 /// Throws `shots` shots from `spot` in `scene` (its own balls are taken out first), one after
 /// the other, and reports what happened.
 pub fn run_shots(scene: &SceneDescription, spot: Spot, shots: u32, seed: u64, shooting: Shooting) -> ShotsReport {
     run_shots_with_progress(scene, spot, shots, seed, shooting, |_| {})
+}
+
+/// The app the headless shooter throws in: `scene` without its own balls, with the game's rules,
+/// `spin` rev/s of backspin on every throw, and the net sleeping between shots as in the game
+/// (each ball wakes it: the soak covers that).
+fn shooting_sim(scene: &SceneDescription, spin: f64) -> HeadlessSim {
+    let mut scene = scene.clone();
+    scene.balls.clear();
+    let mut sim = HeadlessSim::new_with(&scene, |app| {
+        app.add_plugins(GamePlugin);
+    });
+    sim.settings_mut().sleeping = true;
+    sim.world_mut().resource_mut::<ReleaseSpin>().rev_per_s = spin;
+    sim
+}
+
+/// Steps `sim` a game tick at a time, checking `checks` after each, until the shot of `ball` is
+/// over (see [`Shooting::until_called`]), times out or blows up; the shot and what it touched.
+fn follow_shot(sim: &mut HeadlessSim, ball: Entity, until_called: bool, checks: &mut SoakChecks) -> (Shot, Touches) {
+    let dt = sim.world().resource::<crate::physics::PhysicsSettings>().dt;
+    let rim_height = sim.world().resource::<super::Basket>().center.y;
+    let steps = steps_per_tick(dt);
+    let mut elapsed = 0.0;
+    loop {
+        sim.run_steps(steps);
+        checks.check(sim);
+        elapsed += steps as f64 * dt;
+        let shot = *sim.world().get::<Shot>(ball).expect("the shot's ball");
+        let y = sim.world().get::<Position>(ball).map_or(0.0, |p| p.y);
+        // Made, or down on the floor (a miss, or the made ball falling out of the net).
+        let settled = shot.made && (until_called || y < 1.0);
+        // Falling a ball's width below the rim and not in, it can no longer be made.
+        let vy = sim.world().get::<crate::physics::Velocity>(ball).map_or(0.0, |v| v.y);
+        let missed = until_called && !shot.made && y < rim_height - 0.25 && vy < 0.0;
+        if settled || missed || (shot.resolved && !shot.made) || elapsed > SHOT_TIMEOUT || !sim.is_stable() {
+            let touches = *sim.world().get::<Touches>(ball).expect("the shot's ball");
+            return (shot, touches);
+        }
+    }
+}
+
+/// How slow every knot of a net at rest is, m/s.
+pub const NET_AT_REST_SPEED: f64 = 1e-3;
+
+/// `scene` without its balls, its net hung: a net is spawned in its rest shape and drops and
+/// swings into its hanging one, so the scene is stepped until every knot has stayed ten times
+/// slower than [`NET_AT_REST_SPEED`] for half a second (for at most 20 s), and the knots'
+/// positions then are written back as the scene's, their velocities zeroed.
+pub fn with_the_net_at_rest(scene: &SceneDescription) -> SceneDescription {
+    let mut scene = scene.clone();
+    scene.balls.clear();
+    let mut sim = HeadlessSim::new(&scene);
+    let dt = sim.world().resource::<crate::physics::PhysicsSettings>().dt;
+    let tick = steps_per_tick(dt);
+    let fastest = |sim: &HeadlessSim| {
+        let s = sim.solver();
+        (0..s.model.particle_count)
+            .map(|i| s.velocity[i].length())
+            .fold(0.0, f64::max)
+    };
+    let (mut elapsed, mut still_for) = (0.0, 0.0);
+    while still_for < 0.5 && elapsed < 20.0 && sim.is_stable() {
+        sim.run_steps(tick);
+        elapsed += tick as f64 * dt;
+        still_for = if fastest(&sim) < 0.1 * NET_AT_REST_SPEED {
+            still_for + tick as f64 * dt
+        } else {
+            0.0
+        };
+    }
+    let s = sim.solver();
+    for (i, particle) in scene.particles.iter_mut().enumerate().take(s.model.particle_count) {
+        particle.position = s.position[i];
+        particle.velocity = DVec3::ZERO;
+    }
+    scene
+}
+
+/// One throw from `release` at `velocity` with `spin` rev/s of backspin into `scene` as given
+/// (a fresh app for each throw, so no throw feels the last one's swing; a net at rest if
+/// `scene` is [`with_the_net_at_rest`]), followed until its outcome is known.
+pub fn throw_from_rest(scene: &SceneDescription, release: DVec3, velocity: DVec3, spin: f64) -> Outcome {
+    let mut sim = shooting_sim(scene, spin);
+    let ball = throw_ball(sim.world_mut(), release, velocity);
+    let (shot, touches) = follow_shot(&mut sim, ball, true, &mut SoakChecks::default());
+    Outcome::of(shot.made, touches)
 }
 
 /// As [`run_shots`], telling `shot_done` how many shots are done after each.
@@ -156,16 +296,9 @@ pub fn run_shots_with_progress(
     shooting: Shooting,
     mut shot_done: impl FnMut(u32),
 ) -> ShotsReport {
-    let mut scene = scene.clone();
-    scene.balls.clear();
-    let mut sim = HeadlessSim::new_with(&scene, |app| {
-        app.add_plugins(GamePlugin);
-    });
-    // As in the game, the net sleeps between shots and each ball wakes it: the soak covers that.
-    sim.settings_mut().sleeping = true;
-    sim.world_mut().resource_mut::<ReleaseSpin>().rev_per_s = shooting.spin;
+    let mut sim = shooting_sim(scene, shooting.spin);
     let settings = sim.world().resource::<crate::physics::PhysicsSettings>();
-    let (flight, dt) = (Flight::basketball(settings), settings.dt);
+    let flight = Flight::basketball(settings);
     let target = sim.world().resource::<super::Basket>().center;
     let mut rng = ShotRng::new(seed);
     let mut report = ShotsReport {
@@ -177,35 +310,19 @@ pub fn run_shots_with_progress(
     };
     let release = spot.floor_position() + DVec3::Y * shooting.release_height;
     let aimed = shooting.aim(&flight, release, target);
-    let steps = steps_per_tick(dt);
+    report.launch_speed = aimed.map(DVec3::length);
+    report.launch_angle_degrees = aimed.map(|v| v.y.atan2(v.x.hypot(v.z)).to_degrees());
     for done in 1..=shots {
-        let velocity = aimed.map_or(DVec3::ZERO, |v| shooting.noise.perturb(v, &mut rng));
+        let velocity = shooting.scattered(aimed, &mut rng);
         let made_before = sim.world().resource::<super::Score>().made;
         let ball = throw_ball(sim.world_mut(), release, velocity);
-        let mut elapsed = 0.0;
-        loop {
-            sim.run_steps(steps);
-            report.checks.check(&sim);
-            elapsed += steps as f64 * dt;
-            let shot = *sim.world().get::<Shot>(ball).expect("the shot's ball");
-            let y = sim.world().get::<Position>(ball).map_or(0.0, |p| p.y);
-            // Made, or down on the floor (a miss, or the made ball falling out of the net).
-            let settled = shot.made && (shooting.until_called || y < 1.0);
-            // Falling a ball's width below the rim and not in, it can no longer be made.
-            let vy = sim.world().get::<crate::physics::Velocity>(ball).map_or(0.0, |v| v.y);
-            let missed = shooting.until_called && !shot.made && y < target.y - 0.25 && vy < 0.0;
-            if settled || missed || (shot.resolved && !shot.made) || elapsed > SHOT_TIMEOUT || !sim.is_stable() {
-                break;
-            }
-        }
-        let shot = *sim.world().get::<Shot>(ball).unwrap();
-        let touches = *sim.world().get::<Touches>(ball).unwrap();
+        let (shot, touches) = follow_shot(&mut sim, ball, shooting.until_called, &mut report.checks);
         let made_now = sim.world().resource::<super::Score>().made;
         report.checks.makes_miscounted += u32::from(made_now - made_before != u32::from(shot.made));
         report.made += u32::from(shot.made);
         report.misses += u32::from(!shot.made);
         report.points += if shot.made { shot.points } else { 0 };
-        report.swishes += u32::from(shot.made && !touches.has(Touches::RIM) && !touches.has(Touches::BACKBOARD));
+        report.swishes += u32::from(Outcome::of(shot.made, touches) == Outcome::Swish);
         report.rim_hits += u32::from(touches.has(Touches::RIM));
         report.backboard_hits += u32::from(touches.has(Touches::BACKBOARD));
         sim.world_mut().despawn(ball);
@@ -213,4 +330,32 @@ pub fn run_shots_with_progress(
     }
     report.checks.conclude();
     report
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fails with a bank that also touched the rim called off the rim, or a miss called by what
+    /// it touched.
+    #[test]
+    fn a_made_shot_is_a_bank_if_it_touched_the_board_else_off_the_rim_if_it_touched_that() {
+        let touched = |flags: u8| Touches(flags);
+        assert_eq!(Outcome::of(true, touched(Touches::NET)), Outcome::Swish);
+        assert_eq!(
+            Outcome::of(true, touched(Touches::RIM | Touches::NET)),
+            Outcome::OffTheRim
+        );
+        assert_eq!(
+            Outcome::of(true, touched(Touches::BACKBOARD | Touches::RIM)),
+            Outcome::Bank
+        );
+        assert_eq!(Outcome::of(true, touched(Touches::BACKBOARD)), Outcome::Bank);
+        assert_eq!(Outcome::of(false, touched(0)), Outcome::Miss);
+        assert_eq!(
+            Outcome::of(false, touched(Touches::RIM | Touches::BACKBOARD)),
+            Outcome::Miss
+        );
+        assert!(Outcome::Bank.made() && !Outcome::Miss.made());
+    }
 }

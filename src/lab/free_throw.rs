@@ -1,14 +1,19 @@
 //! The free-throw study: the make percentage against the launch angle (with and without
 //! backspin) and against the aim point, each point many scattered shots through the game's own
-//! physics and scoring on the regulation hoop, after Tran and Silverberg, "Optimal release
-//! conditions for the free throw in men's basketball", J. Sports Sciences 26(11), 2008.
+//! physics and scoring on the regulation hoop, each into a net at rest, after Tran and
+//! Silverberg, "Optimal release conditions for the free throw in men's basketball", J. Sports
+//! Sciences 26(11), 2008; every percentage with its 95% interval, every comparison paired over
+//! the same draws, the best angle a fitted peak with its bootstrap interval.
 
+use bevy::math::DVec3;
+use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::game::shooting::ShotNoise;
-use crate::game::shots::{Shooting, run_shots};
+use crate::game::shooting::{ShotNoise, ShotRng};
+use crate::game::shots::{Outcome, Shooting, flight_in, throw_from_rest, with_the_net_at_rest};
 use crate::game::spots::SPOTS;
-use crate::scene::builtin;
+use crate::lab::stats::{Z_95, fitted_peak, paired_difference, wilson_interval};
+use crate::scene::{SceneDescription, builtin};
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FreeThrowConfig {
@@ -26,6 +31,10 @@ pub struct FreeThrowConfig {
     /// Where the ball leaves the hands, m above the floor (the paper's 7 ft).
     pub release_height: f64,
     pub seed: u64,
+    /// The peak is fitted to the angles this close to the best one measured, degrees.
+    pub fit_half_width: f64,
+    /// Resamples of the draws for the fitted peak's interval.
+    pub bootstrap_resamples: u32,
 }
 
 impl FreeThrowConfig {
@@ -42,6 +51,8 @@ impl FreeThrowConfig {
             },
             release_height: 2.13,
             seed: 1,
+            fit_half_width: 7.5,
+            bootstrap_resamples: 1000,
         }
     }
 
@@ -51,6 +62,7 @@ impl FreeThrowConfig {
             spins: vec![0.0, 3.0],
             aim_offsets: vec![0.0, 0.05],
             shots: 4,
+            bootstrap_resamples: 20,
             ..Self::full()
         }
     }
@@ -67,6 +79,54 @@ pub struct FreeThrowPoint {
     pub swishes: u32,
     /// Made over shots, percent.
     pub percent: f64,
+    /// The 95% interval of the make percentage (Wilson's).
+    pub percent_low: f64,
+    pub percent_high: f64,
+    /// This point's make percentage less the best of its panel's (the most made at its spin, or
+    /// the aim at the rim's centre), paired over the same draws.
+    pub against_reference: Difference,
+    /// Whether each shot went in, draw by draw (draw `i` the same at every point).
+    #[serde(skip)]
+    pub made_shots: Vec<bool>,
+}
+
+/// A difference of two make percentages over the same draws, percentage points, with its 95%
+/// interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Difference {
+    pub points: f64,
+    pub low: f64,
+    pub high: f64,
+}
+
+impl Difference {
+    /// `b` less `a`, shot by shot.
+    pub fn between(a: &[bool], b: &[bool]) -> Self {
+        let (d, low, high) = paired_difference(a, b, Z_95);
+        Self {
+            points: 100.0 * d,
+            low: 100.0 * low,
+            high: 100.0 * high,
+        }
+    }
+
+    /// Whether the interval leaves out zero: the two differ beyond the study's noise.
+    pub fn resolved(&self) -> bool {
+        self.low > 0.0 || self.high < 0.0
+    }
+}
+
+/// The launch angle of the most makes at one spin: the peak of a parabola fitted to the make
+/// percentages near the best angle measured, with the 2.5 and 97.5 percentiles of the peaks of
+/// the same fit to resampled draws.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FittedPeak {
+    pub spin: f64,
+    pub angle: Option<f64>,
+    pub low: Option<f64>,
+    pub high: Option<f64>,
+    /// The angles the parabola is fitted to.
+    pub fitted_to: Vec<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -78,15 +138,17 @@ pub struct FreeThrowStudy {
     pub best_angle: f64,
     /// The aim offsets at that angle and spin.
     pub by_offset: Vec<FreeThrowPoint>,
+    /// The fitted best angle at each spin.
+    pub peaks: Vec<FittedPeak>,
     /// Wall seconds the study took.
     pub seconds: f64,
 }
 
 impl FreeThrowStudy {
     /// At each launch angle scanned with no spin and with the most backspin, what the backspin
-    /// adds to the make percentage, in percentage points: `(angle, gain)`. Empty when the study
-    /// scanned no backspin.
-    pub fn spin_gains(&self) -> Vec<(f64, f64)> {
+    /// adds to the make percentage, paired over the same draws: `(angle, gain)`. Empty when the
+    /// study scanned no backspin.
+    pub fn spin_gains(&self) -> Vec<(f64, Difference)> {
         let most = self.config.spins.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         if most <= 0.0 {
             return Vec::new();
@@ -95,78 +157,141 @@ impl FreeThrowStudy {
             self.by_angle
                 .iter()
                 .find(|p| p.angle_degrees == angle && p.spin == spin && p.aim_offset == 0.0)
-                .map(|p| p.percent)
         };
         self.config
             .angles
             .iter()
-            .filter_map(|&angle| Some((angle, at(angle, most)? - at(angle, 0.0)?)))
+            .filter_map(|&angle| {
+                let (none, most) = (at(angle, 0.0)?, at(angle, most)?);
+                Some((angle, Difference::between(&none.made_shots, &most.made_shots)))
+            })
             .collect()
     }
 }
 
-/// Shots at one point, on the regulation hoop (with its air), from the free-throw line.
-fn point(config: &FreeThrowConfig, angle: f64, spin: f64, aim_offset: f64) -> FreeThrowPoint {
+/// Shots at one point from the free-throw line into `scene` (the regulation hoop, its air and
+/// its net at rest), each into a fresh app, the draws seed by seed the same at every point.
+fn point(config: &FreeThrowConfig, scene: &SceneDescription, angle: f64, spin: f64, aim_offset: f64) -> FreeThrowPoint {
     let shooting = Shooting {
         noise: config.noise,
         spin,
         launch_angle: Some(angle),
+        launch_speed: None,
         aim_offset,
         release_height: config.release_height,
         until_called: true,
     };
-    let report = run_shots(&builtin::hoop(), SPOTS[0], config.shots, config.seed, shooting);
+    let release = SPOTS[0].floor_position() + DVec3::Y * config.release_height;
+    let aimed = shooting.aim(&flight_in(scene), release, builtin::court::rim_center());
+    let mut rng = ShotRng::new(config.seed);
+    let outcomes: Vec<_> = (0..config.shots)
+        .map(|_| throw_from_rest(scene, release, shooting.scattered(aimed, &mut rng), spin))
+        .collect();
+    let made = outcomes.iter().filter(|o| o.made()).count() as u32;
+    let (low, high) = wilson_interval(made, config.shots, Z_95);
     FreeThrowPoint {
         angle_degrees: angle,
         spin,
         aim_offset,
-        shots: report.shots,
-        made: report.made,
-        swishes: report.swishes,
-        percent: 100.0 * f64::from(report.made) / f64::from(report.shots.max(1)),
+        shots: config.shots,
+        made,
+        swishes: outcomes.iter().filter(|&&o| o == Outcome::Swish).count() as u32,
+        percent: 100.0 * f64::from(made) / f64::from(config.shots.max(1)),
+        percent_low: 100.0 * low,
+        percent_high: 100.0 * high,
+        against_reference: Difference {
+            points: 0.0,
+            low: 0.0,
+            high: 0.0,
+        },
+        made_shots: outcomes.iter().map(|o| o.made()).collect(),
     }
 }
 
-/// Runs `points` (angle, spin, aim offset) on two threads, in order, telling `progress` as each
-/// is done.
+/// Runs `points` (angle, spin, aim offset) on the rayon pool, in order, telling `progress` as
+/// each is done.
 fn run_points(
     config: &FreeThrowConfig,
+    scene: &SceneDescription,
     points: &[(f64, f64, f64)],
     progress: &mut impl FnMut(&str),
 ) -> Vec<FreeThrowPoint> {
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let (sender, receiver) = std::sync::mpsc::channel();
-    let mut results: Vec<Option<FreeThrowPoint>> = vec![None; points.len()];
-    std::thread::scope(|scope| {
-        for _ in 0..2 {
-            let (next, sender) = (&next, sender.clone());
-            scope.spawn(move || {
-                loop {
-                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some(&(angle, spin, offset)) = points.get(i) else {
-                        break;
-                    };
-                    if sender.send((i, point(config, angle, spin, offset))).is_err() {
-                        break;
-                    }
-                }
-            });
-        }
-        drop(sender);
-        for (done, (i, result)) in receiver.iter().enumerate() {
+    let mut results = Vec::with_capacity(points.len());
+    // Two points at a time: the pool's threads share them, and progress is told between.
+    for pair in points.chunks(2) {
+        let done: Vec<FreeThrowPoint> = pair
+            .par_iter()
+            .map(|&(angle, spin, offset)| point(config, scene, angle, spin, offset))
+            .collect();
+        for result in done {
             progress(&format!(
                 "free throws: {} of {} points ({} deg, {} rev/s, aim {:+} m: {:.1}%)",
-                done + 1,
+                results.len() + 1,
                 points.len(),
                 result.angle_degrees,
                 result.spin,
                 result.aim_offset,
                 result.percent
             ));
-            results[i] = Some(result);
+            results.push(result);
         }
-    });
-    results.into_iter().flatten().collect()
+    }
+    results
+}
+
+/// The point of `points` that made the most (the first of equals).
+fn most_made<'a>(points: impl Iterator<Item = &'a FreeThrowPoint>) -> Option<&'a FreeThrowPoint> {
+    points.fold(None, |best: Option<&FreeThrowPoint>, p| match best {
+        Some(b) if b.made >= p.made => Some(b),
+        _ => Some(p),
+    })
+}
+
+/// Sets each point's difference against `reference` (found among `points` by `is_reference`).
+fn against(points: &mut [FreeThrowPoint], is_reference: impl Fn(&FreeThrowPoint) -> bool) {
+    let Some(reference) = points.iter().find(|p| is_reference(p)).map(|p| p.made_shots.clone()) else {
+        return;
+    };
+    for p in points.iter_mut() {
+        p.against_reference = Difference::between(&reference, &p.made_shots);
+    }
+}
+
+/// The fitted peak of the `spin` points of `by_angle`, and its interval from `config`'s
+/// resamples of the draws (the same resampled draws at every angle, as the shots share them).
+fn fitted_peak_at(config: &FreeThrowConfig, by_angle: &[FreeThrowPoint], spin: f64) -> FittedPeak {
+    let best = most_made(by_angle.iter().filter(|p| p.spin == spin)).map_or(f64::NAN, |p| p.angle_degrees);
+    let near: Vec<&FreeThrowPoint> = by_angle
+        .iter()
+        .filter(|p| p.spin == spin && (p.angle_degrees - best).abs() <= config.fit_half_width + 1e-9)
+        .collect();
+    let percents = |draws: &mut dyn Iterator<Item = usize>, shots: usize| -> Vec<(f64, f64)> {
+        let draws: Vec<usize> = draws.collect();
+        near.iter()
+            .map(|p| {
+                let made = draws.iter().filter(|&&i| p.made_shots[i]).count();
+                (p.angle_degrees, 100.0 * made as f64 / shots.max(1) as f64)
+            })
+            .collect()
+    };
+    let shots = near.first().map_or(0, |p| p.made_shots.len());
+    let angle = fitted_peak(&percents(&mut (0..shots), shots));
+    let mut rng = ShotRng::new(config.seed.wrapping_add(1));
+    let mut peaks: Vec<f64> = (0..config.bootstrap_resamples)
+        .filter_map(|_| {
+            let mut draws = (0..shots).map(|_| ((rng.uniform() * shots as f64) as usize).min(shots - 1));
+            fitted_peak(&percents(&mut draws, shots))
+        })
+        .collect();
+    peaks.sort_by(f64::total_cmp);
+    let quantile = |q: f64| peaks.get(((peaks.len() as f64 - 1.0) * q).round() as usize).copied();
+    FittedPeak {
+        spin,
+        angle,
+        low: quantile(0.025),
+        high: quantile(0.975),
+        fitted_to: near.iter().map(|p| p.angle_degrees).collect(),
+    }
 }
 
 /// The whole study: every angle with every spin at the rim's centre, then every aim offset at the
@@ -178,27 +303,39 @@ pub fn study(config: &FreeThrowConfig, mut progress: impl FnMut(&str)) -> FreeTh
         .iter()
         .flat_map(|&spin| config.angles.iter().map(move |&angle| (angle, spin, 0.0)))
         .collect();
-    let by_angle = run_points(config, &by_angle_points, &mut progress);
+    let scene = with_the_net_at_rest(&builtin::hoop());
+    let mut by_angle = run_points(config, &scene, &by_angle_points, &mut progress);
     let most_spin = config.spins.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let best_angle = by_angle
+    let best_angle = most_made(by_angle.iter().filter(|p| p.spin == most_spin)).map_or(f64::NAN, |p| p.angle_degrees);
+    for &spin in &config.spins {
+        let best = most_made(by_angle.iter().filter(|p| p.spin == spin)).map(|p| p.angle_degrees);
+        let (mut these, rest): (Vec<_>, Vec<_>) = by_angle.drain(..).partition(|p| p.spin == spin);
+        against(&mut these, |p| Some(p.angle_degrees) == best);
+        by_angle = rest.into_iter().chain(these).collect();
+    }
+    by_angle.sort_by(|a, b| {
+        a.spin
+            .total_cmp(&b.spin)
+            .then(a.angle_degrees.total_cmp(&b.angle_degrees))
+    });
+    let peaks = config
+        .spins
         .iter()
-        .filter(|p| p.spin == most_spin)
-        .fold(None::<&FreeThrowPoint>, |best, p| match best {
-            Some(b) if b.percent >= p.percent => Some(b),
-            _ => Some(p),
-        })
-        .map_or(f64::NAN, |p| p.angle_degrees);
+        .map(|&spin| fitted_peak_at(config, &by_angle, spin))
+        .collect();
     let offset_points: Vec<(f64, f64, f64)> = config
         .aim_offsets
         .iter()
         .map(|&offset| (best_angle, most_spin, offset))
         .collect();
-    let by_offset = run_points(config, &offset_points, &mut progress);
+    let mut by_offset = run_points(config, &scene, &offset_points, &mut progress);
+    against(&mut by_offset, |p| p.aim_offset == 0.0);
     FreeThrowStudy {
         config: config.clone(),
         by_angle,
         best_angle,
         by_offset,
+        peaks,
         seconds: timer.elapsed().as_secs_f64(),
     }
 }
@@ -207,6 +344,7 @@ pub fn study(config: &FreeThrowConfig, mut progress: impl FnMut(&str)) -> FreeTh
 mod tests {
     use super::*;
 
+    /// A point of 100 shots, the first `made` of the draws in.
     fn point(angle_degrees: f64, spin: f64, made: u32) -> FreeThrowPoint {
         FreeThrowPoint {
             angle_degrees,
@@ -216,6 +354,14 @@ mod tests {
             made,
             swishes: 0,
             percent: f64::from(made),
+            percent_low: 0.0,
+            percent_high: 100.0,
+            against_reference: Difference {
+                points: 0.0,
+                low: 0.0,
+                high: 0.0,
+            },
+            made_shots: (0..100).map(|i| i < made).collect(),
         }
     }
 
@@ -237,9 +383,17 @@ mod tests {
             ],
             best_angle: 55.0,
             by_offset: Vec::new(),
+            peaks: Vec::new(),
             seconds: 0.0,
         };
-        assert_eq!(study.spin_gains(), vec![(50.0, 15.0), (55.0, 14.0)]);
+        let gains: Vec<(f64, f64)> = study.spin_gains().iter().map(|(a, d)| (*a, d.points)).collect();
+        assert_eq!(gains.len(), 2);
+        for ((angle, gain), (want_angle, want)) in gains.into_iter().zip([(50.0, 15.0), (55.0, 14.0)]) {
+            assert!(angle == want_angle && (gain - want).abs() < 1e-9, "{angle}: {gain}");
+        }
+        // The draws nest (each point's makes are the first draws), so only the 15 that differ
+        // count, and the interval leaves out zero.
+        assert!(study.spin_gains()[0].1.resolved());
         let no_spin = FreeThrowStudy {
             config: FreeThrowConfig {
                 spins: vec![0.0],
@@ -248,5 +402,46 @@ mod tests {
             ..study.clone()
         };
         assert!(no_spin.spin_gains().is_empty());
+    }
+
+    /// Made percentages on a parabola peaking at 53 degrees (measured every 2.5): the fitted
+    /// peak is 53 and its interval holds it; the angles fitted are those within the half width
+    /// of the best measured (52.5). Fails with the fit taken over every angle, or the interval's
+    /// ends swapped.
+    #[test]
+    fn the_best_angle_is_the_fitted_peak_with_its_interval() {
+        let angles = [40.0, 45.0, 47.5, 50.0, 52.5, 55.0, 57.5, 60.0, 70.0];
+        let by_angle: Vec<FreeThrowPoint> = angles
+            .iter()
+            .map(|&a: &f64| {
+                let percent = if a == 70.0 {
+                    0.0
+                } else {
+                    80.0 - 0.3 * (a - 53.0) * (a - 53.0)
+                };
+                point(a, 3.0, percent.round() as u32)
+            })
+            .collect();
+        let config = FreeThrowConfig {
+            bootstrap_resamples: 200,
+            ..FreeThrowConfig::full()
+        };
+        let peak = fitted_peak_at(&config, &by_angle, 3.0);
+        assert_eq!(peak.fitted_to, vec![45.0, 47.5, 50.0, 52.5, 55.0, 57.5, 60.0]);
+        let angle = peak.angle.unwrap();
+        assert!((angle - 53.0).abs() < 0.2, "{peak:?}");
+        let (low, high) = (peak.low.unwrap(), peak.high.unwrap());
+        assert!(low < angle && angle < high && high - low < 5.0, "{peak:?}");
+    }
+
+    /// Each point against the reference: the reference itself 0, the others their paired
+    /// difference.
+    #[test]
+    fn each_point_is_compared_with_its_panels_reference() {
+        let mut points = vec![point(50.0, 3.0, 60), point(55.0, 3.0, 70), point(60.0, 3.0, 65)];
+        against(&mut points, |p| p.angle_degrees == 55.0);
+        let differences: Vec<f64> = points.iter().map(|p| p.against_reference.points).collect();
+        assert_eq!(differences, vec![-10.0, 0.0, -5.0]);
+        assert!(!points[1].against_reference.resolved());
     }
 }

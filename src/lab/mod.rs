@@ -7,6 +7,8 @@ pub mod naive;
 pub mod plot;
 pub mod resolution;
 pub mod stability_map;
+pub mod stats;
+pub mod success_region;
 pub mod work_precision;
 
 use crate::headless::HeadlessSim;

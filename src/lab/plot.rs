@@ -19,6 +19,9 @@ pub enum Style {
     Dots,
     /// Crosses only (blown-up runs, placed where they would be).
     Crosses,
+    /// Vertical bars with end ticks, each from one point to the next: the points come in pairs,
+    /// `(x, low)` then `(x, high)` (an interval at each x).
+    Bars,
 }
 
 #[derive(Debug, Clone)]
@@ -186,6 +189,9 @@ where
                 match style {
                     Style::Crosses => Cross::new((x + 10, y), 5, color.stroke_width(2)).into_dyn(),
                     Style::Dots => Circle::new((x + 10, y), 4, color.filled()).into_dyn(),
+                    Style::Bars => {
+                        PathElement::new(vec![(x + 10, y - 7), (x + 10, y + 7)], color.stroke_width(1)).into_dyn()
+                    }
                     _ => PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)).into_dyn(),
                 }
             }
@@ -196,8 +202,22 @@ where
             }
             Style::Dots => context.draw_series(points.iter().map(|p| Circle::new(*p, 4, color.filled())))?,
             Style::Crosses => context.draw_series(points.iter().map(|p| Cross::new(*p, 6, color.stroke_width(2))))?,
+            Style::Bars => {
+                let tick = |at: (f64, f64)| {
+                    EmptyElement::at(at) + PathElement::new(vec![(-4, 0), (4, 0)], color.stroke_width(1))
+                };
+                context.draw_series(points.chunks_exact(2).flat_map(|pair| [tick(pair[0]), tick(pair[1])]))?;
+                context.draw_series(
+                    points
+                        .chunks_exact(2)
+                        .map(|pair| PathElement::new(vec![pair[0], pair[1]], color.stroke_width(1))),
+                )?
+            }
         };
-        drawn.label(&series.name).legend(legend(series.style));
+        // A series without a name has no line in the legend.
+        if !series.name.is_empty() {
+            drawn.label(&series.name).legend(legend(series.style));
+        }
         if series.style == Style::LineAndDots {
             context.draw_series(points.iter().map(|p| Circle::new(*p, 3, color.filled())))?;
         }

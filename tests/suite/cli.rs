@@ -302,6 +302,64 @@ fn simulate_shots_take_the_spin_the_launch_angle_and_the_aim_offset() {
     assert_eq!(without_shots.status.code(), Some(2));
 }
 
+/// `--speed` with `--angle` throws as given, nothing solved: the speed the shooter solves for a
+/// 52 degree free throw (which the report names), given back as `--speed`, goes in as the solved
+/// throw does, and 0.4 m/s less falls short at the front of the rim. `--speed` out of the power
+/// meter's span, without `--angle`, or with `--aim-offset` (which only a solved throw uses) is an
+/// error that names what is wrong.
+///
+/// Fails with `--speed` ignored (the short throw is solved and goes in).
+#[test]
+fn simulate_shots_with_a_speed_throw_it_as_given() {
+    let shots = |extra: &[&str]| {
+        let base = [
+            "simulate", "--scene", "hoop", "--shots", "2", "--noise", "0,0", "--angle", "52",
+        ];
+        json(&swish(&[&base[..], extra].concat()))
+    };
+    let solved = shots(&[]);
+    let speed = solved["launch_speed"].as_f64().expect("the solved throw's speed");
+    assert!(
+        (solved["launch_angle_degrees"].as_f64().unwrap() - 52.0).abs() < 1e-9,
+        "{solved}"
+    );
+    assert!((6.0..8.0).contains(&speed), "{solved}");
+    let given = shots(&["--speed", &speed.to_string()]);
+    assert_eq!(given["made"].as_u64(), Some(2), "{given}");
+    assert!(
+        (given["launch_speed"].as_f64().unwrap() - speed).abs() < 1e-9,
+        "{given}"
+    );
+    let short = shots(&["--speed", &(speed - 0.4).to_string()]);
+    assert_eq!(short["made"].as_u64(), Some(0), "{short}");
+    assert!(
+        (short["launch_speed"].as_f64().unwrap() - (speed - 0.4)).abs() < 1e-9,
+        "{short}"
+    );
+    for (args, named) in [
+        (
+            &["--angle", "52", "--speed", "30"][..],
+            "--speed must be from 5 to 12 m/s",
+        ),
+        (&["--speed", "7"][..], "--speed needs --angle"),
+        (
+            &["--angle", "52", "--speed", "7", "--aim-offset", "0.05"][..],
+            "--aim-offset",
+        ),
+        (&["--angle", "52", "--speed", "NaN"][..], "--speed"),
+    ] {
+        let output = swish(&[&["simulate", "--scene", "hoop", "--shots", "1"][..], args].concat());
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(named), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+    let without_shots = swish(&[
+        "simulate", "--scene", "hoop", "--steps", "1", "--angle", "52", "--speed", "7",
+    ]);
+    assert_eq!(without_shots.status.code(), Some(2));
+}
+
 #[test]
 fn play_without_a_display_says_what_to_do_instead_and_exits_1() {
     let output = Command::new(env!("CARGO_BIN_EXE_swish"))
@@ -435,6 +493,9 @@ fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
         "net-resolution",
         "free-throw-angle",
         "free-throw-aim",
+        "success-region-0-rev-per-s",
+        "success-region-3-rev-per-s",
+        "success-region-width",
     ] {
         for extension in ["svg", "png"] {
             let path = out.join(format!("{stem}.{extension}"));
@@ -451,6 +512,7 @@ fn chart_writes_every_chart_as_svg_png_and_csv_and_measures_the_orders() {
         "stability-map",
         "net-resolution",
         "free-throw",
+        "success-region",
     ] {
         let text = std::fs::read_to_string(out.join(format!("{csv}.csv"))).unwrap();
         assert!(text.lines().count() > 5, "{csv}.csv has no rows");

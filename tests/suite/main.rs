@@ -11,6 +11,7 @@ mod controls;
 mod convergence;
 mod ecs_model;
 mod energy;
+mod free_throw_study;
 mod fuzz_scenes;
 mod game_rules;
 mod gamepad;

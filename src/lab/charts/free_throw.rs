@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use crate::lab::free_throw::FreeThrowStudy;
+use crate::lab::free_throw::{FreeThrowPoint, FreeThrowStudy};
 use crate::lab::plot::{Chart, Corner, PALETTE, Series, Style, write_chart, write_csv};
 
 pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, String> {
@@ -22,6 +22,11 @@ pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, S
                 format!("{}", p.made),
                 format!("{}", p.swishes),
                 format!("{:.2}", p.percent),
+                format!("{:.2}", p.percent_low),
+                format!("{:.2}", p.percent_high),
+                format!("{:.2}", p.against_reference.points),
+                format!("{:.2}", p.against_reference.low),
+                format!("{:.2}", p.against_reference.high),
             ]
         })
         .collect();
@@ -37,6 +42,11 @@ pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, S
             "made",
             "swishes",
             "made_percent",
+            "made_percent_95_low",
+            "made_percent_95_high",
+            "against_reference_points",
+            "against_reference_95_low",
+            "against_reference_95_high",
         ],
         &rows,
     )?];
@@ -44,29 +54,46 @@ pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, S
         "{} shots a point, {} deg and {}% scatter",
         config.shots, config.noise.angle_degrees, config.noise.speed_percent
     );
-    let series: Vec<Series> = config
+    let mut series: Vec<Series> = config
         .spins
         .iter()
         .enumerate()
-        .map(|(i, &spin)| {
+        .flat_map(|(i, &spin)| {
             let points: Vec<(f64, f64)> = study
                 .by_angle
                 .iter()
                 .filter(|p| p.spin == spin)
                 .map(|p| (p.angle_degrees, p.percent))
                 .collect();
-            let best = points
-                .iter()
-                .copied()
-                .fold((f64::NAN, -1.0), |b, p| if p.1 > b.1 { p } else { b });
-            Series {
-                name: format!("{spin} rev/s backspin (best {} deg, {:.1}%)", best.0, best.1),
-                points,
-                color: PALETTE[3 - i.min(3)],
-                style: Style::LineAndDots,
-            }
+            let peak = study.peaks.iter().find(|p| p.spin == spin);
+            let fitted = match peak.map(|p| (p.angle, p.low, p.high)) {
+                Some((Some(angle), Some(low), Some(high))) => {
+                    format!("best {angle:.1} deg, 95%: {low:.1} to {high:.1}")
+                }
+                _ => "no peak fitted".to_owned(),
+            };
+            let color = PALETTE[3 - i.min(3)];
+            [
+                Series {
+                    name: format!("{spin} rev/s backspin ({fitted})"),
+                    points,
+                    color,
+                    style: Style::LineAndDots,
+                },
+                intervals(
+                    study.by_angle.iter().filter(|p| p.spin == spin),
+                    |p| p.angle_degrees,
+                    color,
+                ),
+            ]
         })
         .collect();
+    series.push(Series {
+        name: "95% intervals (Wilson)".into(),
+        points: Vec::new(),
+        color: PALETTE[5],
+        style: Style::Bars,
+    });
     let by_angle = Chart {
         title: format!("free throws released at {} m: {scatter}", config.release_height),
         x_label: "launch angle (degrees), the speed solved for it".into(),
@@ -84,18 +111,40 @@ pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, S
         y_label: "made (%)".into(),
         log_x: false,
         log_y: false,
-        series: vec![Series {
-            name: format!("{} deg, {spin} rev/s", study.best_angle),
-            points: study
-                .by_offset
-                .iter()
-                .map(|p| (100.0 * p.aim_offset, p.percent))
-                .collect(),
-            color: PALETTE[3],
-            style: Style::LineAndDots,
-        }],
+        series: vec![
+            Series {
+                name: format!("{} deg, {spin} rev/s", study.best_angle),
+                points: study
+                    .by_offset
+                    .iter()
+                    .map(|p| (100.0 * p.aim_offset, p.percent))
+                    .collect(),
+                color: PALETTE[3],
+                style: Style::LineAndDots,
+            },
+            Series {
+                name: "95% intervals (Wilson)".into(),
+                ..intervals(study.by_offset.iter(), |p| 100.0 * p.aim_offset, PALETTE[3])
+            },
+        ],
         legend: Corner::LowerRight,
     };
     files.extend(write_chart(&by_offset, out, "free-throw-aim")?);
     Ok(files)
+}
+
+/// The 95% intervals of `points` as bars at `x` of each, unnamed (no line in the legend).
+fn intervals<'a>(
+    points: impl Iterator<Item = &'a FreeThrowPoint>,
+    x: impl Fn(&FreeThrowPoint) -> f64,
+    color: plotters::style::RGBColor,
+) -> Series {
+    Series {
+        name: String::new(),
+        points: points
+            .flat_map(|p| [(x(p), p.percent_low), (x(p), p.percent_high)])
+            .collect(),
+        color,
+        style: Style::Bars,
+    }
 }

@@ -1,5 +1,5 @@
-//! `swish chart`: runs the four studies (work against precision, the stability map, the net
-//! resolution study, the free throw) and writes each chart as SVG and PNG with the CSV behind it.
+//! `swish chart`: runs the five studies (work against precision, the stability map, the net
+//! resolution study, the free throw, the free throw's success region) and writes each chart as SVG and PNG with the CSV behind it.
 
 use std::path::Path;
 
@@ -9,10 +9,12 @@ mod free_throw;
 mod precision;
 mod resolution;
 mod stability;
+mod success_region;
 
 use super::free_throw::{FreeThrowConfig, FreeThrowStudy};
 use super::resolution::{ResolutionConfig, ResolutionStudy};
 use super::stability_map::{MapConfig, StabilityMap};
+use super::success_region::{RegionConfig, SuccessRegion};
 use super::work_precision::{SweepConfig, WorkPrecision};
 use crate::scene::{self, builtin};
 
@@ -23,6 +25,7 @@ pub struct ChartReport {
     pub stability: Option<StabilityMap>,
     pub resolution: Option<ResolutionStudy>,
     pub free_throw: Option<FreeThrowStudy>,
+    pub success_region: Option<SuccessRegion>,
     pub files: Vec<String>,
     pub seconds: f64,
 }
@@ -37,6 +40,7 @@ pub struct ChartPlan {
     pub map: MapConfig,
     pub resolution: ResolutionConfig,
     pub free_throw: FreeThrowConfig,
+    pub success_region: RegionConfig,
     /// Run only this study.
     pub only: Option<Study>,
 }
@@ -52,6 +56,8 @@ pub enum Study {
     Resolution,
     /// The free throw's make rate against the launch angle and the aim.
     FreeThrow,
+    /// The free throws that go in without scatter, by launch angle and speed.
+    SuccessRegion,
 }
 
 impl ChartPlan {
@@ -89,6 +95,7 @@ impl ChartPlan {
             map: MapConfig::full(),
             resolution: ResolutionConfig::full(),
             free_throw: FreeThrowConfig::full(),
+            success_region: RegionConfig::full(),
             only: None,
         }
     }
@@ -123,6 +130,7 @@ impl ChartPlan {
                 tolerance: 0.05,
             },
             free_throw: FreeThrowConfig::quick(),
+            success_region: RegionConfig::quick(),
             only: None,
         }
     }
@@ -175,12 +183,20 @@ pub fn make_charts(plan: &ChartPlan, out: &Path, mut progress: impl FnMut(&str))
         files.extend(free_throw::write(&study, out)?);
         free_throw = Some(study);
     }
+    let mut success_region = None;
+    if runs(Study::SuccessRegion) {
+        progress("success region");
+        let region = super::success_region::study(&plan.success_region, &mut progress);
+        files.extend(success_region::write(&region, out)?);
+        success_region = Some(region);
+    }
 
     Ok(ChartReport {
         work_precision,
         stability,
         resolution,
         free_throw,
+        success_region,
         files,
         seconds: timer.elapsed().as_secs_f64(),
     })
