@@ -73,6 +73,10 @@ pub struct SimulateArgs {
     /// this speed and angle, straight at the basket, and nothing is solved (with --shots).
     #[arg(long, value_name = "M_PER_S", allow_hyphen_values = true)]
     pub speed: Option<f64>,
+    /// Release the ball this high above the floor, m, 1.5 to 3 (default 2.2, the game's; with
+    /// --shots).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub release_height: Option<f64>,
     /// Aim this far past the rim's centre, m, along the line to the basket (negative: short of
     /// it; default 0; with --shots).
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
@@ -81,6 +85,8 @@ pub struct SimulateArgs {
 
 /// The aim offsets `--aim-offset` takes, m: within the rim's inner radius of its centre.
 pub const AIM_OFFSET_RANGE: std::ops::RangeInclusive<f64> = -0.2..=0.2;
+/// The release heights `--release-height` takes, m.
+pub const RELEASE_HEIGHT_RANGE: std::ops::RangeInclusive<f64> = 1.5..=3.0;
 /// The launch speeds `--speed` takes, m/s: the power meter's.
 pub const LAUNCH_SPEED_RANGE: std::ops::RangeInclusive<f64> =
     crate::game::shooting::MIN_THROW_SPEED..=crate::game::shooting::MAX_THROW_SPEED;
@@ -109,9 +115,16 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         }
         return run_shots(args, &scene, shots);
     }
-    if args.spin.is_some() || args.angle.is_some() || args.speed.is_some() || args.aim_offset.is_some() {
+    if args.spin.is_some()
+        || args.angle.is_some()
+        || args.speed.is_some()
+        || args.aim_offset.is_some()
+        || args.release_height.is_some()
+    {
         return Err(CliError::Input(
-            "--spin, --angle, --speed and --aim-offset describe the shooter: they need --shots".into(),
+            "--spin, --angle, --speed, --aim-offset and --release-height describe the shooter: they need \
+             --shots"
+                .into(),
         ));
     }
     let steps = match (args.steps, args.time) {
@@ -203,8 +216,8 @@ fn run_shots(args: &SimulateArgs, scene: &crate::scene::SceneDescription, shots:
     }
 }
 
-/// The shooter `--noise`, `--spin`, `--angle`, `--speed` and `--aim-offset` describe, each
-/// checked.
+/// The shooter `--noise`, `--spin`, `--angle`, `--speed`, `--aim-offset` and
+/// `--release-height` describe, each checked.
 fn shooting(args: &SimulateArgs) -> Result<Shooting, CliError> {
     if args.speed.is_some() && args.angle.is_none() {
         return Err(CliError::Input(
@@ -246,6 +259,12 @@ fn shooting(args: &SimulateArgs) -> Result<Shooting, CliError> {
             .map(|speed| within("speed", speed, LAUNCH_SPEED_RANGE, "m/s"))
             .transpose()?,
         aim_offset: within("aim-offset", args.aim_offset.unwrap_or(0.0), AIM_OFFSET_RANGE, "m")?,
+        release_height: within(
+            "release-height",
+            args.release_height.unwrap_or(crate::game::spots::RELEASE_HEIGHT),
+            RELEASE_HEIGHT_RANGE,
+            "m",
+        )?,
         ..Shooting::with_noise(noise)
     })
 }

@@ -19,9 +19,12 @@ pub struct RegionConfig {
     pub angles: Vec<f64>,
     /// Backspin at release, rev/s: one region each.
     pub spins: Vec<f64>,
-    /// At each angle the speeds scanned reach this far either side of the speed solved for the
-    /// rim's centre, m/s.
-    pub speed_half_width: f64,
+    /// At each angle the speeds are scanned down from the speed solved for the rim's centre, and
+    /// up from it, each way until this many throws in a row miss (a gap of misses narrower than
+    /// that, between the direct makes and the banks off the board, is crossed)...
+    pub misses_to_stop: u32,
+    /// ...or this far from the centre, m/s.
+    pub max_reach: f64,
     /// The step between speeds, m/s.
     pub speed_step: f64,
     /// Where the ball leaves the hands, m above the floor (Tran and Silverberg's 7 ft).
@@ -33,7 +36,8 @@ impl RegionConfig {
         Self {
             angles: (0..=100).map(|i| 40.0 + 0.25 * f64::from(i)).collect(),
             spins: vec![0.0, 3.0],
-            speed_half_width: 0.35,
+            misses_to_stop: 20,
+            max_reach: 1.5,
             speed_step: 0.01,
             release_height: 2.13,
         }
@@ -42,18 +46,30 @@ impl RegionConfig {
     pub fn quick() -> Self {
         Self {
             angles: vec![45.0, 52.0, 60.0],
-            speed_half_width: 0.1,
+            misses_to_stop: 2,
+            max_reach: 0.2,
             speed_step: 0.1,
             ..Self::full()
         }
     }
 
-    /// The speeds scanned about `centre`, slowest first: the centre and whole steps either side.
-    pub fn speeds_about(&self, centre: f64) -> Vec<f64> {
-        let steps = (self.speed_half_width / self.speed_step + 1e-9).floor() as i32;
-        (-steps..=steps)
-            .map(|k| centre + f64::from(k) * self.speed_step)
-            .collect()
+    /// The throws at one angle, slowest first: from `centre` down, then from a step above it up,
+    /// each way until [`RegionConfig::misses_to_stop`] in a row miss or the next would lie past
+    /// [`RegionConfig::max_reach`]; `throw` gives each speed's outcome.
+    pub fn scan(&self, centre: f64, mut throw: impl FnMut(f64) -> Outcome) -> Vec<(f64, Outcome)> {
+        let mut scanned = Vec::new();
+        for (way, first) in [(-1.0, 0), (1.0, 1)] {
+            let (mut k, mut misses) = (first, 0);
+            while misses < self.misses_to_stop && f64::from(k) * self.speed_step <= self.max_reach + 1e-9 {
+                let speed = centre + way * f64::from(k) * self.speed_step;
+                let outcome = throw(speed);
+                misses = if outcome.made() { 0 } else { misses + 1 };
+                scanned.push((speed, outcome));
+                k += 1;
+            }
+        }
+        scanned.sort_by(|a, b| a.0.total_cmp(&b.0));
+        scanned
     }
 }
 
@@ -83,6 +99,8 @@ pub struct RegionBand {
     pub banks: u32,
     /// The speeds that go in, m/s: the throws made times the step.
     pub made_width: f64,
+    /// The speeds that go in without touching the board (swishes and in off the rim), m/s.
+    pub direct_width: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -90,8 +108,8 @@ pub struct SuccessRegion {
     pub config: RegionConfig,
     pub throws: Vec<RegionThrow>,
     pub bands: Vec<RegionBand>,
-    /// Makes at the slowest or fastest speed scanned: nonzero when the scan is too narrow to hold
-    /// the region.
+    /// Makes at the slowest or fastest speed scanned at an angle: nonzero when a scan stopped at
+    /// its reach and not at a run of misses, so the region reaches past it.
     pub makes_at_the_edge: u32,
     /// Wall seconds the study took.
     pub seconds: f64,
@@ -118,11 +136,12 @@ fn band_of(angle: f64, spin: f64, centre_speed: Option<f64>, throws: &[RegionThr
         swishes: count(Outcome::Swish),
         banks: count(Outcome::Bank),
         made_width: made.len() as f64 * step,
+        direct_width: f64::from(count(Outcome::Swish) + count(Outcome::OffTheRim)) * step,
     }
 }
 
-/// Scans every angle and spin of `config` on the regulation hoop from the free-throw line, the
-/// throws of each angle on the rayon pool, telling `progress` as each angle is done.
+/// Scans every angle and spin of `config` on the regulation hoop from the free-throw line, a few
+/// angles at a time on the rayon pool, telling `progress` as each angle is done.
 pub fn study(config: &RegionConfig, mut progress: impl FnMut(&str)) -> SuccessRegion {
     let timer = std::time::Instant::now();
     let scene = with_the_net_at_rest(&builtin::hoop());
@@ -130,33 +149,46 @@ pub fn study(config: &RegionConfig, mut progress: impl FnMut(&str)) -> SuccessRe
     let release = SPOTS[0].floor_position() + DVec3::Y * config.release_height;
     let rim = builtin::court::rim_center();
     let heading = DVec3::new(rim.x - release.x, 0.0, rim.z - release.z).normalize();
-    let mut throws = Vec::new();
-    let mut bands = Vec::new();
-    let mut makes_at_the_edge = 0;
-    let total = config.spins.len() * config.angles.len();
-    for &spin in &config.spins {
-        for &angle in &config.angles {
-            let pitch = angle.to_radians();
-            let direction = heading * pitch.cos() + DVec3::Y * pitch.sin();
-            let centre_speed = flight
-                .throw_at_pitch(release, rim, pitch, rev_per_s(spin))
-                .map(DVec3::length);
-            let speeds = centre_speed.map_or_else(Vec::new, |centre| config.speeds_about(centre));
-            let these: Vec<RegionThrow> = speeds
-                .par_iter()
-                .map(|&speed| RegionThrow {
-                    angle_degrees: angle,
-                    speed,
-                    spin,
-                    outcome: throw_from_rest(&scene, release, direction * speed, spin),
-                })
-                .collect();
+    let tasks: Vec<(f64, f64)> = config
+        .spins
+        .iter()
+        .flat_map(|&spin| config.angles.iter().map(move |&angle| (spin, angle)))
+        .collect();
+    let scan = |&(spin, angle): &(f64, f64)| {
+        let pitch = f64::to_radians(angle);
+        let direction = heading * pitch.cos() + DVec3::Y * pitch.sin();
+        let centre_speed = flight
+            .throw_at_pitch(release, rim, pitch, rev_per_s(spin))
+            .map(DVec3::length);
+        let scanned = centre_speed.map_or_else(Vec::new, |centre| {
+            config.scan(centre, |speed| {
+                throw_from_rest(&scene, release, direction * speed, spin)
+            })
+        });
+        let these: Vec<RegionThrow> = scanned
+            .into_iter()
+            .map(|(speed, outcome)| RegionThrow {
+                angle_degrees: angle,
+                speed,
+                spin,
+                outcome,
+            })
+            .collect();
+        (band_of(angle, spin, centre_speed, &these, config.speed_step), these)
+    };
+    let (mut throws, mut bands, mut makes_at_the_edge) = (Vec::new(), Vec::new(), 0);
+    // A few angles at a time on the rayon pool, each scanned in order; progress between.
+    for chunk in tasks.chunks(4) {
+        let done: Vec<(RegionBand, Vec<RegionThrow>)> = chunk.par_iter().map(scan).collect();
+        for (band, these) in done {
             let edges = [these.first(), these.last()];
             makes_at_the_edge += edges.iter().flatten().filter(|t| t.outcome.made()).count() as u32;
-            let band = band_of(angle, spin, centre_speed, &these, config.speed_step);
             progress(&format!(
-                "success region: {} of {total} ({angle} deg, {spin} rev/s: {} of {} in)",
+                "success region: {} of {} ({} deg, {} rev/s: {} of {} in)",
                 bands.len() + 1,
+                tasks.len(),
+                band.angle_degrees,
+                band.spin,
                 band.made,
                 these.len()
             ));
@@ -201,18 +233,41 @@ mod tests {
         assert_eq!((band.slowest_made, band.fastest_made), (Some(7.01), Some(7.04)));
         assert_eq!((band.made, band.swishes, band.banks), (4, 2, 1));
         assert!((band.made_width - 0.04).abs() < 1e-12);
+        assert!((band.direct_width - 0.03).abs() < 1e-12, "the bank left out");
     }
 
+    /// Made from 6.95 to 7.15 m/s and at 7.45: scanned every 0.1 m/s from 7.0, two misses in a
+    /// row stop each way before the island at 7.4, three cross the gap to it; an unbroken run
+    /// stops at the reach. Fails with the scan stopped at the first miss, or past the reach.
     #[test]
-    fn the_speeds_scanned_are_centred_whole_steps() {
-        let config = RegionConfig {
-            speed_half_width: 0.03,
-            speed_step: 0.01,
+    fn a_scan_runs_each_way_until_a_run_of_misses_or_its_reach() {
+        let made = |speed: f64| {
+            if (6.95..7.15).contains(&speed) || (speed - 7.4).abs() < 0.01 {
+                Outcome::Swish
+            } else {
+                Outcome::Miss
+            }
+        };
+        let speeds = |config: &RegionConfig, throw: &dyn Fn(f64) -> Outcome| -> Vec<i64> {
+            config
+                .scan(7.0, throw)
+                .iter()
+                .map(|(s, _)| (s * 10.0).round() as i64)
+                .collect()
+        };
+        let two = RegionConfig {
+            misses_to_stop: 2,
+            max_reach: 1.0,
+            speed_step: 0.1,
             ..RegionConfig::quick()
         };
-        let speeds = config.speeds_about(7.0);
-        assert_eq!(speeds.len(), 7);
-        assert!((speeds[0] - 6.97).abs() < 1e-12 && (speeds[6] - 7.03).abs() < 1e-12);
-        assert_eq!(speeds[3], 7.0);
+        assert_eq!(speeds(&two, &made), vec![68, 69, 70, 71, 72, 73]);
+        let three = RegionConfig {
+            misses_to_stop: 3,
+            ..two.clone()
+        };
+        assert_eq!(speeds(&three, &made), vec![67, 68, 69, 70, 71, 72, 73, 74, 75, 76, 77]);
+        let short = RegionConfig { max_reach: 0.2, ..two };
+        assert_eq!(speeds(&short, &|_| Outcome::Bank), vec![68, 69, 70, 71, 72]);
     }
 }

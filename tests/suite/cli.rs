@@ -360,6 +360,63 @@ fn simulate_shots_with_a_speed_throw_it_as_given() {
     assert_eq!(without_shots.status.code(), Some(2));
 }
 
+/// Any throw of the success region thrown again by `simulate --shots --angle --speed
+/// --release-height --spin --noise 0,0` is called the same: made or not, and a swish a swish.
+///
+/// Fails with `--release-height` ignored (the game's 2.2 m instead of the study's 2.13 m).
+#[test]
+fn a_throw_of_the_success_region_is_thrown_again_by_simulate() {
+    let out = std::env::temp_dir().join(format!("swish-region-{}", std::process::id()));
+    let report = quiet_json(&swish(&[
+        "chart",
+        "--quick",
+        "--only",
+        "success-region",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let region = &report["success_region"];
+    let height = region["config"]["release_height"].as_f64().unwrap();
+    let throws = region["throws"].as_array().unwrap();
+    let made = throws.iter().filter(|t| t["outcome"] != "miss").count();
+    assert!(made > 0 && made < throws.len(), "both makes and misses: {throws:?}");
+    for t in throws {
+        let arg = |key: &str| t[key].as_f64().unwrap().to_string();
+        let again = json(&swish(&[
+            "simulate",
+            "--scene",
+            "hoop",
+            "--shots",
+            "1",
+            "--noise",
+            "0,0",
+            "--angle",
+            &arg("angle_degrees"),
+            "--speed",
+            &arg("speed"),
+            "--spin",
+            &arg("spin"),
+            "--release-height",
+            &height.to_string(),
+        ]));
+        let outcome = t["outcome"].as_str().unwrap();
+        assert_eq!(
+            again["made"].as_u64(),
+            Some(u64::from(outcome != "miss")),
+            "{t}: {again}"
+        );
+        assert_eq!(
+            again["swishes"].as_u64(),
+            Some(u64::from(outcome == "swish")),
+            "{t}: {again}"
+        );
+    }
+    let bad = swish(&["simulate", "--scene", "hoop", "--shots", "1", "--release-height", "9"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--release-height must be from 1.5 to 3 m"));
+}
+
 #[test]
 fn play_without_a_display_says_what_to_do_instead_and_exits_1() {
     let output = Command::new(env!("CARGO_BIN_EXE_swish"))

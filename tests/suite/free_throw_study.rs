@@ -48,7 +48,8 @@ fn the_success_region_holds_the_solved_throw_and_not_the_short_one() {
     let config = RegionConfig {
         angles: vec![52.0],
         spins: vec![0.0, 3.0],
-        speed_half_width: 0.3,
+        misses_to_stop: 2,
+        max_reach: 0.3,
         speed_step: 0.15,
         ..RegionConfig::full()
     };

@@ -92,19 +92,33 @@ pub(super) fn write(region: &SuccessRegion, out: &Path) -> Result<Vec<String>, S
             .spins
             .iter()
             .enumerate()
-            .map(|(i, &spin)| Series {
-                name: format!("{spin} rev/s backspin"),
-                points: region
-                    .bands
-                    .iter()
-                    .filter(|b| b.spin == spin)
-                    .map(|b| (b.angle_degrees, b.made_width))
-                    .collect(),
-                color: PALETTE[3 - i.min(3)],
-                style: Style::LineAndDots,
+            .flat_map(|(i, &spin)| {
+                let width = |pick: fn(&crate::lab::success_region::RegionBand) -> f64| -> Vec<(f64, f64)> {
+                    region
+                        .bands
+                        .iter()
+                        .filter(|b| b.spin == spin)
+                        .map(|b| (b.angle_degrees, pick(b)))
+                        .collect()
+                };
+                let color = PALETTE[3 - i.min(3)];
+                [
+                    Series {
+                        name: format!("{spin} rev/s backspin, every make"),
+                        points: width(|b| b.made_width),
+                        color,
+                        style: Style::LineAndDots,
+                    },
+                    Series {
+                        name: format!("{spin} rev/s backspin, without the board"),
+                        points: width(|b| b.direct_width),
+                        color,
+                        style: Style::Line,
+                    },
+                ]
             })
             .collect(),
-        legend: Corner::LowerRight,
+        legend: Corner::UpperLeft,
     };
     files.extend(write_chart(&widths, out, "success-region-width")?);
     Ok(files)
