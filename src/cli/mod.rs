@@ -34,7 +34,7 @@ pub enum Command {
     /// Play the game in a window (the default).
     Play(play::PlayArgs),
     /// Run a scene headless and print its state as JSON.
-    Simulate(simulate::SimulateArgs),
+    Simulate(Box<simulate::SimulateArgs>),
     /// Predict (and optionally measure) the largest stable dt of each explicit integrator.
     Stability(stability::StabilityArgs),
     /// Time every integrator on the ECS path and on plain arrays, and the scaling.
