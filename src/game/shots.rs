@@ -73,6 +73,11 @@ impl Shooting {
         }
     }
 
+    /// Where the ball leaves the hands from `spot`: [`Shooting::release_height`] above it.
+    pub fn release_point(&self, spot: Spot) -> DVec3 {
+        spot.floor_position() + DVec3::Y * self.release_height
+    }
+
     /// The next throw's velocity: the `aimed` one scattered by the noise, drawing from `rng`
     /// (a ball dropped from the hand when no throw was found).
     pub fn scattered(&self, aimed: Option<DVec3>, rng: &mut ShotRng) -> DVec3 {
@@ -253,17 +258,11 @@ pub fn with_the_net_at_rest(scene: &SceneDescription) -> SceneDescription {
     let mut sim = HeadlessSim::new(&scene);
     let dt = sim.world().resource::<crate::physics::PhysicsSettings>().dt;
     let tick = steps_per_tick(dt);
-    let fastest = |sim: &HeadlessSim| {
-        let s = sim.solver();
-        (0..s.model.particle_count)
-            .map(|i| s.velocity[i].length())
-            .fold(0.0, f64::max)
-    };
     let (mut elapsed, mut still_for) = (0.0, 0.0);
     while still_for < 0.5 && elapsed < 20.0 && sim.is_stable() {
         sim.run_steps(tick);
         elapsed += tick as f64 * dt;
-        still_for = if fastest(&sim) < 0.1 * NET_AT_REST_SPEED {
+        still_for = if sim.solver().motion().fastest_knot_sq.sqrt() < 0.1 * NET_AT_REST_SPEED {
             still_for + tick as f64 * dt
         } else {
             0.0
@@ -308,7 +307,7 @@ pub fn run_shots_with_progress(
         shots,
         ..Default::default()
     };
-    let release = spot.floor_position() + DVec3::Y * shooting.release_height;
+    let release = shooting.release_point(spot);
     let aimed = shooting.aim(&flight, release, target);
     report.launch_speed = aimed.map(DVec3::length);
     report.launch_angle_degrees = aimed.map(|v| v.y.atan2(v.x.hypot(v.z)).to_degrees());

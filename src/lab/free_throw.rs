@@ -5,10 +5,10 @@
 //! Sciences 26(11), 2008; every percentage with its 95% interval, every comparison paired over
 //! the same draws, the best angle a fitted peak with its bootstrap interval.
 
-use bevy::math::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::game::flight::Flight;
 use crate::game::shooting::{ShotNoise, ShotRng};
 use crate::game::shots::{Outcome, Shooting, flight_in, throw_from_rest, with_the_net_at_rest};
 use crate::game::spots::SPOTS;
@@ -171,7 +171,13 @@ impl FreeThrowStudy {
 
 /// Shots at one point from the free-throw line into `scene` (the regulation hoop, its air and
 /// its net at rest), each into a fresh app, the draws seed by seed the same at every point.
-fn point(config: &FreeThrowConfig, scene: &SceneDescription, angle: f64, spin: f64, aim_offset: f64) -> FreeThrowPoint {
+fn point(
+    config: &FreeThrowConfig,
+    (scene, flight): (&SceneDescription, &Flight),
+    angle: f64,
+    spin: f64,
+    aim_offset: f64,
+) -> FreeThrowPoint {
     let shooting = Shooting {
         noise: config.noise,
         spin,
@@ -181,8 +187,8 @@ fn point(config: &FreeThrowConfig, scene: &SceneDescription, angle: f64, spin: f
         release_height: config.release_height,
         until_called: true,
     };
-    let release = SPOTS[0].floor_position() + DVec3::Y * config.release_height;
-    let aimed = shooting.aim(&flight_in(scene), release, builtin::court::rim_center());
+    let release = shooting.release_point(SPOTS[0]);
+    let aimed = shooting.aim(flight, release, builtin::court::rim_center());
     let mut rng = ShotRng::new(config.seed);
     let outcomes: Vec<_> = (0..config.shots)
         .map(|_| throw_from_rest(scene, release, shooting.scattered(aimed, &mut rng), spin))
@@ -212,7 +218,7 @@ fn point(config: &FreeThrowConfig, scene: &SceneDescription, angle: f64, spin: f
 /// each is done.
 fn run_points(
     config: &FreeThrowConfig,
-    scene: &SceneDescription,
+    hoop: (&SceneDescription, &Flight),
     points: &[(f64, f64, f64)],
     progress: &mut impl FnMut(&str),
 ) -> Vec<FreeThrowPoint> {
@@ -221,7 +227,7 @@ fn run_points(
     for pair in points.chunks(2) {
         let done: Vec<FreeThrowPoint> = pair
             .par_iter()
-            .map(|&(angle, spin, offset)| point(config, scene, angle, spin, offset))
+            .map(|&(angle, spin, offset)| point(config, hoop, angle, spin, offset))
             .collect();
         for result in done {
             progress(&format!(
@@ -304,20 +310,15 @@ pub fn study(config: &FreeThrowConfig, mut progress: impl FnMut(&str)) -> FreeTh
         .flat_map(|&spin| config.angles.iter().map(move |&angle| (angle, spin, 0.0)))
         .collect();
     let scene = with_the_net_at_rest(&builtin::hoop());
-    let mut by_angle = run_points(config, &scene, &by_angle_points, &mut progress);
+    let hoop = (&scene, &flight_in(&scene));
+    let mut by_angle = run_points(config, hoop, &by_angle_points, &mut progress);
     let most_spin = config.spins.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let best_angle = most_made(by_angle.iter().filter(|p| p.spin == most_spin)).map_or(f64::NAN, |p| p.angle_degrees);
-    for &spin in &config.spins {
-        let best = most_made(by_angle.iter().filter(|p| p.spin == spin)).map(|p| p.angle_degrees);
-        let (mut these, rest): (Vec<_>, Vec<_>) = by_angle.drain(..).partition(|p| p.spin == spin);
-        against(&mut these, |p| Some(p.angle_degrees) == best);
-        by_angle = rest.into_iter().chain(these).collect();
+    // The points come spin by spin, as listed: each spin's against its own best.
+    for these in by_angle.chunk_by_mut(|a, b| a.spin == b.spin) {
+        let best = most_made(these.iter()).map(|p| p.angle_degrees);
+        against(these, |p| Some(p.angle_degrees) == best);
     }
-    by_angle.sort_by(|a, b| {
-        a.spin
-            .total_cmp(&b.spin)
-            .then(a.angle_degrees.total_cmp(&b.angle_degrees))
-    });
     let peaks = config
         .spins
         .iter()
@@ -328,7 +329,7 @@ pub fn study(config: &FreeThrowConfig, mut progress: impl FnMut(&str)) -> FreeTh
         .iter()
         .map(|&offset| (best_angle, most_spin, offset))
         .collect();
-    let mut by_offset = run_points(config, &scene, &offset_points, &mut progress);
+    let mut by_offset = run_points(config, hoop, &offset_points, &mut progress);
     against(&mut by_offset, |p| p.aim_offset == 0.0);
     FreeThrowStudy {
         config: config.clone(),

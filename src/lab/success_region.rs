@@ -8,8 +8,8 @@ use bevy::math::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::game::flight::rev_per_s;
-use crate::game::shots::{Outcome, flight_in, throw_from_rest, with_the_net_at_rest};
+use crate::game::shooting::ShotNoise;
+use crate::game::shots::{Outcome, Shooting, flight_in, throw_from_rest, with_the_net_at_rest};
 use crate::game::spots::SPOTS;
 use crate::scene::builtin;
 
@@ -146,23 +146,29 @@ pub fn study(config: &RegionConfig, mut progress: impl FnMut(&str)) -> SuccessRe
     let timer = std::time::Instant::now();
     let scene = with_the_net_at_rest(&builtin::hoop());
     let flight = flight_in(&scene);
-    let release = SPOTS[0].floor_position() + DVec3::Y * config.release_height;
     let rim = builtin::court::rim_center();
-    let heading = DVec3::new(rim.x - release.x, 0.0, rim.z - release.z).normalize();
+    // The shooter `swish simulate --shots --angle --speed` is: the same throw from the same point.
+    let shooter = |spin: f64, angle: f64, speed: Option<f64>| Shooting {
+        noise: ShotNoise::NONE,
+        spin,
+        launch_angle: Some(angle),
+        launch_speed: speed,
+        aim_offset: 0.0,
+        release_height: config.release_height,
+        until_called: true,
+    };
+    let release = shooter(0.0, 0.0, None).release_point(SPOTS[0]);
     let tasks: Vec<(f64, f64)> = config
         .spins
         .iter()
         .flat_map(|&spin| config.angles.iter().map(move |&angle| (spin, angle)))
         .collect();
     let scan = |&(spin, angle): &(f64, f64)| {
-        let pitch = f64::to_radians(angle);
-        let direction = heading * pitch.cos() + DVec3::Y * pitch.sin();
-        let centre_speed = flight
-            .throw_at_pitch(release, rim, pitch, rev_per_s(spin))
-            .map(DVec3::length);
+        let centre_speed = shooter(spin, angle, None).aim(&flight, release, rim).map(DVec3::length);
         let scanned = centre_speed.map_or_else(Vec::new, |centre| {
             config.scan(centre, |speed| {
-                throw_from_rest(&scene, release, direction * speed, spin)
+                let velocity = shooter(spin, angle, Some(speed)).aim(&flight, release, rim);
+                throw_from_rest(&scene, release, velocity.expect("a throw given its speed"), spin)
             })
         });
         let these: Vec<RegionThrow> = scanned

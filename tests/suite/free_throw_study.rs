@@ -14,10 +14,7 @@ fn fastest_knot_over_a_second(scene: &swish::scene::SceneDescription) -> f64 {
     let mut fastest: f64 = 0.0;
     for _ in 0..50 {
         sim.run_steps(steps);
-        let s = sim.solver();
-        fastest = (0..s.model.particle_count)
-            .map(|i| s.velocity[i].length())
-            .fold(fastest, f64::max);
+        fastest = fastest.max(sim.solver().motion().fastest_knot_sq.sqrt());
     }
     fastest
 }
