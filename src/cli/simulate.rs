@@ -63,6 +63,11 @@ pub struct SimulateArgs {
     /// angles, and the speed) or LAUNCH_DEG,SIDE_DEG,PERCENT.
     #[arg(long, value_name = "DEG,PCT", default_value = "0.5,1")]
     pub noise: String,
+    /// Throw as the game's CPU opponent at this level throws: its scatter instead of --noise
+    /// (with --shots).
+    #[arg(long, value_name = "LEVEL", conflicts_with = "noise",
+          value_parser = clap::builder::PossibleValuesParser::new(crate::game::cpu::CpuLevel::ALL.map(|level| level.name())))]
+    pub cpu: Option<String>,
     /// Backspin at release, revolutions per second, 0 to 8 (default 3; with --shots).
     #[arg(long, value_name = "REV_PER_S", allow_hyphen_values = true)]
     pub spin: Option<f64>,
@@ -133,10 +138,11 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         || args.side_angle.is_some()
         || args.release_height.is_some()
         || args.chart.is_some()
+        || args.cpu.is_some()
     {
         return Err(CliError::Input(
-            "--spin, --angle, --speed, --aim-offset, --side-angle, --release-height and --chart \
-             describe the shooter and its shots: they need --shots"
+            "--spin, --angle, --speed, --aim-offset, --side-angle, --release-height, --cpu and \
+             --chart describe the shooter and its shots: they need --shots"
                 .into(),
         ));
     }
@@ -274,7 +280,12 @@ fn shooting(args: &SimulateArgs) -> Result<Shooting, CliError> {
             )))
         }
     };
-    let noise = parse_noise(&args.noise).map_err(CliError::Input)?;
+    let noise = match &args.cpu {
+        Some(name) => crate::game::cpu::CpuLevel::named(name)
+            .ok_or_else(|| CliError::Input(format!("--cpu: no level named `{name}`")))?
+            .noise(),
+        None => parse_noise(&args.noise).map_err(CliError::Input)?,
+    };
     Ok(Shooting {
         spin: within(
             "spin",

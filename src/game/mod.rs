@@ -7,8 +7,13 @@
 //! - `shooting`: throw velocity from aim and power; the assist's clean band; noise.
 //! - `scoring`: the make rule, the score.
 //! - `shots`: many shots thrown headless through the same physics and scoring.
+//! - `around_the_world`, `horse`: the rules of those two games, as plain data.
+//! - `cpu`: the CPU opponent's skill levels, as the headless shooter's scatter.
 
+pub mod around_the_world;
+pub mod cpu;
 pub mod flight;
+pub mod horse;
 pub mod scoring;
 pub mod shooting;
 pub mod shots;
@@ -20,7 +25,7 @@ use bevy::prelude::*;
 use crate::physics::air::backspin;
 use crate::physics::{AngularVelocity, Ball, BodyOrder, Mass, PhysicsSystems, Position, Velocity};
 use crate::scene::builtin::court;
-pub use scoring::{Basket, Score, Shot, ShotCall, ShotCalled, ShotMade, ShotNumbers};
+pub use scoring::{Basket, Score, Shot, ShotCall, ShotCalled, ShotMade, ShotNumbers, Thrower};
 
 /// At most this many balls are in play; throwing another removes the oldest.
 #[derive(Resource, Reflect, Debug, Clone, Copy, PartialEq, Eq)]
@@ -128,25 +133,45 @@ pub fn clear_balls(world: &mut World) {
     }
 }
 
-/// Throws a regulation ball from `release` at `velocity`, with the [`ReleaseSpin`]'s backspin:
-/// counts the attempt, removes the oldest balls beyond the cap, and triggers [`BallThrown`].
-/// Returns the new ball.
+/// Throws a regulation ball from `release` at `velocity`, with the [`ReleaseSpin`]'s backspin,
+/// for the player: counts the attempt, removes the oldest balls beyond the cap, and triggers
+/// [`BallThrown`]. Returns the new ball.
 pub fn throw_ball(world: &mut World, release: DVec3, velocity: DVec3) -> Entity {
-    let release_spin = ReleaseSpin::of(world);
-    let spin = backspin(velocity, release_spin.rad_per_s());
+    let spin = ReleaseSpin::of(world).rev_per_s;
+    throw_ball_by(world, Thrower::Player, release, velocity, spin)
+}
+
+/// As [`throw_ball`], by `thrower` with `spin_rev_per_s` of backspin: only the player's
+/// attempts count in the [`Score`].
+pub fn throw_ball_by(
+    world: &mut World,
+    thrower: Thrower,
+    release: DVec3,
+    velocity: DVec3,
+    spin_rev_per_s: f64,
+) -> Entity {
+    let spin = backspin(velocity, flight::rev_per_s(spin_rev_per_s));
     let points = spots::points_from(release);
-    world.resource_mut::<Score>().attempts += 1;
-    let number = world.resource::<Score>().attempts;
+    if thrower == Thrower::Player {
+        world.resource_mut::<Score>().attempts += 1;
+    }
+    let name = match thrower {
+        Thrower::Player => format!("ball {}", world.resource::<Score>().attempts),
+        Thrower::Cpu => "CPU's ball".to_owned(),
+    };
     let ball = world
         .spawn((
-            Name::new(format!("ball {number}")),
+            Name::new(name),
             Ball::of_radius(court::BALL_RADIUS),
             Position(release),
             Velocity(velocity),
             AngularVelocity(spin),
             Mass(court::BALL_MASS),
             Transform::from_translation(release.as_vec3()),
-            Shot::thrown(points, release, velocity, release_spin.rev_per_s),
+            Shot {
+                thrower,
+                ..Shot::thrown(points, release, velocity, spin_rev_per_s)
+            },
         ))
         .id();
     let cap = world.resource::<BallCap>().0;

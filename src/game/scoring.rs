@@ -33,11 +33,21 @@ impl Default for Basket {
     }
 }
 
+/// Who threw a shot: the player's count in the [`Score`], a CPU opponent's do not (its shots
+/// are called all the same).
+#[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Thrower {
+    #[default]
+    Player,
+    Cpu,
+}
+
 /// A thrown ball's shot: what it is worth and what has happened to it.
 #[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
 #[reflect(Component)]
 pub struct Shot {
     pub points: u32,
+    pub thrower: Thrower,
     /// Where it left the hands.
     pub release: DVec3,
     /// The ball's centre at the last check.
@@ -109,6 +119,7 @@ impl Shot {
     pub fn new(points: u32, release: DVec3) -> Self {
         Self {
             points,
+            thrower: Thrower::Player,
             release,
             previous: release,
             arrival: None,
@@ -217,6 +228,7 @@ impl ShotCall {
 #[derive(Message, Debug, Clone, Copy, PartialEq)]
 pub struct ShotCalled {
     pub ball: Entity,
+    pub thrower: Thrower,
     pub call: ShotCall,
     /// A miss that touched neither the rim, the backboard nor the net.
     pub airball: bool,
@@ -388,10 +400,12 @@ pub fn score_shots(
             shot.made = true;
             shot.resolved = true;
             let swish = !touches.has(Touches::RIM) && !touches.has(Touches::BACKBOARD);
-            score.points += shot.points;
-            score.made += 1;
-            score.streak += 1;
-            score.swishes += u32::from(swish);
+            if shot.thrower == Thrower::Player {
+                score.points += shot.points;
+                score.made += 1;
+                score.streak += 1;
+                score.swishes += u32::from(swish);
+            }
             made.write(ShotMade {
                 ball: entity,
                 points: shot.points,
@@ -408,7 +422,9 @@ pub fn score_shots(
         let lodged = shot.still_for >= LODGED_SECONDS;
         if !shot.resolved && (touches.has(Touches::FLOOR) || lodged) {
             shot.resolved = true;
-            score.streak = 0;
+            if shot.thrower == Thrower::Player {
+                score.streak = 0;
+            }
         }
         if shot.resolved && !was_resolved {
             let (call, airball) = call_shot(&shot, *touches, &basket);
@@ -417,6 +433,7 @@ pub fn score_shots(
             }
             called.write(ShotCalled {
                 ball: entity,
+                thrower: shot.thrower,
                 call,
                 airball,
                 points: if shot.made { shot.points } else { 0 },

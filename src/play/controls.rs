@@ -9,9 +9,10 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::window::{CursorGrabMode, CursorOptions};
 
-use super::flow::{Challenge, GameState, InPlay};
+use super::flow::{Challenge, GameState, InPlay, Mode};
 use super::save::PlayerSettings;
 pub use super::shooter::{AIM_LOFT_DEGREES, FULL_CHARGE_SECONDS, Shooter};
+use super::turn::PlayerTurn;
 use crate::game::shooting::aim_direction;
 use crate::game::spots::SPOTS;
 use crate::game::{Basket, clear_balls, throw_ball};
@@ -50,13 +51,19 @@ pub struct ThrowTrigger {
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct PlayerInput;
 
-/// A throw may leave now: in free play always, in the challenge until the buzzer.
-fn throws_allowed(state: Res<State<GameState>>, challenge: Res<Challenge>) -> bool {
-    match state.get() {
-        GameState::Playing => true,
-        GameState::Challenge => challenge.accepts_throws(),
-        _ => false,
-    }
+/// A throw may leave now: in play when the mode allows it ([`PlayerTurn`]), and in the
+/// challenge until the buzzer.
+fn throws_allowed(state: Res<State<GameState>>, challenge: Res<Challenge>, turn: Res<PlayerTurn>) -> bool {
+    turn.may_throw
+        && match state.get() {
+            GameState::Challenge => challenge.accepts_throws(),
+            in_play => Mode::of(*in_play).is_some(),
+        }
+}
+
+/// The mode lets the player walk and change spots.
+fn moving_allowed(turn: Res<PlayerTurn>) -> bool {
+    turn.may_move
 }
 
 /// The camera is the shooter's eyes: in play, paused and on the results (the title and the
@@ -91,8 +98,8 @@ impl Plugin for ControlsPlugin {
                         grab_or_release_cursor,
                         (
                             aim_with_mouse,
-                            choose_spot.run_if(keyboard_is_the_players),
-                            walk.run_if(keyboard_is_the_players),
+                            choose_spot.run_if(keyboard_is_the_players.and_then(moving_allowed)),
+                            walk.run_if(keyboard_is_the_players.and_then(moving_allowed)),
                             charge_and_throw.run_if(throws_allowed),
                             toggles.run_if(keyboard_is_the_players),
                         )

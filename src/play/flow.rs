@@ -1,17 +1,19 @@
 //! The game's screens as Bevy states, and how the player goes from one to the next:
 //!
 //! ```text
-//! Title --Space, click--> Playing --G--> Challenge --60 s--> Results --Space--> Challenge
-//!   ^                      ^   |            |                   |
-//!   |                      |   Esc, P       Esc, P              Esc
-//!   |                      |   v            v                   v
-//!   +----- M, Title <---- Paused (resume, restart, settings, quit)  Title
+//! Title --Space, click--> Playing --G--> Challenge --60 s--------> Results --Space--> the same mode
+//!   |  \--G, O, H-------->  ^  \--O--> AroundTheWorld --5 spots--^  |
+//!   |                       |   \-H--> Horse --H-O-R-S-E---------^  Esc
+//!   |                       |  Esc, P (from any mode)                v
+//!   +<---- M, Title <---- Paused (resume, restart, settings, quit)  Title
 //! ```
 //!
-//! Aiming, charging, throwing, spots and walking run in [`InPlay`] (free play or the challenge)
-//! and nowhere else, so nothing is thrown from the title, the pause menu or the results. Every
-//! change of screen goes through one [`MenuAction`]: the keys here and the buttons of the menus
-//! (`menus`) send the same messages, and [`apply_menu_actions`] alone moves the state.
+//! Aiming, charging, throwing, spots and walking run in [`InPlay`] (free play or one of the
+//! modes) and nowhere else, so nothing is thrown from the title, the pause menu or the results.
+//! Every change of screen goes through one [`MenuAction`]: the keys here and the buttons of the
+//! menus (`menus`) send the same messages, and [`apply_menu_actions`] alone moves the state. A
+//! mode with rules of its own (`around_the_world`, `horse`) sets itself up when
+//! [`ModeStarted`] is triggered for it, and sends the game to the results when it is over.
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
@@ -39,7 +41,11 @@ pub enum GameState {
     Playing,
     /// The 60-second challenge.
     Challenge,
-    /// The challenge's score, makes, percentage, swishes and the best.
+    /// The five spots in order, against the clock.
+    AroundTheWorld,
+    /// HORSE against the CPU shooter.
+    Horse,
+    /// The last mode's results: its score, its shots, the best.
     Results,
     /// The pause menu: the physics stands still, nothing is aimed or thrown.
     Paused,
@@ -47,7 +53,7 @@ pub enum GameState {
     Replay,
 }
 
-/// Free play or the challenge: the player aims, charges, throws and moves.
+/// Free play or a mode: the player aims, charges, throws and moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct InPlay;
 
@@ -57,20 +63,57 @@ impl ComputedStates for InPlay {
     const ALLOW_SAME_STATE_TRANSITIONS: bool = false;
 
     fn compute(state: GameState) -> Option<Self> {
-        matches!(state, GameState::Playing | GameState::Challenge).then_some(InPlay)
+        Mode::of(state).map(|_| InPlay)
     }
 }
+
+/// What can be played: free play and the three modes.
+#[derive(Reflect, Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Mode {
+    #[default]
+    FreePlay,
+    Challenge,
+    AroundTheWorld,
+    Horse,
+}
+
+impl Mode {
+    /// The screen it is played on.
+    pub fn state(self) -> GameState {
+        match self {
+            Mode::FreePlay => GameState::Playing,
+            Mode::Challenge => GameState::Challenge,
+            Mode::AroundTheWorld => GameState::AroundTheWorld,
+            Mode::Horse => GameState::Horse,
+        }
+    }
+
+    /// The mode played on `state`, if one is.
+    pub fn of(state: GameState) -> Option<Mode> {
+        [Mode::FreePlay, Mode::Challenge, Mode::AroundTheWorld, Mode::Horse]
+            .into_iter()
+            .find(|mode| mode.state() == state)
+    }
+}
+
+/// The mode started last: the results show it, Restart and Play again start it again.
+#[derive(Resource, Reflect, Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[reflect(Resource)]
+pub struct CurrentMode(pub Mode);
+
+/// A mode starts: the court is cleared, the shot chart emptied and the shooter back at the
+/// free-throw line. Triggered once that is done; a mode with rules of its own sets itself up.
+#[derive(Event, Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ModeStarted(pub Mode);
 
 /// One change of screen, from a key or a menu's button.
 #[derive(Message, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MenuAction {
-    /// Free play, from a fresh score.
-    Play,
-    /// A new 60-second challenge.
-    StartChallenge,
+    /// Free play from a fresh score, or a new game of a mode.
+    Start(Mode),
     Pause,
     Resume,
-    /// The same mode again from its start (a fresh score, or a fresh challenge).
+    /// The same mode again from its start.
     Restart,
     /// Back to the title.
     Title,
@@ -88,6 +131,8 @@ pub struct PausedFrom {
 /// Keys of the screens, named once (the menus show them on their buttons).
 pub const KEY_PAUSE: [KeyCode; 2] = [KeyCode::Escape, KeyCode::KeyP];
 pub const KEY_CHALLENGE: KeyCode = KeyCode::KeyG;
+pub const KEY_AROUND_THE_WORLD: KeyCode = KeyCode::KeyO;
+pub const KEY_HORSE: KeyCode = KeyCode::KeyH;
 pub const KEY_RESTART: KeyCode = KeyCode::KeyR;
 pub const KEY_TITLE: KeyCode = KeyCode::KeyM;
 pub const KEY_QUIT: KeyCode = KeyCode::KeyQ;
@@ -178,13 +223,17 @@ impl Challenge {
 #[derive(Resource, Debug, Clone, Default, PartialEq)]
 pub struct ShotLog(pub Vec<crate::lab::shot_chart::ChartedShot>);
 
-/// Every shot called in play goes into the [`ShotLog`].
+/// Every shot the player took in play goes into the [`ShotLog`].
 fn log_shots(mut called: MessageReader<crate::game::ShotCalled>, mut log: ResMut<ShotLog>) {
-    log.0
-        .extend(called.read().map(|shot| crate::lab::shot_chart::ChartedShot {
-            release: shot.numbers.release,
-            made: shot.call.made(),
-        }));
+    log.0.extend(
+        called
+            .read()
+            .filter(|shot| shot.thrower == crate::game::Thrower::Player)
+            .map(|shot| crate::lab::shot_chart::ChartedShot {
+                release: shot.numbers.release,
+                made: shot.call.made(),
+            }),
+    );
 }
 
 /// Marks a ball the title's demo threw: it counts for nothing and goes after a while.
@@ -213,10 +262,14 @@ impl Plugin for FlowPlugin {
         }
         app.register_type::<GameState>()
             .register_type::<Challenge>()
+            .register_type::<CurrentMode>()
             .init_state::<GameState>()
             .add_computed_state::<InPlay>()
             .add_message::<MenuAction>()
             .init_resource::<Challenge>()
+            .init_resource::<CurrentMode>()
+            .init_resource::<super::turn::PlayerTurn>()
+            .init_resource::<super::turn::ModeLines>()
             .init_resource::<ShotLog>()
             .insert_resource(DemoThrower { next_throw_in: 0.5 })
             .add_systems(
@@ -249,22 +302,30 @@ fn screen_keys(
         return;
     }
     let pressed = |candidates: &[KeyCode]| candidates.iter().any(|k| keys.just_pressed(*k));
-    let action = match state.get() {
-        GameState::Title if pressed(&KEYS_START) => Some(MenuAction::Play),
+    let mode_key = [
+        (KEY_CHALLENGE, Mode::Challenge),
+        (KEY_AROUND_THE_WORLD, Mode::AroundTheWorld),
+        (KEY_HORSE, Mode::Horse),
+    ]
+    .into_iter()
+    .find_map(|(key, mode)| keys.just_pressed(key).then_some(mode));
+    let action = match (*state.get(), mode_key) {
+        (GameState::Title, _) if pressed(&KEYS_START) => Some(MenuAction::Start(Mode::FreePlay)),
         // A click on one of the title's buttons is the button's.
-        GameState::Title if mouse.just_pressed(MouseButton::Left) && !focus.pointer_to_ui && !focus.pointer_over_ui => {
-            Some(MenuAction::Play)
+        (GameState::Title, _)
+            if mouse.just_pressed(MouseButton::Left) && !focus.pointer_to_ui && !focus.pointer_over_ui =>
+        {
+            Some(MenuAction::Start(Mode::FreePlay))
         }
-        GameState::Title if pressed(&[KEY_CHALLENGE]) => Some(MenuAction::StartChallenge),
-        GameState::Title if pressed(&[KeyCode::Escape]) => Some(MenuAction::Quit),
-        GameState::Playing if pressed(&[KEY_CHALLENGE]) => Some(MenuAction::StartChallenge),
-        GameState::Playing | GameState::Challenge if pressed(&KEY_PAUSE) => Some(MenuAction::Pause),
-        GameState::Paused if pressed(&KEY_PAUSE) => Some(MenuAction::Resume),
-        GameState::Paused if pressed(&[KEY_RESTART]) => Some(MenuAction::Restart),
-        GameState::Paused if pressed(&[KEY_TITLE]) => Some(MenuAction::Title),
-        GameState::Paused if pressed(&[KEY_QUIT]) => Some(MenuAction::Quit),
-        GameState::Results if pressed(&KEYS_START) => Some(MenuAction::StartChallenge),
-        GameState::Results if pressed(&[KeyCode::Escape, KEY_TITLE]) => Some(MenuAction::Title),
+        (GameState::Title | GameState::Playing, Some(mode)) => Some(MenuAction::Start(mode)),
+        (GameState::Title, _) if pressed(&[KeyCode::Escape]) => Some(MenuAction::Quit),
+        (in_play, _) if Mode::of(in_play).is_some() && pressed(&KEY_PAUSE) => Some(MenuAction::Pause),
+        (GameState::Paused, _) if pressed(&KEY_PAUSE) => Some(MenuAction::Resume),
+        (GameState::Paused, _) if pressed(&[KEY_RESTART]) => Some(MenuAction::Restart),
+        (GameState::Paused, _) if pressed(&[KEY_TITLE]) => Some(MenuAction::Title),
+        (GameState::Paused, _) if pressed(&[KEY_QUIT]) => Some(MenuAction::Quit),
+        (GameState::Results, _) if pressed(&KEYS_START) => Some(MenuAction::Restart),
+        (GameState::Results, _) if pressed(&[KeyCode::Escape, KEY_TITLE]) => Some(MenuAction::Title),
         _ => None,
     };
     if let Some(action) = action {
@@ -276,6 +337,7 @@ fn screen_keys(
 fn apply_menu_actions(
     mut actions: MessageReader<MenuAction>,
     state: Res<State<GameState>>,
+    current: Res<CurrentMode>,
     paused_from: Option<Res<PausedFrom>>,
     clock: Res<PhysicsClock>,
     mut next: ResMut<NextState<GameState>>,
@@ -289,16 +351,16 @@ fn apply_menu_actions(
     };
     actions.clear();
     let resume_to = paused_from.map_or(GameState::Playing, |p| p.state);
+    let mut start = |mode: Mode| {
+        commands.queue(move |world: &mut World| start_mode(world, mode));
+        next.set(mode.state());
+    };
     match (action, now) {
-        (MenuAction::Play, GameState::Title | GameState::Results | GameState::Paused) => {
-            commands.queue(start_free_play);
-            next.set(GameState::Playing);
+        (MenuAction::Start(mode), GameState::Title | GameState::Playing | GameState::Results | GameState::Paused) => {
+            start(mode);
         }
-        (MenuAction::StartChallenge, GameState::Title | GameState::Playing | GameState::Results) => {
-            commands.queue(start_challenge);
-            next.set(GameState::Challenge);
-        }
-        (MenuAction::Pause, GameState::Playing | GameState::Challenge) => {
+        (MenuAction::Restart, GameState::Paused | GameState::Results) => start(current.0),
+        (MenuAction::Pause, in_play) if Mode::of(in_play).is_some() => {
             commands.insert_resource(PausedFrom {
                 state: now,
                 clock_mode: clock.mode,
@@ -306,14 +368,6 @@ fn apply_menu_actions(
             next.set(GameState::Paused);
         }
         (MenuAction::Resume, GameState::Paused) => next.set(resume_to),
-        (MenuAction::Restart, GameState::Paused) => {
-            if resume_to == GameState::Challenge {
-                commands.queue(start_challenge);
-            } else {
-                commands.queue(start_free_play);
-            }
-            next.set(resume_to);
-        }
         (MenuAction::Title, GameState::Paused | GameState::Results) => {
             commands.queue(clear_balls);
             next.set(GameState::Title);
@@ -325,21 +379,25 @@ fn apply_menu_actions(
     }
 }
 
-/// A fresh score at the free-throw line, the court cleared.
-fn start_free_play(world: &mut World) {
+/// Starts `mode` from the free-throw line, the court cleared and the shot chart empty: free play
+/// from a fresh score, the challenge from the score as it is (it counts what it adds); then
+/// [`ModeStarted`].
+fn start_mode(world: &mut World, mode: Mode) {
     clear_balls(world);
     world.insert_resource(ShotLog::default());
-    world.insert_resource(Score::default());
+    world.insert_resource(CurrentMode(mode));
+    world.insert_resource(super::turn::PlayerTurn::FREE);
+    world.insert_resource(super::turn::ModeLines::default());
+    match mode {
+        Mode::FreePlay => world.insert_resource(Score::default()),
+        Mode::Challenge => {
+            let challenge = Challenge::starting(world.resource::<Score>());
+            world.insert_resource(challenge);
+        }
+        Mode::AroundTheWorld | Mode::Horse => {}
+    }
     back_to_the_line(world);
-}
-
-/// A fresh challenge from the free-throw line, the court cleared; the score goes on.
-fn start_challenge(world: &mut World) {
-    clear_balls(world);
-    world.insert_resource(ShotLog::default());
-    let challenge = Challenge::starting(world.resource::<Score>());
-    world.insert_resource(challenge);
-    back_to_the_line(world);
+    world.trigger(ModeStarted(mode));
 }
 
 fn back_to_the_line(world: &mut World) {
@@ -376,8 +434,11 @@ fn run_challenge(
     }
 }
 
-/// The results' best: a run that beats it is the new best.
-fn settle_best(mut challenge: ResMut<Challenge>, best: Option<ResMut<BestScores>>) {
+/// The challenge's best: a run that beats it is the new best.
+fn settle_best(mut challenge: ResMut<Challenge>, current: Res<CurrentMode>, best: Option<ResMut<BestScores>>) {
+    if current.0 != Mode::Challenge {
+        return;
+    }
     if let Some(mut best) = best {
         challenge.new_best = challenge.tally.points > best.challenge_points;
         if challenge.new_best {

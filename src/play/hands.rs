@@ -55,6 +55,7 @@ fn hold_the_ball(
     time: Res<Time>,
     shooter: Res<Shooter>,
     in_play: Option<Res<State<InPlay>>>,
+    turn: Res<super::turn::PlayerTurn>,
     mut was_charging: Local<bool>,
     held: Single<(&mut HeldBall, &mut Transform, &mut Visibility)>,
 ) {
@@ -72,7 +73,8 @@ fn hold_the_ball(
     }
     let power = shooter.charge.map_or(0.0, Shooter::power_after) as f32;
     transform.translation = HELD_AT + Vec3::Y * RAISED_BY * power;
-    *visibility = if in_play.is_some() && held.since_throw.is_none() {
+    // Not while the mode keeps the ball from the player (the CPU's turn, a ball in the air).
+    *visibility = if in_play.is_some() && turn.may_throw && held.since_throw.is_none() {
         Visibility::Inherited
     } else {
         Visibility::Hidden

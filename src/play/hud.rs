@@ -1,18 +1,21 @@
 //! The HUD in play: score, made / attempted, percentage and streak; the 60-second challenge's
-//! clock; the call-out of every shot (a swish, a bank, short, an airball...) and its numbers
-//! (release, apex, entry angle, how far off a miss was); the power meter; the help line with the
-//! keys. The title and the replay show none of it (the replay's banner shows the numbers).
+//! clock, or the lines of Around the World and HORSE (where the game stands, what just
+//! happened); the call-out of every shot (a swish, a bank, short, an airball...) and its numbers
+//! (release, apex, entry angle, how far off a miss was) and the coach's line; the power meter;
+//! the help line with the keys. The title and the replay show none of it (the replay's banner shows the numbers).
 
 use bevy::prelude::*;
 
+use super::coach::CoachLine;
 use super::flow::{Challenge, GameState, PausedFrom};
 use super::save::{BestScores, PlayerSettings};
 use super::shooter::Shooter;
+use super::turn::ModeLines;
 use crate::game::Basket;
 use crate::game::ReleaseSpin;
 use crate::game::flight::Flight;
 pub use crate::game::scoring::numbers_label;
-use crate::game::shooting::{COACHED_ANGLES, CleanBand, Coaching, clean_bands, clean_powers};
+use crate::game::shooting::clean_powers;
 use crate::game::{Score, ShotCalled, ShotNumbers};
 use crate::physics::PhysicsSettings;
 use crate::scene::builtin::court;
@@ -21,7 +24,7 @@ use bevy::math::DVec3;
 
 /// The keys, as the help line shows them.
 pub const HELP: &str = "mouse: aim  hold click or Space: charge, let go: throw  1-5: spots  WASD: walk  \
-T: trajectory  Z/X: spin  V: replay  C: chart  R: clear  G: challenge  Esc: menu";
+T: trajectory  Z/X: spin  V: replay  C: chart  R: clear  G, O, H: modes  Esc: menu";
 
 /// Every part of the HUD: shown in play and paused, hidden on the title and in the replay.
 #[derive(Component)]
@@ -41,19 +44,9 @@ struct NumbersText;
 #[derive(Component)]
 struct CoachText;
 
-/// The coach's clean bands by launch angle, kept for the spot and the backspin they were traced
-/// for.
-#[derive(Resource, Debug, Default)]
-struct CoachedBands(Option<TracedBands>);
-
-#[derive(Debug)]
-struct TracedBands {
-    /// The release point to the centimetre.
-    spot: IVec3,
-    /// The backspin's bits.
-    spin: u64,
-    bands: Vec<CleanBand>,
-}
+/// What just happened in a mode with rules of its own, under the call-out.
+#[derive(Component)]
+struct NewsText;
 
 /// The last shot called, for the HUD's numbers and the replay's banner.
 #[derive(Resource, Debug, Default)]
@@ -91,14 +84,14 @@ impl Plugin for HudPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<HudMargins>()
             .init_resource::<LastCall>()
-            .init_resource::<CoachedBands>()
             .add_systems(Startup, (spawn_hud, spawn_crosshair))
             .add_systems(
                 Update,
                 (
                     update_score,
                     announce_shots,
-                    coach_the_shot,
+                    show_the_coach.run_if(resource_changed::<CoachLine>),
+                    show_the_news.run_if(resource_changed::<ModeLines>),
                     update_power_meter,
                     update_assist_band,
                     update_spin_text.run_if(resource_changed::<ReleaseSpin>),
@@ -196,6 +189,21 @@ fn spawn_texts(commands: &mut Commands) {
         Node {
             position_type: PositionType::Absolute,
             top: percent(30),
+            width: percent(100),
+            justify_content: JustifyContent::Center,
+            ..default()
+        },
+        TextLayout::justify(Justify::Center),
+    ));
+    commands.spawn((
+        Name::new("news"),
+        HudPart,
+        NewsText,
+        Text::new(""),
+        text(22.0),
+        Node {
+            position_type: PositionType::Absolute,
+            top: percent(41),
             width: percent(100),
             justify_content: JustifyContent::Center,
             ..default()
@@ -366,7 +374,7 @@ fn spawn_crosshair(mut commands: Commands) {
 
 fn update_score(
     score: Res<Score>,
-    challenge: Res<Challenge>,
+    (challenge, lines): (Res<Challenge>, Res<ModeLines>),
     best: Res<BestScores>,
     state: Res<State<GameState>>,
     paused_from: Option<Res<PausedFrom>>,
@@ -382,22 +390,21 @@ fn update_score(
         score.streak,
         score.swishes
     );
-    let in_challenge = match state.get() {
-        GameState::Challenge => true,
-        GameState::Paused => paused_from.is_some_and(|p| p.state == GameState::Challenge),
-        _ => false,
+    let playing = match state.get() {
+        GameState::Paused => paused_from.map(|p| p.state),
+        now => Some(*now),
     };
-    challenge_text.0 = if in_challenge {
-        if challenge.accepts_throws() {
-            format!(
-                "60 s challenge: {:.1} s   {} pts   best {}",
-                challenge.remaining, challenge.tally.points, best.challenge_points
-            )
-        } else {
-            format!("time! {} pts", challenge.tally.points)
-        }
-    } else {
-        format!("G: challenge (best {})", best.challenge_points)
+    challenge_text.0 = match playing {
+        Some(GameState::Challenge) if challenge.accepts_throws() => format!(
+            "60 s challenge: {:.1} s   {} pts   best {}",
+            challenge.remaining, challenge.tally.points, best.challenge_points
+        ),
+        Some(GameState::Challenge) => format!("time! {} pts", challenge.tally.points),
+        Some(GameState::AroundTheWorld | GameState::Horse) => lines.status.clone(),
+        _ => format!(
+            "G: challenge (best {})   O: Around the World   H: HORSE",
+            best.challenge_points
+        ),
     };
 }
 
@@ -411,15 +418,18 @@ pub fn spin_label(spin: &ReleaseSpin) -> String {
 }
 
 /// The call-out of a shot, as the HUD announces it: "SWISH!  3 POINTS", "BANK!  +2",
-/// "AIRBALL, SHORT", "LEFT".
+/// "AIRBALL, SHORT", "LEFT"; the CPU's without points, "CPU: SWISH!".
 pub fn call_out(called: &ShotCalled) -> String {
     let words = called.call.words().to_uppercase();
-    match (called.call.made(), called.points, called.airball) {
+    let cpu = called.thrower == crate::game::Thrower::Cpu;
+    let call = match (called.call.made(), called.points, called.airball) {
+        (true, ..) if cpu => format!("{words}!"),
         (true, 3, _) => format!("{words}!  3 POINTS"),
         (true, points, _) => format!("{words}!  +{points}"),
         (false, _, true) => format!("AIRBALL, {words}"),
         (false, _, false) => words,
-    }
+    };
+    if cpu { format!("CPU: {call}") } else { call }
 }
 
 /// What the replay's banner says of the replayed shot: its numbers once it was called (the last
@@ -462,40 +472,12 @@ fn announce_shots(
         .with_alpha((1.0 - shown.shown_for / ANNOUNCEMENT_SECONDS).clamp(0.0, 1.0));
 }
 
-/// The coach's line for each called shot: the tracer's clean bands at each of
-/// [`COACHED_ANGLES`] from where it was thrown (traced again only when the spot or the backspin
-/// changes), and where the shot's launch angle fell.
-fn coach_the_shot(
-    mut called: MessageReader<ShotCalled>,
-    (physics, basket): (Res<PhysicsSettings>, Res<Basket>),
-    mut bands: ResMut<CoachedBands>,
-    mut text: Single<&mut Text, With<CoachText>>,
-) {
-    let Some(shot) = called.read().last() else {
-        return;
-    };
-    let numbers = shot.numbers;
-    let spot = (numbers.release * 100.0).round().as_ivec3();
-    let spin = numbers.backspin.to_bits();
-    if !bands.0.as_ref().is_some_and(|t| t.spot == spot && t.spin == spin) {
-        let traced = clean_bands(
-            &Flight::basketball(&physics),
-            numbers.release,
-            basket.center,
-            crate::game::flight::rev_per_s(numbers.backspin),
-            COACHED_ANGLES.map(|i| 2.0 * f64::from(i)),
-        );
-        bands.0 = Some(TracedBands {
-            spot,
-            spin,
-            bands: traced,
-        });
-    }
-    let traced = bands.0.as_ref().map_or(&[][..], |t| &t.bands);
-    text.0 = Coaching::of(traced, numbers.launch_angle_degrees).map_or_else(
-        || "coach: nothing drops in clean from here".to_owned(),
-        |coaching| coaching.line(),
-    );
+fn show_the_coach(line: Res<CoachLine>, mut text: Single<&mut Text, With<CoachText>>) {
+    text.0.clone_from(&line.0);
+}
+
+fn show_the_news(lines: Res<ModeLines>, mut text: Single<&mut Text, With<NewsText>>) {
+    text.0.clone_from(&lines.news);
 }
 
 fn update_power_meter(

@@ -1,5 +1,6 @@
-//! The screens drawn over the game with egui: the title (over the demo ball and its camera),
-//! the pause menu with the settings, and the challenge's results. Their buttons send the same
+//! The screens drawn over the game with egui: the title (over the demo ball and its camera) with
+//! every mode and HORSE's CPU level, the pause menu with the settings, the shot chart, the
+//! replay's banner (the results are `results`'). Their buttons send the same
 //! [`MenuAction`]s as the keys; the settings edit [`PlayerSettings`], which `save` writes.
 //! While egui wants the keyboard or the pointer, the game's keys and clicks are ignored
 //! ([`ControlsFocus`], kept from bevy_egui's answer each frame).
@@ -9,12 +10,13 @@ use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiPlugin, EguiPrimaryContextPass, egui};
 use egui::{Align2, Color32, RichText};
 
-use super::flow::{Challenge, GameState, MenuAction, ShotLog};
+use super::flow::{GameState, MenuAction, Mode, ShotLog};
 use super::save::{BestScores, FIELD_OF_VIEW_RANGE, PlayerSettings, SENSITIVITY_RANGE};
 use crate::game::Basket;
+use crate::game::cpu::CpuLevel;
 use crate::view::{ControlsFocus, ShooterCamera};
 
-const GOLD: Color32 = Color32::from_rgb(255, 200, 60);
+pub(super) const GOLD: Color32 = Color32::from_rgb(255, 200, 60);
 const TITLE_ORANGE: Color32 = Color32::from_rgb(255, 140, 40);
 const PANEL: Color32 = Color32::from_rgba_premultiplied(10, 12, 20, 215);
 
@@ -30,7 +32,7 @@ pub struct DrawnScreens {
     pub banner: Option<[f32; 4]>,
 }
 
-fn physical(rect: egui::Rect, scale: f32) -> [f32; 4] {
+pub(super) fn physical(rect: egui::Rect, scale: f32) -> [f32; 4] {
     [
         rect.min.x * scale,
         rect.min.y * scale,
@@ -39,7 +41,7 @@ fn physical(rect: egui::Rect, scale: f32) -> [f32; 4] {
     ]
 }
 
-/// The title's, the pause menu's and the results' screens, and the replay's banner.
+/// The title's, the pause menu's and the results' screens, the shot chart and the replay's banner.
 pub struct MenusPlugin;
 
 impl Plugin for MenusPlugin {
@@ -61,7 +63,7 @@ impl Plugin for MenusPlugin {
                 (
                     title_screen.run_if(in_state(GameState::Title)),
                     pause_menu.run_if(in_state(GameState::Paused)),
-                    results_screen.run_if(in_state(GameState::Results)),
+                    super::results::results_screen.run_if(in_state(GameState::Results)),
                     replay_banner.run_if(in_state(GameState::Replay)),
                     shot_chart_panel
                         .run_if(in_state(GameState::Playing).and_then(|shown: Res<ShotChartShown>| shown.0)),
@@ -166,12 +168,12 @@ fn title_camera(time: Res<Time>, basket: Res<Basket>, mut cameras: Query<&mut Tr
     }
 }
 
-fn big_button(ui: &mut egui::Ui, label: &str) -> bool {
+pub(super) fn big_button(ui: &mut egui::Ui, label: &str) -> bool {
     ui.add_sized([300.0, 40.0], egui::Button::new(RichText::new(label).size(22.0)))
         .clicked()
 }
 
-fn panel_frame() -> egui::Frame {
+pub(super) fn panel_frame() -> egui::Frame {
     egui::Frame::new()
         .fill(PANEL)
         .corner_radius(10.0)
@@ -181,6 +183,7 @@ fn panel_frame() -> egui::Frame {
 fn title_screen(
     mut contexts: EguiContexts,
     best: Res<BestScores>,
+    mut settings: ResMut<PlayerSettings>,
     mut actions: MessageWriter<MenuAction>,
     mut drawn: ResMut<DrawnScreens>,
 ) -> Result {
@@ -206,19 +209,27 @@ fn title_screen(
                 ui.vertical_centered(|ui| {
                     ui.label(RichText::new("click or press Space to play").size(26.0).color(GOLD));
                     ui.add_space(10.0);
-                    if big_button(ui, "Free play  (Space)") {
-                        actions.write(MenuAction::Play);
+                    for (label, mode) in [
+                        ("Free play  (Space)", Mode::FreePlay),
+                        ("60-second challenge  (G)", Mode::Challenge),
+                        ("Around the World  (O)", Mode::AroundTheWorld),
+                        ("HORSE against the CPU  (H)", Mode::Horse),
+                    ] {
+                        if big_button(ui, label) {
+                            actions.write(MenuAction::Start(mode));
+                        }
                     }
-                    if big_button(ui, "60-second challenge  (G)") {
-                        actions.write(MenuAction::StartChallenge);
-                    }
+                    horse_level_choice(ui, &mut settings);
                     if big_button(ui, "Quit  (Esc)") {
                         actions.write(MenuAction::Quit);
                     }
                     ui.add_space(10.0);
+                    let around = best
+                        .around_the_world_seconds
+                        .map_or("-".to_owned(), crate::game::around_the_world::clock_label);
                     ui.label(
                         RichText::new(format!(
-                            "best challenge: {} points     best streak: {}",
+                            "best challenge: {} points     best streak: {}     best Around the World: {around}",
                             best.challenge_points, best.free_play_streak
                         ))
                         .size(18.0)
@@ -239,6 +250,20 @@ fn title_screen(
         });
     drawn.panel = Some(physical(menu.response.rect, scale));
     Ok(())
+}
+
+/// The CPU shooter HORSE is played against: one button a level, named by its free throws.
+fn horse_level_choice(ui: &mut egui::Ui, settings: &mut PlayerSettings) {
+    ui.horizontal(|ui| {
+        ui.label(RichText::new("CPU:").size(16.0).color(Color32::WHITE));
+        for level in CpuLevel::ALL {
+            let label = format!("{} ({:.0}% FT)", level.title(), level.free_throw_percent());
+            let chosen = settings.horse_level == level;
+            if ui.selectable_label(chosen, RichText::new(label).size(16.0)).clicked() && !chosen {
+                settings.horse_level = level;
+            }
+        }
+    });
 }
 
 fn pause_menu(
@@ -311,56 +336,6 @@ fn settings_fields(ui: &mut egui::Ui, settings: &mut PlayerSettings) {
                 ui.end_row();
             }
         });
-}
-
-fn results_screen(
-    mut contexts: EguiContexts,
-    challenge: Res<Challenge>,
-    log: Res<ShotLog>,
-    best: Res<BestScores>,
-    mut actions: MessageWriter<MenuAction>,
-    mut drawn: ResMut<DrawnScreens>,
-) -> Result {
-    let ctx = contexts.ctx_mut()?;
-    let tally = challenge.tally;
-    let menu = egui::Area::new(egui::Id::new("swish results"))
-        .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
-        .show(ctx, |ui| {
-            panel_frame().show(ui, |ui| {
-                ui.vertical_centered(|ui| {
-                    ui.label(RichText::new("Time!").size(40.0).strong().color(GOLD));
-                    ui.label(
-                        RichText::new(format!("{} points", tally.points))
-                            .size(64.0)
-                            .strong()
-                            .color(Color32::WHITE),
-                    );
-                    if challenge.new_best {
-                        ui.label(RichText::new("NEW BEST!").size(32.0).strong().color(GOLD));
-                    }
-                    let line = |ui: &mut egui::Ui, text: String| {
-                        ui.label(RichText::new(text).size(22.0).color(Color32::WHITE));
-                    };
-                    line(
-                        ui,
-                        format!("made {} of {} ({:.0}%)", tally.made, tally.attempts, tally.percentage()),
-                    );
-                    line(ui, format!("swishes {}", tally.swishes));
-                    line(ui, format!("best {}", best.challenge_points));
-                    ui.add_space(8.0);
-                    paint_shot_chart(ui, &log.0, egui::vec2(300.0, 220.0));
-                    ui.add_space(10.0);
-                    if big_button(ui, "Play again  (Space)") {
-                        actions.write(MenuAction::StartChallenge);
-                    }
-                    if big_button(ui, "Title  (Esc)") {
-                        actions.write(MenuAction::Title);
-                    }
-                });
-            });
-        });
-    drawn.panel = Some(physical(menu.response.rect, ctx.pixels_per_point()));
-    Ok(())
 }
 
 fn replay_banner(

@@ -3,12 +3,16 @@
 //! fixed number of frames at a fixed 60 Hz clock (so the picture does not depend on how fast the
 //! machine renders), saves a PNG, checks it, and exits.
 //!
-//! - `flow`: the screens as states (title, free play, challenge, results, paused, replay) and
+//! - `flow`: the screens as states (title, free play, the modes, results, paused, replay) and
 //!   the keys and menu actions that move between them.
+//! - `around_the_world`, `horse`: those two modes in play (HORSE's CPU shooter on its turn).
+//! - `turn`: what a mode lets the player do now, and its lines for the HUD.
+//! - `coach`: the coach's line on each of the player's shots.
 //! - `controls`: the mouse and keys in play: aim, charge and throw, spots, walking.
 //! - `hands`: the ball in the shooter's hands before the throw.
 //! - `hud`: score, streak, the challenge's clock, announcements, the power meter, the keys.
-//! - `menus`: the title, the pause menu with the settings, the results (egui).
+//! - `menus`: the title and the pause menu with the settings (egui).
+//! - `results`: the results screen of each mode.
 //! - `replay`: the instant replay of the last shot.
 //! - `save`: the best scores and the settings, kept in a file between games.
 //! - `sound`: the sounds, synthesized in code and played from the impacts (`audio` feature).
@@ -16,18 +20,23 @@
 //! - `screenshot`: the screenshot mode and its picture check.
 //! - `window`: the window's icon, drawn in code, and F11 for fullscreen.
 
+pub mod around_the_world;
+pub mod coach;
 pub mod controls;
 pub mod flow;
 pub mod hands;
+pub mod horse;
 pub mod hud;
 pub mod menus;
 #[cfg(feature = "gamepad")]
 pub mod pad;
 pub mod replay;
+pub mod results;
 pub mod save;
 mod screenshot;
 pub mod shooter;
 pub mod sound;
+pub mod turn;
 pub mod window;
 
 use std::fmt;
@@ -141,6 +150,9 @@ impl Plugin for PlayPlugin {
                 path: self.save_file.clone(),
             },
             FlowPlugin,
+            around_the_world::AroundTheWorldPlugin,
+            horse::HorsePlugin,
+            coach::CoachPlugin,
             ControlsPlugin,
             ReplayPlugin,
             HudPlugin,

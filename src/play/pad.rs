@@ -7,7 +7,7 @@ use bevy::input::gamepad::{Gamepad, GamepadButton};
 use bevy::prelude::*;
 
 use super::controls::{PlayerInput, Shooter, ThrowTrigger};
-use super::flow::{GameState, InPlay, MenuAction};
+use super::flow::{GameState, InPlay, MenuAction, Mode};
 use super::save::PlayerSettings;
 use crate::game::Basket;
 
@@ -27,15 +27,17 @@ pub const AIM_RADIANS_PER_SECOND: f64 = 1.2;
 
 /// What a button does on each screen outside play, as the screen's keys would.
 pub fn screen_action(state: GameState, button: GamepadButton) -> Option<MenuAction> {
-    use GamepadButton::{East, North, Select, South, Start};
+    use GamepadButton::{East, North, RightTrigger, Select, South, Start, West};
     match (state, button) {
-        (GameState::Title, Start | South) => Some(MenuAction::Play),
-        (GameState::Title, North) => Some(MenuAction::StartChallenge),
-        (GameState::Playing | GameState::Challenge, Start) => Some(MenuAction::Pause),
+        (GameState::Title, Start | South) => Some(MenuAction::Start(Mode::FreePlay)),
+        (GameState::Title, North) => Some(MenuAction::Start(Mode::Challenge)),
+        (GameState::Title, West) => Some(MenuAction::Start(Mode::AroundTheWorld)),
+        (GameState::Title, RightTrigger) => Some(MenuAction::Start(Mode::Horse)),
+        (in_play, Start) if Mode::of(in_play).is_some() => Some(MenuAction::Pause),
         (GameState::Paused, Start | East) => Some(MenuAction::Resume),
         (GameState::Paused, North) => Some(MenuAction::Restart),
         (GameState::Paused, Select) => Some(MenuAction::Title),
-        (GameState::Results, Start | South) => Some(MenuAction::StartChallenge),
+        (GameState::Results, Start | South) => Some(MenuAction::Restart),
         (GameState::Results, Select | East) => Some(MenuAction::Title),
         _ => None,
     }
@@ -77,6 +79,7 @@ fn aim_and_choose_spots(
     time: Res<Time>,
     settings: Res<PlayerSettings>,
     basket: Res<Basket>,
+    turn: Res<super::turn::PlayerTurn>,
     mut shooter: ResMut<Shooter>,
 ) {
     let stick = gamepads
@@ -91,7 +94,7 @@ fn aim_and_choose_spots(
         shooter.pitch = (shooter.pitch + up * stick.y as f64 * turn).clamp(-1.2, 1.4);
     }
     for (spot, button) in SPOT_BUTTONS.iter().enumerate() {
-        if gamepads.iter().any(|pad| pad.just_pressed(*button)) {
+        if turn.may_move && gamepads.iter().any(|pad| pad.just_pressed(*button)) {
             *shooter = shooter.moved_to_spot(spot, basket.center);
         }
     }

@@ -12,6 +12,7 @@ use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::game::Score;
+use crate::game::cpu::CpuLevel;
 
 /// How the player likes to play.
 #[derive(Resource, Reflect, Serialize, Deserialize, Debug, Clone, PartialEq)]
@@ -30,6 +31,8 @@ pub struct PlayerSettings {
     pub replay_makes: bool,
     /// The sounds' loudness, 0 to 1 (with the `audio` feature).
     pub volume: f64,
+    /// The CPU shooter HORSE is played against.
+    pub horse_level: CpuLevel,
 }
 
 pub const SENSITIVITY_RANGE: std::ops::RangeInclusive<f64> = 0.1..=5.0;
@@ -45,6 +48,7 @@ impl Default for PlayerSettings {
             aiming_assist: true,
             replay_makes: true,
             volume: 0.8,
+            horse_level: CpuLevel::default(),
         }
     }
 }
@@ -87,7 +91,7 @@ impl PlayerSettings {
 }
 
 /// The best scores, per mode.
-#[derive(Resource, Reflect, Serialize, Deserialize, Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Resource, Reflect, Serialize, Deserialize, Debug, Clone, Default, PartialEq)]
 #[reflect(Resource)]
 #[serde(default)]
 pub struct BestScores {
@@ -95,6 +99,24 @@ pub struct BestScores {
     pub challenge_points: u32,
     /// The longest run of makes in free play.
     pub free_play_streak: u32,
+    /// The fastest Around the World, s (none until one is finished).
+    pub around_the_world_seconds: Option<f64>,
+}
+
+impl BestScores {
+    /// The bests with a time that cannot be one (not a positive number) dropped; a line for it.
+    pub fn checked(mut self) -> (Self, Vec<String>) {
+        let mut problems = Vec::new();
+        if let Some(seconds) = self.around_the_world_seconds
+            && !(seconds.is_finite() && seconds > 0.0)
+        {
+            problems.push(format!(
+                "around_the_world_seconds {seconds} is not a time: the best is forgotten"
+            ));
+            self.around_the_world_seconds = None;
+        }
+        (self, problems)
+    }
 }
 
 /// The file's contents.
@@ -152,8 +174,10 @@ pub fn load(path: &Path) -> (SaveData, Loaded) {
     };
     match ron::from_str::<SaveData>(&text) {
         Ok(mut data) => {
-            let (settings, fixed) = data.settings.checked();
-            data.settings = settings;
+            let (settings, mut fixed) = data.settings.checked();
+            let (best, best_fixed) = data.best.checked();
+            (data.settings, data.best) = (settings, best);
+            fixed.extend(best_fixed);
             (data, Loaded::Read { fixed })
         }
         Err(e) => (

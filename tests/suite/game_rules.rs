@@ -408,6 +408,7 @@ fn a_make_off_the_board_is_a_bank_and_off_the_rim_is_off_the_rim() {
     assert_eq!(call(Touches::RIM | Touches::NET), (ShotCall::OffTheRimAndIn, false));
     assert_eq!(call(Touches::BACKBOARD | Touches::RIM), (ShotCall::Bank, false));
     let three = ShotCalled {
+        thrower: game::Thrower::Player,
         ball: Entity::PLACEHOLDER,
         call: ShotCall::Swish,
         airball: false,
@@ -422,6 +423,17 @@ fn a_make_off_the_board_is_a_bank_and_off_the_rim_is_off_the_rim() {
         ..three
     };
     assert_eq!(swish::play::hud::call_out(&airball), "AIRBALL, LEFT");
+    let cpu = |call| ShotCalled {
+        thrower: game::Thrower::Cpu,
+        call,
+        ..three
+    };
+    assert_eq!(
+        swish::play::hud::call_out(&cpu(ShotCall::Bank)),
+        "CPU: BANK!",
+        "the CPU scores no points"
+    );
+    assert_eq!(swish::play::hud::call_out(&cpu(ShotCall::Short)), "CPU: SHORT");
 }
 
 /// The aiming assist's band, from every spot with the shooter looking at the rim: the powers in

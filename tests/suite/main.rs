@@ -16,6 +16,7 @@ mod fuzz_scenes;
 mod game_rules;
 mod gamepad;
 mod impacts;
+mod modes;
 mod momentum_and_determinism;
 mod overlay;
 mod play_app;

@@ -1,4 +1,4 @@
-//! The game's app without a window: the rules, the screens, the controls and the replay in a
+//! The game's app without a window: the rules, the screens and modes, the controls and the replay in a
 //! minimal app, a window entity standing in for the real one, and keys and clicks fed to
 //! `ButtonInput` directly, one frame at a time.
 
@@ -8,8 +8,10 @@ use bevy::window::CursorOptions;
 use swish::game::GamePlugin;
 use swish::headless::HeadlessSim;
 use swish::physics::{Ball, ClockMode, PhysicsClock};
+use swish::play::around_the_world::AroundTheWorldPlugin;
 use swish::play::controls::ControlsPlugin;
 use swish::play::flow::{FlowPlugin, GameState};
+use swish::play::horse::HorsePlugin;
 use swish::play::replay::ReplayPlugin;
 use swish::play::save::SavePlugin;
 use swish::scene::builtin;
@@ -30,6 +32,8 @@ pub fn game_in_with(state: GameState, extend: impl FnOnce(&mut App)) -> Headless
             GamePlugin,
             SavePlugin { path: None },
             FlowPlugin,
+            AroundTheWorldPlugin,
+            HorsePlugin,
             ControlsPlugin,
             ReplayPlugin,
         ))

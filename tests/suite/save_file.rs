@@ -40,10 +40,12 @@ fn scores_and_settings_round_trip_through_the_file() {
             aiming_assist: false,
             replay_makes: false,
             volume: 0.25,
+            horse_level: swish::game::cpu::CpuLevel::AllStar,
         },
         best: BestScores {
             challenge_points: 31,
             free_play_streak: 9,
+            around_the_world_seconds: Some(41.3),
         },
     };
     save::store(&path, &data).unwrap();
@@ -64,14 +66,17 @@ fn a_missing_file_gives_the_defaults_and_a_bad_number_is_brought_in_by_name() {
     let path = dir.join("odd.ron");
     std::fs::write(
         &path,
-        "(settings: (mouse_sensitivity: -2.0, invert_y: true), best: (challenge_points: 12))",
+        "(settings: (mouse_sensitivity: -2.0, invert_y: true), \
+         best: (challenge_points: 12, around_the_world_seconds: Some(-3.0)))",
     )
     .unwrap();
     let (data, loaded) = save::load(&path);
     let Loaded::Read { fixed } = loaded else {
         panic!("a readable file with a bad number is read: {loaded:?}");
     };
-    assert!(fixed.len() == 1 && fixed[0].contains("mouse_sensitivity"), "{fixed:?}");
+    assert!(fixed.len() == 2 && fixed[0].contains("mouse_sensitivity"), "{fixed:?}");
+    assert!(fixed[1].contains("around_the_world_seconds"), "{fixed:?}");
+    assert_eq!(data.best.around_the_world_seconds, None, "a negative time is no best");
     assert_eq!(data.settings.mouse_sensitivity, 0.1);
     assert!(data.settings.invert_y, "the rest of the file stands");
     assert_eq!(data.best.challenge_points, 12);
