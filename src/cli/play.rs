@@ -24,8 +24,9 @@ pub struct PlayArgs {
     /// Throw one scripted free throw and take the picture as it drops into the net.
     #[arg(long)]
     pub auto_shoot: bool,
-    /// Which screen the screenshot shows: the title, free play, the pause menu or a frame of the
-    /// replay of the scripted throw (paused and replay throw it).
+    /// Which screen the screenshot shows: the title, free play, the pause menu, a frame of the
+    /// replay of the scripted throw, Around the World, HORSE (the CPU's throw) or the results of
+    /// either.
     #[arg(long, value_enum, default_value_t = ScreenshotState::Playing)]
     pub state: ScreenshotState,
     /// Keep the best scores and the settings in this file (default: swish.ron in the user's
@@ -46,7 +47,7 @@ impl PlayArgs {
             screenshot: self.screenshot.as_ref().map(|path| ScreenshotOptions {
                 path: path.clone(),
                 frames: self.frames,
-                auto_shoot: self.auto_shoot || matches!(self.state, ScreenshotState::Paused | ScreenshotState::Replay),
+                auto_shoot: self.auto_shoot || self.state.throws(),
                 state: self.state,
             }),
             save_file: self.save_file.clone().map_or(SaveLocation::Default, SaveLocation::At),

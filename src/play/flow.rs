@@ -359,7 +359,8 @@ fn apply_menu_actions(
         (MenuAction::Start(mode), GameState::Title | GameState::Playing | GameState::Results | GameState::Paused) => {
             start(mode);
         }
-        (MenuAction::Restart, GameState::Paused | GameState::Results) => start(current.0),
+        (MenuAction::Restart, GameState::Paused) => start(Mode::of(resume_to).unwrap_or(current.0)),
+        (MenuAction::Restart, GameState::Results) => start(current.0),
         (MenuAction::Pause, in_play) if Mode::of(in_play).is_some() => {
             commands.insert_resource(PausedFrom {
                 state: now,

@@ -3,7 +3,8 @@
 //! the CPU's turn the camera steps aside to watch it: it stands on its spot (the one to match,
 //! or one of the five it picks to set from), waits a moment and throws through the same physics
 //! and scoring as the player, its call-outs and all. Space, Enter or a click skips the wait
-//! and plays its ball at [`SKIP_SPEED`] times real time. The game's end brings the results.
+//! and plays its ball at [`SKIP_SPEED`] times real time. Each called shot stays in sight for
+//! [`TURN_CHANGE`] before the next shooter takes the ball. The game's end brings the results.
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
@@ -25,6 +26,9 @@ use crate::view::ControlsFocus;
 pub const CPU_WAIT: f64 = 1.5;
 /// How much faster than real time a skipped CPU turn plays.
 pub const SKIP_SPEED: f64 = 4.0;
+/// After each called shot the next shooter takes the ball this much later (the ball drops
+/// through the net, or off the rim, in sight), s.
+pub const TURN_CHANGE: f64 = 1.0;
 /// After the last letter, the results wait this long, s.
 pub const RESULTS_AFTER: f64 = 2.0;
 /// Where the camera watches the CPU from: this far behind its spot and to its side, m.
@@ -47,6 +51,8 @@ pub struct HorseGame {
     player_feet: Option<DVec3>,
     /// While a CPU turn is skipped: the time's speed to go back to.
     skipped_from: Option<f64>,
+    /// Seconds before the next shooter takes the ball (see [`TURN_CHANGE`]).
+    pub next_turn_in: f64,
     /// Seconds since the game was won.
     over_for: Option<f64>,
     /// What the last shot did, as the HUD says it.
@@ -65,6 +71,7 @@ impl HorseGame {
             cpu_ball: None,
             player_feet: None,
             skipped_from: None,
+            next_turn_in: 0.0,
             over_for: None,
             last_turn: String::new(),
         }
@@ -109,15 +116,29 @@ fn start(
     }
 }
 
-/// Each called shot of whoever was to shoot goes to the rules; then the next shooter is put on
-/// their spot.
+/// Each called shot of whoever was to shoot goes to the rules; [`TURN_CHANGE`] later the next
+/// shooter takes the ball (the player on their spot: the one to match, or where they stood).
 fn follow_the_shots(
+    time: Res<Time>,
     mut called: MessageReader<ShotCalled>,
     basket: Res<Basket>,
     mut game: ResMut<HorseGame>,
     mut shooter: ResMut<Shooter>,
     mut lines: ResMut<ModeLines>,
 ) {
+    if game.next_turn_in > 0.0 {
+        game.next_turn_in -= time.delta_secs_f64();
+        if game.next_turn_in <= 0.0 && game.rules.to_shoot() == Some(Side::You) {
+            let back_to = game.rules.spot_to_match().or(game.player_feet.take());
+            if let Some(feet) = back_to {
+                *shooter = Shooter {
+                    last_power: shooter.last_power,
+                    show_trajectory: shooter.show_trajectory,
+                    ..Shooter::at(feet, basket.center)
+                };
+            }
+        }
+    }
     for shot in called.read() {
         let (shooting, from) = match shot.thrower {
             Thrower::Cpu if game.cpu_ball == Some(shot.ball) => {
@@ -135,18 +156,10 @@ fn follow_the_shots(
             continue;
         };
         game.last_turn = news(&game, turn);
+        game.next_turn_in = TURN_CHANGE;
         match game.rules.to_shoot() {
-            Some(Side::You) => {
-                let back_to = game.rules.spot_to_match().or(game.player_feet.take());
-                if let Some(feet) = back_to {
-                    *shooter = Shooter {
-                        last_power: shooter.last_power,
-                        show_trajectory: shooter.show_trajectory,
-                        ..Shooter::at(feet, basket.center)
-                    };
-                }
-            }
             Some(Side::Cpu) => game.cpu_wait = CPU_WAIT,
+            Some(Side::You) => {}
             None => game.over_for = Some(0.0),
         }
     }
@@ -223,6 +236,7 @@ fn skip_the_cpu(
         game.skipped_from = Some(time.relative_speed_f64());
         time.set_relative_speed_f64(SKIP_SPEED);
         game.cpu_wait = game.cpu_wait.min(0.0);
+        game.next_turn_in = game.next_turn_in.min(0.0);
     }
 }
 
@@ -243,7 +257,7 @@ fn cpu_turn(
     mut shooter: ResMut<Shooter>,
     mut commands: Commands,
 ) {
-    if game.rules.to_shoot() != Some(Side::Cpu) {
+    if game.rules.to_shoot() != Some(Side::Cpu) || game.next_turn_in > 0.0 {
         return;
     }
     if let Some(ball) = game.cpu_ball {
@@ -296,7 +310,7 @@ pub fn watching(feet: DVec3, basket: DVec3) -> DVec3 {
 /// The player throws on their turn only, one ball at a time; walks only to set.
 fn keep_turn(game: Res<HorseGame>, shots: Query<&Shot>, mut turn: ResMut<PlayerTurn>) {
     let in_the_air = shots.iter().any(|shot| !shot.resolved);
-    let theirs = game.rules.to_shoot() == Some(Side::You);
+    let theirs = game.rules.to_shoot() == Some(Side::You) && game.next_turn_in <= 0.0;
     turn.set_if_neq(PlayerTurn {
         may_throw: theirs && !in_the_air,
         may_move: theirs && game.rules.phase == Phase::Set,

@@ -106,7 +106,8 @@ pub(super) fn results_screen(
     let ctx = contexts.ctx_mut()?;
     let text = results.text();
     let menu = egui::Area::new(egui::Id::new("swish results"))
-        .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
+        // At the left, as the pause menu: the court stays in sight.
+        .anchor(Align2::LEFT_CENTER, [60.0, 0.0])
         .show(ctx, |ui| {
             panel_frame().show(ui, |ui| {
                 ui.vertical_centered(|ui| {

@@ -2,9 +2,10 @@
 //! scripted free throw, a PNG saved, and the picture checked (not blank, the ball orange and the
 //! cords light where they project, the overlay's panel drawn where egui put it); the app exits
 //! with the verdict. `--state` picks the screen: the title (its name orange, its menu's panel),
-//! free play, the pause menu (opened as the throw drops in: its panel) or the replay (started
+//! free play, the pause menu (opened as the throw drops in: its panel), the replay (started
 //! as the throw drops in and played at full speed, the picture taken as the replayed ball drops
-//! in again: the ball, the cords and the banner).
+//! in again: the ball, the cords and the banner), Around the World and HORSE in play (the
+//! CPU's throw), and the results of each of the two (their panel).
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -14,10 +15,15 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 
-use super::flow::{GameState, MenuAction};
+use super::flow::{GameState, MenuAction, Mode};
 use super::menus::DrawnScreens;
 use super::replay::ReplayBall;
 use super::shooter::Shooter;
+use super::horse::HorseGame;
+use crate::game::around_the_world::AroundTheWorld;
+use crate::game::cpu::CpuLevel;
+use crate::game::horse::{Horse, Side};
+use crate::game::spots::SPOTS;
 use crate::game::{Basket, throw_ball};
 use crate::overlay::OverlayState;
 use crate::physics::{Ball, Position, Velocity};
@@ -36,6 +42,33 @@ pub enum ScreenshotState {
     Paused,
     /// A frame of the replay of a scripted free throw, from the side camera.
     Replay,
+    /// Around the World, its scripted first shot as it drops into the net.
+    AroundTheWorld,
+    /// HORSE with the CPU to set: its throw from its spot, watched from beside it.
+    Horse,
+    /// Around the World's results, after a scripted make from the last spot.
+    Results,
+    /// The results of a game of HORSE the player won (its shots played through the rules).
+    HorseResults,
+}
+
+impl ScreenshotState {
+    /// The mode the screenshot plays, if it starts one.
+    fn mode(self) -> Option<Mode> {
+        match self {
+            ScreenshotState::AroundTheWorld | ScreenshotState::Results => Some(Mode::AroundTheWorld),
+            ScreenshotState::Horse | ScreenshotState::HorseResults => Some(Mode::Horse),
+            _ => None,
+        }
+    }
+
+    /// Whether the picture shows a scripted throw of the player's.
+    pub fn throws(self) -> bool {
+        matches!(
+            self,
+            ScreenshotState::Paused | ScreenshotState::Replay | ScreenshotState::AroundTheWorld | ScreenshotState::Results
+        )
+    }
 }
 
 /// The screenshot mode: play `frames` frames, save a PNG at `path`, check it and exit.
@@ -139,13 +172,16 @@ pub(super) fn screenshot_mode(
     mut exit: MessageWriter<AppExit>,
     mut actions: MessageWriter<MenuAction>,
     shooter: Res<Shooter>,
+    state: Res<State<GameState>>,
     replayed: Query<Entity, With<ReplayBall>>,
     drawn: DrawnScene,
 ) {
     let (basket, balls) = (&drawn.basket, &drawn.balls);
     plan.frame += 1;
+    set_up_the_mode(&mut plan, &mut actions, &mut commands);
     let shoot_at = plan.frames.saturating_sub(90).max(10);
-    if plan.auto_shoot && plan.state != ScreenshotState::Title && plan.frame == shoot_at {
+    let players_screen = !matches!(plan.state, ScreenshotState::Title | ScreenshotState::Horse | ScreenshotState::HorseResults);
+    if plan.auto_shoot && players_screen && plan.frame == shoot_at {
         let release = shooter.release_point();
         commands.queue(move |world: &mut World| {
             let Some(velocity) = crate::game::aimed_throw(world, release) else {
@@ -169,12 +205,20 @@ pub(super) fn screenshot_mode(
             .is_some_and(|(.., shot)| shot.is_some_and(|s| s.made));
         let shot_in_net = made && in_net(plan.shot);
         let out_of_frames = plan.frame >= plan.frames;
-        if let Some(frames) = &mut plan.acted {
+        // (The results' frames are counted with their moment below.)
+        let counted_below = plan.state.mode().is_some();
+        if let (Some(frames), false) = (&mut plan.acted, counted_below) {
             *frames += 1;
         }
         let moment = match plan.state {
             ScreenshotState::Title => out_of_frames,
-            ScreenshotState::Playing => shot_in_net || out_of_frames,
+            ScreenshotState::Playing | ScreenshotState::AroundTheWorld | ScreenshotState::Horse => {
+                shot_in_net || out_of_frames
+            }
+            ScreenshotState::Results | ScreenshotState::HorseResults => {
+                plan.acted = plan.acted.map(|f| f + 1).or((*state == GameState::Results).then_some(0));
+                plan.acted >= Some(MENU_FRAMES) || plan.frame >= plan.frames + REPLAY_FRAMES
+            }
             ScreenshotState::Paused | ScreenshotState::Replay if plan.acted.is_none() => {
                 if shot_in_net || out_of_frames {
                     plan.acted = Some(0);
@@ -201,6 +245,51 @@ pub(super) fn screenshot_mode(
         return;
     }
     check_the_written_picture(&mut plan, &mut exit);
+}
+
+/// The screenshot's mode: started at the first frame, and at the second made ready for the
+/// picture (the last spot of Around the World for its results; for HORSE the CPU to set; for
+/// HORSE's results a game played to its end through the rules); the CPU's ball is the shot.
+fn set_up_the_mode(plan: &mut ScreenshotPlan, actions: &mut MessageWriter<MenuAction>, commands: &mut Commands) {
+    let Some(mode) = plan.state.mode() else {
+        return;
+    };
+    let state = plan.state;
+    match plan.frame {
+        1 => {
+            actions.write(MenuAction::Start(mode));
+        }
+        2 => commands.queue(move |world: &mut World| match state {
+            ScreenshotState::Results => {
+                world.resource_mut::<AroundTheWorld>().next_spot = SPOTS.len() - 1;
+                let basket = world.resource::<Basket>().center;
+                let mut shooter = world.resource_mut::<Shooter>();
+                *shooter = shooter.moved_to_spot(SPOTS.len() - 1, basket);
+            }
+            ScreenshotState::Horse => {
+                let mut game = world.resource_mut::<HorseGame>();
+                game.level = CpuLevel::AllStar;
+                game.rules = Horse::new(Side::Cpu);
+            }
+            ScreenshotState::HorseResults => {
+                let spot = SPOTS[1].floor_position();
+                let rules = &mut world.resource_mut::<HorseGame>().rules;
+                while rules.winner().is_none() {
+                    rules.shot_called(true, spot);
+                    rules.shot_called(false, spot);
+                }
+                world.resource_mut::<NextState<GameState>>().set(GameState::Results);
+            }
+            _ => {}
+        }),
+        _ if state == ScreenshotState::Horse && plan.shot.is_none() => {
+            commands.queue(|world: &mut World| {
+                let ball = world.resource::<HorseGame>().cpu_ball;
+                world.resource_mut::<ScreenshotPlan>().shot = ball;
+            });
+        }
+        _ => {}
+    }
 }
 
 /// Takes the picture now, with what it should show: the shot's ball where the camera projects

@@ -170,6 +170,12 @@ fn a_whole_game_of_horse_between_two_scripted_shooters_ends_with_the_right_lette
         let to_match = game.rules.spot_to_match();
         let ball = match side {
             Side::You => {
+                for _ in 0..200 {
+                    if sim.world().resource::<PlayerTurn>().may_throw {
+                        break;
+                    }
+                    frame(&mut sim);
+                }
                 if let Some(spot) = to_match {
                     assert_eq!(feet(&sim), spot, "shot {shot}: the player matches from the CPU's spot");
                     assert!(!sim.world().resource::<PlayerTurn>().may_move);
