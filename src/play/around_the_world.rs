@@ -1,14 +1,15 @@
 //! Around the World in the game (the rules are `game::around_the_world`): the shooter stands on
-//! each spot in turn, one ball at a time; a make moves them on, a miss stays. The clock runs
-//! while the mode is played (not while paused); the last make settles the best time and, once
-//! the ball has dropped through, brings the results.
+//! each spot in turn, one ball at a time; a make moves them on ([`TURN_CHANGE`] later, once the
+//! ball has dropped through), a miss stays. The clock runs while the mode is played (not while
+//! paused); the last make settles the best time and, once the ball has dropped through, brings
+//! the results.
 
 use bevy::prelude::*;
 
 use super::flow::{GameState, Mode, ModeStarted};
 use super::save::BestScores;
 use super::shooter::Shooter;
-use super::turn::{ModeLines, PlayerTurn};
+use super::turn::{ModeLines, PlayerTurn, TURN_CHANGE};
 use crate::game::around_the_world::{AroundTheWorld, Progress, clock_label};
 use crate::game::spots::SPOTS;
 use crate::game::{Basket, Shot, ShotCalled, Thrower};
@@ -20,6 +21,10 @@ pub const RESULTS_AFTER: f64 = 1.5;
 #[derive(Resource, Debug, Default)]
 struct OverFor(Option<f64>);
 
+/// Seconds before the shooter moves on to the next spot, after a make.
+#[derive(Resource, Debug, Default)]
+struct MovingOnIn(Option<f64>);
+
 pub struct AroundTheWorldPlugin;
 
 impl Plugin for AroundTheWorldPlugin {
@@ -27,10 +32,11 @@ impl Plugin for AroundTheWorldPlugin {
         app.register_type::<AroundTheWorld>()
             .init_resource::<AroundTheWorld>()
             .init_resource::<OverFor>()
+            .init_resource::<MovingOnIn>()
             .add_observer(start)
             .add_systems(
                 Update,
-                (follow_the_shots, keep_turn, to_the_results)
+                (follow_the_shots, move_on, keep_turn, to_the_results)
                     .chain()
                     .run_if(in_state(GameState::AroundTheWorld)),
             );
@@ -41,16 +47,16 @@ fn start(started: On<ModeStarted>, mut commands: Commands) {
     if started.0 == Mode::AroundTheWorld {
         commands.insert_resource(AroundTheWorld::default());
         commands.insert_resource(OverFor(None));
+        commands.insert_resource(MovingOnIn(None));
     }
 }
 
 /// The clock, and each of the player's called shots: a make moves the shooter to the next spot.
 fn follow_the_shots(
     time: Res<Time>,
-    basket: Res<Basket>,
     mut called: MessageReader<ShotCalled>,
     mut game: ResMut<AroundTheWorld>,
-    mut shooter: ResMut<Shooter>,
+    mut moving_on: ResMut<MovingOnIn>,
     mut best: Option<ResMut<BestScores>>,
     mut lines: ResMut<ModeLines>,
 ) {
@@ -59,7 +65,7 @@ fn follow_the_shots(
         match game.shot_called(shot.call.made()) {
             Progress::Stay => lines.news = format!("again from the {}", spot_words(game.next_spot)),
             Progress::MovedOn(spot) => {
-                *shooter = shooter.moved_to_spot(spot, basket.center);
+                moving_on.0 = Some(TURN_CHANGE);
                 lines.news = format!("on to the {}", spot_words(spot));
             }
             Progress::Finished => {
@@ -72,13 +78,12 @@ fn follow_the_shots(
     }
     let status = match game.spot() {
         Some(_) => format!(
-            "Around the World: spot {} of {}, {}   {}",
+            "Around the World  spot {} of {}  {}",
             game.next_spot + 1,
             SPOTS.len(),
-            spot_words(game.next_spot),
             clock_label(game.seconds)
         ),
-        None => format!("Around the World: {}", clock_label(game.seconds)),
+        None => format!("Around the World  {}", clock_label(game.seconds)),
     };
     if lines.status != status {
         lines.status = status;
@@ -94,13 +99,31 @@ pub fn spot_words(spot: usize) -> String {
     }
 }
 
-/// One ball at a time, from the spot: no throw while the player's last is in the air.
-fn keep_turn(game: Res<AroundTheWorld>, shots: Query<&Shot>, mut turn: ResMut<PlayerTurn>) {
+/// [`TURN_CHANGE`] after a make, the shooter on the next spot.
+fn move_on(
+    time: Res<Time>,
+    basket: Res<Basket>,
+    game: Res<AroundTheWorld>,
+    mut moving_on: ResMut<MovingOnIn>,
+    mut shooter: ResMut<Shooter>,
+) {
+    if let Some(seconds) = &mut moving_on.0 {
+        *seconds -= time.delta_secs_f64();
+        if *seconds <= 0.0 {
+            moving_on.0 = None;
+            *shooter = shooter.moved_to_spot(game.next_spot.min(SPOTS.len() - 1), basket.center);
+        }
+    }
+}
+
+/// One ball at a time, from the spot: no throw while the player's last is in the air, or
+/// before the move to the next spot.
+fn keep_turn(game: Res<AroundTheWorld>, moving_on: Res<MovingOnIn>, shots: Query<&Shot>, mut turn: ResMut<PlayerTurn>) {
     let in_the_air = shots
         .iter()
         .any(|shot| shot.thrower == Thrower::Player && !shot.resolved);
     turn.set_if_neq(PlayerTurn {
-        may_throw: !in_the_air && !game.finished(),
+        may_throw: !in_the_air && moving_on.0.is_none() && !game.finished(),
         may_move: false,
     });
 }

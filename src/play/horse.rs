@@ -12,7 +12,7 @@ use bevy::prelude::*;
 use super::flow::{GameState, Mode, ModeStarted};
 use super::save::PlayerSettings;
 use super::shooter::Shooter;
-use super::turn::{ModeLines, PlayerTurn};
+use super::turn::{ModeLines, PlayerTurn, TURN_CHANGE};
 use crate::game::cpu::CpuLevel;
 use crate::game::flight::Flight;
 use crate::game::horse::{Horse, Phase, Side, Turn};
@@ -26,9 +26,6 @@ use crate::view::ControlsFocus;
 pub const CPU_WAIT: f64 = 1.5;
 /// How much faster than real time a skipped CPU turn plays.
 pub const SKIP_SPEED: f64 = 4.0;
-/// After each called shot the next shooter takes the ball this much later (the ball drops
-/// through the net, or off the rim, in sight), s.
-pub const TURN_CHANGE: f64 = 1.0;
 /// After the last letter, the results wait this long, s.
 pub const RESULTS_AFTER: f64 = 2.0;
 /// Where the camera watches the CPU from: this far behind its spot and to its side, m.

@@ -16,10 +16,10 @@ use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 
 use super::flow::{GameState, MenuAction, Mode};
+use super::horse::HorseGame;
 use super::menus::DrawnScreens;
 use super::replay::ReplayBall;
 use super::shooter::Shooter;
-use super::horse::HorseGame;
 use crate::game::around_the_world::AroundTheWorld;
 use crate::game::cpu::CpuLevel;
 use crate::game::horse::{Horse, Side};
@@ -66,7 +66,10 @@ impl ScreenshotState {
     pub fn throws(self) -> bool {
         matches!(
             self,
-            ScreenshotState::Paused | ScreenshotState::Replay | ScreenshotState::AroundTheWorld | ScreenshotState::Results
+            ScreenshotState::Paused
+                | ScreenshotState::Replay
+                | ScreenshotState::AroundTheWorld
+                | ScreenshotState::Results
         )
     }
 }
@@ -180,7 +183,10 @@ pub(super) fn screenshot_mode(
     plan.frame += 1;
     set_up_the_mode(&mut plan, &mut actions, &mut commands);
     let shoot_at = plan.frames.saturating_sub(90).max(10);
-    let players_screen = !matches!(plan.state, ScreenshotState::Title | ScreenshotState::Horse | ScreenshotState::HorseResults);
+    let players_screen = !matches!(
+        plan.state,
+        ScreenshotState::Title | ScreenshotState::Horse | ScreenshotState::HorseResults
+    );
     if plan.auto_shoot && players_screen && plan.frame == shoot_at {
         let release = shooter.release_point();
         commands.queue(move |world: &mut World| {
@@ -216,7 +222,10 @@ pub(super) fn screenshot_mode(
                 shot_in_net || out_of_frames
             }
             ScreenshotState::Results | ScreenshotState::HorseResults => {
-                plan.acted = plan.acted.map(|f| f + 1).or((*state == GameState::Results).then_some(0));
+                plan.acted = plan
+                    .acted
+                    .map(|f| f + 1)
+                    .or((*state == GameState::Results).then_some(0));
                 plan.acted >= Some(MENU_FRAMES) || plan.frame >= plan.frames + REPLAY_FRAMES
             }
             ScreenshotState::Paused | ScreenshotState::Replay if plan.acted.is_none() => {

@@ -29,6 +29,10 @@ impl PlayerTurn {
     };
 }
 
+/// In a mode that takes turns, a called shot stays in sight this long before the next shot is
+/// taken (the ball drops through the net, or off the rim), s.
+pub const TURN_CHANGE: f64 = 1.0;
+
 /// The lines a mode with rules of its own shows on the HUD: where the game stands (at the top
 /// right, in place of the challenge's clock) and what just happened in it (under the call-out).
 /// Empty in free play and the challenge.

@@ -50,8 +50,20 @@ fn until_called(sim: &mut HeadlessSim, ball: Entity) -> bool {
     panic!("the shot was never called");
 }
 
-/// The player's throw, through the keys: Space held half a second and let go. Its ball.
+/// Runs frames until the mode gives the player the ball (for at most 200).
+fn wait_for_the_ball(sim: &mut HeadlessSim) {
+    for _ in 0..200 {
+        if sim.world().resource::<PlayerTurn>().may_throw {
+            return;
+        }
+        frame(sim);
+    }
+}
+
+/// The player's throw, through the keys, once the mode gives them the ball: Space held half a
+/// second and let go. Its ball.
 fn throw_with_space(sim: &mut HeadlessSim) -> Entity {
+    wait_for_the_ball(sim);
     press(sim, KeyCode::Space);
     frames(sim, 30);
     release(sim, KeyCode::Space);
@@ -81,6 +93,12 @@ fn around_the_world_moves_on_with_each_make_stays_on_a_miss_and_keeps_the_best_t
     let script_of = [true, false, true, false, false, true, true, true];
     let mut spot = 0;
     for (shot, &make) in script_of.iter().enumerate() {
+        wait_for_the_ball(&mut sim);
+        assert_eq!(
+            feet(&sim),
+            SPOTS[spot].floor_position(),
+            "on spot {spot} for shot {shot}"
+        );
         let ball = throw_with_space(&mut sim);
         script(&mut sim, ball, make);
         if shot == 0 {
@@ -94,14 +112,7 @@ fn around_the_world_moves_on_with_each_make_stays_on_a_miss_and_keeps_the_best_t
         spot += usize::from(make);
         let game = sim.world().resource::<AroundTheWorld>().clone();
         assert_eq!(game.next_spot, spot, "after shot {shot}");
-        if spot < SPOTS.len() {
-            assert_eq!(
-                feet(&sim),
-                SPOTS[spot].floor_position(),
-                "on spot {spot} after shot {shot}"
-            );
-            assert_eq!(state(&sim), GameState::AroundTheWorld);
-        }
+        assert_eq!(state(&sim), GameState::AroundTheWorld);
     }
     let game = sim.world().resource::<AroundTheWorld>().clone();
     assert!(game.finished());
@@ -170,12 +181,7 @@ fn a_whole_game_of_horse_between_two_scripted_shooters_ends_with_the_right_lette
         let to_match = game.rules.spot_to_match();
         let ball = match side {
             Side::You => {
-                for _ in 0..200 {
-                    if sim.world().resource::<PlayerTurn>().may_throw {
-                        break;
-                    }
-                    frame(&mut sim);
-                }
+                wait_for_the_ball(&mut sim);
                 if let Some(spot) = to_match {
                     assert_eq!(feet(&sim), spot, "shot {shot}: the player matches from the CPU's spot");
                     assert!(!sim.world().resource::<PlayerTurn>().may_move);
