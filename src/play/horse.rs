@@ -29,8 +29,8 @@ pub const SKIP_SPEED: f64 = 4.0;
 /// After the last letter, the results wait this long, s.
 pub const RESULTS_AFTER: f64 = 2.0;
 /// Where the camera watches the CPU from: this far behind its spot and to its side, m.
-const WATCH_BEHIND: f64 = 2.5;
-const WATCH_BESIDE: f64 = 1.5;
+const WATCH_BEHIND: f64 = 4.5;
+const WATCH_BESIDE: f64 = 2.0;
 
 /// A game of HORSE in the game: the rules, the CPU shooter and where its turn stands.
 #[derive(Resource, Debug, Clone)]
@@ -198,9 +198,9 @@ fn status(game: &HorseGame) -> (String, &'static str) {
     };
     let whose = match (game.rules.to_shoot(), game.rules.phase) {
         (Some(Side::You), Phase::Set) => "your shot: set one from anywhere",
-        (Some(Side::You), _) => "match it from here",
-        (Some(Side::Cpu), Phase::Set) => "the CPU sets (Space: skip)",
-        (Some(Side::Cpu), _) => "the CPU must match (Space: skip)",
+        (Some(Side::You), _) => "your shot: match it from here",
+        (Some(Side::Cpu), Phase::Set) => "the CPU's shot (Space: skip)",
+        (Some(Side::Cpu), _) => "the CPU's shot to match (Space: skip)",
         (None, _) => "game over",
     };
     let letters = format!(
@@ -336,7 +336,7 @@ fn spawn_cpu_figure(
     commands.spawn((
         Name::new("CPU shooter"),
         CpuFigure,
-        Mesh3d(meshes.add(Capsule3d::new(0.25, 1.4))),
+        Mesh3d(meshes.add(Capsule3d::new(0.22, 1.46))),
         MeshMaterial3d(materials.add(StandardMaterial {
             base_color: Color::srgb(0.15, 0.35, 0.85),
             ..default()

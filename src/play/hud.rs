@@ -401,10 +401,8 @@ fn update_score(
         ),
         Some(GameState::Challenge) => format!("time! {} pts", challenge.tally.points),
         Some(GameState::AroundTheWorld | GameState::Horse) => lines.status.clone(),
-        _ => format!(
-            "G: challenge (best {})   O: Around the World   H: HORSE",
-            best.challenge_points
-        ),
+        Some(GameState::Playing) => format!("G: challenge (best {})", best.challenge_points),
+        _ => String::new(),
     };
 }
 

@@ -45,8 +45,9 @@ pub fn around_the_world_results(game: &AroundTheWorld, best: &BestScores) -> Res
         new_best: game.new_best,
         lines: vec![
             format!(
-                "{} shots for the five spots ({:.0}% made)",
+                "{} {} for the five spots ({:.0}% made)",
                 game.attempts,
+                if game.attempts == 1 { "shot" } else { "shots" },
                 crate::game::scoring::percentage(game.made, game.attempts)
             ),
             format!("best {}", best.around_the_world_seconds.map_or("-".into(), clock_label)),

@@ -272,6 +272,36 @@ fn simulate_shots_reports_the_tally_and_rejects_bad_spots_and_noise() {
     }
 }
 
+/// `--cpu LEVEL` throws with that CPU level's scatter: the same shots as `--noise` with its
+/// numbers (fails if the flag is ignored: the default noise makes other shots); an unknown level,
+/// one given with `--noise` or without `--shots` is an error that names it.
+#[test]
+fn simulate_shots_throw_as_the_cpu_at_a_level() {
+    let shots = |extra: &[&str]| {
+        json(&swish(
+            &[&["simulate", "--scene", "hoop", "--shots", "12"][..], extra].concat(),
+        ))
+    };
+    let rookie = shots(&["--cpu", "rookie"]);
+    let noise = swish::game::cpu::CpuLevel::Rookie.noise();
+    let same = shots(&[
+        "--noise",
+        &format!("{},{},{}", noise.angle_degrees, noise.side_degrees, noise.speed_percent),
+    ]);
+    assert_eq!(rookie, same, "the rookie's noise");
+    assert_ne!(rookie["made"], shots(&[])["made"], "not the default shooter's");
+    for (args, named) in [
+        (&["--shots", "1", "--cpu", "pro"][..], "--cpu"),
+        (&["--shots", "1", "--cpu", "rookie", "--noise", "1,1"][..], "--noise"),
+        (&["--steps", "1", "--cpu", "rookie"][..], "--cpu"),
+    ] {
+        let output = swish(&[&["simulate", "--scene", "hoop"][..], args].concat());
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_ne!(output.status.code(), Some(0), "{args:?}: {stderr}");
+        assert!(stderr.contains(named), "{args:?}: {stderr}");
+    }
+}
+
 /// `--spin`, `--angle`, `--aim-offset` and `--side-angle` set the headless shooter's release: a 52 degree free
 /// throw without spin aimed 5 cm past the rim's centre still goes in with no scatter (the speed
 /// solved in the hoop's air), and one aimed 18 cm short of it hits the front of the rim;

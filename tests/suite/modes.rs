@@ -90,6 +90,20 @@ fn around_the_world_moves_on_with_each_make_stays_on_a_miss_and_keeps_the_best_t
         "the spot keys are off: the game places the shooter"
     );
 
+    frames(&mut sim, 10);
+    tap(&mut sim, KeyCode::Escape);
+    assert_eq!(state(&sim), GameState::Paused);
+    let clock = sim.world().resource::<AroundTheWorld>().seconds;
+    frames(&mut sim, 64);
+    assert_eq!(
+        sim.world().resource::<AroundTheWorld>().seconds,
+        clock,
+        "no clock behind the menu"
+    );
+    tap(&mut sim, KeyCode::Escape);
+    assert_eq!(state(&sim), GameState::AroundTheWorld, "Esc resumes the game");
+    assert!(clock > 0.1, "the clock runs in play: {clock} s");
+
     let script_of = [true, false, true, false, false, true, true, true];
     let mut spot = 0;
     for (shot, &make) in script_of.iter().enumerate() {
@@ -156,6 +170,10 @@ fn a_whole_game_of_horse_between_two_scripted_shooters_ends_with_the_right_lette
     let mut sim = game_in(GameState::Title);
     tap(&mut sim, KeyCode::KeyH);
     assert_eq!(state(&sim), GameState::Horse);
+    tap(&mut sim, KeyCode::Escape);
+    assert_eq!(state(&sim), GameState::Paused);
+    tap(&mut sim, KeyCode::Escape);
+    assert_eq!(state(&sim), GameState::Horse, "Esc resumes the game");
     // Who shoots, whether it goes in, and the letters after it (the player's, the CPU's).
     let script_of: [(Side, bool, &str, &str); 16] = [
         (Side::You, true, "", ""),
