@@ -336,8 +336,7 @@ fn screen_keys(
 /// Carries out each [`MenuAction`] that makes sense where the player is; the others are ignored.
 fn apply_menu_actions(
     mut actions: MessageReader<MenuAction>,
-    state: Res<State<GameState>>,
-    current: Res<CurrentMode>,
+    (state, current): (Res<State<GameState>>, Res<CurrentMode>),
     paused_from: Option<Res<PausedFrom>>,
     clock: Res<PhysicsClock>,
     mut next: ResMut<NextState<GameState>>,

@@ -174,8 +174,7 @@ pub(super) fn screenshot_mode(
     mut commands: Commands,
     mut exit: MessageWriter<AppExit>,
     mut actions: MessageWriter<MenuAction>,
-    shooter: Res<Shooter>,
-    state: Res<State<GameState>>,
+    (shooter, state): (Res<Shooter>, Res<State<GameState>>),
     replayed: Query<Entity, With<ReplayBall>>,
     drawn: DrawnScene,
 ) {
