@@ -42,8 +42,8 @@ pub struct HorseGame {
     pub cpu_spot: Option<DVec3>,
     /// Seconds until the CPU throws.
     pub cpu_wait: f64,
-    /// The CPU's ball, until its shot is called.
-    pub cpu_ball: Option<Entity>,
+    /// The CPU has thrown, and its shot is not called yet.
+    pub cpu_threw: bool,
     /// Where the player stood when the CPU's turn took the camera.
     player_feet: Option<DVec3>,
     /// While a CPU turn is skipped: the time's speed to go back to.
@@ -65,7 +65,7 @@ impl HorseGame {
             rng: ShotRng::new(seed),
             cpu_spot: None,
             cpu_wait: CPU_WAIT,
-            cpu_ball: None,
+            cpu_threw: false,
             player_feet: None,
             skipped_from: None,
             next_turn_in: 0.0,
@@ -138,8 +138,8 @@ fn follow_the_shots(
     }
     for shot in called.read() {
         let (shooting, from) = match shot.thrower {
-            Thrower::Cpu if game.cpu_ball == Some(shot.ball) => {
-                game.cpu_ball = None;
+            Thrower::Cpu if game.cpu_threw => {
+                game.cpu_threw = false;
                 (Side::Cpu, game.cpu_spot.take())
             }
             Thrower::Player => (Side::You, Some(on_the_floor(shot.numbers.release))),
@@ -244,12 +244,13 @@ fn play_at_real_speed(mut time: ResMut<Time<Virtual>>, mut game: ResMut<HorseGam
 }
 
 /// The CPU's turn: it takes its spot (the camera steps aside to watch), waits, and throws;
-/// a ball of its that is gone uncalled (cleared off the court) it throws again.
+/// a ball of its that is gone uncalled (cleared off the court) it throws again. Its ball is
+/// known by its thrower, not its entity: a replay spawns the balls of the present again.
 fn cpu_turn(
     time: Res<Time>,
     basket: Res<Basket>,
     settings: Res<PhysicsSettings>,
-    balls: Query<(), With<Shot>>,
+    shots: Query<&Shot>,
     mut game: ResMut<HorseGame>,
     mut shooter: ResMut<Shooter>,
     mut commands: Commands,
@@ -257,11 +258,11 @@ fn cpu_turn(
     if game.rules.to_shoot() != Some(Side::Cpu) || game.next_turn_in > 0.0 {
         return;
     }
-    if let Some(ball) = game.cpu_ball {
-        if balls.contains(ball) {
+    if game.cpu_threw {
+        if shots.iter().any(|shot| shot.thrower == Thrower::Cpu && !shot.resolved) {
             return;
         }
-        game.cpu_ball = None;
+        game.cpu_threw = false;
         game.cpu_wait = CPU_WAIT;
     }
     let feet = match game.cpu_spot {
@@ -287,11 +288,9 @@ fn cpu_turn(
     }
     let level = game.level;
     let (release, velocity) = level.throw(feet, basket.center, &Flight::basketball(&settings), &mut game.rng);
-    // Thrown by the next sync point; no second throw before then.
-    game.cpu_wait = f64::INFINITY;
+    game.cpu_threw = true;
     commands.queue(move |world: &mut World| {
-        let ball = throw_ball_by(world, Thrower::Cpu, release, velocity, DEFAULT_RELEASE_SPIN);
-        world.resource_mut::<HorseGame>().cpu_ball = Some(ball);
+        throw_ball_by(world, Thrower::Cpu, release, velocity, DEFAULT_RELEASE_SPIN);
     });
 }
 

@@ -292,7 +292,11 @@ fn set_up_the_mode(plan: &mut ScreenshotPlan, actions: &mut MessageWriter<MenuAc
         }),
         _ if state == ScreenshotState::Horse && plan.shot.is_none() => {
             commands.queue(|world: &mut World| {
-                let ball = world.resource::<HorseGame>().cpu_ball;
+                let ball = world
+                    .query::<(Entity, &crate::game::Shot)>()
+                    .iter(world)
+                    .find(|(_, shot)| shot.thrower == crate::game::Thrower::Cpu)
+                    .map(|(ball, _)| ball);
                 world.resource_mut::<ScreenshotPlan>().shot = ball;
             });
         }
