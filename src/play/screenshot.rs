@@ -217,8 +217,15 @@ pub(super) fn screenshot_mode(
         }
         let moment = match plan.state {
             ScreenshotState::Title => out_of_frames,
-            ScreenshotState::Playing | ScreenshotState::AroundTheWorld | ScreenshotState::Horse => {
-                shot_in_net || out_of_frames
+            ScreenshotState::Playing | ScreenshotState::AroundTheWorld => shot_in_net || out_of_frames,
+            // The CPU's ball as it comes down at the rim, above it: from beside the CPU the net's
+            // front cords would hide it in the net.
+            ScreenshotState::Horse => {
+                let coming_down = plan
+                    .shot
+                    .and_then(|b| balls.get(b).ok())
+                    .is_some_and(|(p, v, ..)| p.y > basket.center.y + 0.4 && v.y < 0.0);
+                coming_down || out_of_frames
             }
             ScreenshotState::Results | ScreenshotState::HorseResults => {
                 plan.acted = plan
