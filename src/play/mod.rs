@@ -17,7 +17,7 @@
 //! - `save`: the best scores and the settings, kept in a file between games.
 //! - `sound`: the sounds, synthesized in code and played from the impacts (`audio` feature).
 //! - `pad`: the gamepad: stick, trigger and buttons (`gamepad` feature).
-//! - `screenshot`: the screenshot mode and its picture check.
+//! - `screenshot`: the screenshot mode; `picture_check`: its check of the picture.
 //! - `window`: the window's icon, drawn in code, and F11 for fullscreen.
 
 pub mod around_the_world;
@@ -30,6 +30,7 @@ pub mod hud;
 pub mod menus;
 #[cfg(feature = "gamepad")]
 pub mod pad;
+mod picture_check;
 pub mod replay;
 pub mod results;
 pub mod save;
