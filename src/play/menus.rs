@@ -41,7 +41,7 @@ pub(super) fn physical(rect: egui::Rect, scale: f32) -> [f32; 4] {
     ]
 }
 
-/// The title's, the pause menu's and the results' screens, the shot chart and the replay's banner.
+/// The title's and the pause menu's screens, the shot chart and the replay's banner.
 pub struct MenusPlugin;
 
 impl Plugin for MenusPlugin {
@@ -63,7 +63,6 @@ impl Plugin for MenusPlugin {
                 (
                     title_screen.run_if(in_state(GameState::Title)),
                     pause_menu.run_if(in_state(GameState::Paused)),
-                    super::results::results_screen.run_if(in_state(GameState::Results)),
                     replay_banner.run_if(in_state(GameState::Replay)),
                     shot_chart_panel
                         .run_if(in_state(GameState::Playing).and_then(|shown: Res<ShotChartShown>| shown.0)),

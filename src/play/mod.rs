@@ -159,7 +159,7 @@ impl Plugin for PlayPlugin {
             HudPlugin,
             hands::HandsPlugin,
             window::WindowPlugin,
-            MenusPlugin,
+            (MenusPlugin, results::ResultsPlugin),
             OverlayPlugin,
         ))
         .add_plugins(features_plugins)

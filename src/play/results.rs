@@ -3,15 +3,27 @@
 //! player's shots, and the buttons to play it again or go back to the title.
 
 use bevy::prelude::*;
-use bevy_egui::{EguiContexts, egui};
+use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 use egui::{Align2, Color32, RichText};
 
-use super::flow::{Challenge, CurrentMode, MenuAction, Mode, ShotLog};
+use super::flow::{Challenge, CurrentMode, GameState, MenuAction, Mode, ShotLog};
 use super::horse::HorseGame;
 use super::menus::{DrawnScreens, GOLD, big_button, paint_shot_chart, panel_frame, physical};
 use super::save::BestScores;
 use crate::game::around_the_world::{AroundTheWorld, clock_label};
 use crate::game::horse::Side;
+
+/// The results screen, drawn with egui (after `menus::MenusPlugin`, which adds egui).
+pub struct ResultsPlugin;
+
+impl Plugin for ResultsPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_systems(
+            EguiPrimaryContextPass,
+            results_screen.run_if(in_state(GameState::Results)),
+        );
+    }
+}
 
 /// What the results show: a headline, a big line, whether it is a new best, and the lines under.
 #[derive(Debug, Clone, PartialEq)]
@@ -97,7 +109,7 @@ impl LastResults<'_> {
     }
 }
 
-pub(super) fn results_screen(
+fn results_screen(
     mut contexts: EguiContexts,
     results: LastResults,
     log: Res<ShotLog>,
