@@ -403,12 +403,7 @@ fn start_mode(world: &mut World, mode: Mode) {
 fn back_to_the_line(world: &mut World) {
     let basket = world.resource::<Basket>().center;
     if let Some(mut shooter) = world.get_resource_mut::<Shooter>() {
-        let kept = shooter.clone();
-        *shooter = Shooter {
-            last_power: kept.last_power,
-            show_trajectory: kept.show_trajectory,
-            ..Shooter::at(SPOTS[0].floor_position(), basket)
-        };
+        *shooter = shooter.standing_at(SPOTS[0].floor_position(), basket);
     }
 }
 

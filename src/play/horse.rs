@@ -128,11 +128,7 @@ fn follow_the_shots(
         if game.next_turn_in <= 0.0 && game.rules.to_shoot() == Some(Side::You) {
             let back_to = game.rules.spot_to_match().or(game.player_feet.take());
             if let Some(feet) = back_to {
-                *shooter = Shooter {
-                    last_power: shooter.last_power,
-                    show_trajectory: shooter.show_trajectory,
-                    ..Shooter::at(feet, basket.center)
-                };
+                *shooter = shooter.standing_at(feet, basket.center);
             }
         }
     }
@@ -274,11 +270,7 @@ fn cpu_turn(
             });
             game.cpu_spot = Some(feet);
             game.player_feet.get_or_insert(shooter.feet);
-            *shooter = Shooter {
-                last_power: shooter.last_power,
-                show_trajectory: shooter.show_trajectory,
-                ..Shooter::at(watching(feet, basket.center), basket.center)
-            };
+            *shooter = shooter.standing_at(watching(feet, basket.center), basket.center);
             feet
         }
     };

@@ -62,9 +62,17 @@ impl Shooter {
     pub fn moved_to_spot(&self, spot: usize, basket: DVec3) -> Self {
         Shooter {
             charge: self.charge,
+            ..self.standing_at(SPOTS[spot].floor_position(), basket)
+        }
+    }
+
+    /// The shooter put at `feet` facing the basket (a mode placing them, the camera watching
+    /// the CPU): the last power and the preview as they were, no throw being charged.
+    pub fn standing_at(&self, feet: DVec3, basket: DVec3) -> Self {
+        Shooter {
             last_power: self.last_power,
             show_trajectory: self.show_trajectory,
-            ..Shooter::at(SPOTS[spot].floor_position(), basket)
+            ..Shooter::at(feet, basket)
         }
     }
 
