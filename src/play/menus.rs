@@ -201,8 +201,9 @@ fn title_screen(
                 );
             });
         });
+    // At the left, as the pause menu and the results are: the net in the middle stays in view.
     let menu = egui::Area::new(egui::Id::new("swish title menu"))
-        .anchor(Align2::CENTER_BOTTOM, [0.0, -30.0])
+        .anchor(Align2::LEFT_CENTER, [60.0, 90.0])
         .show(ctx, |ui| {
             panel_frame().show(ui, |ui| {
                 ui.vertical_centered(|ui| {
@@ -228,7 +229,7 @@ fn title_screen(
                         .map_or("-".to_owned(), crate::game::around_the_world::clock_label);
                     ui.label(
                         RichText::new(format!(
-                            "best challenge: {} points     best streak: {}     best Around the World: {around}",
+                            "best challenge: {} points\nbest streak: {}\nbest Around the World: {around}",
                             best.challenge_points, best.free_play_streak
                         ))
                         .size(18.0)
@@ -237,9 +238,10 @@ fn title_screen(
                     ui.add_space(6.0);
                     ui.label(
                         RichText::new(
-                            "mouse: aim    hold the button or Space: charge, let go: throw    1-5: spots    \
-                             WASD: walk\nT: trajectory    Z/X: backspin    V: replay    C: shot chart    \
-                             Esc or P: pause    F1: debug overlay",
+                            "mouse: aim    1-5: spots    WASD: walk\n\
+                             hold the button or Space: charge, let go: throw\n\
+                             T: trajectory    Z/X: backspin    V: replay\n\
+                             C: shot chart    Esc or P: pause    F1: debug overlay",
                         )
                         .size(14.0)
                         .color(Color32::from_gray(210)),
