@@ -7,6 +7,10 @@ use clap::Args;
 
 use super::input::CliError;
 use crate::lab::charts::{ChartPlan, Study, make_charts};
+use crate::lab::free_throw::FreeThrowStudy;
+use crate::lab::resolution::ResolutionStudy;
+use crate::lab::success_region::SuccessRegion;
+use crate::lab::work_precision::WorkPrecision;
 use crate::scene::nets::HoopNet;
 
 #[derive(Debug, Args)]
@@ -86,7 +90,28 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
         );
         return Ok(());
     }
-    for study in &report.work_precision {
+    print_work_precision(&report.work_precision);
+    if let Some(study) = &report.resolution {
+        print_resolution(study);
+    }
+    if let Some(study) = &report.free_throw {
+        print_free_throws(study);
+    }
+    if let Some(region) = &report.success_region {
+        print_success_region(region);
+    }
+    println!(
+        "wrote {} files to {} in {:.0} s",
+        report.files.len(),
+        args.out.display(),
+        report.seconds
+    );
+    Ok(())
+}
+
+/// Each system's work-precision line: how sure its reference is, and each method's order.
+fn print_work_precision(studies: &[WorkPrecision]) {
+    for study in studies {
         println!(
             "work-precision {}: reference change on halving {:.2e} m; a {:.0e} m nudge grows to {:.2e} m; observed orders: {}",
             study.system,
@@ -101,134 +126,133 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
                 .join(", ")
         );
     }
-    if let Some(r) = &report.resolution {
-        let finest = r.config.meshes.last().copied().unwrap_or_default();
-        let verdict = if r.chosen == finest {
-            "none coarser than the finest".to_owned()
-        } else {
-            format!("{} x {}", r.chosen.0, r.chosen.1)
-        };
+}
+
+/// The coarsest mesh within the tolerance, and the ball's exit from each mesh.
+fn print_resolution(r: &ResolutionStudy) {
+    let finest = r.config.meshes.last().copied().unwrap_or_default();
+    let verdict = if r.chosen == finest {
+        "none coarser than the finest".to_owned()
+    } else {
+        format!("{} x {}", r.chosen.0, r.chosen.1)
+    };
+    println!(
+        "net resolution: coarsest mesh within {:.0}% of the finest: {verdict} ({}); the finest at half the dt: {:.1}%",
+        r.config.tolerance * 100.0,
+        r.runs
+            .iter()
+            .map(|m| format!("{}x{} {:.1}%", m.loops, m.rows, m.difference * 100.0))
+            .collect::<Vec<_>>()
+            .join(", "),
+        r.finest_at_half_dt.difference * 100.0
+    );
+    println!(
+        "net resolution: the ball's velocity as it leaves the net, off the finest's: {}",
+        r.runs
+            .iter()
+            .map(|m| match m.ball_exit {
+                Some((t, v)) => format!(
+                    "{}x{} {:.2}% ({:.3} m/s at {t:.3} s)",
+                    m.loops,
+                    m.rows,
+                    m.ball_exit_difference * 100.0,
+                    v.length()
+                ),
+                None => format!("{}x{} still in the net", m.loops, m.rows),
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+}
+
+/// The free throws made by launch angle, what backspin adds, the best angle, the aim point.
+fn print_free_throws(study: &FreeThrowStudy) {
+    let line = |spin: f64| {
+        study
+            .by_angle
+            .iter()
+            .filter(|p| p.spin == spin)
+            .map(|p| {
+                format!(
+                    "{} {:.1}% ({:.1} to {:.1})",
+                    p.angle_degrees, p.percent, p.percent_low, p.percent_high
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    for &spin in &study.config.spins {
         println!(
-            "net resolution: coarsest mesh within {:.0}% of the finest: {verdict} ({}); the finest at half the dt: {:.1}%",
-            r.config.tolerance * 100.0,
-            r.runs
-                .iter()
-                .map(|m| format!("{}x{} {:.1}%", m.loops, m.rows, m.difference * 100.0))
-                .collect::<Vec<_>>()
-                .join(", "),
-            r.finest_at_half_dt.difference * 100.0
+            "free throws, {spin} rev/s backspin, made by launch angle (deg), with 95% intervals: {}",
+            line(spin)
         );
+    }
+    let gains = study.spin_gains();
+    if !gains.is_empty() {
         println!(
-            "net resolution: the ball's velocity as it leaves the net, off the finest's: {}",
-            r.runs
+            "free throws, what the backspin adds by launch angle (deg: points, paired 95% interval): {}",
+            gains
                 .iter()
-                .map(|m| match m.ball_exit {
-                    Some((t, v)) => format!(
-                        "{}x{} {:.2}% ({:.3} m/s at {t:.3} s)",
-                        m.loops,
-                        m.rows,
-                        m.ball_exit_difference * 100.0,
-                        v.length()
-                    ),
-                    None => format!("{}x{} still in the net", m.loops, m.rows),
-                })
+                .map(|(angle, gain)| format!("{angle} {:+.1} ({:+.1} to {:+.1})", gain.points, gain.low, gain.high))
                 .collect::<Vec<_>>()
                 .join(", ")
         );
     }
-    if let Some(study) = &report.free_throw {
-        let line = |spin: f64| {
-            study
-                .by_angle
-                .iter()
-                .filter(|p| p.spin == spin)
-                .map(|p| {
-                    format!(
-                        "{} {:.1}% ({:.1} to {:.1})",
-                        p.angle_degrees, p.percent, p.percent_low, p.percent_high
-                    )
-                })
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        for &spin in &study.config.spins {
-            println!(
-                "free throws, {spin} rev/s backspin, made by launch angle (deg), with 95% intervals: {}",
-                line(spin)
-            );
-        }
-        let gains = study.spin_gains();
-        if !gains.is_empty() {
-            println!(
-                "free throws, what the backspin adds by launch angle (deg: points, paired 95% interval): {}",
-                gains
-                    .iter()
-                    .map(|(angle, gain)| format!("{angle} {:+.1} ({:+.1} to {:+.1})", gain.points, gain.low, gain.high))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            );
-        }
-        for peak in &study.peaks {
-            let show = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.1}"));
-            println!(
-                "free throws, {} rev/s backspin: the best launch angle fitted to {:?} deg: {} deg (95%: {} to {})",
-                peak.spin,
-                peak.fitted_to,
-                show(peak.angle),
-                show(peak.low),
-                show(peak.high)
-            );
-        }
+    for peak in &study.peaks {
+        let show = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.1}"));
         println!(
-            "free throws at {} deg, made by aim point past the rim's centre (cm), with 95% intervals: {}",
-            study.best_angle,
-            study
-                .by_offset
-                .iter()
-                .map(|p| format!(
-                    "{:+.1} {:.1}% ({:.1} to {:.1})",
-                    100.0 * p.aim_offset,
-                    p.percent,
-                    p.percent_low,
-                    p.percent_high
-                ))
-                .collect::<Vec<_>>()
-                .join(", ")
+            "free throws, {} rev/s backspin: the best launch angle fitted to {:?} deg: {} deg (95%: {} to {})",
+            peak.spin,
+            peak.fitted_to,
+            show(peak.angle),
+            show(peak.low),
+            show(peak.high)
         );
-    }
-    if let Some(region) = &report.success_region {
-        for &spin in &region.config.spins {
-            let widest = region.bands.iter().filter(|b| b.spin == spin).fold(
-                None::<&crate::lab::success_region::RegionBand>,
-                |best, b| match best {
-                    Some(best) if best.made_width >= b.made_width => Some(best),
-                    _ => Some(b),
-                },
-            );
-            if let Some(b) = widest {
-                println!(
-                    "success region, {spin} rev/s backspin: widest band of speeds that go in at {} deg, {:.2} m/s ({} to {} m/s)",
-                    b.angle_degrees,
-                    b.made_width,
-                    b.slowest_made.map_or("-".into(), |v| format!("{v:.2}")),
-                    b.fastest_made.map_or("-".into(), |v| format!("{v:.2}"))
-                );
-            }
-        }
-        if region.makes_at_the_edge > 0 {
-            println!(
-                "success region: {} makes at the edge of the speeds scanned: the region reaches past the scan",
-                region.makes_at_the_edge
-            );
-        }
     }
     println!(
-        "wrote {} files to {} in {:.0} s",
-        report.files.len(),
-        args.out.display(),
-        report.seconds
+        "free throws at {} deg, made by aim point past the rim's centre (cm), with 95% intervals: {}",
+        study.best_angle,
+        study
+            .by_offset
+            .iter()
+            .map(|p| format!(
+                "{:+.1} {:.1}% ({:.1} to {:.1})",
+                100.0 * p.aim_offset,
+                p.percent,
+                p.percent_low,
+                p.percent_high
+            ))
+            .collect::<Vec<_>>()
+            .join(", ")
     );
-    Ok(())
+}
+
+/// The widest band of speeds that go in, for each backspin.
+fn print_success_region(region: &SuccessRegion) {
+    for &spin in &region.config.spins {
+        let widest = region.bands.iter().filter(|b| b.spin == spin).fold(
+            None::<&crate::lab::success_region::RegionBand>,
+            |best, b| match best {
+                Some(best) if best.made_width >= b.made_width => Some(best),
+                _ => Some(b),
+            },
+        );
+        if let Some(b) = widest {
+            println!(
+                "success region, {spin} rev/s backspin: widest band of speeds that go in at {} deg, {:.2} m/s ({} to {} m/s)",
+                b.angle_degrees,
+                b.made_width,
+                b.slowest_made.map_or("-".into(), |v| format!("{v:.2}")),
+                b.fastest_made.map_or("-".into(), |v| format!("{v:.2}"))
+            );
+        }
+    }
+    if region.makes_at_the_edge > 0 {
+        println!(
+            "success region: {} makes at the edge of the speeds scanned: the region reaches past the scan",
+            region.makes_at_the_edge
+        );
+    }
 }
 
 #[cfg(test)]

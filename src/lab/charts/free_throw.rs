@@ -7,6 +7,18 @@ use crate::lab::plot::{Chart, Corner, PALETTE, Series, Style, write_chart, write
 
 pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, String> {
     let config = &study.config;
+    let mut files = vec![write_points(study, out)?, write_inputs(study, out)?];
+    let scatter = format!(
+        "{} shots a point, {} deg and {}% scatter",
+        config.shots, config.noise.angle_degrees, config.noise.speed_percent
+    );
+    files.extend(write_chart(&by_angle_chart(study, &scatter), out, "free-throw-angle")?);
+    files.extend(write_chart(&by_offset_chart(study, &scatter), out, "free-throw-aim")?);
+    Ok(files)
+}
+
+/// Every point of both panels, one row each, with its 95% intervals.
+fn write_points(study: &FreeThrowStudy, out: &Path) -> Result<String, String> {
     let rows: Vec<Vec<String>> = study
         .by_angle
         .iter()
@@ -30,7 +42,7 @@ pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, S
             ]
         })
         .collect();
-    let mut files = vec![write_csv(
+    write_csv(
         out,
         "free-throw",
         &[
@@ -49,12 +61,12 @@ pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, S
             "against_reference_95_high",
         ],
         &rows,
-    )?];
-    files.push(write_inputs(study, out)?);
-    let scatter = format!(
-        "{} shots a point, {} deg and {}% scatter",
-        config.shots, config.noise.angle_degrees, config.noise.speed_percent
-    );
+    )
+}
+
+/// The made share against the launch angle, a line for each backspin, with its fitted peak.
+fn by_angle_chart(study: &FreeThrowStudy, scatter: &str) -> Chart {
+    let config = &study.config;
     let mut series: Vec<Series> = config
         .spins
         .iter()
@@ -95,7 +107,7 @@ pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, S
         color: PALETTE[5],
         style: Style::Bars,
     });
-    let by_angle = Chart {
+    Chart {
         title: format!("free throws released at {} m: {scatter}", config.release_height),
         x_label: "launch angle (degrees), the speed solved for it".into(),
         y_label: "made (%)".into(),
@@ -103,10 +115,13 @@ pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, S
         log_y: false,
         series,
         legend: Corner::LowerRight,
-    };
-    files.extend(write_chart(&by_angle, out, "free-throw-angle")?);
+    }
+}
+
+/// The made share against the aim point, at the best angle.
+fn by_offset_chart(study: &FreeThrowStudy, scatter: &str) -> Chart {
     let spin = study.by_offset.first().map_or(0.0, |p| p.spin);
-    let by_offset = Chart {
+    Chart {
         title: format!("free throws at {} deg, {spin} rev/s: {scatter}", study.best_angle),
         x_label: "aim point past the rim's centre, towards the board (cm)".into(),
         y_label: "made (%)".into(),
@@ -129,9 +144,7 @@ pub(super) fn write(study: &FreeThrowStudy, out: &Path) -> Result<Vec<String>, S
             },
         ],
         legend: Corner::LowerRight,
-    };
-    files.extend(write_chart(&by_offset, out, "free-throw-aim")?);
-    Ok(files)
+    }
 }
 
 /// The 95% intervals of `points` as bars at `x` of each, unnamed (no line in the legend).
