@@ -473,25 +473,29 @@ impl ContactPass<'_> {
             if !net_bounds.may_touch_sphere(self.position[i], reach) {
                 continue; // nowhere near the net
             }
-            for c in 0..self.model.cords.len() {
-                self.ball_against_cord(ball, self.model.cords[c] as usize);
+            for &cord in &self.model.cords {
+                // Most cords are far from the ball: a box test before the closest point.
+                let spring = self.model.springs[cord as usize];
+                let (a, b) = (self.position[spring.a as usize], self.position[spring.b as usize]);
+                if (Aabb {
+                    low: a.min(b),
+                    high: a.max(b),
+                })
+                .may_touch_sphere(self.position[i], reach)
+                {
+                    self.ball_against_cord(ball, cord as usize);
+                }
             }
         }
     }
 
-    /// Ball `ball` against the cord that is spring `cord`.
+    /// Ball `ball` against the cord that is spring `cord`, whose box it may touch.
     fn ball_against_cord(&mut self, ball: usize, cord: usize) {
         let i = self.model.ball_body(ball);
         let radius = self.model.ball_radius[ball];
-        let reach = radius + self.settings.cord_radius;
         let spring = self.model.springs[cord];
         let (a, b) = (spring.a as usize, spring.b as usize);
         let position = &*self.position;
-        // Most cords are far from the ball: a box test before the closest point.
-        let (low, high) = (position[a].min(position[b]), position[a].max(position[b]));
-        if !(Aabb { low, high }).may_touch_sphere(position[i], reach) {
-            return;
-        }
         let Some((p, t)) =
             shapes::sphere_segment(position[i], radius, position[a], position[b], self.settings.cord_radius)
         else {
