@@ -1,13 +1,17 @@
 //! A uniform grid over the balls, so that finding touching pairs costs about O(n) instead of
 //! O(n^2): each ball is checked only against the balls in its own and the 26 neighbouring cells.
-//! The cells are hashed into twice as many buckets as there are balls, and the balls sorted by
-//! bucket (a counting sort, so by index within one): a cell's balls are a bucket's slice, read
-//! without a hash map's probing or allocation.
+//! The cells are hashed into [`BUCKETS_PER_BALL`] buckets a ball, and the balls sorted by bucket
+//! (a counting sort, so by index within one): a cell's balls are a bucket's slice, read without a
+//! hash map's probing or allocation.
 
 use bevy::math::DVec3;
 
 /// Below this many balls, checking every pair is cheaper than building the grid.
 const BRUTE_FORCE_BELOW: usize = 16;
+
+/// Buckets a ball: most of a ball's 27 neighbouring cells are empty, and with this many buckets
+/// most of those land in an empty bucket too, so they cost no comparison.
+const BUCKETS_PER_BALL: usize = 8;
 
 /// A cell of the grid: its integer coordinates in x, y and z.
 type Cell = (i64, i64, i64);
@@ -65,7 +69,7 @@ pub fn ball_pairs(positions: &[DVec3], radii: &[f64], grid: &mut BallGrid, pairs
             (i64::MAX, i64::MAX, i64::MAX)
         }
     };
-    let buckets = (8 * n).next_power_of_two();
+    let buckets = (BUCKETS_PER_BALL * n).next_power_of_two();
     let BallGrid {
         cells,
         bucket_start,
