@@ -1,6 +1,7 @@
 //! The coach: for each of the player's called shots, the tracer's clean bands at each of
 //! [`COACHED_ANGLES`] from where it was thrown (traced again only when the spot or the backspin
-//! changes), and where the shot's launch angle fell, as one line the HUD shows.
+//! changes), and where the shot's launch angle fell, as one line the HUD shows while the
+//! player stands where that shot was thrown.
 
 use bevy::prelude::*;
 
@@ -8,6 +9,12 @@ use crate::game::flight::Flight;
 use crate::game::shooting::{COACHED_ANGLES, CleanBand, Coaching, clean_bands};
 use crate::game::{Basket, ShotCalled, Thrower};
 use crate::physics::PhysicsSettings;
+use crate::play::shooter::Shooter;
+
+/// How far from the coached throw's release point, across the floor, the player may stand and
+/// still be where the line says "from here" (the release is 0.3 m in front of the feet; the
+/// spots are metres apart).
+const COACHED_HERE_METRES: f64 = 1.0;
 
 /// The coach's line on the player's last called shot (empty before the first).
 #[derive(Resource, Debug, Clone, Default, PartialEq)]
@@ -33,7 +40,14 @@ impl Plugin for CoachPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<CoachLine>()
             .init_resource::<CoachedBands>()
-            .add_systems(Update, coach_the_shot);
+            .add_systems(
+                Update,
+                (
+                    coach_the_shot,
+                    forget_the_line_off_its_spot.run_if(resource_changed::<Shooter>),
+                )
+                    .chain(),
+            );
     }
 }
 
@@ -70,4 +84,17 @@ fn coach_the_shot(
         || "coach: nothing drops in clean from here".to_owned(),
         |coaching| coaching.line(),
     );
+}
+
+/// The line speaks of the spot its shot was thrown from: once the player stands elsewhere (a spot
+/// key, a walk, a mode moving them on), it is cleared until their next shot there is called.
+fn forget_the_line_off_its_spot(shooter: Res<Shooter>, bands: Res<CoachedBands>, mut line: ResMut<CoachLine>) {
+    let Some(traced) = bands.0.as_ref().filter(|_| !line.0.is_empty()) else {
+        return;
+    };
+    let thrown_from = traced.spot.as_dvec3() / 100.0;
+    let across = (shooter.feet - thrown_from).with_y(0.0).length();
+    if across > COACHED_HERE_METRES {
+        line.0.clear();
+    }
 }

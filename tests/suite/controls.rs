@@ -4,13 +4,15 @@
 use bevy::prelude::*;
 use swish::game::spots::SPOTS;
 use swish::game::{Score, Shot};
+use swish::headless::HeadlessSim;
 use swish::physics::{ClockMode, PhysicsClock, Velocity};
+use swish::play::coach::CoachLine;
 use swish::play::controls::Shooter;
 use swish::play::flow::GameState;
 
-use crate::play_app::{balls, frame, game_in, press, release, state, tap};
+use crate::play_app::{balls, frame, game_in, game_in_with, press, release, state, tap};
 
-fn game_with_controls() -> swish::headless::HeadlessSim {
+fn game_with_controls() -> HeadlessSim {
     game_in(GameState::Playing)
 }
 
@@ -387,4 +389,43 @@ fn the_trajectory_preview_follows_the_charge() {
         let at = sim.world().get::<swish::physics::Position>(ball).unwrap().0;
         assert!((at.as_vec3() - *point).length() < 1e-5, "point {i} off the thrown ball");
     }
+}
+
+/// The coach's line on a called shot speaks of the spot it was thrown from ("from here"): it
+/// stays while the player stands there (the same spot's key again) and is gone once a spot key
+/// puts them elsewhere.
+///
+/// Fails with the line left up after the player moved, or cleared where they still stand.
+#[test]
+fn the_coachs_line_stays_on_its_spot_and_goes_when_the_player_moves() {
+    let mut sim = game_in_with(GameState::Playing, |app| {
+        app.add_plugins(swish::play::coach::CoachPlugin);
+    });
+    let line = |sim: &HeadlessSim| sim.world().resource::<CoachLine>().0.clone();
+    press(&mut sim, KeyCode::Space);
+    for _ in 0..30 {
+        frame(&mut sim);
+    }
+    release(&mut sim, KeyCode::Space);
+    let ball = balls(&mut sim)[0];
+    for _ in 0..1200 {
+        if sim.world().get::<Shot>(ball).is_some_and(|shot| shot.resolved) {
+            break;
+        }
+        frame(&mut sim);
+    }
+    assert!(
+        line(&sim).starts_with("coach:"),
+        "the called shot is coached: {:?}",
+        line(&sim)
+    );
+    tap(&mut sim, KeyCode::Digit1);
+    frame(&mut sim);
+    assert!(line(&sim).starts_with("coach:"), "still on the free-throw line");
+    tap(&mut sim, KeyCode::Digit2);
+    assert_eq!(
+        line(&sim),
+        "",
+        "on the left wing the line's 'here' is not where they stand"
+    );
 }

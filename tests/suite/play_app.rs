@@ -23,7 +23,6 @@ pub fn game_in(state: GameState) -> HeadlessSim {
 }
 
 /// As [`game_in`], with more plugins added by `extend` before the first frame.
-#[cfg_attr(not(feature = "audio"), allow(dead_code))]
 pub fn game_in_with(state: GameState, extend: impl FnOnce(&mut App)) -> HeadlessSim {
     let mut scene = builtin::hoop();
     scene.balls.clear();
