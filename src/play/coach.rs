@@ -1,11 +1,15 @@
 //! The coach: for each of the player's called shots, the tracer's clean bands at each of
-//! [`COACHED_ANGLES`] from where it was thrown (traced again only when the spot or the backspin
-//! changes), and where the shot's launch angle fell, as one line the HUD shows while the
-//! player stands where that shot was thrown.
+//! [`COACHED_ANGLES`] from where it was thrown, and where the shot's launch angle fell, as one
+//! line the HUD shows while the player stands where that shot was thrown. The bands of a new
+//! spot or backspin are traced on Bevy's async compute pool (thousands of flights: far more than
+//! a frame), so the line follows the call by that long; a shot from the spot last traced is
+//! coached at once.
 
 use bevy::prelude::*;
+use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
 
-use crate::game::flight::Flight;
+use crate::game::flight::{Flight, rev_per_s};
+use crate::game::scoring::ShotNumbers;
 use crate::game::shooting::{COACHED_ANGLES, CleanBand, Coaching, clean_bands};
 use crate::game::{Basket, ShotCalled, Thrower};
 use crate::physics::PhysicsSettings;
@@ -16,46 +20,80 @@ use crate::play::shooter::Shooter;
 /// spots are metres apart).
 const COACHED_HERE_METRES: f64 = 1.0;
 
-/// The coach's line on the player's last called shot (empty before the first).
+/// The coach's line on the player's last called shot (empty before the first, while its bands
+/// are traced, and once the player stands elsewhere).
 #[derive(Resource, Debug, Clone, Default, PartialEq)]
 pub struct CoachLine(pub String);
 
-/// The coach's clean bands by launch angle, kept for the spot and the backspin they were traced
-/// for.
-#[derive(Resource, Debug, Default)]
-struct CoachedBands(Option<TracedBands>);
+/// The coach's line for a shot with `numbers`, traced here and now (what the coach computes in
+/// the background, for a check to compare with).
+pub fn coaching_line(physics: &PhysicsSettings, basket: &Basket, numbers: &ShotNumbers) -> String {
+    line_from(
+        &trace(Flight::basketball(physics), basket.center, numbers),
+        numbers.launch_angle_degrees,
+    )
+}
 
-#[derive(Debug)]
-struct TracedBands {
-    /// The release point to the centimetre.
+fn trace(flight: Flight, rim_center: bevy::math::DVec3, numbers: &ShotNumbers) -> Vec<CleanBand> {
+    clean_bands(
+        &flight,
+        numbers.release,
+        rim_center,
+        rev_per_s(numbers.backspin),
+        COACHED_ANGLES.map(|i| 2.0 * f64::from(i)),
+    )
+}
+
+fn line_from(bands: &[CleanBand], thrown_at: f64) -> String {
+    Coaching::of(bands, thrown_at).map_or_else(
+        || "coach: nothing drops in clean from here".to_owned(),
+        |coaching| coaching.line(),
+    )
+}
+
+/// What a set of bands was traced for: the release point to the centimetre and the backspin's
+/// bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct TracedFor {
     spot: IVec3,
-    /// The backspin's bits.
     spin: u64,
-    bands: Vec<CleanBand>,
+}
+
+impl TracedFor {
+    fn of(numbers: &ShotNumbers) -> Self {
+        Self {
+            spot: (numbers.release * 100.0).round().as_ivec3(),
+            spin: numbers.backspin.to_bits(),
+        }
+    }
+}
+
+/// The bands last traced, the tracing under way (and the launch angle of the shot waiting for
+/// it), and where the line's shot was thrown from.
+#[derive(Resource, Default)]
+struct Coach {
+    traced: Option<(TracedFor, Vec<CleanBand>)>,
+    tracing: Option<(TracedFor, f64, Task<Vec<CleanBand>>)>,
+    line_from: Option<IVec3>,
 }
 
 pub struct CoachPlugin;
 
 impl Plugin for CoachPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<CoachLine>()
-            .init_resource::<CoachedBands>()
-            .add_systems(
-                Update,
-                (
-                    coach_the_shot,
-                    forget_the_line_off_its_spot.run_if(resource_changed::<Shooter>),
-                )
-                    .chain(),
-            );
+        app.init_resource::<CoachLine>().init_resource::<Coach>().add_systems(
+            Update,
+            (coach_the_shot, take_the_traced_bands, forget_the_line_off_its_spot).chain(),
+        );
     }
 }
 
-/// The coach's line for each of the player's called shots.
+/// The coach's line for each of the player's called shots: at once from the bands already
+/// traced for its spot and backspin, else once they are (a tracing for another spot is dropped).
 fn coach_the_shot(
     mut called: MessageReader<ShotCalled>,
     (physics, basket): (Res<PhysicsSettings>, Res<Basket>),
-    mut bands: ResMut<CoachedBands>,
+    mut coach: ResMut<Coach>,
     mut line: ResMut<CoachLine>,
 ) {
     // The coach coaches the player.
@@ -63,38 +101,49 @@ fn coach_the_shot(
         return;
     };
     let numbers = shot.numbers;
-    let spot = (numbers.release * 100.0).round().as_ivec3();
-    let spin = numbers.backspin.to_bits();
-    if !bands.0.as_ref().is_some_and(|t| t.spot == spot && t.spin == spin) {
-        let traced = clean_bands(
-            &Flight::basketball(&physics),
-            numbers.release,
-            basket.center,
-            crate::game::flight::rev_per_s(numbers.backspin),
-            COACHED_ANGLES.map(|i| 2.0 * f64::from(i)),
-        );
-        bands.0 = Some(TracedBands {
-            spot,
-            spin,
-            bands: traced,
-        });
+    let wanted = TracedFor::of(&numbers);
+    let known = coach.traced.as_ref().filter(|(traced, _)| *traced == wanted);
+    if let Some(text) = known.map(|(_, bands)| line_from(bands, numbers.launch_angle_degrees)) {
+        line.0 = text;
+        coach.line_from = Some(wanted.spot);
+        return;
     }
-    let traced = bands.0.as_ref().map_or(&[][..], |t| &t.bands);
-    line.0 = Coaching::of(traced, numbers.launch_angle_degrees).map_or_else(
-        || "coach: nothing drops in clean from here".to_owned(),
-        |coaching| coaching.line(),
-    );
+    line.0.clear();
+    coach.line_from = None;
+    match &mut coach.tracing {
+        Some((tracing, waiting, _)) if *tracing == wanted => *waiting = numbers.launch_angle_degrees,
+        tracing => {
+            let (flight, rim_center) = (Flight::basketball(&physics), basket.center);
+            let task = AsyncComputeTaskPool::get().spawn(async move { trace(flight, rim_center, &numbers) });
+            *tracing = Some((wanted, numbers.launch_angle_degrees, task));
+        }
+    }
+}
+
+/// The bands traced in the background, once they are: kept, and the waiting shot's line written.
+fn take_the_traced_bands(mut coach: ResMut<Coach>, mut line: ResMut<CoachLine>) {
+    let Some((traced, thrown_at, task)) = coach.tracing.as_mut() else {
+        return;
+    };
+    let Some(bands) = check_ready(task) else {
+        return;
+    };
+    let (traced, thrown_at) = (*traced, *thrown_at);
+    line.0 = line_from(&bands, thrown_at);
+    coach.line_from = Some(traced.spot);
+    coach.traced = Some((traced, bands));
+    coach.tracing = None;
 }
 
 /// The line speaks of the spot its shot was thrown from: once the player stands elsewhere (a spot
 /// key, a walk, a mode moving them on), it is cleared until their next shot there is called.
-fn forget_the_line_off_its_spot(shooter: Res<Shooter>, bands: Res<CoachedBands>, mut line: ResMut<CoachLine>) {
-    let Some(traced) = bands.0.as_ref().filter(|_| !line.0.is_empty()) else {
+fn forget_the_line_off_its_spot(shooter: Res<Shooter>, mut coach: ResMut<Coach>, mut line: ResMut<CoachLine>) {
+    let Some(spot) = coach.line_from else {
         return;
     };
-    let thrown_from = traced.spot.as_dvec3() / 100.0;
-    let across = (shooter.feet - thrown_from).with_y(0.0).length();
-    if across > COACHED_HERE_METRES {
+    let thrown_from = spot.as_dvec3() / 100.0;
+    if (shooter.feet - thrown_from).with_y(0.0).length() > COACHED_HERE_METRES {
         line.0.clear();
+        coach.line_from = None;
     }
 }

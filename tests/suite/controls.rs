@@ -2,11 +2,14 @@
 //! presses are fed to `ButtonInput` directly, one frame at a time (`crate::play_app`).
 
 use bevy::prelude::*;
+use swish::game::Basket;
+use swish::game::scoring::ShotNumbers;
 use swish::game::spots::SPOTS;
 use swish::game::{Score, Shot};
 use swish::headless::HeadlessSim;
+use swish::physics::PhysicsSettings;
 use swish::physics::{ClockMode, PhysicsClock, Velocity};
-use swish::play::coach::CoachLine;
+use swish::play::coach::{CoachLine, coaching_line};
 use swish::play::controls::Shooter;
 use swish::play::flow::GameState;
 
@@ -391,34 +394,69 @@ fn the_trajectory_preview_follows_the_charge() {
     }
 }
 
-/// The coach's line on a called shot speaks of the spot it was thrown from ("from here"): it
-/// stays while the player stands there (the same spot's key again) and is gone once a spot key
-/// puts them elsewhere.
+/// The player's throw through Space, held `frames` frames; runs frames until its shot is
+/// called. Its numbers.
+fn throw_until_called(sim: &mut HeadlessSim, frames: usize) -> ShotNumbers {
+    let before = balls(sim);
+    press(sim, KeyCode::Space);
+    for _ in 0..frames {
+        frame(sim);
+    }
+    release(sim, KeyCode::Space);
+    let ball = balls(sim).into_iter().find(|ball| !before.contains(ball));
+    let ball = ball.expect("the throw left the hands");
+    for _ in 0..1200 {
+        let shot = *sim
+            .world()
+            .get::<Shot>(ball)
+            .expect("the ball stays until its shot is called");
+        if shot.resolved {
+            return shot.numbers;
+        }
+        frame(sim);
+    }
+    panic!("the shot was never called");
+}
+
+/// The coach's line on a called shot: the bands of a new spot traced in the background (the
+/// line, once it comes, is the one traced here and now for the same shot), a second shot from
+/// the same spot coached on the frame it is called (no new tracing); it speaks of the spot it
+/// was thrown from ("from here"), so it stays while the player stands there (the same spot's key
+/// again) and is gone once a spot key puts them elsewhere.
 ///
-/// Fails with the line left up after the player moved, or cleared where they still stand.
+/// Fails with the line left up after the player moved, cleared where they still stand, the
+/// bands traced again for the same spot, or the line of another shot's bands.
 #[test]
-fn the_coachs_line_stays_on_its_spot_and_goes_when_the_player_moves() {
+fn the_coachs_line_comes_from_the_shots_spot_and_goes_when_the_player_moves() {
     let mut sim = game_in_with(GameState::Playing, |app| {
         app.add_plugins(swish::play::coach::CoachPlugin);
     });
     let line = |sim: &HeadlessSim| sim.world().resource::<CoachLine>().0.clone();
-    press(&mut sim, KeyCode::Space);
-    for _ in 0..30 {
+    let expected = |sim: &HeadlessSim, numbers: &ShotNumbers| {
+        let world = sim.world();
+        coaching_line(world.resource::<PhysicsSettings>(), world.resource::<Basket>(), numbers)
+    };
+    let first = throw_until_called(&mut sim, 30);
+    // The tracing takes thousands of flights; the frames go on meanwhile (a minute at most).
+    let started = std::time::Instant::now();
+    while line(&sim).is_empty() && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
         frame(&mut sim);
     }
-    release(&mut sim, KeyCode::Space);
-    let ball = balls(&mut sim)[0];
-    for _ in 0..1200 {
-        if sim.world().get::<Shot>(ball).is_some_and(|shot| shot.resolved) {
+    assert_eq!(line(&sim), expected(&sim, &first), "the called shot's line");
+    assert!(line(&sim).starts_with("coach:"));
+
+    // A make is replayed; the next throw waits for play.
+    for _ in 0..2000 {
+        if state(&sim) == GameState::Playing {
             break;
         }
         frame(&mut sim);
     }
-    assert!(
-        line(&sim).starts_with("coach:"),
-        "the called shot is coached: {:?}",
-        line(&sim)
-    );
+    let second = throw_until_called(&mut sim, 20);
+    assert_ne!(second.release_speed, first.release_speed);
+    assert_eq!(line(&sim), expected(&sim, &second), "the same spot's bands, at once");
+
     tap(&mut sim, KeyCode::Digit1);
     frame(&mut sim);
     assert!(line(&sim).starts_with("coach:"), "still on the free-throw line");
