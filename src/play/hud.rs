@@ -6,21 +6,16 @@
 
 use bevy::prelude::*;
 
+use super::assist::AssistBand;
 use super::coach::CoachLine;
 use super::flow::{Challenge, GameState, PausedFrom};
 use super::save::{BestScores, PlayerSettings};
 use super::shooter::Shooter;
 use super::turn::ModeLines;
-use crate::game::Basket;
 use crate::game::ReleaseSpin;
-use crate::game::flight::Flight;
 pub use crate::game::scoring::numbers_label;
-use crate::game::shooting::clean_powers;
 use crate::game::{Score, ShotCalled, ShotNumbers};
-use crate::physics::PhysicsSettings;
-use crate::scene::builtin::court;
 use crate::view::HudMargins;
-use bevy::math::DVec3;
 
 /// The keys, as the help line shows them.
 pub const HELP: &str = "mouse: aim  hold click or Space: charge, let go: throw  1-5: spots  WASD: walk  \
@@ -62,7 +57,7 @@ struct PowerFill;
 struct LastPowerMark;
 /// The aiming assist's band on the power meter: the powers that drop in clean at this aim.
 #[derive(Component)]
-struct AssistBand;
+struct AssistBandBar;
 /// The crosshair at the middle of the view: the aim the throw leaves above.
 #[derive(Component)]
 struct Crosshair;
@@ -320,7 +315,7 @@ fn spawn_power_meter(commands: &mut Commands) {
                 BackgroundColor(Color::srgb(1.0, 0.5, 0.1)),
             ));
             meter.spawn((
-                AssistBand,
+                AssistBandBar,
                 Node {
                     position_type: PositionType::Absolute,
                     left: percent(0),
@@ -491,53 +486,14 @@ fn update_power_meter(
     }
 }
 
-/// Where the aiming assist's band was last solved: the shooter's feet, yaw, pitch and backspin
-/// (rev/s), the flight's gravity and air then, and the band found there (kept with the time of
-/// that solve).
-type SolvedBand = Option<(DVec3, f64, f64, f64, Flight, Option<(f64, f64)>)>;
-
-/// The least time between two solves of the assist band while the aim keeps moving, s: a solve
-/// traces a few hundred flights, too many to repeat every frame of a mouse's sweep.
-const ASSIST_RESOLVE_SECONDS: f64 = 0.1;
-
-/// The assist band: with the setting on, solved again when the shooter moves or turns (at most
-/// every [`ASSIST_RESOLVE_SECONDS`]), or the spin or the air changes.
+/// The assist band on the power meter, as last solved ([`AssistBand`]), with the setting on.
 fn update_assist_band(
-    time: Res<Time>,
-    shooter: Res<Shooter>,
     settings: Res<PlayerSettings>,
-    basket: Res<Basket>,
-    // What the throw's flight depends on: gravity and the air, and the release's spin.
-    (physics, spin): (Res<PhysicsSettings>, Res<ReleaseSpin>),
-    mut last: Local<(SolvedBand, f64)>,
-    band: Single<(&mut Node, &mut Visibility), With<AssistBand>>,
+    solved: Res<AssistBand>,
+    bar: Single<(&mut Node, &mut Visibility), With<AssistBandBar>>,
 ) {
-    let (solved, last_solve) = &mut *last;
-    let aim = (
-        shooter.feet,
-        shooter.yaw,
-        shooter.pitch,
-        spin.rev_per_s,
-        Flight::basketball(&physics),
-    );
-    let stale = solved.is_none_or(|(feet, yaw, pitch, rate, flight, _)| (feet, yaw, pitch, rate, flight) != aim);
-    let now = time.elapsed_secs_f64();
-    let due = solved.is_none() || now - *last_solve >= ASSIST_RESOLVE_SECONDS;
-    if settings.aiming_assist && stale && due {
-        *last_solve = now;
-        let powers = clean_powers(
-            &aim.4,
-            shooter.release_point(),
-            |power| shooter.throw_at(power),
-            spin.rad_per_s(),
-            basket.center,
-            basket.inner_radius + court::ROD_RADIUS,
-            court::ROD_RADIUS,
-        );
-        *solved = Some((aim.0, aim.1, aim.2, aim.3, aim.4, powers));
-    }
-    let (mut node, mut visibility) = band.into_inner();
-    match solved.and_then(|(.., powers)| powers) {
+    let (mut node, mut visibility) = bar.into_inner();
+    match solved.solved.and_then(|(_, powers)| powers) {
         Some((low, high)) if settings.aiming_assist => {
             node.left = percent(100.0 * low as f32);
             node.width = percent((100.0 * (high - low) as f32).max(0.6));

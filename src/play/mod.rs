@@ -7,7 +7,8 @@
 //!   the keys and menu actions that move between them.
 //! - `around_the_world`, `horse`: those two modes in play (HORSE's CPU shooter on its turn).
 //! - `turn`: what a mode lets the player do now, and its lines for the HUD.
-//! - `coach`: the coach's line on each of the player's shots.
+//! - `coach`: the coach's line on each of the player's shots; `assist`: the aiming assist's
+//!   band of clean powers. Both trace their flights on Bevy's async compute pool.
 //! - `controls`: the mouse and keys in play: aim, charge and throw, spots, walking.
 //! - `hands`: the ball in the shooter's hands before the throw.
 //! - `hud`: score, streak, the challenge's clock, announcements, the power meter, the keys.
@@ -21,6 +22,7 @@
 //! - `window`: the window's icon, drawn in code, and F11 for fullscreen.
 
 pub mod around_the_world;
+pub mod assist;
 pub mod coach;
 pub mod controls;
 pub mod flow;
@@ -153,7 +155,7 @@ impl Plugin for PlayPlugin {
             FlowPlugin,
             around_the_world::AroundTheWorldPlugin,
             horse::HorsePlugin,
-            coach::CoachPlugin,
+            (assist::AssistPlugin, coach::CoachPlugin),
             ControlsPlugin,
             ReplayPlugin,
             HudPlugin,

@@ -3,15 +3,18 @@
 
 use bevy::prelude::*;
 use swish::game::Basket;
+use swish::game::ReleaseSpin;
 use swish::game::scoring::ShotNumbers;
 use swish::game::spots::SPOTS;
 use swish::game::{Score, Shot};
 use swish::headless::HeadlessSim;
 use swish::physics::PhysicsSettings;
 use swish::physics::{ClockMode, PhysicsClock, Velocity};
+use swish::play::assist::{AssistAim, AssistBand, AssistPlugin};
 use swish::play::coach::{CoachLine, coaching_line};
 use swish::play::controls::Shooter;
 use swish::play::flow::GameState;
+use swish::play::save::PlayerSettings;
 
 use crate::play_app::{balls, frame, game_in, game_in_with, press, release, state, tap};
 
@@ -465,5 +468,64 @@ fn the_coachs_line_comes_from_the_shots_spot_and_goes_when_the_player_moves() {
         line(&sim),
         "",
         "on the left wing the line's 'here' is not where they stand"
+    );
+}
+
+/// The assist's band for the aim as it stands, solved in the background until it is (a minute
+/// at most); the band itself.
+fn band_for_the_aim(sim: &mut HeadlessSim) -> Option<(f64, f64)> {
+    let aim = |sim: &HeadlessSim| {
+        let world = sim.world();
+        AssistAim::of(
+            world.resource::<Shooter>(),
+            world.resource::<ReleaseSpin>(),
+            world.resource::<PhysicsSettings>(),
+        )
+    };
+    let started = std::time::Instant::now();
+    loop {
+        let solved = sim.world().resource::<AssistBand>().solved;
+        if let Some((solved_for, powers)) = solved.filter(|(solved_for, _)| *solved_for == aim(sim)) {
+            let basket = *sim.world().resource::<Basket>();
+            assert_eq!(powers, solved_for.clean_powers(&basket), "the band of the aim it names");
+            return powers;
+        }
+        assert!(started.elapsed().as_secs() < 60, "no band was solved for the aim");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        frame(sim);
+    }
+}
+
+/// The aiming assist's band follows the mouse's aim through solves in the background: from the
+/// free-throw line looking at the rim there is a band; turned 60 px away, the band solved for
+/// that aim has none; turned back, the first band again. With the assist off, turning solves
+/// nothing.
+///
+/// Fails with the band not solved again when the aim moves, solved for another aim than it
+/// names, or solved with the assist off.
+#[test]
+fn the_assist_band_follows_the_aim_and_rests_with_the_assist_off() {
+    let mut sim = game_in_with(GameState::Playing, |app| {
+        app.add_plugins(AssistPlugin);
+    });
+    let looking_at_the_rim = band_for_the_aim(&mut sim);
+    let (low, high) = looking_at_the_rim.expect("from the free-throw line at the rim, a band");
+    assert!(0.0 < low && low < high && high < 1.0, "{low} {high}");
+    crate::play_app::move_mouse(&mut sim, Vec2::new(60.0, 0.0));
+    assert_eq!(band_for_the_aim(&mut sim), None, "turned away, nothing drops in clean");
+    crate::play_app::move_mouse(&mut sim, Vec2::new(-60.0, 0.0));
+    assert_eq!(band_for_the_aim(&mut sim), looking_at_the_rim, "turned back");
+
+    sim.world_mut().resource_mut::<PlayerSettings>().aiming_assist = false;
+    let before = sim.world().resource::<AssistBand>().clone();
+    crate::play_app::move_mouse(&mut sim, Vec2::new(60.0, 0.0));
+    for _ in 0..40 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        frame(&mut sim);
+    }
+    assert_eq!(
+        *sim.world().resource::<AssistBand>(),
+        before,
+        "the assist off solves nothing"
     );
 }
