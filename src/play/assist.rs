@@ -92,9 +92,10 @@ impl Plugin for AssistPlugin {
     }
 }
 
-/// With the assist on, a solve of the band for the aim as it is, when the last one (finished or
-/// under way) was for another and none started in the last [`ASSIST_RESOLVE_SECONDS`]. A solve
-/// still under way for an older aim is dropped.
+/// With the assist on, a solve of the band for the aim as it is, when the last solved was for
+/// another and none started in the last [`ASSIST_RESOLVE_SECONDS`]. One solve at a time: while
+/// one is under way the aim may move on, and the next solve, once it is done, takes the aim as
+/// it is then (so a sweep of the mouse still sees bands on a machine slower than the interval).
 fn solve_the_band(
     time: Res<Time>,
     (shooter, spin, physics, basket): (Res<Shooter>, Res<ReleaseSpin>, Res<PhysicsSettings>, Res<Basket>),
@@ -106,17 +107,15 @@ fn solve_the_band(
         solve.solving = None;
         return;
     }
+    if solve.solving.is_some() {
+        return;
+    }
     let aim = AssistAim::of(&shooter, &spin, &physics);
-    let latest = solve
-        .solving
-        .as_ref()
-        .map(|(aim, _)| aim)
-        .or(band.solved.as_ref().map(|(aim, _)| aim));
     let now = time.elapsed_secs_f64();
     let due = solve
         .last_start
         .is_none_or(|start| now - start >= ASSIST_RESOLVE_SECONDS);
-    if latest != Some(&aim) && due {
+    if band.solved.is_none_or(|(solved_for, _)| solved_for != aim) && due {
         let basket = *basket;
         let task = AsyncComputeTaskPool::get().spawn(async move { aim.clean_powers(&basket) });
         solve.solving = Some((aim, task));
