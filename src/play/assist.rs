@@ -1,14 +1,16 @@
 //! The aiming assist's band: the powers whose throws at the player's aim drop in clean
 //! ([`clean_powers`]), solved on Bevy's async compute pool, since a solve traces a few hundred
 //! flights (more than a frame's time), again when the aim, the spin or the air changes and at
-//! most every [`ASSIST_RESOLVE_SECONDS`] while the aim keeps moving. The power meter shows it.
+//! most every [`ASSIST_RESOLVE_SECONDS`] while the aim keeps moving (in the screenshot mode,
+//! [`WaitForTraces`], waited for). The power meter shows it.
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
+use bevy::tasks::{AsyncComputeTaskPool, Task};
 
 use super::save::PlayerSettings;
 use super::shooter::Shooter;
+use super::{WaitForTraces, trace_done};
 use crate::game::flight::Flight;
 use crate::game::shooting::clean_powers;
 use crate::game::{Basket, ReleaseSpin};
@@ -124,11 +126,15 @@ fn solve_the_band(
 }
 
 /// The solve's band, once it is done.
-fn take_the_solved_band(mut solve: ResMut<AssistSolve>, mut band: ResMut<AssistBand>) {
+fn take_the_solved_band(
+    mut solve: ResMut<AssistSolve>,
+    mut band: ResMut<AssistBand>,
+    wait: Option<Res<WaitForTraces>>,
+) {
     let Some((aim, task)) = solve.solving.as_mut() else {
         return;
     };
-    if let Some(powers) = check_ready(task) {
+    if let Some(powers) = trace_done(task, wait.is_some()) {
         band.solved = Some((*aim, powers));
         solve.solving = None;
     }

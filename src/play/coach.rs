@@ -3,10 +3,10 @@
 //! line the HUD shows while the player stands where that shot was thrown. The bands of a new
 //! spot or backspin are traced on Bevy's async compute pool (thousands of flights: far more than
 //! a frame), so the line follows the call by that long; a shot from the spot last traced is
-//! coached at once.
+//! coached at once. In the screenshot mode ([`WaitForTraces`]) the tracing is waited for.
 
 use bevy::prelude::*;
-use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
+use bevy::tasks::{AsyncComputeTaskPool, Task};
 
 use crate::game::flight::{Flight, rev_per_s};
 use crate::game::scoring::ShotNumbers;
@@ -14,6 +14,7 @@ use crate::game::shooting::{COACHED_ANGLES, CleanBand, Coaching, clean_bands};
 use crate::game::{Basket, ShotCalled, Thrower};
 use crate::physics::PhysicsSettings;
 use crate::play::shooter::Shooter;
+use crate::play::{WaitForTraces, trace_done};
 
 /// How far from the coached throw's release point, across the floor, the player may stand and
 /// still be where the line says "from here" (the release is 0.3 m in front of the feet; the
@@ -121,11 +122,11 @@ fn coach_the_shot(
 }
 
 /// The bands traced in the background, once they are: kept, and the waiting shot's line written.
-fn take_the_traced_bands(mut coach: ResMut<Coach>, mut line: ResMut<CoachLine>) {
+fn take_the_traced_bands(mut coach: ResMut<Coach>, mut line: ResMut<CoachLine>, wait: Option<Res<WaitForTraces>>) {
     let Some((traced, thrown_at, task)) = coach.tracing.as_mut() else {
         return;
     };
-    let Some(bands) = check_ready(task) else {
+    let Some(bands) = trace_done(task, wait.is_some()) else {
         return;
     };
     let (traced, thrown_at) = (*traced, *thrown_at);

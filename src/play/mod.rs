@@ -177,6 +177,21 @@ impl Plugin for PlayPlugin {
     }
 }
 
+/// Present in the screenshot mode: the flights the coach and the assist trace in the background
+/// in play are waited for on the frame that asked for them, so that the picture does not depend
+/// on how fast the machine traces.
+#[derive(Resource, Debug, Default)]
+pub struct WaitForTraces;
+
+/// A background trace's result: once it is done, or at once (waited for) with `wait`.
+fn trace_done<T>(task: &mut bevy::tasks::Task<T>, wait: bool) -> Option<T> {
+    if wait {
+        Some(bevy::tasks::block_on(task))
+    } else {
+        bevy::tasks::futures::check_ready(task)
+    }
+}
+
 /// What the cargo features add: the sounds (`audio`), the gamepad (`gamepad`).
 fn features_plugins(app: &mut App) {
     #[cfg(feature = "audio")]
@@ -249,6 +264,7 @@ pub fn run(options: &PlayOptions) -> Result<(), PlayError> {
         }
         app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(1.0 / 60.0)))
             .insert_resource(ScreenshotPlan::new(shot))
+            .init_resource::<WaitForTraces>()
             // One frame of the replay is the picture: it need not be slow to get there.
             .insert_resource(replay::ReplaySpeed(1.0))
             // After transforms propagate: project exactly what this frame will draw.

@@ -10,6 +10,7 @@ use swish::game::{Score, Shot};
 use swish::headless::HeadlessSim;
 use swish::physics::PhysicsSettings;
 use swish::physics::{ClockMode, PhysicsClock, Velocity};
+use swish::play::WaitForTraces;
 use swish::play::assist::{AssistAim, AssistBand, AssistPlugin};
 use swish::play::coach::{CoachLine, coaching_line};
 use swish::play::controls::Shooter;
@@ -528,4 +529,24 @@ fn the_assist_band_follows_the_aim_and_rests_with_the_assist_off() {
         before,
         "the assist off solves nothing"
     );
+}
+
+/// In the screenshot mode (`WaitForTraces`) the coach's tracing is waited for: the line is up on
+/// the frame the shot is called, whatever the machine's speed, so the picture is the same.
+///
+/// Fails with the wait ignored (the line a moment later, as in play).
+#[test]
+fn waited_for_the_coachs_line_is_up_on_the_frame_of_the_call() {
+    let mut sim = game_in_with(GameState::Playing, |app| {
+        app.add_plugins(swish::play::coach::CoachPlugin)
+            .init_resource::<WaitForTraces>();
+    });
+    let numbers = throw_until_called(&mut sim, 30);
+    let world = sim.world();
+    let expected = coaching_line(
+        world.resource::<PhysicsSettings>(),
+        world.resource::<Basket>(),
+        &numbers,
+    );
+    assert_eq!(world.resource::<CoachLine>().0, expected);
 }
