@@ -1,6 +1,6 @@
 //! The aiming assist's band: the powers whose throws at the player's aim drop in clean
 //! ([`clean_powers`]), solved on Bevy's async compute pool, since a solve traces a few hundred
-//! flights (more than a frame's time), again when the aim, the spin or the air changes and at
+//! flights, again when the aim, the spin or the air changes and at
 //! most every [`ASSIST_RESOLVE_SECONDS`] while the aim keeps moving (in the screenshot mode,
 //! [`WaitForTraces`], waited for). The power meter shows it.
 
@@ -10,7 +10,7 @@ use bevy::tasks::{AsyncComputeTaskPool, Task};
 
 use super::save::PlayerSettings;
 use super::shooter::Shooter;
-use super::{WaitForTraces, trace_done};
+use super::{BackgroundTraces, WaitForTraces, trace_done};
 use crate::game::flight::Flight;
 use crate::game::shooting::clean_powers;
 use crate::game::{Basket, ReleaseSpin};
@@ -77,6 +77,19 @@ pub struct AssistBand {
     pub solved: Option<(AssistAim, Powers)>,
 }
 
+/// How far across the floor from where the band was solved the player may stand and still be
+/// shown it, m: a band of another spot (solved late while the pool traces the coach's bands)
+/// is not shown.
+const SHOWN_WITHIN_METRES: f64 = 1.0;
+
+impl AssistBand {
+    /// The band to show a player standing at `feet`: the last solved, if solved near there.
+    pub fn powers_at(&self, feet: DVec3) -> Powers {
+        let (aim, powers) = self.solved?;
+        ((aim.feet - feet).with_y(0.0).length() <= SHOWN_WITHIN_METRES).then_some(powers)?
+    }
+}
+
 /// The solve under way, for its aim, and the time (virtual, s) the last one started.
 #[derive(Resource, Default)]
 struct AssistSolve {
@@ -90,7 +103,10 @@ impl Plugin for AssistPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<AssistBand>()
             .init_resource::<AssistSolve>()
-            .add_systems(Update, (solve_the_band, take_the_solved_band).chain());
+            .add_systems(
+                Update,
+                (solve_the_band, take_the_solved_band).chain().in_set(BackgroundTraces),
+            );
     }
 }
 

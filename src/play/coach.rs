@@ -1,9 +1,9 @@
 //! The coach: for each of the player's called shots, the tracer's clean bands at each of
 //! [`COACHED_ANGLES`] from where it was thrown, and where the shot's launch angle fell, as one
 //! line the HUD shows while the player stands where that shot was thrown. The bands of a new
-//! spot or backspin are traced on Bevy's async compute pool (thousands of flights: far more than
-//! a frame), so the line follows the call by that long; a shot from the spot last traced is
-//! coached at once. In the screenshot mode ([`WaitForTraces`]) the tracing is waited for.
+//! spot, backspin or air are traced on Bevy's async compute pool (thousands of flights), so the
+//! line follows the call by as long as that takes; a shot from the spot last traced is coached
+//! at once. In the screenshot mode ([`WaitForTraces`]) the tracing is waited for.
 
 use bevy::prelude::*;
 use bevy::tasks::{AsyncComputeTaskPool, Task};
@@ -13,8 +13,9 @@ use crate::game::scoring::ShotNumbers;
 use crate::game::shooting::{COACHED_ANGLES, CleanBand, Coaching, clean_bands};
 use crate::game::{Basket, ShotCalled, Thrower};
 use crate::physics::PhysicsSettings;
+use crate::play::flow::ModeStarted;
 use crate::play::shooter::Shooter;
-use crate::play::{WaitForTraces, trace_done};
+use crate::play::{BackgroundTraces, WaitForTraces, trace_done};
 
 /// How far from the coached throw's release point, across the floor, the player may stand and
 /// still be where the line says "from here" (the release is 0.3 m in front of the feet; the
@@ -52,29 +53,32 @@ fn line_from(bands: &[CleanBand], thrown_at: f64) -> String {
     )
 }
 
-/// What a set of bands was traced for: the release point to the centimetre and the backspin's
-/// bits.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What a set of bands was traced for: the release point to the centimetre, the backspin's
+/// bits and the flight's gravity and air.
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct TracedFor {
     spot: IVec3,
     spin: u64,
+    flight: Flight,
 }
 
 impl TracedFor {
-    fn of(numbers: &ShotNumbers) -> Self {
+    fn of(numbers: &ShotNumbers, flight: Flight) -> Self {
         Self {
             spot: (numbers.release * 100.0).round().as_ivec3(),
             spin: numbers.backspin.to_bits(),
+            flight,
         }
     }
 }
 
 /// The bands last traced, the tracing under way (and the launch angle of the shot waiting for
-/// it), and where the line's shot was thrown from.
+/// it, if one still is: a later shot coached from the bands already traced takes its place),
+/// and where the line's shot was thrown from.
 #[derive(Resource, Default)]
 struct Coach {
     traced: Option<(TracedFor, Vec<CleanBand>)>,
-    tracing: Option<(TracedFor, f64, Task<Vec<CleanBand>>)>,
+    tracing: Option<(TracedFor, Option<f64>, Task<Vec<CleanBand>>)>,
     line_from: Option<IVec3>,
 }
 
@@ -82,10 +86,15 @@ pub struct CoachPlugin;
 
 impl Plugin for CoachPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<CoachLine>().init_resource::<Coach>().add_systems(
-            Update,
-            (coach_the_shot, take_the_traced_bands, forget_the_line_off_its_spot).chain(),
-        );
+        app.init_resource::<CoachLine>()
+            .init_resource::<Coach>()
+            .add_systems(
+                Update,
+                (coach_the_shot, take_the_traced_bands, forget_the_line_off_its_spot)
+                    .chain()
+                    .in_set(BackgroundTraces),
+            )
+            .add_observer(forget_the_line_of_another_game);
     }
 }
 
@@ -102,26 +111,31 @@ fn coach_the_shot(
         return;
     };
     let numbers = shot.numbers;
-    let wanted = TracedFor::of(&numbers);
+    let flight = Flight::basketball(&physics);
+    let wanted = TracedFor::of(&numbers, flight);
     let known = coach.traced.as_ref().filter(|(traced, _)| *traced == wanted);
     if let Some(text) = known.map(|(_, bands)| line_from(bands, numbers.launch_angle_degrees)) {
         line.0 = text;
         coach.line_from = Some(wanted.spot);
+        if let Some((_, waiting, _)) = &mut coach.tracing {
+            *waiting = None;
+        }
         return;
     }
     line.0.clear();
     coach.line_from = None;
     match &mut coach.tracing {
-        Some((tracing, waiting, _)) if *tracing == wanted => *waiting = numbers.launch_angle_degrees,
+        Some((tracing, waiting, _)) if *tracing == wanted => *waiting = Some(numbers.launch_angle_degrees),
         tracing => {
-            let (flight, rim_center) = (Flight::basketball(&physics), basket.center);
+            let rim_center = basket.center;
             let task = AsyncComputeTaskPool::get().spawn(async move { trace(flight, rim_center, &numbers) });
-            *tracing = Some((wanted, numbers.launch_angle_degrees, task));
+            *tracing = Some((wanted, Some(numbers.launch_angle_degrees), task));
         }
     }
 }
 
-/// The bands traced in the background, once they are: kept, and the waiting shot's line written.
+/// The bands traced in the background, once they are: kept, and the line of the shot waiting
+/// for them written (if one still is).
 fn take_the_traced_bands(mut coach: ResMut<Coach>, mut line: ResMut<CoachLine>, wait: Option<Res<WaitForTraces>>) {
     let Some((traced, thrown_at, task)) = coach.tracing.as_mut() else {
         return;
@@ -129,9 +143,11 @@ fn take_the_traced_bands(mut coach: ResMut<Coach>, mut line: ResMut<CoachLine>, 
     let Some(bands) = trace_done(task, wait.is_some()) else {
         return;
     };
-    let (traced, thrown_at) = (*traced, *thrown_at);
-    line.0 = line_from(&bands, thrown_at);
-    coach.line_from = Some(traced.spot);
+    let (traced, waiting) = (*traced, *thrown_at);
+    if let Some(thrown_at) = waiting {
+        line.0 = line_from(&bands, thrown_at);
+        coach.line_from = Some(traced.spot);
+    }
     coach.traced = Some((traced, bands));
     coach.tracing = None;
 }
@@ -146,5 +162,15 @@ fn forget_the_line_off_its_spot(shooter: Res<Shooter>, mut coach: ResMut<Coach>,
     if (shooter.feet - thrown_from).with_y(0.0).length() > COACHED_HERE_METRES {
         line.0.clear();
         coach.line_from = None;
+    }
+}
+
+/// A new game (a mode, or free play again) starts without the last game's line, and no shot of
+/// it waits for a tracing still under way.
+fn forget_the_line_of_another_game(_: On<ModeStarted>, mut coach: ResMut<Coach>, mut line: ResMut<CoachLine>) {
+    line.0.clear();
+    coach.line_from = None;
+    if let Some((_, waiting, _)) = &mut coach.tracing {
+        *waiting = None;
     }
 }

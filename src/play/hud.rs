@@ -6,6 +6,7 @@
 
 use bevy::prelude::*;
 
+use super::BackgroundTraces;
 use super::assist::AssistBand;
 use super::coach::CoachLine;
 use super::flow::{Challenge, GameState, PausedFrom};
@@ -85,10 +86,12 @@ impl Plugin for HudPlugin {
                 (
                     update_score,
                     announce_shots,
-                    show_the_coach.run_if(resource_changed::<CoachLine>),
+                    show_the_coach
+                        .run_if(resource_changed::<CoachLine>)
+                        .after(BackgroundTraces),
                     show_the_news.run_if(resource_changed::<ModeLines>),
                     update_power_meter,
-                    update_assist_band,
+                    update_assist_band.after(BackgroundTraces),
                     update_spin_text.run_if(resource_changed::<ReleaseSpin>),
                     keep_clear_of_margins.run_if(resource_changed::<HudMargins>),
                     show_in_play.run_if(state_changed::<GameState>),
@@ -486,14 +489,15 @@ fn update_power_meter(
     }
 }
 
-/// The assist band on the power meter, as last solved ([`AssistBand`]), with the setting on.
+/// The assist band on the power meter, as last solved near where the player stands
+/// ([`AssistBand::powers_at`]), with the setting on.
 fn update_assist_band(
-    settings: Res<PlayerSettings>,
+    (settings, shooter): (Res<PlayerSettings>, Res<Shooter>),
     solved: Res<AssistBand>,
     bar: Single<(&mut Node, &mut Visibility), With<AssistBandBar>>,
 ) {
     let (mut node, mut visibility) = bar.into_inner();
-    match solved.solved.and_then(|(_, powers)| powers) {
+    match solved.powers_at(shooter.feet) {
         Some((low, high)) if settings.aiming_assist => {
             node.left = percent(100.0 * low as f32);
             node.width = percent((100.0 * (high - low) as f32).max(0.6));

@@ -177,6 +177,11 @@ impl Plugin for PlayPlugin {
     }
 }
 
+/// The coach's and the assist's systems in `Update` (their tracing started, taken once done):
+/// the HUD shows their results after them, in the same frame.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct BackgroundTraces;
+
 /// Present in the screenshot mode: the flights the coach and the assist trace in the background
 /// in play are waited for on the frame that asked for them, so that the picture does not depend
 /// on how fast the machine traces.

@@ -457,8 +457,11 @@ fn the_coachs_line_comes_from_the_shots_spot_and_goes_when_the_player_moves() {
         }
         frame(&mut sim);
     }
+    // Looking a little higher: another launch angle from the same spot, so another line.
+    crate::play_app::move_mouse(&mut sim, Vec2::new(0.0, -20.0));
     let second = throw_until_called(&mut sim, 20);
-    assert_ne!(second.release_speed, first.release_speed);
+    assert_ne!(second.launch_angle_degrees, first.launch_angle_degrees);
+    assert_ne!(expected(&sim, &second), expected(&sim, &first));
     assert_eq!(line(&sim), expected(&sim, &second), "the same spot's bands, at once");
 
     tap(&mut sim, KeyCode::Digit1);
@@ -517,6 +520,8 @@ fn the_assist_band_follows_the_aim_and_rests_with_the_assist_off() {
     crate::play_app::move_mouse(&mut sim, Vec2::new(-60.0, 0.0));
     assert_eq!(band_for_the_aim(&mut sim), looking_at_the_rim, "turned back");
 
+    // From here on a solve, if one started, is done in the frame that starts it.
+    sim.world_mut().init_resource::<WaitForTraces>();
     sim.world_mut().resource_mut::<PlayerSettings>().aiming_assist = false;
     let before = sim.world().resource::<AssistBand>().clone();
     crate::play_app::move_mouse(&mut sim, Vec2::new(60.0, 0.0));
