@@ -155,3 +155,31 @@ fn take_the_solved_band(
         solve.solving = None;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fails when a band solved at another spot is shown, or the spot's own is not.
+    #[test]
+    fn a_band_is_shown_only_near_where_it_was_solved() {
+        let aim = AssistAim {
+            feet: DVec3::new(0.0, 0.0, 4.6),
+            yaw: 0.0,
+            pitch: 0.3,
+            spin_rev_per_s: 3.0,
+            flight: Flight::basketball(&PhysicsSettings::default()),
+        };
+        let band = AssistBand {
+            solved: Some((aim, Some((0.3, 0.32)))),
+        };
+        assert_eq!(band.powers_at(aim.feet), Some((0.3, 0.32)));
+        assert_eq!(band.powers_at(aim.feet + DVec3::new(0.5, 0.0, 0.5)), Some((0.3, 0.32)));
+        assert_eq!(
+            band.powers_at(aim.feet + DVec3::new(-3.7, 0.0, -0.5)),
+            None,
+            "on the wing"
+        );
+        assert_eq!(AssistBand::default().powers_at(aim.feet), None);
+    }
+}

@@ -537,9 +537,11 @@ fn the_assist_band_follows_the_aim_and_rests_with_the_assist_off() {
 }
 
 /// In the screenshot mode (`WaitForTraces`) the coach's tracing is waited for: the line is up on
-/// the frame the shot is called, whatever the machine's speed, so the picture is the same.
+/// the frame the shot is called, whatever the machine's speed, so the picture is the same. A new
+/// game (G: the challenge, from the same free-throw line) starts without it.
 ///
-/// Fails with the wait ignored (the line a moment later, as in play).
+/// Fails with the wait ignored (the line a moment later, as in play), or the last game's line
+/// kept into the new one.
 #[test]
 fn waited_for_the_coachs_line_is_up_on_the_frame_of_the_call() {
     let mut sim = game_in_with(GameState::Playing, |app| {
@@ -554,4 +556,11 @@ fn waited_for_the_coachs_line_is_up_on_the_frame_of_the_call() {
         &numbers,
     );
     assert_eq!(world.resource::<CoachLine>().0, expected);
+    tap(&mut sim, KeyCode::KeyG);
+    assert_eq!(state(&sim), GameState::Challenge);
+    assert_eq!(
+        sim.world().resource::<CoachLine>().0,
+        "",
+        "the challenge starts uncoached"
+    );
 }
