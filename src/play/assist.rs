@@ -77,16 +77,13 @@ pub struct AssistBand {
     pub solved: Option<(AssistAim, Powers)>,
 }
 
-/// How far across the floor from where the band was solved the player may stand and still be
-/// shown it, m: a band of another spot (solved late while the pool traces the coach's bands)
-/// is not shown.
-const SHOWN_WITHIN_METRES: f64 = 1.0;
-
 impl AssistBand {
-    /// The band to show a player standing at `feet`: the last solved, if solved near there.
-    pub fn powers_at(&self, feet: DVec3) -> Powers {
+    /// The band to show `shooter`: the last solved, if solved where they stand
+    /// ([`Shooter::stands_at`]); a band of another spot (solved late while the pool traces the
+    /// coach's bands) is not shown.
+    pub fn powers_for(&self, shooter: &Shooter) -> Powers {
         let (aim, powers) = self.solved?;
-        ((aim.feet - feet).with_y(0.0).length() <= SHOWN_WITHIN_METRES).then_some(powers)?
+        shooter.stands_at(aim.feet).then_some(powers)?
     }
 }
 
@@ -173,13 +170,17 @@ mod tests {
         let band = AssistBand {
             solved: Some((aim, Some((0.3, 0.32)))),
         };
-        assert_eq!(band.powers_at(aim.feet), Some((0.3, 0.32)));
-        assert_eq!(band.powers_at(aim.feet + DVec3::new(0.5, 0.0, 0.5)), Some((0.3, 0.32)));
+        let at = |feet: DVec3| Shooter::at(feet, DVec3::ZERO);
+        assert_eq!(band.powers_for(&at(aim.feet)), Some((0.3, 0.32)));
         assert_eq!(
-            band.powers_at(aim.feet + DVec3::new(-3.7, 0.0, -0.5)),
+            band.powers_for(&at(aim.feet + DVec3::new(0.5, 0.0, 0.5))),
+            Some((0.3, 0.32))
+        );
+        assert_eq!(
+            band.powers_for(&at(aim.feet + DVec3::new(-3.7, 0.0, -0.5))),
             None,
             "on the wing"
         );
-        assert_eq!(AssistBand::default().powers_at(aim.feet), None);
+        assert_eq!(AssistBand::default().powers_for(&at(aim.feet)), None);
     }
 }

@@ -17,11 +17,6 @@ use crate::play::flow::ModeStarted;
 use crate::play::shooter::Shooter;
 use crate::play::{BackgroundTraces, WaitForTraces, trace_done};
 
-/// How far from the coached throw's release point, across the floor, the player may stand and
-/// still be where the line says "from here" (the release is 0.3 m in front of the feet; the
-/// spots are metres apart).
-const COACHED_HERE_METRES: f64 = 1.0;
-
 /// The coach's line on the player's last called shot (empty before the first, while its bands
 /// are traced, and once the player stands elsewhere).
 #[derive(Resource, Debug, Clone, Default, PartialEq)]
@@ -158,8 +153,7 @@ fn forget_the_line_off_its_spot(shooter: Res<Shooter>, mut coach: ResMut<Coach>,
     let Some(spot) = coach.line_from else {
         return;
     };
-    let thrown_from = spot.as_dvec3() / 100.0;
-    if (shooter.feet - thrown_from).with_y(0.0).length() > COACHED_HERE_METRES {
+    if !shooter.stands_at(spot.as_dvec3() / 100.0) {
         line.0.clear();
         coach.line_from = None;
     }

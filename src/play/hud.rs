@@ -490,14 +490,14 @@ fn update_power_meter(
 }
 
 /// The assist band on the power meter, as last solved near where the player stands
-/// ([`AssistBand::powers_at`]), with the setting on.
+/// ([`AssistBand::powers_for`]), with the setting on.
 fn update_assist_band(
     (settings, shooter): (Res<PlayerSettings>, Res<Shooter>),
     solved: Res<AssistBand>,
     bar: Single<(&mut Node, &mut Visibility), With<AssistBandBar>>,
 ) {
     let (mut node, mut visibility) = bar.into_inner();
-    match solved.powers_at(shooter.feet) {
+    match solved.powers_for(&shooter) {
         Some((low, high)) if settings.aiming_assist => {
             node.left = percent(100.0 * low as f32);
             node.width = percent((100.0 * (high - low) as f32).max(0.6));

@@ -8,6 +8,8 @@ use crate::game::spots::{EYE_HEIGHT, SPOTS};
 
 /// The throw leaves this much above the line of sight: look at the rim, and the ball arcs.
 pub const AIM_LOFT_DEGREES: f64 = 40.0;
+/// How far across the floor from a point the player may stand and still be at it, m.
+const HERE_METRES: f64 = 1.0;
 /// Seconds of holding for a full power meter.
 pub const FULL_CHARGE_SECONDS: f64 = 1.5;
 /// Where the player stands and looks, and the throw being charged.
@@ -40,6 +42,12 @@ impl Shooter {
         };
         shooter.look_at(basket);
         shooter
+    }
+
+    /// Whether the player stands at `point` as a "here" means it: within a metre of it across
+    /// the floor (a throw's release is 0.3 m in front of the feet; the spots are metres apart).
+    pub fn stands_at(&self, point: DVec3) -> bool {
+        (self.feet - point).with_y(0.0).length() <= HERE_METRES
     }
 
     pub fn eye(&self) -> DVec3 {
