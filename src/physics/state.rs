@@ -209,7 +209,7 @@ impl PhysicsState {
     /// One pass over the state: whether it is in bounds, and how fast its fastest knot goes
     /// (what sizes the next step's substeps with the balls' own speeds, [`super::substeps_for_speed`]).
     /// The ECS pipeline asks after every (sub)step, so it reads the state as flat runs of
-    /// coordinates in branch-free folds, compiled for AVX2 wherever a vector kernel is in use
+    /// coordinates in branch-free folds, compiled for the vector level in use, if any
     /// (`SpringKernel::in_its_lanes`; the same answer either way): every coordinate finite, and
     /// no body faster than [`BLOW_UP_SPEED`].
     pub fn motion(&self) -> Motion {
@@ -232,10 +232,7 @@ impl PhysicsState {
 /// The coordinates of `vectors`, x, y and z of each in turn.
 #[inline(always)]
 fn coordinates(vectors: &[DVec3]) -> &[f64] {
-    const { assert!(std::mem::size_of::<DVec3>() == 3 * std::mem::size_of::<f64>()) };
-    // SAFETY: `DVec3` is `#[repr(C)]` with three `f64` fields and no padding (asserted above), so
-    // a slice of them is `3 * len` contiguous, aligned `f64`s, borrowed for as long.
-    unsafe { std::slice::from_raw_parts(vectors.as_ptr().cast::<f64>(), vectors.len() * 3) }
+    bytemuck::cast_slice(vectors)
 }
 
 /// Whether every position and every knot's squared speed is finite, and the knots' largest

@@ -1,9 +1,12 @@
 //! The measured convergence order of each integrator on the goal net (no contacts), against a
 //! reference run of RK4 at a step far below the sweep; why no such reference converges on the
 //! hoop's net of tension-only cords; that one does on the smooth hoop; and that the hoop net's
-//! swish converges as its mesh refines.
+//! swish converges as its mesh refines; and RK4 against the textbook RK4.
 
 use crate::common::{goal_net, rms_difference, run};
+use bevy::math::DVec3;
+use swish::headless::HeadlessSim;
+use swish::lab::naive::NaiveRk4;
 use swish::physics::Integrator;
 
 /// Simulated time of every run, s: long enough for the net to start falling under gravity and
@@ -239,5 +242,41 @@ fn implicit_eulers_step_error_stop_takes_a_third_of_the_iterations_for_the_same_
     assert!(
         (loose - tight).abs() <= 0.01 * tight,
         "the error {loose:e} m against {tight:e} m"
+    );
+}
+
+/// RK4 on the goal net (it touches nothing) with a mass of its own at each knot and a velocity
+/// of its own at each free one, through the ECS path, against the textbook RK4 of the same net
+/// (`lab::naive::NaiveRk4`: one spring at a time, a new vector a stage) from the same start:
+/// after 0.1 s they are the same motion to round-off, and the knots have moved.
+///
+/// Fails when a stage weighs a body's force by another body's inverse mass (or by one of its
+/// own coordinates'), or when a stage's weights or steps are wrong.
+#[test]
+fn rk4_with_a_mass_of_its_own_at_each_knot_is_the_textbook_rk4() {
+    let mut scene = goal_net(Integrator::Rk4, 0.001);
+    for (i, particle) in scene.particles.iter_mut().enumerate() {
+        particle.mass = 0.2 + 0.05 * (i % 7) as f64;
+        if !particle.pinned {
+            let wave = |k: usize| (i % k) as f64 - 0.5 * (k - 1) as f64;
+            particle.velocity = DVec3::new(0.3 * wave(5), 0.2 * wave(3), -0.25 * wave(4));
+        }
+    }
+    let mut sim = HeadlessSim::new(&scene);
+    let start = sim.solver().position.clone();
+    let mut textbook = NaiveRk4::of(sim.solver());
+    let steps = 100;
+    assert_eq!(sim.run_steps(steps), steps, "no blow-up");
+    for _ in 0..steps {
+        textbook.step(0.001);
+    }
+    let farthest = |a: &[DVec3], b: &[DVec3]| a.iter().zip(b).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
+    let ecs = &sim.solver().position;
+    let moved = farthest(ecs, &start);
+    let apart = farthest(ecs, &textbook.position);
+    assert!(moved > 0.01, "the knots moved {moved} m at most");
+    assert!(
+        apart < 1e-12,
+        "RK4 ended {apart:e} m from the textbook RK4 (the knots moved up to {moved} m)"
     );
 }

@@ -3,8 +3,11 @@
 //!
 //! With `k = (v, f(x, v) / m)` at a state, `k1` at the start, `k2` at `start + dt/2 k1`, `k3` at
 //! `start + dt/2 k2`, `k4` at `start + dt k3`, the step ends at `start + dt/6 (k1 + 2 k2 + 2 k3 + k4)`.
-//! Each stage's update is a pass over the bodies, in two halves side by side on a large system
-//! (`Threads::in_body_halves`: each body's update is its own, so the result is the same).
+//! Each stage's update is a pass over the bodies' coordinates (x, y and z of each in turn, each
+//! body's inverse mass beside each of its three), in two halves side by side on a large system
+//! (`Threads::in_body_halves`: each body's update is its own, so the result is the same). A
+//! coordinate's update is the same IEEE operations as its vector's, so that the passes vectorize
+//! at any width and give the same bits.
 
 use bevy::math::DVec3;
 
@@ -29,6 +32,7 @@ pub fn step(solver: &mut PhysicsState, scratch: &mut IntegratorScratch, dt: f64)
         stage_force,
         sum_position,
         sum_velocity,
+        inverse_mass_xyz,
         springs,
         ..
     } = scratch;
@@ -42,8 +46,17 @@ pub fn step(solver: &mut PhysicsState, scratch: &mut IntegratorScratch, dt: f64)
     ] {
         size_to_overwrite(buffer, n);
     }
-    let (threads, level, im) = (model.threads(), model.spring_kernel, &sleep.inverse_mass(model)[..n]);
+    let (threads, level) = (model.threads(), model.spring_kernel);
+    size_to_overwrite(inverse_mass_xyz, 3 * n);
+    for (xyz, im) in inverse_mass_xyz
+        .chunks_exact_mut(3)
+        .zip(&sleep.inverse_mass(model)[..n])
+    {
+        xyz.fill(*im);
+    }
+    let im = &inverse_mass_xyz[..];
     let (x, v) = (&mut position[..n], &mut velocity[..n]);
+    let xyz = |bodies: std::ops::Range<usize>| 3 * bodies.start..3 * bodies.end;
 
     // k1 from the force at the start; it starts the sum, and the second stage is start + dt/2 k1.
     let parts = [
@@ -54,14 +67,15 @@ pub fn step(solver: &mut PhysicsState, scratch: &mut IntegratorScratch, dt: f64)
     ];
     threads.in_body_halves(parts, |bodies, [sum_x, sum_v, stage_x, stage_v]| {
         let start = (
-            &x[bodies.clone()],
-            &v[bodies.clone()],
-            &force[bodies.clone()],
-            &im[bodies],
+            coordinates(&x[bodies.clone()]),
+            coordinates(&v[bodies.clone()]),
+            coordinates(&force[bodies.clone()]),
+            &im[xyz(bodies)],
         );
+        let stages = [sum_x, sum_v, stage_x, stage_v].map(coordinates_mut);
         level.in_its_lanes(
             #[inline(always)]
-            || start_the_sum(start, [sum_x, sum_v, stage_x, stage_v], dt),
+            || start_the_sum(start, stages, dt),
         );
     });
 
@@ -77,14 +91,15 @@ pub fn step(solver: &mut PhysicsState, scratch: &mut IntegratorScratch, dt: f64)
         ];
         threads.in_body_halves(parts, |bodies, [sum_x, sum_v, stage_x, stage_v]| {
             let start = (
-                &x[bodies.clone()],
-                &v[bodies.clone()],
-                &stage_force[bodies.clone()],
-                &im[bodies],
+                coordinates(&x[bodies.clone()]),
+                coordinates(&v[bodies.clone()]),
+                coordinates(&stage_force[bodies.clone()]),
+                &im[xyz(bodies)],
             );
+            let stages = [sum_x, sum_v, stage_x, stage_v].map(coordinates_mut);
             level.in_its_lanes(
                 #[inline(always)]
-                || add_a_middle_stage(start, [sum_x, sum_v, stage_x, stage_v], next_stage * dt),
+                || add_a_middle_stage(start, stages, next_stage * dt),
             );
         });
     }
@@ -94,22 +109,36 @@ pub fn step(solver: &mut PhysicsState, scratch: &mut IntegratorScratch, dt: f64)
     *force_evaluations += 1;
     let (stage_v, f, sum_x, sum_v) = (&*stage_velocity, &*stage_force, &*sum_position, &*sum_velocity);
     threads.in_body_halves([x, v], |bodies, [x, v]: [&mut [DVec3]; 2]| {
-        let sums = (&sum_x[bodies.clone()], &sum_v[bodies.clone()]);
-        let last = (&stage_v[bodies.clone()], &f[bodies.clone()], &im[bodies]);
+        let sums = (coordinates(&sum_x[bodies.clone()]), coordinates(&sum_v[bodies.clone()]));
+        let last = (
+            coordinates(&stage_v[bodies.clone()]),
+            coordinates(&f[bodies.clone()]),
+            &im[xyz(bodies)],
+        );
         level.in_its_lanes(
             #[inline(always)]
-            || finish(sums, last, [x, v], dt / 6.0),
+            || finish(sums, last, [x, v].map(coordinates_mut), dt / 6.0),
         );
     });
 }
 
-/// A stage's reads for a range of bodies: the start's positions and velocities, the stage's
-/// forces and the inverse masses.
-type StageInputs<'a> = (&'a [DVec3], &'a [DVec3], &'a [DVec3], &'a [f64]);
+/// A stage's reads for a range of bodies, as coordinates: the start's positions and velocities,
+/// the stage's forces and the inverse masses (each body's once for each of its coordinates).
+type StageInputs<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a [f64]);
+
+/// The coordinates of `vectors`, x, y and z of each in turn.
+fn coordinates(vectors: &[DVec3]) -> &[f64] {
+    bytemuck::cast_slice(vectors)
+}
+
+/// [`coordinates`], to write.
+fn coordinates_mut(vectors: &mut [DVec3]) -> &mut [f64] {
+    bytemuck::cast_slice_mut(vectors)
+}
 
 /// `k1 = (v, f / m)` into the sums, and the second stage at `start + h k1`, `h = dt / 2`.
 #[inline(always)]
-fn start_the_sum((x, v, f, im): StageInputs, [sum_x, sum_v, stage_x, stage_v]: [&mut [DVec3]; 4], dt: f64) {
+fn start_the_sum((x, v, f, im): StageInputs, [sum_x, sum_v, stage_x, stage_v]: [&mut [f64]; 4], dt: f64) {
     let m = x.len();
     let (v, f, im) = (&v[..m], &f[..m], &im[..m]);
     let (sum_x, sum_v, stage_x, stage_v) = (&mut sum_x[..m], &mut sum_v[..m], &mut stage_x[..m], &mut stage_v[..m]);
@@ -125,7 +154,7 @@ fn start_the_sum((x, v, f, im): StageInputs, [sum_x, sum_v, stage_x, stage_v]: [
 /// `k = (stage v, f / m)` at the stage in `stage_x` and `stage_v`, added twice to the sums, and
 /// the next stage at `start + h k` over it.
 #[inline(always)]
-fn add_a_middle_stage((x, v, f, im): StageInputs, [sum_x, sum_v, stage_x, stage_v]: [&mut [DVec3]; 4], h: f64) {
+fn add_a_middle_stage((x, v, f, im): StageInputs, [sum_x, sum_v, stage_x, stage_v]: [&mut [f64]; 4], h: f64) {
     let m = x.len();
     let (v, f, im) = (&v[..m], &f[..m], &im[..m]);
     let (sum_x, sum_v, stage_x, stage_v) = (&mut sum_x[..m], &mut sum_v[..m], &mut stage_x[..m], &mut stage_v[..m]);
@@ -141,9 +170,9 @@ fn add_a_middle_stage((x, v, f, im): StageInputs, [sum_x, sum_v, stage_x, stage_
 /// `k4` at the last stage, and the step's end: `start + (sum + k4) dt / 6`.
 #[inline(always)]
 fn finish(
-    (sum_x, sum_v): (&[DVec3], &[DVec3]),
-    (stage_v, f, im): (&[DVec3], &[DVec3], &[f64]),
-    [x, v]: [&mut [DVec3]; 2],
+    (sum_x, sum_v): (&[f64], &[f64]),
+    (stage_v, f, im): (&[f64], &[f64], &[f64]),
+    [x, v]: [&mut [f64]; 2],
     sixth: f64,
 ) {
     let m = im.len();

@@ -17,6 +17,8 @@ pub struct IntegratorScratch {
     pub springs: crate::physics::springs::SpringScratch,
     pub sum_position: Vec<DVec3>,
     pub sum_velocity: Vec<DVec3>,
+    /// RK4's inverse masses, each body's once for each of its three coordinates.
+    pub inverse_mass_xyz: Vec<f64>,
     /// Implicit Euler's linear system, and its last solution (the next solve's start).
     pub implicit: ImplicitScratch,
 }

@@ -63,23 +63,36 @@ impl SpringKernel {
         }
     }
 
-    /// Runs `pass` compiled for AVX2 when this level is a vector one the CPU can run, else as
-    /// the baseline target compiles it: for the passes over the bodies beside the spring loops
+    /// Runs `pass` compiled for this level where the CPU can run it, else as the baseline target
+    /// compiles it: for the passes over the bodies beside the spring loops
     /// (RK4's stage updates, gravity and drag, the state check), the same bits either way.
     /// `pass` should be an `#[inline(always)]` closure; whatever it leaves a call of its own is
     /// compiled for the baseline (slower, never wrong).
     #[inline(always)]
     pub fn in_its_lanes<R>(self, pass: impl FnOnce() -> R) -> R {
         #[cfg(target_arch = "x86_64")]
-        if self.usable() != SpringKernel::Portable {
-            /// # Safety
-            /// The CPU must have AVX2.
-            #[target_feature(enable = "avx2")]
-            unsafe fn avx2<R>(pass: impl FnOnce() -> R) -> R {
-                pass()
+        match self.usable() {
+            SpringKernel::Portable => {}
+            SpringKernel::Avx2 => {
+                /// # Safety
+                /// The CPU must have AVX2.
+                #[target_feature(enable = "avx,avx2")]
+                unsafe fn avx2<R>(pass: impl FnOnce() -> R) -> R {
+                    pass()
+                }
+                // SAFETY: `usable` checked that this CPU has the level's features.
+                return unsafe { avx2(pass) };
             }
-            // SAFETY: a vector level is usable only where the CPU has AVX2 (`is_available`).
-            return unsafe { avx2(pass) };
+            SpringKernel::Avx512 => {
+                /// # Safety
+                /// The CPU must have AVX-512 F and VL.
+                #[target_feature(enable = "avx,avx2,avx512f,avx512vl")]
+                unsafe fn avx512<R>(pass: impl FnOnce() -> R) -> R {
+                    pass()
+                }
+                // SAFETY: as above.
+                return unsafe { avx512(pass) };
+            }
         }
         pass()
     }
