@@ -76,7 +76,16 @@ pub struct SpringRun {
     pub len: u32,
 }
 
-/// The parameters of the runs' springs, one lane per spring, run after run.
+/// The longest gap between two rows of springs of one step that one run spans: the springs
+/// missing between them are padding lanes, which cost what a spring does, where a run of its
+/// own costs its set-up and its last, part-filled vector.
+pub const LONGEST_GAP: usize = 8;
+
+/// The parameters of the runs' springs, one lane per spring, run after run. Where a run spans
+/// the gap between two rows, the lanes of the springs missing there are padding: tension-only
+/// with an infinite rest length, so always slack, their coefficient +0.0 whatever their ends.
+/// Their force `d * 0.0` is a zero, which changes no force column (a column starts at +0.0 and
+/// so never holds -0.0), unless a position at their ends is already NaN or infinite.
 #[derive(Debug, Clone, Default)]
 pub(super) struct RunLanes {
     pub rest_length: Vec<f64>,
@@ -87,6 +96,30 @@ pub(super) struct RunLanes {
     pub tension_only: Vec<f64>,
 }
 
+impl RunLanes {
+    fn push(&mut self, spring: &SpringRow) {
+        self.rest_length.push(spring.rest_length);
+        self.stiffness.push(spring.stiffness);
+        self.damping.push(spring.damping);
+        self.tension_only.push(if spring.tension_only { 1.0 } else { 0.0 });
+    }
+
+    /// `lanes` padding lanes.
+    fn pad(&mut self, lanes: usize) {
+        let len = self.rest_length.len() + lanes;
+        self.rest_length.resize(len, f64::INFINITY);
+        self.stiffness.resize(len, 0.0);
+        self.damping.resize(len, 0.0);
+        self.tension_only.resize(len, 1.0);
+    }
+
+    /// Whether a lane is padding, not a spring.
+    #[cfg(test)]
+    pub fn is_padding(&self, lane: usize) -> bool {
+        self.rest_length[lane] == f64::INFINITY
+    }
+}
+
 /// One half of a system's springs (all of them below [`SPLIT_SPRINGS_AT`]), as runs and the rest.
 #[derive(Debug, Clone, Default)]
 pub struct LaidOutSprings {
@@ -94,6 +127,8 @@ pub struct LaidOutSprings {
     pub(super) lanes: RunLanes,
     /// The springs in no run, in the order they had.
     pub leftovers: Vec<SpringRow>,
+    /// How many of the runs' lanes are padding.
+    padding: usize,
     /// The bodies the runs' ends span, `span.0..span.1`.
     pub(super) span: (usize, usize),
     /// The bodies any of the springs touches: `touched.0..touched.1`.
@@ -102,7 +137,8 @@ pub struct LaidOutSprings {
 
 impl LaidOutSprings {
     /// `springs` as runs (every row of at least [`SHORTEST_RUN`] springs of one step between their
-    /// ends over consecutive bodies) and the rest. Which springs make runs, and their order,
+    /// ends over consecutive bodies, rows of one step at most [`LONGEST_GAP`] bodies apart joined
+    /// into one run by padding lanes) and the rest. Which springs make runs, and their order,
     /// depend only on which springs there are, not on their order; the rest keep theirs.
     pub fn new(springs: &[SpringRow]) -> Self {
         let offset = |s: &SpringRow| s.b as i64 - s.a as i64;
@@ -124,24 +160,33 @@ impl LaidOutSprings {
                 end += 1;
             }
             if end - start >= SHORTEST_RUN {
-                let run = SpringRun {
-                    a: first.a,
-                    b: first.b,
-                    first: laid_out.lanes.rest_length.len() as u32,
-                    len: (end - start) as u32,
-                };
-                laid_out.runs.push(run);
+                // A row goes on the run before it where that has the same step and ends at most
+                // `LONGEST_GAP` bodies before it, the springs missing between them padded.
+                let joins = laid_out.runs.last().and_then(|run| {
+                    let gap = first.a.checked_sub(run.a + run.len)? as usize;
+                    (run.b as i64 - run.a as i64 == offset(first) && gap <= LONGEST_GAP).then_some(gap)
+                });
                 let lanes = &mut laid_out.lanes;
+                match joins {
+                    Some(gap) => {
+                        lanes.pad(gap);
+                        laid_out.padding += gap;
+                        laid_out.runs.last_mut().expect("the run joined").len += gap as u32;
+                    }
+                    None => laid_out.runs.push(SpringRun {
+                        a: first.a,
+                        b: first.b,
+                        first: lanes.rest_length.len() as u32,
+                        len: 0,
+                    }),
+                }
+                laid_out.runs.last_mut().expect("a run").len += (end - start) as u32;
                 for &j in &by_row[start..end] {
-                    let s = &springs[j];
                     in_run[j] = true;
-                    lanes.rest_length.push(s.rest_length);
-                    lanes.stiffness.push(s.stiffness);
-                    lanes.damping.push(s.damping);
-                    lanes.tension_only.push(if s.tension_only { 1.0 } else { 0.0 });
+                    lanes.push(&springs[j]);
                 }
                 let low = first.a.min(first.b) as usize;
-                let high = first.a.max(first.b) as usize + run.len as usize;
+                let high = first.a.max(first.b) as usize + (end - start);
                 laid_out.span = (laid_out.span.0.min(low), laid_out.span.1.max(high));
             }
             start = end;
@@ -175,7 +220,7 @@ impl LaidOutSprings {
 
     /// How many springs are in runs.
     pub fn in_runs(&self) -> usize {
-        self.runs.iter().map(|run| run.len as usize).sum()
+        self.runs.iter().map(|run| run.len as usize).sum::<usize>() - self.padding
     }
 }
 

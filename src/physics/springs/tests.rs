@@ -200,10 +200,15 @@ fn a_sheets_rows_are_runs_each_spring_once_the_rest_in_their_order() {
         .iter()
         .map(|s| (s.a, s.b, s.stiffness.to_bits()))
         .collect();
+    let mut padding = 0;
     for run in &laid_out.runs {
         assert!(run.len as usize >= SHORTEST_RUN, "{run:?}");
         for i in 0..run.len {
             let (lanes, lane) = (&laid_out.lanes, (run.first + i) as usize);
+            if lanes.is_padding(lane) {
+                padding += 1;
+                continue;
+            }
             let (a, b) = (run.a + i, run.b + i);
             let row = rows
                 .iter()
@@ -222,6 +227,19 @@ fn a_sheets_rows_are_runs_each_spring_once_the_rest_in_their_order() {
             every.push((a, b, row.stiffness.to_bits()));
         }
     }
+    let step_one: Vec<&SpringRun> = laid_out.runs.iter().filter(|r| r.b == r.a + 1).collect();
+    assert_eq!(step_one.len(), 1, "the rows of one step, a body apart, are one run");
+    let padding_of = |run: &SpringRun| {
+        (run.first..run.first + run.len)
+            .filter(|&l| laid_out.lanes.is_padding(l as usize))
+            .count()
+    };
+    assert_eq!(
+        (step_one[0].len, padding_of(step_one[0])),
+        (12 * 12 - 1, 12 - 1),
+        "twelve rows of eleven and a padding lane between each two"
+    );
+    assert!(padding > padding_of(step_one[0]), "the other kinds' rows joined too");
     every.sort();
     let mut expected: Vec<(u32, u32, u64)> = rows.iter().map(|s| (s.a, s.b, s.stiffness.to_bits())).collect();
     expected.sort();
@@ -275,6 +293,76 @@ fn runs_give_the_springs_forces_and_every_level_the_same_bits() {
         assert_eq!(
             bits(&added(kernel, &laid_out, (&x, &v), &start)),
             bits(&portable),
+            "{kernel}"
+        );
+    }
+}
+
+/// `laid_out`'s springs added onto `start` one at a time in the order the layout documents: each
+/// run's springs into a sum of the forces on their `a` ends and one of those on their `b` ends,
+/// both from +0.0, run after run (padding lanes left out); then `a - b` onto each body; then the
+/// leftovers in their order.
+fn in_the_layouts_order(laid_out: &LaidOutSprings, (x, v): (&[DVec3], &[DVec3]), start: &[DVec3]) -> Vec<DVec3> {
+    let (mut on_a, mut on_b) = (vec![DVec3::ZERO; x.len()], vec![DVec3::ZERO; x.len()]);
+    let lanes = &laid_out.lanes;
+    for run in &laid_out.runs {
+        for i in 0..run.len {
+            let lane = (run.first + i) as usize;
+            if lanes.is_padding(lane) {
+                continue;
+            }
+            let (a, b) = ((run.a + i) as usize, (run.b + i) as usize);
+            let d = x[a] - x[b];
+            let c = tension_only_or_two_way_coefficient(
+                lanes.tension_only[lane] != 0.0,
+                d.length_squared(),
+                (v[a] - v[b]).dot(d),
+                lanes.rest_length[lane],
+                lanes.stiffness[lane],
+                lanes.damping[lane],
+            );
+            on_a[a] += d * c;
+            on_b[b] += d * c;
+        }
+    }
+    let mut f: Vec<DVec3> = start
+        .iter()
+        .zip(on_a.iter().zip(&on_b))
+        .map(|(f, (a, b))| *f + (*a - *b))
+        .collect();
+    add_gathered(&laid_out.leftovers, x, v, &mut f);
+    f
+}
+
+/// The sheet's runs, rows of one step joined across the missing springs between them by padding
+/// lanes, with a body in such a gap moving at NaN: every level sums them bit for bit as one
+/// spring at a time in the layout's order does, leaving the padding out.
+///
+/// Fails when a padding lane adds anything (a NaN from the body moving at NaN, which no spring
+/// joins to the body before it) or when a level sums in another order.
+#[test]
+fn runs_sum_in_the_layouts_order_and_their_padding_adds_nothing() {
+    let n = 12;
+    let (rows, x, mut v) = sheet(n);
+    // Bodies n - 1 and n (the end of the first row and the start of the second) share no spring:
+    // the padding lane between the first two rows of one step joins them.
+    assert!(
+        !rows.iter().any(|s| (s.a, s.b) == (n - 1, n)),
+        "no spring {}-{n}",
+        n - 1
+    );
+    v[n as usize] = DVec3::new(f64::NAN, 0.0, 0.0);
+    let laid_out = LaidOutSprings::new(&rows);
+    let start: Vec<DVec3> = (0..x.len()).map(|i| DVec3::new(0.5, -1.0, 0.25 * i as f64)).collect();
+    let reference = in_the_layouts_order(&laid_out, (&x, &v), &start);
+    assert!(
+        reference[n as usize].is_nan() && !reference[n as usize - 1].is_nan(),
+        "the NaN reaches the springs of body {n} only"
+    );
+    for kernel in SpringKernel::available() {
+        assert_eq!(
+            bits(&added(kernel, &laid_out, (&x, &v), &start)),
+            bits(&reference),
             "{kernel}"
         );
     }
