@@ -120,32 +120,10 @@ impl Chain {
 /// for `level` where this CPU has it: each spring's force `d c` from its ends' columns (one
 /// square root, a division), then each body's `(f - F[i - 1]) + F[i]`.
 pub fn chain_alone(level: crate::physics::springs::SpringKernel, chain: &mut Chain) {
-    use crate::physics::springs::SpringKernel;
-    match level.usable() {
-        // SAFETY: `usable` checked that this CPU has the level's features.
-        #[cfg(target_arch = "x86_64")]
-        SpringKernel::Avx2 => unsafe { chain_avx2(chain) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        SpringKernel::Avx512 => unsafe { chain_avx512(chain) },
-        _ => chain_here(chain),
-    }
-}
-
-/// # Safety
-/// The CPU must have AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx,avx2")]
-unsafe fn chain_avx2(chain: &mut Chain) {
-    chain_here(chain);
-}
-
-/// # Safety
-/// The CPU must have AVX-512 F and VL.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx,avx2,avx512f,avx512vl")]
-unsafe fn chain_avx512(chain: &mut Chain) {
-    chain_here(chain);
+    level.in_its_lanes(
+        #[inline(always)]
+        || chain_here(chain),
+    );
 }
 
 #[inline(always)]

@@ -231,8 +231,14 @@ impl PhysicsState {
 
 /// The coordinates of `vectors`, x, y and z of each in turn.
 #[inline(always)]
-fn coordinates(vectors: &[DVec3]) -> &[f64] {
+pub(crate) fn coordinates(vectors: &[DVec3]) -> &[f64] {
     bytemuck::cast_slice(vectors)
+}
+
+/// [`coordinates`], to write.
+#[inline(always)]
+pub(crate) fn coordinates_mut(vectors: &mut [DVec3]) -> &mut [f64] {
+    bytemuck::cast_slice_mut(vectors)
 }
 
 /// Whether every position and every knot's squared speed is finite, and the knots' largest

@@ -13,7 +13,7 @@ use bevy::math::DVec3;
 
 use super::buffers::size_to_overwrite;
 use super::scratch::IntegratorScratch;
-use crate::physics::state::PhysicsState;
+use crate::physics::state::{PhysicsState, coordinates, coordinates_mut};
 
 pub fn step(solver: &mut PhysicsState, scratch: &mut IntegratorScratch, dt: f64) {
     let PhysicsState {
@@ -125,16 +125,6 @@ pub fn step(solver: &mut PhysicsState, scratch: &mut IntegratorScratch, dt: f64)
 /// A stage's reads for a range of bodies, as coordinates: the start's positions and velocities,
 /// the stage's forces and the inverse masses (each body's once for each of its coordinates).
 type StageInputs<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a [f64]);
-
-/// The coordinates of `vectors`, x, y and z of each in turn.
-fn coordinates(vectors: &[DVec3]) -> &[f64] {
-    bytemuck::cast_slice(vectors)
-}
-
-/// [`coordinates`], to write.
-fn coordinates_mut(vectors: &mut [DVec3]) -> &mut [f64] {
-    bytemuck::cast_slice_mut(vectors)
-}
 
 /// `k1 = (v, f / m)` into the sums, and the second stage at `start + h k1`, `h = dt / 2`.
 #[inline(always)]

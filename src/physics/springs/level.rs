@@ -64,8 +64,8 @@ impl SpringKernel {
     }
 
     /// Runs `pass` compiled for this level where the CPU can run it, else as the baseline target
-    /// compiles it: for the passes over the bodies beside the spring loops
-    /// (RK4's stage updates, gravity and drag, the state check), the same bits either way.
+    /// compiles it: for the spring loops and the passes over the bodies beside them (RK4's stage
+    /// updates, gravity and drag, the state check), the same bits either way.
     /// `pass` should be an `#[inline(always)]` closure; whatever it leaves a call of its own is
     /// compiled for the baseline (slower, never wrong).
     #[inline(always)]

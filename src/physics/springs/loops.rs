@@ -76,32 +76,11 @@ pub fn add_springs(
         v.len() == x.len() && f.len() == x.len() && springs.touched(usize::MAX).end <= x.len(),
         "one position, velocity and force per body, and every spring on bodies of the system"
     );
-    match kernel.usable() {
-        // SAFETY: `usable` checked that this CPU has the level's features.
-        #[cfg(target_arch = "x86_64")]
-        SpringKernel::Avx2 => unsafe { add_springs_avx2(springs, x, v, f, columns) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        SpringKernel::Avx512 => unsafe { add_springs_avx512(springs, x, v, f, columns) },
-        _ => add_springs_here(springs, x, v, f, columns),
-    }
+    kernel.in_its_lanes(
+        #[inline(always)]
+        || add_springs_here(springs, x, v, f, columns),
+    );
 }
-
-/// [`add_springs_here`] compiled for a CPU level's target features.
-macro_rules! compiled_for {
-    ($name:ident, $features:literal) => {
-        /// # Safety
-        /// The CPU must have the features.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        unsafe fn $name(springs: &LaidOutSprings, x: &[DVec3], v: &[DVec3], f: &mut [DVec3], columns: &mut RunColumns) {
-            add_springs_here(springs, x, v, f, columns);
-        }
-    };
-}
-
-compiled_for!(add_springs_avx2, "avx,avx2");
-compiled_for!(add_springs_avx512, "avx,avx2,avx512f,avx512vl");
 
 /// The runs, then the leftovers.
 #[inline(always)]

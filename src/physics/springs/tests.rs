@@ -83,6 +83,14 @@ fn added(kernel: SpringKernel, laid_out: &LaidOutSprings, (x, v): (&[DVec3], &[D
     f
 }
 
+/// Asserts that `laid_out`'s springs added onto `start` at every level this CPU has give
+/// `expected`, bit for bit.
+fn every_level_adds(laid_out: &LaidOutSprings, state: (&[DVec3], &[DVec3]), start: &[DVec3], expected: &[DVec3]) {
+    for kernel in SpringKernel::available() {
+        assert_eq!(bits(&added(kernel, laid_out, state, start)), bits(expected), "{kernel}");
+    }
+}
+
 /// One awkward case of a spring: its ends, rest length over its length, tension-only, damping.
 const CASES: [(usize, usize, f64, bool, f64); 9] = [
     (7, 8, 1.0, true, 1.0),   // coincident ends
@@ -289,13 +297,7 @@ fn runs_give_the_springs_forces_and_every_level_the_same_bits() {
         scale > 1.0 && apart < 1e-13 * scale,
         "{apart} N apart (scale {scale} N)"
     );
-    for kernel in SpringKernel::available() {
-        assert_eq!(
-            bits(&added(kernel, &laid_out, (&x, &v), &start)),
-            bits(&portable),
-            "{kernel}"
-        );
-    }
+    every_level_adds(&laid_out, (&x, &v), &start, &portable);
 }
 
 /// `laid_out`'s springs added onto `start` one at a time in the order the layout documents: each
@@ -359,13 +361,7 @@ fn runs_sum_in_the_layouts_order_and_their_padding_adds_nothing() {
         reference[n as usize].is_nan() && !reference[n as usize - 1].is_nan(),
         "the NaN reaches the springs of body {n} only"
     );
-    for kernel in SpringKernel::available() {
-        assert_eq!(
-            bits(&added(kernel, &laid_out, (&x, &v), &start)),
-            bits(&reference),
-            "{kernel}"
-        );
-    }
+    every_level_adds(&laid_out, (&x, &v), &start, &reference);
 }
 
 /// A chain of 20 springs (one run, longer than a vector's lanes and not a multiple of them)
@@ -401,13 +397,7 @@ fn a_runs_awkward_springs_agree_bit_for_bit_and_its_empty_lanes_add_nothing() {
     for i in links + 1..bodies {
         assert_eq!(bits(&reference[i..=i]), bits(&start[i..=i]), "body {i}, past the chain");
     }
-    for kernel in SpringKernel::available() {
-        assert_eq!(
-            bits(&added(kernel, &laid_out, (&x, &v), &start)),
-            bits(&reference),
-            "{kernel}"
-        );
-    }
+    every_level_adds(&laid_out, (&x, &v), &start, &reference);
 }
 
 /// A sum cut short by a panic after some runs have added their forces into the columns (a run
